@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(marblebot VERSION 0.1.0 LANGUAGES CXX)
+
+# marblebot: one executable, one library per module (see README.md and ../shared/DESIGN.md).
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MARBLEBOT_BUILD_TESTS "Build the test suite" ON)
+option(MARBLEBOT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(MARBLEBOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(MARBLEBOT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(cmake/Dependencies.cmake)
+include(cmake/MarblebotModule.cmake)
+
+# Where the committed maps and config live; tests and the app find them through these.
+set(MARBLEBOT_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_subdirectory(src/core)
+add_subdirectory(src/map)
+add_subdirectory(src/motor)
+add_subdirectory(src/sim)
+add_subdirectory(src/mission)
+add_subdirectory(src/app)
+add_subdirectory(tools/mapgen)
+
+if(MARBLEBOT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MARBLEBOT_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,11 @@
+# Google Benchmark programs: time and memory figures (never timed assertions in tests).
+function(marblebot_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE MARBLEBOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+file(GLOB benchmark_lists CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(list ${benchmark_lists})
+  include(${list})
+endforeach()

@@ -1,0 +1,1 @@
+# marblebot-mapgen: see tools/mapgen/README
