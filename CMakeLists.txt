@@ -36,6 +36,8 @@ add_subdirectory(src/map)
 add_subdirectory(src/motor)
 add_subdirectory(src/sim)
 add_subdirectory(src/mission)
+add_subdirectory(src/report)
+add_subdirectory(src/runner)
 add_subdirectory(src/app)
 add_subdirectory(tools/mapgen)
 

@@ -1,0 +1,549 @@
+// loadMap / saveMap: ROS map_server YAML + image, or a bare image, to an OccupancyGrid.
+//
+// Every problem with the user's files is an InputError with one line that names the file and
+// says what was expected. Images are read as bytes and decoded with cv::imdecode, after a
+// structural check of PNGs (chunk lengths and CRCs up to IEND), because libpng happily returns
+// a partial image for a truncated file and prints warnings on stderr. OpenCV's own logging is
+// silenced around the decode for the same reason.
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <string_view>
+#include <vector>
+
+#include "marblebot/core/error.h"
+#include "marblebot/map/occupancy_grid.h"
+
+namespace marblebot {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::string_view kImageFormats = "PNG, PGM, BMP, TIFF or JPEG";
+constexpr std::string_view kAllowedYamlKeys =
+    "image, resolution, origin, negate, occupied_thresh, free_thresh, mode, start";
+
+// ---------------------------------------------------------------------------------------------
+// Errors
+
+/// Replaces line breaks so that a message from a library stays on one line.
+std::string oneLine(std::string text) {
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  std::replace(text.begin(), text.end(), '\r', ' ');
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+/// "<what> '<path>': <problem>" as an InputError.
+[[noreturn]] void fail(std::string_view what, const std::string& path, const std::string& problem) {
+  throw InputError(oneLine(std::string(what) + " '" + path + "': " + problem));
+}
+
+std::string formatNumber(double value) {
+  std::array<char, 64> buffer{};
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  return std::string(buffer.data(), result.ptr);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Thresholds (shared by YAML and bare images)
+
+struct Thresholds {
+  bool negate = false;
+  double occupied = 0.65;  ///< p > occupied -> occupied
+  double free = 0.196;     ///< p < free -> free
+};
+
+void checkThresholds(const Thresholds& t, std::string_view what, const std::string& path) {
+  const auto in_unit_range = [](double v) { return std::isfinite(v) && v >= 0.0 && v <= 1.0; };
+  if (!in_unit_range(t.occupied)) {
+    fail(what, path, "occupied_thresh " + formatNumber(t.occupied) + " is not in [0, 1]");
+  }
+  if (!in_unit_range(t.free)) {
+    fail(what, path, "free_thresh " + formatNumber(t.free) + " is not in [0, 1]");
+  }
+  if (!(t.free < t.occupied)) {
+    fail(what, path,
+         "free_thresh " + formatNumber(t.free) + " must be smaller than occupied_thresh " +
+             formatNumber(t.occupied));
+  }
+}
+
+void checkResolution(double resolution_m, std::string_view what, const std::string& path,
+                     std::string_view source) {
+  if (!std::isfinite(resolution_m) || resolution_m <= 0.0) {
+    fail(what, path,
+         "resolution " + formatNumber(resolution_m) + std::string(source) +
+             " must be a finite number > 0 (m per pixel)");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading and checking image bytes
+
+std::vector<std::uint8_t> readBytes(const std::string& path, std::string_view what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(what, path, "cannot be opened for reading");
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::uint32_t readBigEndian32(const std::uint8_t* p) {
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
+         std::uint32_t{p[3]};
+}
+
+/// CRC-32 (ISO 3309, as PNG uses it), bitwise; the chunk check runs once per load.
+std::uint32_t crc32(const std::uint8_t* data, std::size_t size) {
+  std::uint32_t crc = 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < size; ++i) {
+    crc ^= data[i];
+    for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+  }
+  return crc ^ 0xFFFFFFFFu;
+}
+
+constexpr std::array<std::uint8_t, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+
+bool hasPngSignature(const std::vector<std::uint8_t>& bytes) {
+  return bytes.size() >= kPngSignature.size() &&
+         std::equal(kPngSignature.begin(), kPngSignature.end(), bytes.begin());
+}
+
+/// Walks the PNG's chunks (length, type, data, CRC) up to IEND; a file cut short or damaged
+/// fails here with a clear message instead of decoding to a partial image.
+void checkPngChunks(const std::vector<std::uint8_t>& bytes, std::string_view what,
+                    const std::string& path) {
+  std::size_t offset = kPngSignature.size();
+  while (true) {
+    if (bytes.size() - offset < 12) {
+      fail(what, path, "is a truncated PNG (it ends before the IEND chunk)");
+    }
+    const std::uint32_t length = readBigEndian32(&bytes[offset]);
+    if (length > bytes.size() - offset - 12) {
+      fail(what, path, "is a truncated PNG (a chunk runs past the end of the file)");
+    }
+    const std::uint8_t* type_and_data = &bytes[offset + 4];
+    const std::uint32_t stored_crc = readBigEndian32(type_and_data + 4 + length);
+    if (crc32(type_and_data, 4 + std::size_t{length}) != stored_crc) {
+      fail(what, path,
+           "is a damaged PNG (chunk CRC mismatch at byte " + std::to_string(offset) + ")");
+    }
+    if (std::string_view(reinterpret_cast<const char*>(type_and_data), 4) == "IEND") return;
+    offset += 12 + std::size_t{length};
+  }
+}
+
+/// For its lifetime: OpenCV's log level is silent and std::cerr is captured. OpenCV 4.6's
+/// imdecode prints "imdecode_(''): can't read data: ..." on std::cerr (not through its logger)
+/// when a decoder throws, e.g. on a truncated PGM; the capture keeps stderr to our one line and
+/// tells a damaged file from one that is no image at all. Not thread-safe: maps load at startup.
+class QuietOpenCv {
+ public:
+  QuietOpenCv()
+      : previous_level_(cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT)),
+        previous_cerr_(std::cerr.rdbuf(captured_.rdbuf())) {}
+  ~QuietOpenCv() {
+    std::cerr.rdbuf(previous_cerr_);
+    cv::utils::logging::setLogLevel(previous_level_);
+  }
+  QuietOpenCv(const QuietOpenCv&) = delete;
+  QuietOpenCv& operator=(const QuietOpenCv&) = delete;
+
+  bool printedSomething() const { return !captured_.str().empty(); }
+
+ private:
+  std::ostringstream captured_;
+  cv::utils::logging::LogLevel previous_level_;
+  std::streambuf* previous_cerr_;
+};
+
+cv::Mat decodeImage(const std::string& path, std::string_view what) {
+  if (fs::is_directory(path)) fail(what, path, "is a directory, expected an image file");
+  const std::vector<std::uint8_t> bytes = readBytes(path, what);
+  if (bytes.empty()) {
+    fail(what, path, "is empty (expected a " + std::string(kImageFormats) + " image)");
+  }
+  if (hasPngSignature(bytes)) checkPngChunks(bytes, what, path);
+
+  cv::Mat image;
+  bool decoder_complained = false;
+  try {
+    const QuietOpenCv quiet;
+    image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+    decoder_complained = quiet.printedSomething();
+  } catch (const cv::Exception& e) {
+    fail(what, path, "could not be decoded as an image: " + e.msg);
+  }
+  if (decoder_complained) {
+    fail(what, path, "could not be decoded (a truncated or damaged image file)");
+  }
+  if (image.empty()) {
+    fail(what, path,
+         "is not an image OpenCV can read (expected " + std::string(kImageFormats) + ")");
+  }
+  if (image.rows == 0 || image.cols == 0) fail(what, path, "has zero rows or columns");
+  return image;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Pixels -> cells
+
+/// Brightness 0..255 of a pixel at `col` of an image row, and whether it is transparent.
+struct Pixel {
+  double value = 0.0;
+  bool transparent = false;
+};
+
+template <typename Channel>
+Pixel readPixel(const Channel* row, int col, int channels) {
+  // 16-bit images are scaled to 0..255 by /257 (65535 / 257 = 255).
+  constexpr double kScale = sizeof(Channel) == 2 ? 1.0 / 257.0 : 1.0;
+  const Channel* p = row + static_cast<std::ptrdiff_t>(col) * channels;
+  Pixel pixel;
+  switch (channels) {
+    case 1:
+      pixel.value = p[0] * kScale;
+      break;
+    case 2:  // grey + alpha
+      pixel.value = p[0] * kScale;
+      pixel.transparent = p[1] == 0;
+      break;
+    default:  // BGR or BGRA: the mean of the colour channels, as map_server does
+      pixel.value = (static_cast<double>(p[0]) + p[1] + p[2]) / 3.0 * kScale;
+      pixel.transparent = channels == 4 && p[3] == 0;
+      break;
+  }
+  return pixel;
+}
+
+CellState classify(const Pixel& pixel, const Thresholds& t) {
+  if (pixel.transparent) return CellState::kUnknown;
+  const double occupancy = t.negate ? pixel.value / 255.0 : (255.0 - pixel.value) / 255.0;
+  if (occupancy > t.occupied) return CellState::kOccupied;
+  if (occupancy < t.free) return CellState::kFree;
+  return CellState::kUnknown;
+}
+
+template <typename Channel>
+void fillCells(const cv::Mat& image, const Thresholds& t, OccupancyGrid& grid) {
+  for (int row = 0; row < image.rows; ++row) {
+    const Channel* pixels = image.ptr<Channel>(row);
+    for (int col = 0; col < image.cols; ++col) {
+      grid.set({col, row}, classify(readPixel(pixels, col, image.channels()), t));
+    }
+  }
+}
+
+OccupancyGrid gridFromImage(const cv::Mat& image, double resolution_m, Point2 origin,
+                            const Thresholds& t, std::string_view what, const std::string& path) {
+  const int channels = image.channels();
+  if (channels < 1 || channels > 4) {
+    fail(what, path, "has " + std::to_string(channels) + " channels (expected 1, 2, 3 or 4)");
+  }
+  OccupancyGrid grid(image.cols, image.rows, resolution_m, origin, CellState::kUnknown);
+  switch (image.depth()) {
+    case CV_8U:
+      fillCells<std::uint8_t>(image, t, grid);
+      break;
+    case CV_16U:
+      fillCells<std::uint16_t>(image, t, grid);
+      break;
+    default:
+      fail(what, path, "has a pixel type other than 8- or 16-bit unsigned (expected 8- or 16-bit)");
+  }
+  return grid;
+}
+
+// ---------------------------------------------------------------------------------------------
+// map_server YAML
+
+constexpr std::string_view kYaml = "map YAML";
+
+/// The value of a scalar node as text, for messages.
+std::string describe(const YAML::Node& node) {
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+[[noreturn]] void failKey(const std::string& path, std::string_view key, const YAML::Node& node,
+                          std::string_view expected) {
+  fail(kYaml, path,
+       "key '" + std::string(key) + "' has value " + describe(node) + " (expected " +
+           std::string(expected) + ") at line " + std::to_string(node.Mark().line + 1));
+}
+
+double readNumber(const YAML::Node& node, const std::string& path, std::string_view key,
+                  std::string_view expected = "a number") {
+  if (!node.IsScalar()) failKey(path, key, node, expected);
+  double value = 0.0;
+  if (!YAML::convert<double>::decode(node, value) || !std::isfinite(value)) {
+    failKey(path, key, node, expected);
+  }
+  return value;
+}
+
+/// A list of exactly three finite numbers, e.g. origin [x, y, yaw] or start [x, y, theta].
+std::array<double, 3> readTriple(const YAML::Node& node, const std::string& path,
+                                 std::string_view key, std::string_view expected) {
+  if (!node.IsSequence() || node.size() != 3) failKey(path, key, node, expected);
+  std::array<double, 3> values{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const YAML::Node element = node[i];
+    if (!element.IsScalar() || !YAML::convert<double>::decode(element, values[i]) ||
+        !std::isfinite(values[i])) {
+      failKey(path, key, node, expected);
+    }
+  }
+  return values;
+}
+
+/// negate: 0 or 1 (map_server) or a YAML boolean.
+bool readNegate(const YAML::Node& node, const std::string& path) {
+  constexpr std::string_view kExpected = "0, 1, true or false";
+  if (!node.IsScalar()) failKey(path, "negate", node, kExpected);
+  int number = 0;
+  if (YAML::convert<int>::decode(node, number)) {
+    if (number != 0 && number != 1) failKey(path, "negate", node, kExpected);
+    return number == 1;
+  }
+  bool flag = false;
+  if (!YAML::convert<bool>::decode(node, flag)) failKey(path, "negate", node, kExpected);
+  return flag;
+}
+
+YAML::Node parseYamlFile(const std::string& path) {
+  if (fs::is_directory(path)) fail(kYaml, path, "is a directory, expected a map YAML file");
+  std::ifstream in(path);
+  if (!in) fail(kYaml, path, "cannot be opened for reading");
+  try {
+    return YAML::Load(in);
+  } catch (const YAML::Exception& e) {
+    fail(kYaml, path,
+         "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ", column " +
+             std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+}
+
+void checkKeys(const YAML::Node& root, const std::string& path) {
+  for (const auto& entry : root) {
+    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : "";
+    const bool known = !key.empty() && (key == "image" || key == "resolution" || key == "origin" ||
+                                        key == "negate" || key == "occupied_thresh" ||
+                                        key == "free_thresh" || key == "mode" || key == "start");
+    if (!known) {
+      fail(kYaml, path,
+           "unknown key " + (key.empty() ? describe(entry.first) : "'" + key + "'") + " at line " +
+               std::to_string(entry.first.Mark().line + 1) +
+               " (allowed: " + std::string(kAllowedYamlKeys) + ")");
+    }
+  }
+}
+
+YAML::Node requireKey(const YAML::Node& root, const std::string& path, std::string_view key,
+                      std::string_view expected) {
+  YAML::Node node = root[std::string(key)];
+  if (!node) {
+    fail(kYaml, path,
+         "missing key '" + std::string(key) + "' (expected " + std::string(expected) + ")");
+  }
+  return node;
+}
+
+/// The image path from the YAML, relative to the YAML's folder unless absolute.
+std::string resolveImagePath(const YAML::Node& root, const std::string& path) {
+  const YAML::Node node = requireKey(root, path, "image", "an image file name");
+  if (!node.IsScalar() || node.Scalar().empty()) failKey(path, "image", node, "an image file name");
+  const fs::path image(node.Scalar());
+  const fs::path resolved = image.is_absolute() ? image : fs::path(path).parent_path() / image;
+  if (!fs::exists(resolved)) {
+    fail(kYaml, path,
+         "image '" + node.Scalar() + "' does not exist (looked for '" + resolved.string() + "')");
+  }
+  return resolved.string();
+}
+
+LoadedMap loadYamlMap(const std::string& path, const MapLoadOptions& options) {
+  const YAML::Node root = parseYamlFile(path);
+  if (!root.IsMap()) {
+    fail(kYaml, path,
+         root.IsNull()
+             ? "is empty (expected map_server keys: " + std::string(kAllowedYamlKeys) + ")"
+             : "is not a mapping of map_server keys (" + std::string(kAllowedYamlKeys) + ")");
+  }
+  checkKeys(root, path);
+
+  constexpr std::string_view kResolution = "a number > 0, m per pixel";
+  const double resolution_m = readNumber(requireKey(root, path, "resolution", kResolution), path,
+                                         "resolution", kResolution);
+  checkResolution(resolution_m, kYaml, path, "");
+
+  constexpr std::string_view kOrigin = "a list [x, y, yaw] of numbers, m and rad";
+  const auto origin =
+      readTriple(requireKey(root, path, "origin", kOrigin), path, "origin", kOrigin);
+  if (origin[2] != 0.0) {
+    fail(kYaml, path,
+         "origin yaw " + formatNumber(origin[2]) +
+             " is not supported (expected 0: rotated maps are not supported)");
+  }
+
+  Thresholds thresholds{options.negate, options.occupied_thresh, options.free_thresh};
+  if (root["negate"]) thresholds.negate = readNegate(root["negate"], path);
+  if (root["occupied_thresh"]) {
+    thresholds.occupied =
+        readNumber(root["occupied_thresh"], path, "occupied_thresh", "a number in [0, 1]");
+  }
+  if (root["free_thresh"]) {
+    thresholds.free = readNumber(root["free_thresh"], path, "free_thresh", "a number in [0, 1]");
+  }
+  checkThresholds(thresholds, kYaml, path);
+
+  // 'scale' and 'raw' are accepted for compatibility but read as trinary (see the header).
+  if (const YAML::Node mode = root["mode"]) {
+    constexpr std::string_view kMode = "trinary, scale or raw";
+    if (!mode.IsScalar()) failKey(path, "mode", mode, kMode);
+    const std::string& m = mode.Scalar();
+    if (m != "trinary" && m != "scale" && m != "raw") failKey(path, "mode", mode, kMode);
+  }
+
+  LoadedMap loaded;
+  loaded.source_path = path;
+  loaded.image_path = resolveImagePath(root, path);
+  if (const YAML::Node start = root["start"]) {
+    const auto s = readTriple(start, path, "start", "a list [x, y, theta] of numbers, m and rad");
+    loaded.start_pose = Pose2{s[0], s[1], normalizeAngle(s[2])};
+  }
+
+  // Errors in the image name the YAML first, then the image.
+  const std::string what = std::string(kYaml) + " '" + path + "': image";
+  const cv::Mat image = decodeImage(loaded.image_path, what);
+  loaded.grid = gridFromImage(image, resolution_m, {origin[0], origin[1]}, thresholds, what,
+                              loaded.image_path);
+  return loaded;
+}
+
+LoadedMap loadImageMap(const std::string& path, const MapLoadOptions& options) {
+  constexpr std::string_view kImage = "map image";
+  checkResolution(options.resolution_m, kImage, path, " (from the map options)");
+  const Thresholds thresholds{options.negate, options.occupied_thresh, options.free_thresh};
+  checkThresholds(thresholds, kImage, path);
+  const cv::Mat image = decodeImage(path, kImage);
+
+  LoadedMap loaded;
+  loaded.source_path = path;
+  loaded.image_path = path;
+  loaded.grid = gridFromImage(image, options.resolution_m, {0.0, 0.0}, thresholds, kImage, path);
+  return loaded;
+}
+
+bool isYamlPath(const std::string& path) {
+  std::string extension = fs::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension == ".yaml" || extension == ".yml";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Saving
+
+constexpr std::uint8_t kSavedFree = 254;
+constexpr std::uint8_t kSavedOccupied = 0;
+constexpr std::uint8_t kSavedUnknown = 205;
+
+cv::Mat imageFromGrid(const OccupancyGrid& grid) {
+  cv::Mat image(grid.rows(), grid.cols(), CV_8UC1);
+  for (int row = 0; row < grid.rows(); ++row) {
+    auto* out = image.ptr<std::uint8_t>(row);
+    for (int col = 0; col < grid.cols(); ++col) {
+      switch (grid.at({col, row})) {
+        case CellState::kFree:
+          out[col] = kSavedFree;
+          break;
+        case CellState::kOccupied:
+          out[col] = kSavedOccupied;
+          break;
+        case CellState::kUnknown:
+          out[col] = kSavedUnknown;
+          break;
+      }
+    }
+  }
+  return image;
+}
+
+/// The image path as the YAML should name it: relative to the YAML's folder when possible.
+std::string imagePathForYaml(const std::string& png_path, const std::string& yaml_path) {
+  const fs::path png = fs::absolute(png_path).lexically_normal();
+  const fs::path yaml_dir = fs::absolute(yaml_path).lexically_normal().parent_path();
+  const fs::path relative = png.lexically_relative(yaml_dir);
+  return relative.empty() ? png.string() : relative.string();
+}
+
+std::string flowTriple(double a, double b, double c) {
+  return "[" + formatNumber(a) + ", " + formatNumber(b) + ", " + formatNumber(c) + "]";
+}
+
+void writeYaml(const OccupancyGrid& grid, const std::string& png_path, const std::string& yaml_path,
+               const std::optional<Pose2>& start_pose) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "image" << YAML::Value << imagePathForYaml(png_path, yaml_path);
+  out << YAML::Key << "mode" << YAML::Value << "trinary";
+  out << YAML::Key << "resolution" << YAML::Value << formatNumber(grid.resolution());
+  out << YAML::Key << "origin" << YAML::Value
+      << YAML::Load(flowTriple(grid.origin().x, grid.origin().y, 0.0));
+  out << YAML::Key << "negate" << YAML::Value << 0;
+  out << YAML::Key << "occupied_thresh" << YAML::Value << "0.65";
+  out << YAML::Key << "free_thresh" << YAML::Value << "0.196";
+  if (start_pose) {
+    out << YAML::Key << "start" << YAML::Value
+        << YAML::Load(flowTriple(start_pose->x, start_pose->y, start_pose->theta));
+  }
+  out << YAML::EndMap;
+
+  std::ofstream file(yaml_path);
+  file << out.c_str() << "\n";
+  file.close();
+  if (!file) fail(kYaml, yaml_path, "could not be written");
+}
+
+}  // namespace
+
+LoadedMap loadMap(const std::string& path, const MapLoadOptions& options) {
+  std::error_code ignored;
+  if (!fs::exists(path, ignored)) {
+    fail("map file", path, "does not exist (expected a map_server YAML or an image)");
+  }
+  return isYamlPath(path) ? loadYamlMap(path, options) : loadImageMap(path, options);
+}
+
+void saveMap(const OccupancyGrid& grid, const std::string& png_path, const std::string& yaml_path,
+             const std::optional<Pose2>& start_pose) {
+  MB_ASSERT(grid.cols() > 0 && grid.rows() > 0, "cannot save an empty grid");
+  bool written = false;
+  try {
+    const QuietOpenCv quiet;
+    written = cv::imwrite(png_path, imageFromGrid(grid), {cv::IMWRITE_PNG_COMPRESSION, 9});
+  } catch (const cv::Exception& e) {
+    fail("map image", png_path, "could not be written: " + e.msg);
+  }
+  if (!written) fail("map image", png_path, "could not be written (expected a writable .png path)");
+  if (!yaml_path.empty()) writeYaml(grid, png_path, yaml_path, start_pose);
+}
+
+}  // namespace marblebot

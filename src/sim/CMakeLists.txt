@@ -1,1 +1,5 @@
-
+# The simulator: the only library that links Box2D.
+marblebot_module(sim
+  SOURCES simulator.cpp wall_builder.cpp marble_spawner.cpp
+  PUBLIC_DEPS marblebot::core marblebot::map marblebot::motor
+  PRIVATE_DEPS box2d::box2d)

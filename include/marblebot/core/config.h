@@ -10,9 +10,9 @@ namespace marblebot {
 
 /// Simulation loop.
 struct SimConfig {
-  double dt_s = 0.01;            ///< fixed tick (s), sim time only
-  double duration_s = 3600.0;    ///< time limit of a run (sim s)
-  std::uint64_t seed = 1;        ///< run seed; every random stream derives from it
+  double dt_s = 0.01;          ///< fixed tick (s), sim time only
+  double duration_s = 3600.0;  ///< time limit of a run (sim s)
+  std::uint64_t seed = 1;      ///< run seed; every random stream derives from it
 };
 
 /// Two-wheeled differential-drive robot (true geometry; odometry uses the nominal values and
@@ -32,21 +32,21 @@ struct RobotConfig {
 /// steady-state voltage for the wheel speed asked for, limited to +-supply (open-loop drive).
 struct MotorConfig {
   double resistance_ohm = 1.0;
-  double inductance_h = 0.002;             ///< L/R = 2 ms
-  double torque_constant_nm_per_a = 0.5;   ///< Kt
-  double back_emf_v_s_per_rad = 0.5;       ///< Ke
-  double inertia_kg_m2 = 0.05;             ///< J: rotor, gearbox and a share of the body
-  double viscous_friction_nm_s = 0.01;     ///< b
-  double supply_voltage_v = 12.0;          ///< driver limit
-  double relative_tolerance = 1e-4;        ///< CVODE rtol
-  double absolute_tolerance = 1e-6;        ///< CVODE atol (A and rad/s)
+  double inductance_h = 0.002;            ///< L/R = 2 ms
+  double torque_constant_nm_per_a = 0.5;  ///< Kt
+  double back_emf_v_s_per_rad = 0.5;      ///< Ke
+  double inertia_kg_m2 = 0.05;            ///< J: rotor, gearbox and a share of the body
+  double viscous_friction_nm_s = 0.01;    ///< b
+  double supply_voltage_v = 12.0;         ///< driver limit
+  double relative_tolerance = 1e-4;       ///< CVODE rtol
+  double absolute_tolerance = 1e-6;       ///< CVODE atol (A and rad/s)
 };
 
 /// Wheel odometry: what encoders report. Systematic per-run errors (drawn once from the seed)
 /// plus random noise per tick, so odometry drifts like a real robot's.
 struct OdometryConfig {
-  double wheel_radius_error_stddev = 0.004;  ///< relative, per wheel, drawn once per run
-  double track_width_error_stddev = 0.01;    ///< relative, drawn once per run
+  double wheel_radius_error_stddev = 0.002;  ///< relative, per wheel, drawn once per run
+  double track_width_error_stddev = 0.005;   ///< relative, drawn once per run
   double noise_per_sqrt_m = 0.01;            ///< wheel travel noise stddev (m per sqrt(m))
 };
 
@@ -65,9 +65,9 @@ struct LidarConfig {
 /// Marbles: spheres resting on the floor, spawned at random reachable free places.
 struct MarbleConfig {
   int count = 20;
-  double radius_m = 0.5;            ///< seed: 1 m diameter
-  double wall_clearance_m = 0.3;    ///< gap between a marble and the nearest wall
-  double min_spacing_m = 1.0;       ///< gap between two marbles' surfaces
+  double radius_m = 0.5;          ///< seed: 1 m diameter
+  double wall_clearance_m = 0.3;  ///< gap between a marble and the nearest wall
+  double min_spacing_m = 1.0;     ///< gap between two marbles' surfaces
 };
 
 /// Map loading. A ROS map YAML carries its own values; these apply to a bare PNG.
@@ -82,8 +82,8 @@ struct MapConfig {
 /// spot when the lidar sees something close ahead.
 struct WanderConfig {
   double cruise_speed_m_s = 0.8;
-  double stop_distance_m = 0.9;      ///< closest range in the front sector that stops forward motion
-  double front_sector_deg = 60.0;    ///< width of the front sector
+  double stop_distance_m = 0.9;    ///< closest range in the front sector that stops forward motion
+  double front_sector_deg = 60.0;  ///< width of the front sector
   double turn_rate_rad_s = 1.2;
 };
 

@@ -32,8 +32,7 @@ class InternalError : public std::logic_error {
 }  // namespace marblebot
 
 /// Always-on check of an internal invariant (Drake's DRAKE_DEMAND); not for user input.
-#define MB_ASSERT(condition, message)                                               \
-  do {                                                                              \
-    if (!(condition)) ::marblebot::throwInternalError(#condition, __FILE__, __LINE__, \
-                                                      (message));                   \
+#define MB_ASSERT(condition, message)                                                             \
+  do {                                                                                            \
+    if (!(condition)) ::marblebot::throwInternalError(#condition, __FILE__, __LINE__, (message)); \
   } while (false)

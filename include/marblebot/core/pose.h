@@ -17,10 +17,16 @@ inline double normalizeAngle(double angle_rad) {
 }
 
 /// Smallest signed difference a - b, in (-pi, pi].
-inline double angleDifference(double a_rad, double b_rad) { return normalizeAngle(a_rad - b_rad); }
+inline double angleDifference(double a_rad, double b_rad) {
+  return normalizeAngle(a_rad - b_rad);
+}
 
-constexpr double degToRad(double deg) { return deg * kPi / 180.0; }
-constexpr double radToDeg(double rad) { return rad * 180.0 / kPi; }
+constexpr double degToRad(double deg) {
+  return deg * kPi / 180.0;
+}
+constexpr double radToDeg(double rad) {
+  return rad * 180.0 / kPi;
+}
 
 struct Point2 {
   double x = 0.0;  ///< m
@@ -52,8 +58,12 @@ struct Pose2 {
   bool isFinite() const { return std::isfinite(x) && std::isfinite(y) && std::isfinite(theta); }
 };
 
-inline double distance(const Point2& a, const Point2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
-inline double distance(const Pose2& a, const Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+inline double distance(const Point2& a, const Point2& b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
+inline double distance(const Pose2& a, const Pose2& b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
 
 /// Robot velocity command in the robot frame: forward speed (m/s) and turn rate (rad/s, CCW
 /// positive; note the seed's convention is the opposite sign, positive turning right).

@@ -34,13 +34,17 @@ class OccupancyGrid {
   double widthMetres() const { return cols_ * resolution_; }
   double heightMetres() const { return rows_ * resolution_; }
 
-  bool contains(CellIndex c) const { return c.col >= 0 && c.row >= 0 && c.col < cols_ && c.row < rows_; }
+  bool contains(CellIndex c) const {
+    return c.col >= 0 && c.row >= 0 && c.col < cols_ && c.row < rows_;
+  }
   CellState at(CellIndex c) const { return cells_[index(c)]; }
   void set(CellIndex c, CellState s) { cells_[index(c)] = s; }
   /// Free means known free; unknown counts as not free everywhere in marblebot.
   bool isFree(CellIndex c) const { return contains(c) && at(c) == CellState::kFree; }
 
   /// World point (m) -> the cell containing it (may be outside the grid: check contains()).
+  /// A cell covers [x0, x0 + resolution) x [y0, y0 + resolution) in world metres, so the origin
+  /// is in the lower-left cell and a point on a cell line belongs to the cell right of / above it.
   CellIndex worldToCell(Point2 p) const;
   /// Centre of a cell in world metres.
   Point2 cellCentre(CellIndex c) const;
@@ -74,15 +78,33 @@ struct MapLoadOptions {
   double free_thresh = 0.196;
 };
 
-/// Loads a ROS map_server YAML (image, resolution, origin, negate, occupied_thresh, free_thresh,
-/// optional mode and start) or a bare image (PNG, PGM, ...). Grayscale, RGB, RGBA (alpha 0 is
-/// unknown) and 16-bit images load. Occupancy p = (255 - v) / 255 (v / 255 with negate);
-/// p > occupied_thresh is occupied, p < free_thresh is free, anything between is unknown.
-/// Throws InputError naming the file and what is wrong.
+/// Loads a ROS map_server YAML or a bare image (PNG, PGM, ...); a path ending in .yaml/.yml
+/// (any case) is read as YAML, anything else as an image.
+///
+/// YAML keys: image (relative to the YAML's folder unless absolute), resolution (m per pixel,
+/// finite and > 0), origin [x, y, yaw] (m, rad; only yaw 0 is supported) are required;
+/// negate (0/1 or a boolean), occupied_thresh and free_thresh (in [0, 1], free < occupied)
+/// default to `options`; mode is trinary, scale or raw, all read as trinary (marblebot only
+/// needs free / occupied / unknown); start [x, y, theta] (m, rad) is marblebot's own key. Any
+/// other key is an error. A bare image uses the options' resolution, negate and thresholds and
+/// origin (0, 0).
+///
+/// Pixels: 8-bit grey, 16-bit grey (scaled to 0..255 by /257), BGR (mean of the three
+/// channels, like map_server), grey + alpha and BGRA (mean of the colour; alpha 0 is unknown).
+/// Occupancy p = (255 - v) / 255 (v / 255 with negate); p > occupied_thresh is occupied,
+/// p < free_thresh is free, anything between is unknown. So with the default thresholds
+/// 254 is free, 0 is occupied and 205 unknown.
+///
+/// Throws InputError with one line naming the file and what is wrong (missing, unreadable,
+/// truncated or damaged image, YAML syntax error with its line, missing / unknown / wrong-typed
+/// key, out-of-range value). An all-occupied map loads: checking room for the robot is not the
+/// loader's job.
 LoadedMap loadMap(const std::string& path, const MapLoadOptions& options = {});
 
-/// Writes the grid as an 8-bit PNG (free 254, occupied 0, unknown 205) and, if yaml_path is
-/// not empty, a map_server YAML beside it.
+/// Writes the grid as an 8-bit grey PNG (free 254, occupied 0, unknown 205) and, if yaml_path
+/// is not empty, a map_server YAML (image named relative to the YAML's folder, trinary, the
+/// default thresholds, and `start` if given), so loadMap reads back the same grid.
+/// Throws InputError naming the file when it cannot be written.
 void saveMap(const OccupancyGrid& grid, const std::string& png_path, const std::string& yaml_path,
              const std::optional<Pose2>& start_pose = std::nullopt);
 

@@ -5,8 +5,9 @@
 //     J dw/dt = Kt i - b w
 // (current i in A, wheel speed w in rad/s, voltage V in V). Linear and stiff (L/R is a few ms,
 // J R / (Kt Ke + b R) a few tenths of a second), integrated with SUNDIALS CVODE (BDF, dense
-// linear solver, analytic Jacobian); the wheel angles ride along as two more states. Source: any DC motor text, e.g. Franklin, Powell &
-// Emami-Naeini, Feedback Control of Dynamic Systems, section 2.3.
+// linear solver, analytic Jacobian); the wheel angles ride along as two more states.
+// Source: any DC motor text, e.g. Franklin, Powell & Emami-Naeini, Feedback Control of Dynamic
+// Systems, section 2.3. Cost per tick and accuracy: see the notes in src/motor/dc_motor.cpp.
 //
 // Used by the simulator (the true wheels) and by control (the robot's model of its wheels).
 // No SUNDIALS types in this header.
@@ -52,11 +53,11 @@ double mechanicalTimeConstant(const MotorConfig& motor);
 
 /// Counters of the integrator, for profiles and benchmarks.
 struct MotorIntegratorStats {
-  std::uint64_t advances = 0;         ///< calls to advance()
-  std::uint64_t reinitialisations = 0;///< CVODE re-initialisations (input changed)
-  std::uint64_t skipped_at_rest = 0;  ///< advances skipped because the state was at equilibrium
-  std::uint64_t internal_steps = 0;   ///< CVODE internal steps taken
-  std::uint64_t rhs_evaluations = 0;  ///< right-hand side evaluations
+  std::uint64_t advances = 0;           ///< calls to advance()
+  std::uint64_t reinitialisations = 0;  ///< CVODE re-initialisations (voltages changed, resetState)
+  std::uint64_t skipped_at_rest = 0;    ///< advances skipped because the state was at equilibrium
+  std::uint64_t internal_steps = 0;     ///< CVODE internal steps taken
+  std::uint64_t rhs_evaluations = 0;    ///< right-hand side evaluations
 };
 
 /// Integrates the two-motor ODE with CVODE under piecewise-constant voltages.
@@ -74,7 +75,9 @@ class MotorIntegrator {
 
   /// Sets the voltages from now on (takes effect at the next advance()).
   void setVoltages(const MotorVoltages& voltages);
-  /// Integrates over dt_s (> 0) and returns the state at the end. Throws RunError if CVODE fails.
+  /// Integrates over dt_s (finite, > 0; else InternalError) and returns the state at the end.
+  /// At equilibrium the solver is skipped and the angles advance by w dt_s exactly.
+  /// Throws RunError (with the CVODE flag) if CVODE fails.
   const WheelMotorState& advance(double dt_s);
   /// Replaces the state (e.g. a stall); re-initialises the solver.
   void resetState(const WheelMotorState& state);

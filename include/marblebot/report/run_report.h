@@ -1,0 +1,104 @@
+#pragma once
+// Run reports: summary.json, trajectory.csv, the TUM trajectories, marbles.csv and
+// overview.png. Reports may read ground truth (they compare it with the robot's estimate);
+// they take it as plain records, so this library does not depend on the simulator.
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "marblebot/core/pose.h"
+#include "marblebot/map/occupancy_grid.h"
+
+namespace marblebot {
+
+/// One row of trajectory.csv: truth, the robot's estimate and raw odometry (world frame).
+struct TrajectorySample {
+  double t_s = 0.0;
+  Pose2 truth;
+  Pose2 estimate;
+  Pose2 odometry;                ///< odometry mapped into the world frame through the start pose
+  double speed_m_s = 0.0;        ///< true forward speed
+  double turn_rate_rad_s = 0.0;  ///< true turn rate
+};
+
+/// A marble as the report sees it: truth and (when mapped) the robot's estimate of it.
+struct MarbleRecord {
+  int id = 0;
+  Point2 truth;
+  bool collected = false;
+  double collected_at_s = -1.0;
+  bool mapped = false;
+  Point2 mapped_position;
+  double error_m = -1.0;  ///< |mapped - truth| when mapped
+};
+
+/// Error statistics of the estimate against the truth over a run.
+struct LocalizationStats {
+  double rmse_m = 0.0;
+  double max_error_m = 0.0;
+  double heading_rmse_deg = 0.0;
+  std::uint64_t samples = 0;
+};
+
+/// Accumulates position and heading errors, one sample per call.
+class LocalizationErrorAccumulator {
+ public:
+  void add(const Pose2& truth, const Pose2& estimate);
+  LocalizationStats stats() const;
+
+ private:
+  double sum_sq_position_ = 0.0, sum_sq_heading_ = 0.0, max_error_ = 0.0;
+  std::uint64_t samples_ = 0;
+};
+
+struct RunSummary {
+  std::string version;
+  std::uint64_t seed = 0;
+  std::string map;
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double real_time_factor = 0.0;
+  std::uint64_t ticks = 0;
+  int collisions = 0;
+  double distance_m = 0.0;
+  bool completed = false;
+  std::string exit_reason;
+  std::vector<std::pair<std::string, std::string>> modules;  ///< module -> mode in use
+  int rooms_total = 0;
+  int rooms_visited = 0;
+  int marbles_total = 0;
+  int marbles_mapped = 0;
+  int marbles_collected = 0;
+  double marble_position_error_m = -1.0;  ///< mean over mapped marbles; null when none
+  std::string localization_mode;
+  LocalizationStats localization;
+  double odometry_final_error_m = 0.0;  ///< drift of raw odometry at the end
+  Pose2 start;
+  std::vector<std::pair<std::string, double>> profile;  ///< phase -> wall seconds
+  std::vector<std::pair<std::string, double>> world;    ///< sizes and counters of the world
+};
+
+/// summary.json text (DESIGN.md keys). Wall-clock fields: wall_time_s, real_time_factor, profile.
+std::string summaryJson(const RunSummary& summary);
+/// trajectory.csv: t,x,y,theta,est_x,est_y,est_theta,odom_x,odom_y,odom_theta,v,omega
+std::string trajectoryCsv(const std::vector<TrajectorySample>& samples);
+/// TUM format "t x y z qx qy qz qw" of the truth or of the estimate.
+std::string tumTrajectory(const std::vector<TrajectorySample>& samples, bool estimate);
+/// marbles.csv: id,x,y,collected,collected_at_s,mapped,mapped_x,mapped_y,error_m
+std::string marblesCsv(const std::vector<MarbleRecord>& marbles);
+
+struct OverviewContent {
+  const OccupancyGrid* grid = nullptr;
+  const std::vector<TrajectorySample>* trajectory = nullptr;
+  const std::vector<MarbleRecord>* marbles = nullptr;
+  const std::vector<Point2>* collisions = nullptr;
+  double marble_radius_m = 0.5;
+  double robot_radius_m = 0.25;
+  std::string title;
+};
+/// Draws the overview (map, true and estimated paths, marbles true/mapped/collected, start,
+/// collisions, legend) and writes it as PNG at `png_path`. Longest side max_px.
+void writeOverviewPng(const OverviewContent& content, int max_px, const std::string& png_path);
+
+}  // namespace marblebot

@@ -1,0 +1,50 @@
+#pragma once
+// The tick loop of `marblebot run` (DESIGN.md, "One tick"): the simulator steps, the robot
+// stack consumes the readings and decides the next command, the report records truth against
+// estimate. The runner is the one place that holds both the simulator and the robot stack;
+// it hands the stack sensor readings only.
+#include <atomic>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "marblebot/core/config.h"
+#include "marblebot/map/distance_field.h"
+#include "marblebot/map/occupancy_grid.h"
+#include "marblebot/report/run_report.h"
+
+namespace marblebot {
+
+enum class LocalizationMode { kOdometry, kTruth };
+
+struct RunRequest {
+  Config config;
+  const LoadedMap* map = nullptr;
+  Pose2 start;
+  std::string out_dir;
+  LocalizationMode localization = LocalizationMode::kOdometry;
+  std::vector<std::pair<std::string, std::string>> modules;  ///< recorded in summary.json
+  bool show_progress = false;                                ///< progress line on stderr
+  const std::atomic<bool>* stop_requested = nullptr;         ///< set by Ctrl-C
+};
+
+struct RunOutcome {
+  bool completed = false;
+  std::string exit_reason;
+  RunSummary summary;
+};
+
+/// Checks that the robot fits somewhere on the map; throws InputError naming the map.
+void checkMapFitsRobot(const LoadedMap& map, const DistanceField& field, double robot_radius_m);
+
+/// The start pose: the one given, else the map's YAML start, else defaultStartPose. Throws
+/// InputError if it is outside the map or closer to a wall than the robot's radius.
+Pose2 chooseStartPose(const std::optional<Pose2>& requested, const LoadedMap& map,
+                      const DistanceField& field, double robot_radius_m);
+
+/// Runs until the time limit or a stop request, then writes every output file into
+/// request.out_dir (summary.json last). Throws RunError on a failure at run time.
+RunOutcome runMission(const RunRequest& request);
+
+}  // namespace marblebot

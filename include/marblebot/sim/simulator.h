@@ -1,0 +1,92 @@
+#pragma once
+// The simulated world: a Box2D world built from the occupancy grid (walls as merged boxes,
+// closed at the map border), a differential-drive robot whose wheels are driven by DC motor
+// dynamics (integrated with CVODE), a lidar cast against the world, wheel odometry with
+// systematic and random error, and marbles that the robot collects by touching them.
+//
+// The robot stack sees only StepResult (sensor readings). Everything under "ground truth"
+// below is for evaluation and reports only (DESIGN.md, the one rule). No Box2D types here.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "marblebot/core/config.h"
+#include "marblebot/core/pose.h"
+#include "marblebot/core/sensors.h"
+#include "marblebot/map/occupancy_grid.h"
+#include "marblebot/motor/dc_motor.h"
+
+namespace marblebot {
+
+/// A marble in the world (ground truth).
+struct Marble {
+  int id = 0;
+  Point2 position;  ///< centre on the floor (m)
+  bool collected = false;
+  double collected_at_s = -1.0;
+};
+
+/// What one tick produced for the robot stack.
+struct StepResult {
+  double time_s = 0.0;                 ///< sim time at the end of the tick
+  OdometryReading odometry;            ///< every tick
+  std::optional<LaserScan> scan;       ///< when the lidar was due this tick
+  int new_collisions = 0;              ///< robot-wall contacts that began this tick
+  std::vector<int> collected_marbles;  ///< ids of marbles touched this tick
+};
+
+/// Wall time spent per phase of Simulator::step (s), for the profile.
+struct SimulatorProfile {
+  double motor_s = 0.0;
+  double physics_s = 0.0;
+  double lidar_s = 0.0;
+  double odometry_s = 0.0;
+  std::uint64_t ticks = 0;
+  std::uint64_t scans = 0;
+};
+
+/// How the world was built: sizes a user may want to see.
+struct WorldInfo {
+  int wall_boxes = 0;  ///< Box2D fixtures for the walls
+  int marbles_placed = 0;
+};
+
+class Simulator {
+ public:
+  /// Builds the world. `start` must be free with clearance >= robot radius (the app checks);
+  /// marbles are placed at random reachable places from the run seed. Throws InputError if
+  /// the requested number of marbles does not fit.
+  Simulator(const OccupancyGrid& grid, const Config& config, const Pose2& start);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  /// One tick of config.sim.dt_s: command limits, motor dynamics, physics, contacts, odometry,
+  /// and the sensors that are due.
+  StepResult step(const VelocityCommand& command);
+
+  double time() const;
+  std::uint64_t ticks() const;
+  const WorldInfo& info() const;
+  const SimulatorProfile& profile() const;
+  const MotorIntegratorStats& motorStats() const;
+
+  // ---- ground truth: evaluation and reports only ----
+  Pose2 truePose() const;
+  /// True forward speed (m/s) and turn rate (rad/s) of the body in the last tick.
+  VelocityCommand trueVelocity() const;
+  int collisionCount() const;
+  /// Positions where each collision began.
+  const std::vector<Point2>& collisionPoints() const;
+  const std::vector<Marble>& marbles() const;
+  /// Moves the robot instantly (kidnapping tests); its wheels keep turning.
+  void teleport(const Pose2& pose);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace marblebot

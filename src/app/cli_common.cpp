@@ -1,0 +1,50 @@
+#include "cli_common.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <vector>
+
+#include "marblebot/core/error.h"
+
+namespace marblebot::app {
+
+std::string dataDirectory() {
+  if (const char* env = std::getenv("MARBLEBOT_DATA"); env && *env) return env;
+  return MARBLEBOT_SOURCE_DIR;
+}
+
+std::string resolveDataPath(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty() || fs::exists(path) || fs::path(path).is_absolute()) return path;
+  const fs::path in_data = fs::path(dataDirectory()) / path;
+  return fs::exists(in_data) ? in_data.string() : path;
+}
+
+Pose2 parsePose(const std::string& text, const std::string& flag) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(item, &used);
+      if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument(item);
+      values.push_back(v);
+    } catch (const std::exception&) {
+      throw InputError(flag + " " + text + ": '" + item +
+                       "' is not a number; expected x,y or x,y,theta (m, m, rad)");
+    }
+  }
+  if (values.size() != 2 && values.size() != 3)
+    throw InputError(flag + " " + text + ": expected x,y or x,y,theta (m, m, rad)");
+  return {values[0], values[1], values.size() == 3 ? normalizeAngle(values[2]) : 0.0};
+}
+
+bool stderrIsTerminal() {
+  return isatty(STDERR_FILENO) == 1;
+}
+
+}  // namespace marblebot::app

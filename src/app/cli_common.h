@@ -1,0 +1,22 @@
+#pragma once
+// Shared pieces of the marblebot command line.
+#include <optional>
+#include <string>
+
+#include "marblebot/core/pose.h"
+
+namespace marblebot::app {
+
+/// Where the committed data (maps/, config/) lives: $MARBLEBOT_DATA, else the source tree the
+/// binary was built from.
+std::string dataDirectory();
+/// `path` if it exists as given, else the same path under dataDirectory(), else `path`.
+std::string resolveDataPath(const std::string& path);
+
+/// Parses "x,y" or "x,y,theta" (m, m, rad); throws InputError naming the flag.
+Pose2 parsePose(const std::string& text, const std::string& flag);
+
+/// True when stderr is a terminal (progress lines are for people, not logs).
+bool stderrIsTerminal();
+
+}  // namespace marblebot::app

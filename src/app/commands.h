@@ -1,0 +1,51 @@
+#pragma once
+// The subcommands of marblebot, each registered on the CLI11 app and run after parsing.
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace marblebot::app {
+
+/// Options of `marblebot run`.
+struct RunOptions {
+  std::string config_path;
+  std::string map_path = "maps/bigworld.yaml";
+  std::string start;
+  std::optional<unsigned long long> seed;
+  std::optional<double> duration_s;
+  std::optional<int> marbles;
+  std::string out_dir = "out";
+  std::string localization = "odom";
+  std::string route = "none";
+  std::string planner = "straight";
+  std::string avoidance = "off";
+  std::string vision = "off";
+  std::string collect = "on";
+  bool video = false;
+  bool gui = false;
+  bool quiet = false;
+  bool print_config = false;
+  std::vector<std::string> overrides;
+};
+
+int runCommand(const RunOptions& options);
+
+class Commands {
+ public:
+  explicit Commands(CLI::App& app);
+  /// Runs the subcommand the user chose; returns the exit code.
+  int runSelected();
+
+ private:
+  void addRun(CLI::App& app);
+  void addNotYetBuilt(CLI::App& app, const std::string& name, const std::string& description,
+                      const std::string& issue);
+
+  RunOptions run_;
+  CLI::App* run_command_ = nullptr;
+  std::vector<std::pair<CLI::App*, std::string>> pending_;  ///< subcommands not built yet
+};
+
+}  // namespace marblebot::app

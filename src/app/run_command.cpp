@@ -1,0 +1,97 @@
+// `marblebot run`: validate everything first (no output folder is touched on bad input), then
+// run the tick loop and write the outputs.
+#include <atomic>
+#include <csignal>
+#include <iostream>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "marblebot/core/error.h"
+#include "marblebot/map/distance_field.h"
+#include "marblebot/runner/run.h"
+
+namespace marblebot::app {
+namespace {
+
+std::atomic<bool> g_stop_requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+
+extern "C" void requestStop(int) {
+  g_stop_requested.store(true);
+}
+
+// Module flags whose module has not landed yet are bad input: say which issue brings it.
+void rejectUnbuiltModes(const RunOptions& o) {
+  auto reject = [](const std::string& flag, const std::string& value, const std::string& issue,
+                   const std::string& available) {
+    throw InputError(flag + " " + value + ": not built yet (issue " + issue +
+                     "); available: " + available);
+  };
+  if (o.localization == "pf") reject("--localization", o.localization, "#5", "odom, truth");
+  if (o.route != "none") reject("--route", o.route, "#3/#6", "none");
+  if (o.planner == "ompl") reject("--planner", o.planner, "#3", "straight");
+  if (o.avoidance == "fuzzy") reject("--avoidance", o.avoidance, "#4", "off");
+  if (o.vision == "on") reject("--vision", o.vision, "#7", "off");
+  if (o.video) throw InputError("--video: not built yet (issue #8)");
+  if (o.gui) throw InputError("--gui: not built yet (issue #8)");
+}
+
+std::vector<std::string> configOverrides(const RunOptions& o) {
+  std::vector<std::string> overrides = o.overrides;
+  if (o.seed) overrides.push_back("sim.seed=" + std::to_string(*o.seed));
+  if (o.duration_s) overrides.push_back("sim.duration_s=" + std::to_string(*o.duration_s));
+  if (o.marbles) overrides.push_back("marbles.count=" + std::to_string(*o.marbles));
+  return overrides;
+}
+
+MapLoadOptions mapOptions(const Config& config) {
+  return {config.map.resolution_m, config.map.negate, config.map.occupied_thresh,
+          config.map.free_thresh};
+}
+
+}  // namespace
+
+int runCommand(const RunOptions& o) {
+  if (!o.print_config) rejectUnbuiltModes(o);
+  RunRequest request;
+  request.config = loadConfig(resolveDataPath(o.config_path), configOverrides(o));
+  if (o.print_config) {
+    std::cout << configToYaml(request.config);
+    return 0;
+  }
+  const LoadedMap map = loadMap(resolveDataPath(o.map_path), mapOptions(request.config));
+  const DistanceField field(map.grid);
+  checkMapFitsRobot(map, field, request.config.robot.radius_m);
+  std::optional<Pose2> requested_start;
+  if (!o.start.empty()) requested_start = parsePose(o.start, "--start");
+  request.start = chooseStartPose(requested_start, map, field, request.config.robot.radius_m);
+
+  request.map = &map;
+  request.out_dir = o.out_dir;
+  request.localization =
+      o.localization == "truth" ? LocalizationMode::kTruth : LocalizationMode::kOdometry;
+  request.modules = {{"localization", o.localization},
+                     {"route", o.route},
+                     {"planner", o.planner},
+                     {"avoidance", o.avoidance},
+                     {"vision", o.vision},
+                     {"collect", o.collect},
+                     {"behaviour", "wander (placeholder until the mission lands)"}};
+  request.show_progress = !o.quiet && stderrIsTerminal();
+  request.stop_requested = &g_stop_requested;
+  std::signal(SIGINT, requestStop);
+  std::signal(SIGTERM, requestStop);
+
+  const RunOutcome outcome = runMission(request);
+  if (!o.quiet) {
+    const RunSummary& s = outcome.summary;
+    std::cerr << "marblebot: " << (outcome.completed ? "finished" : "stopped") << " ("
+              << outcome.exit_reason << ") after " << s.sim_time_s << " sim s at "
+              << static_cast<long>(s.real_time_factor) << "x real time: " << s.collisions
+              << " collisions, " << s.marbles_collected << "/" << s.marbles_total
+              << " marbles collected; outputs in " << o.out_dir << "/\n";
+  }
+  return outcome.completed ? 0 : 1;
+}
+
+}  // namespace marblebot::app

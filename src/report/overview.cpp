@@ -1,0 +1,141 @@
+// overview.png: the run at a glance.
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "marblebot/core/error.h"
+#include "marblebot/report/run_report.h"
+
+namespace marblebot {
+namespace {
+
+// Colours (BGR).
+const cv::Scalar kTruePath(200, 90, 20);      // blue
+const cv::Scalar kEstimatePath(0, 140, 255);  // orange
+const cv::Scalar kMarble(60, 170, 40);        // green
+const cv::Scalar kMapped(200, 40, 200);       // magenta
+const cv::Scalar kCollision(0, 0, 230);       // red
+const cv::Scalar kText(30, 30, 30);
+
+// World metres -> overview pixels.
+class Canvas {
+ public:
+  Canvas(const OccupancyGrid& grid, int max_px) : grid_(grid) {
+    const int longest = std::max(grid.cols(), grid.rows());
+    scale_ = std::min(4.0, static_cast<double>(max_px) / longest);  // px per cell
+    image_ = cv::Mat(static_cast<int>(grid.rows() * scale_), static_cast<int>(grid.cols() * scale_),
+                     CV_8UC3);
+    drawMap();
+  }
+  cv::Point toPixel(Point2 p) const {
+    double col, row;
+    grid_.worldToContinuous(p, col, row);
+    return {static_cast<int>(std::lround(col * scale_)),
+            static_cast<int>(std::lround(row * scale_))};
+  }
+  int metresToPixels(double m) const {
+    return std::max(1, static_cast<int>(std::lround(m / grid_.resolution() * scale_)));
+  }
+  cv::Mat& image() { return image_; }
+
+ private:
+  void drawMap() {
+    cv::Mat cells(grid_.rows(), grid_.cols(), CV_8UC3);
+    for (int r = 0; r < grid_.rows(); ++r)
+      for (int c = 0; c < grid_.cols(); ++c) {
+        const CellState s = grid_.at({c, r});
+        const uchar v = s == CellState::kFree ? 250 : s == CellState::kOccupied ? 40 : 170;
+        cells.at<cv::Vec3b>(r, c) = {v, v, v};
+      }
+    cv::resize(cells, image_, image_.size(), 0, 0, cv::INTER_AREA);
+  }
+  const OccupancyGrid& grid_;
+  double scale_ = 1.0;
+  cv::Mat image_;
+};
+
+void drawPath(Canvas& canvas, const std::vector<TrajectorySample>& samples, bool estimate,
+              const cv::Scalar& colour) {
+  std::vector<cv::Point> points;
+  points.reserve(samples.size());
+  for (const auto& s : samples) {
+    const Pose2& p = estimate ? s.estimate : s.truth;
+    points.push_back(canvas.toPixel({p.x, p.y}));
+  }
+  if (points.size() >= 2) cv::polylines(canvas.image(), points, false, colour, 1, cv::LINE_AA);
+}
+
+void drawMarbles(Canvas& canvas, const std::vector<MarbleRecord>& marbles, double radius_m) {
+  const int radius = canvas.metresToPixels(radius_m);
+  for (const auto& m : marbles) {
+    const cv::Point p = canvas.toPixel(m.truth);
+    cv::circle(canvas.image(), p, radius, kMarble, m.collected ? cv::FILLED : 2, cv::LINE_AA);
+    if (m.mapped) {
+      const cv::Point q = canvas.toPixel(m.mapped_position);
+      cv::drawMarker(canvas.image(), q, kMapped, cv::MARKER_CROSS, 2 * radius + 4, 2);
+    }
+  }
+}
+
+void drawCollisions(Canvas& canvas, const std::vector<Point2>& collisions) {
+  for (const Point2& c : collisions)
+    cv::drawMarker(canvas.image(), canvas.toPixel(c), kCollision, cv::MARKER_TILTED_CROSS, 14, 2);
+}
+
+void drawRobot(Canvas& canvas, const Pose2& pose, double radius_m, const cv::Scalar& colour) {
+  const cv::Point centre = canvas.toPixel({pose.x, pose.y});
+  const int radius = canvas.metresToPixels(radius_m) + 2;
+  cv::circle(canvas.image(), centre, radius, colour, 2, cv::LINE_AA);
+  const cv::Point nose = canvas.toPixel(
+      {pose.x + 2 * radius_m * std::cos(pose.theta), pose.y + 2 * radius_m * std::sin(pose.theta)});
+  cv::line(canvas.image(), centre, nose, colour, 2, cv::LINE_AA);
+}
+
+void drawLegend(cv::Mat& image, const std::string& title) {
+  struct Entry {
+    const char* label;
+    cv::Scalar colour;
+  };
+  const Entry entries[] = {{"true path", kTruePath},
+                           {"estimated path", kEstimatePath},
+                           {"marble (filled: collected)", kMarble},
+                           {"mapped marble", kMapped},
+                           {"collision", kCollision}};
+  const double font = image.cols >= 800 ? 0.55 : 0.4;
+  const int line = image.cols >= 800 ? 20 : 15;
+  // A light panel behind the legend so it reads over walls too.
+  int baseline = 0;
+  const int title_width =
+      cv::getTextSize(title, cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline).width;
+  const cv::Rect panel(0, 0, std::min(image.cols, std::max(title_width, 10 * line) + 16),
+                       std::min(image.rows, line * 7));
+  cv::Mat region = image(panel);
+  cv::addWeighted(region, 0.25, cv::Mat(region.size(), region.type(), cv::Scalar(255, 255, 255)),
+                  0.75, 0.0, region);
+  int y = line;
+  cv::putText(image, title, {8, y}, cv::FONT_HERSHEY_SIMPLEX, font, kText, 1, cv::LINE_AA);
+  for (const auto& e : entries) {
+    y += line;
+    cv::rectangle(image, {8, y - line / 2}, {22, y + 2 - line / 2 + 6}, e.colour, cv::FILLED);
+    cv::putText(image, e.label, {28, y + 3}, cv::FONT_HERSHEY_SIMPLEX, font, kText, 1, cv::LINE_AA);
+  }
+}
+
+}  // namespace
+
+void writeOverviewPng(const OverviewContent& content, int max_px, const std::string& png_path) {
+  MB_ASSERT(content.grid && content.trajectory && content.marbles && content.collisions,
+            "overview content incomplete");
+  Canvas canvas(*content.grid, max_px);
+  drawPath(canvas, *content.trajectory, false, kTruePath);
+  drawPath(canvas, *content.trajectory, true, kEstimatePath);
+  drawMarbles(canvas, *content.marbles, content.marble_radius_m);
+  drawCollisions(canvas, *content.collisions);
+  if (!content.trajectory->empty()) {
+    drawRobot(canvas, content.trajectory->front().truth, content.robot_radius_m, kText);
+    drawRobot(canvas, content.trajectory->back().truth, content.robot_radius_m, kTruePath);
+  }
+  drawLegend(canvas.image(), content.title);
+  if (!cv::imwrite(png_path, canvas.image())) throw RunError(png_path + ": cannot write PNG");
+}
+
+}  // namespace marblebot

@@ -1,0 +1,124 @@
+#include "marblebot/report/run_report.h"
+
+#include <cmath>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace marblebot {
+namespace {
+
+// JSON has no NaN or infinity: report them (and "not measured" values) as null.
+nlohmann::json numberOrNull(double value) {
+  if (!std::isfinite(value)) return nullptr;
+  return value;
+}
+
+// Fixed, locale-free formatting with enough digits for mm and mrad.
+std::string fixed(double value, int digits) {
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out << std::fixed << std::setprecision(digits) << value;
+  return out.str();
+}
+
+}  // namespace
+
+void LocalizationErrorAccumulator::add(const Pose2& truth, const Pose2& estimate) {
+  const double e = distance(truth, estimate);
+  const double h = angleDifference(truth.theta, estimate.theta);
+  sum_sq_position_ += e * e;
+  sum_sq_heading_ += h * h;
+  max_error_ = std::max(max_error_, e);
+  ++samples_;
+}
+
+LocalizationStats LocalizationErrorAccumulator::stats() const {
+  if (samples_ == 0) return {};
+  const double n = static_cast<double>(samples_);
+  return {std::sqrt(sum_sq_position_ / n), max_error_, radToDeg(std::sqrt(sum_sq_heading_ / n)),
+          samples_};
+}
+
+std::string summaryJson(const RunSummary& s) {
+  nlohmann::ordered_json j;
+  j["version"] = s.version;
+  j["seed"] = s.seed;
+  j["map"] = s.map;
+  j["sim_time_s"] = s.sim_time_s;
+  j["wall_time_s"] = s.wall_time_s;
+  j["real_time_factor"] = numberOrNull(s.real_time_factor);
+  j["ticks"] = s.ticks;
+  j["collisions"] = s.collisions;
+  j["distance_m"] = s.distance_m;
+  j["completed"] = s.completed;
+  j["exit_reason"] = s.exit_reason;
+  j["start"] = {s.start.x, s.start.y, s.start.theta};
+  nlohmann::ordered_json modules = nlohmann::ordered_json::object();
+  for (const auto& [name, mode] : s.modules) modules[name] = mode;
+  j["modules"] = modules;
+  j["rooms"] = {{"total", s.rooms_total}, {"visited", s.rooms_visited}};
+  j["marbles"] = {{"total", s.marbles_total},
+                  {"mapped", s.marbles_mapped},
+                  {"collected", s.marbles_collected},
+                  {"position_error_m", s.marble_position_error_m < 0
+                                           ? nlohmann::json(nullptr)
+                                           : numberOrNull(s.marble_position_error_m)}};
+  j["localization"] = {{"mode", s.localization_mode},
+                       {"rmse_m", numberOrNull(s.localization.rmse_m)},
+                       {"max_error_m", numberOrNull(s.localization.max_error_m)},
+                       {"heading_rmse_deg", numberOrNull(s.localization.heading_rmse_deg)},
+                       {"samples", s.localization.samples},
+                       {"odometry_final_error_m", numberOrNull(s.odometry_final_error_m)}};
+  nlohmann::ordered_json world = nlohmann::ordered_json::object();
+  for (const auto& [name, value] : s.world) world[name] = value;
+  j["world"] = world;
+  nlohmann::ordered_json profile = nlohmann::ordered_json::object();
+  for (const auto& [phase, seconds] : s.profile) profile[phase] = seconds;
+  j["profile"] = profile;
+  return j.dump(2) + "\n";
+}
+
+std::string trajectoryCsv(const std::vector<TrajectorySample>& samples) {
+  std::ostringstream out;
+  out << "t,x,y,theta,est_x,est_y,est_theta,odom_x,odom_y,odom_theta,v,omega\n";
+  for (const auto& s : samples) {
+    out << fixed(s.t_s, 3);
+    for (const Pose2* p : {&s.truth, &s.estimate, &s.odometry})
+      out << ',' << fixed(p->x, 5) << ',' << fixed(p->y, 5) << ',' << fixed(p->theta, 6);
+    out << ',' << fixed(s.speed_m_s, 5) << ',' << fixed(s.turn_rate_rad_s, 6) << '\n';
+  }
+  return out.str();
+}
+
+std::string tumTrajectory(const std::vector<TrajectorySample>& samples, bool estimate) {
+  std::ostringstream out;
+  out << "# timestamp tx ty tz qx qy qz qw (" << (estimate ? "robot estimate" : "ground truth")
+      << ", world frame, s and m)\n";
+  for (const auto& s : samples) {
+    const Pose2& p = estimate ? s.estimate : s.truth;
+    // Rotation about z by theta as a unit quaternion.
+    out << fixed(s.t_s, 3) << ' ' << fixed(p.x, 5) << ' ' << fixed(p.y, 5) << " 0 0 0 "
+        << fixed(std::sin(p.theta / 2), 7) << ' ' << fixed(std::cos(p.theta / 2), 7) << '\n';
+  }
+  return out.str();
+}
+
+std::string marblesCsv(const std::vector<MarbleRecord>& marbles) {
+  std::ostringstream out;
+  out << "id,x,y,collected,collected_at_s,mapped,mapped_x,mapped_y,error_m\n";
+  for (const auto& m : marbles) {
+    out << m.id << ',' << fixed(m.truth.x, 4) << ',' << fixed(m.truth.y, 4) << ','
+        << (m.collected ? 1 : 0) << ',' << (m.collected ? fixed(m.collected_at_s, 2) : "") << ','
+        << (m.mapped ? 1 : 0) << ',';
+    if (m.mapped)
+      out << fixed(m.mapped_position.x, 4) << ',' << fixed(m.mapped_position.y, 4) << ','
+          << fixed(m.error_m, 4);
+    else
+      out << ",,";
+    out << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace marblebot

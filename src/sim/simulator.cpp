@@ -1,0 +1,424 @@
+#include "marblebot/sim/simulator.h"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "marble_spawner.h"
+#include "marblebot/core/error.h"
+#include "marblebot/core/random.h"
+#include "marblebot/map/distance_field.h"
+#include "wall_builder.h"
+
+namespace marblebot {
+namespace {
+
+// What a fixture is, stored in its user data.
+enum class FixtureKind : std::uintptr_t { kWall = 1, kRobot = 2, kMarbleBase = 1000 };
+
+std::uintptr_t marbleTag(int id) {
+  return static_cast<std::uintptr_t>(FixtureKind::kMarbleBase) + static_cast<std::uintptr_t>(id);
+}
+bool isMarble(std::uintptr_t tag) {
+  return tag >= static_cast<std::uintptr_t>(FixtureKind::kMarbleBase);
+}
+int marbleId(std::uintptr_t tag) {
+  return static_cast<int>(tag - static_cast<std::uintptr_t>(FixtureKind::kMarbleBase));
+}
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Pose change of a differential-drive robot that rolls ds (m) while turning dtheta (rad), in
+// the robot frame at the start of the motion: an exact circular arc.
+Pose2 arcMotion(double ds, double dtheta) {
+  if (std::abs(dtheta) < 1e-9) return {ds, 0.0, dtheta};
+  const double radius = ds / dtheta;
+  return {radius * std::sin(dtheta), radius * (1.0 - std::cos(dtheta)), dtheta};
+}
+
+// Counts robot-wall contacts (a collision is a new touching episode) and marbles touched.
+class ContactMonitor : public b2ContactListener {
+ public:
+  void BeginContact(b2Contact* contact) override {
+    std::uintptr_t other = 0;
+    if (!robotPair(contact, other)) return;
+    if (isMarble(other)) {
+      touched_marbles_.push_back(marbleId(other));
+    } else if (other == static_cast<std::uintptr_t>(FixtureKind::kWall)) {
+      if (wall_contacts_ == 0) ++new_collisions_;
+      ++wall_contacts_;
+      touched_wall_this_step_ = true;
+    }
+  }
+  void EndContact(b2Contact* contact) override {
+    std::uintptr_t other = 0;
+    if (!robotPair(contact, other)) return;
+    if (other == static_cast<std::uintptr_t>(FixtureKind::kWall) && wall_contacts_ > 0)
+      --wall_contacts_;
+  }
+
+  void beginStep() {
+    new_collisions_ = 0;
+    touched_marbles_.clear();
+    touched_wall_this_step_ = false;
+  }
+  int newCollisions() const { return new_collisions_; }
+  bool touchingWall() const { return wall_contacts_ > 0 || touched_wall_this_step_; }
+  const std::vector<int>& touchedMarbles() const { return touched_marbles_; }
+
+ private:
+  static bool robotPair(b2Contact* contact, std::uintptr_t& other) {
+    const std::uintptr_t a = contact->GetFixtureA()->GetUserData().pointer;
+    const std::uintptr_t b = contact->GetFixtureB()->GetUserData().pointer;
+    const auto robot = static_cast<std::uintptr_t>(FixtureKind::kRobot);
+    if (a == robot) {
+      other = b;
+      return true;
+    }
+    if (b == robot) {
+      other = a;
+      return true;
+    }
+    return false;
+  }
+
+  int wall_contacts_ = 0;
+  int new_collisions_ = 0;
+  bool touched_wall_this_step_ = false;
+  std::vector<int> touched_marbles_;
+};
+
+// Closest hit of a ray, ignoring the robot itself.
+class ClosestHit : public b2RayCastCallback {
+ public:
+  float ReportFixture(b2Fixture* fixture, const b2Vec2&, const b2Vec2&, float fraction) override {
+    if (fixture->GetUserData().pointer == static_cast<std::uintptr_t>(FixtureKind::kRobot))
+      return -1.0f;  // ignore and continue
+    fraction_ = std::min(fraction_, fraction);
+    return fraction;  // clip the ray to this hit
+  }
+  float fraction() const { return fraction_; }
+
+ private:
+  float fraction_ = 2.0f;
+};
+
+}  // namespace
+
+struct Simulator::Impl {
+  Impl(const OccupancyGrid& grid, const Config& config, const Pose2& start)
+      : config(config),
+        world(b2Vec2(0.0f, 0.0f)),
+        motors(config.motor),
+        build_random(config.sim.seed, "robot-build"),
+        odometry_random(config.sim.seed, "odometry"),
+        lidar_random(config.sim.seed, "lidar"),
+        pose(start) {
+    world.SetContactListener(&contacts);
+    drawRobotErrors();
+    buildWalls(grid);
+    buildRobot(start);
+    RandomStream marble_random(config.sim.seed, "marbles");
+    const DistanceField field(grid);
+    const auto positions =
+        sim::spawnMarbles(grid, field, config.marbles, config.robot.radius_m, start, marble_random);
+    for (std::size_t i = 0; i < positions.size(); ++i) addMarble(static_cast<int>(i), positions[i]);
+    info.marbles_placed = static_cast<int>(positions.size());
+    next_scan_time_s = 0.0;
+  }
+
+  // The true robot differs from its nominal geometry by a per-run error; odometry, which uses
+  // the nominal values, therefore drifts systematically.
+  void drawRobotErrors() {
+    const auto& o = config.odometry;
+    true_wheel_radius_left = config.robot.wheel_radius_m *
+                             (1.0 + build_random.gaussian(0.0, o.wheel_radius_error_stddev));
+    true_wheel_radius_right = config.robot.wheel_radius_m *
+                              (1.0 + build_random.gaussian(0.0, o.wheel_radius_error_stddev));
+    true_track_width =
+        config.robot.track_width_m * (1.0 + build_random.gaussian(0.0, o.track_width_error_stddev));
+  }
+
+  void buildWalls(const OccupancyGrid& grid) {
+    b2BodyDef body_def;
+    body_def.type = b2_staticBody;
+    walls = world.CreateBody(&body_def);
+    const double res = grid.resolution();
+    const Point2 origin = grid.origin();
+    auto addBox = [&](double x0, double y0, double x1, double y1) {
+      b2PolygonShape box;
+      box.SetAsBox(static_cast<float>((x1 - x0) / 2), static_cast<float>((y1 - y0) / 2),
+                   b2Vec2(static_cast<float>((x0 + x1) / 2), static_cast<float>((y0 + y1) / 2)),
+                   0.0f);
+      b2FixtureDef fixture;
+      fixture.shape = &box;
+      fixture.friction = 0.3f;
+      fixture.userData.pointer = static_cast<std::uintptr_t>(FixtureKind::kWall);
+      walls->CreateFixture(&fixture);
+      ++info.wall_boxes;
+    };
+    for (const sim::CellRect& r : sim::mergeBlockedCells(grid)) {
+      // Row 0 is the top of the map: row_end is the lower edge.
+      const double x0 = origin.x + r.col_begin * res, x1 = origin.x + r.col_end * res;
+      const double y0 = origin.y + (grid.rows() - r.row_end) * res;
+      const double y1 = origin.y + (grid.rows() - r.row_begin) * res;
+      addBox(x0, y0, x1, y1);
+    }
+    // Close the map at its border: one thick box on each side, outside the grid.
+    const double w = grid.widthMetres(), h = grid.heightMetres(), t = 1.0;
+    addBox(origin.x - t, origin.y - t, origin.x + w + t, origin.y);
+    addBox(origin.x - t, origin.y + h, origin.x + w + t, origin.y + h + t);
+    addBox(origin.x - t, origin.y, origin.x, origin.y + h);
+    addBox(origin.x + w, origin.y, origin.x + w + t, origin.y + h);
+  }
+
+  void buildRobot(const Pose2& start) {
+    b2BodyDef body_def;
+    body_def.type = b2_dynamicBody;
+    body_def.position.Set(static_cast<float>(start.x), static_cast<float>(start.y));
+    body_def.angle = static_cast<float>(start.theta);
+    body_def.bullet = true;  // continuous collision against walls at any speed
+    body_def.fixedRotation = false;
+    robot = world.CreateBody(&body_def);
+    b2CircleShape circle;
+    circle.m_radius = static_cast<float>(config.robot.radius_m);
+    b2FixtureDef fixture;
+    fixture.shape = &circle;
+    const double area = kPi * config.robot.radius_m * config.robot.radius_m;
+    fixture.density = static_cast<float>(config.robot.mass_kg / area);
+    fixture.friction = 0.3f;
+    fixture.userData.pointer = static_cast<std::uintptr_t>(FixtureKind::kRobot);
+    robot->CreateFixture(&fixture);
+  }
+
+  void addMarble(int id, Point2 p) {
+    b2BodyDef body_def;
+    body_def.type = b2_staticBody;
+    body_def.position.Set(static_cast<float>(p.x), static_cast<float>(p.y));
+    b2Body* body = world.CreateBody(&body_def);
+    b2CircleShape circle;
+    circle.m_radius = static_cast<float>(config.marbles.radius_m);
+    b2FixtureDef fixture;
+    fixture.shape = &circle;
+    fixture.isSensor = true;  // touching collects it: not a collision
+    fixture.userData.pointer = marbleTag(id);
+    body->CreateFixture(&fixture);
+    marbles.push_back({id, p, false, -1.0});
+    marble_bodies.push_back(body);
+  }
+
+  // Nominal inverse kinematics, as the robot's motor controller computes it.
+  void driveMotors(const VelocityCommand& command) {
+    const double v =
+        std::clamp(command.speed_m_s, -config.robot.max_speed_m_s, config.robot.max_speed_m_s);
+    const double w = std::clamp(command.turn_rate_rad_s, -config.robot.max_turn_rate_rad_s,
+                                config.robot.max_turn_rate_rad_s);
+    const double r = config.robot.wheel_radius_m, half_track = config.robot.track_width_m / 2;
+    const double omega_left = (v - w * half_track) / r;
+    const double omega_right = (v + w * half_track) / r;
+    motors.setVoltages(driverVoltages(config.motor, omega_left, omega_right));
+  }
+
+  void stepPhysics(double ds, double dtheta, double dt) {
+    const Pose2 target = pose.compose(arcMotion(ds, dtheta));
+    const b2Vec2 position = robot->GetPosition();
+    robot->SetLinearVelocity(b2Vec2(static_cast<float>((target.x - position.x) / dt),
+                                    static_cast<float>((target.y - position.y) / dt)));
+    robot->SetAngularVelocity(static_cast<float>(dtheta / dt));
+    contacts.beginStep();
+    world.Step(static_cast<float>(dt), 8, 3);
+    if (contacts.touchingWall()) {
+      // Box2D resolved a contact: its (float) pose is the truth now.
+      const b2Vec2 p = robot->GetPosition();
+      const Pose2 resolved{p.x, p.y, normalizeAngle(robot->GetAngle())};
+      last_true_speed = distance(resolved, pose) / dt;
+      pose = resolved;
+    } else {
+      // Free motion: keep the exact arc in double precision and put Box2D there.
+      last_true_speed = ds / dt;
+      pose = target;
+      robot->SetTransform(b2Vec2(static_cast<float>(pose.x), static_cast<float>(pose.y)),
+                          static_cast<float>(pose.theta));
+    }
+    last_true_turn_rate = dtheta / dt;
+    robot->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
+    robot->SetAngularVelocity(0.0f);
+    if (contacts.newCollisions() > 0) collision_points.push_back({pose.x, pose.y});
+    collision_count += contacts.newCollisions();
+  }
+
+  void collectTouchedMarbles(StepResult& result) {
+    for (int id : contacts.touchedMarbles()) {
+      Marble& m = marbles[id];
+      if (m.collected) continue;
+      m.collected = true;
+      m.collected_at_s = time_s;
+      world.DestroyBody(marble_bodies[id]);  // leaves the world and the sensors
+      marble_bodies[id] = nullptr;
+      result.collected_marbles.push_back(id);
+    }
+  }
+
+  void updateOdometry(double dphi_left, double dphi_right, double dt, OdometryReading& out) {
+    const auto& o = config.odometry;
+    const double r = config.robot.wheel_radius_m;
+    auto measured = [&](double dphi) {
+      const double travel = dphi * r;
+      return travel +
+             odometry_random.gaussian(0.0, o.noise_per_sqrt_m * std::sqrt(std::abs(travel)));
+    };
+    const double left = measured(dphi_left), right = measured(dphi_right);
+    const double ds = (left + right) / 2, dtheta = (right - left) / config.robot.track_width_m;
+    odom_pose = odom_pose.compose(arcMotion(ds, dtheta));
+    out.stamp_s = time_s;
+    out.pose = odom_pose;
+    out.left_wheel_m = left;
+    out.right_wheel_m = right;
+    out.speed_m_s = ds / dt;
+    out.turn_rate_rad_s = dtheta / dt;
+  }
+
+  LaserScan scan() {
+    const auto& l = config.lidar;
+    LaserScan s;
+    s.stamp_s = time_s;
+    s.range_min_m = l.range_min_m;
+    s.range_max_m = l.range_max_m;
+    s.mount = {l.mount_x_m, 0.0, 0.0};
+    const double fov = degToRad(l.fov_deg);
+    // Beams spread over the field of view, centred on the heading; a full circle does not
+    // repeat its first beam.
+    s.angle_increment_rad =
+        l.beams > 1 ? (l.fov_deg >= 360.0 ? fov / l.beams : fov / (l.beams - 1)) : 0.0;
+    s.angle_min_rad = l.beams > 1 ? -fov / 2 : 0.0;
+    s.ranges.resize(l.beams);
+    const Pose2 scanner = pose.compose(s.mount);
+    const b2Vec2 from(static_cast<float>(scanner.x), static_cast<float>(scanner.y));
+    for (int i = 0; i < l.beams; ++i) {
+      const double angle = scanner.theta + s.beamAngle(i);
+      const b2Vec2 to(static_cast<float>(scanner.x + l.range_max_m * std::cos(angle)),
+                      static_cast<float>(scanner.y + l.range_max_m * std::sin(angle)));
+      ClosestHit hit;
+      world.RayCast(&hit, from, to);
+      double range = std::numeric_limits<double>::infinity();
+      if (hit.fraction() <= 1.0f) {
+        range = hit.fraction() * l.range_max_m + lidar_random.gaussian(0.0, l.noise_stddev_m);
+        if (range < l.range_min_m || range > l.range_max_m)
+          range = std::numeric_limits<double>::infinity();
+      }
+      s.ranges[i] = range;
+    }
+    return s;
+  }
+
+  StepResult step(const VelocityCommand& command) {
+    const double dt = config.sim.dt_s;
+    StepResult result;
+
+    auto t0 = Clock::now();
+    driveMotors(command);
+    const WheelMotorState before = motors.state();
+    const WheelMotorState& after = motors.advance(dt);
+    const double dphi_left = after.angle_left_rad - before.angle_left_rad;
+    const double dphi_right = after.angle_right_rad - before.angle_right_rad;
+    profile.motor_s += secondsSince(t0);
+
+    t0 = Clock::now();
+    const double left = dphi_left * true_wheel_radius_left;
+    const double right = dphi_right * true_wheel_radius_right;
+    stepPhysics((left + right) / 2, (right - left) / true_track_width, dt);
+    ++tick_count;
+    time_s = tick_count * dt;  // integer ticks: no accumulated rounding
+    result.new_collisions = contacts.newCollisions();
+    collectTouchedMarbles(result);
+    profile.physics_s += secondsSince(t0);
+
+    t0 = Clock::now();
+    updateOdometry(dphi_left, dphi_right, dt, result.odometry);
+    profile.odometry_s += secondsSince(t0);
+
+    if (time_s + 1e-9 >= next_scan_time_s) {
+      t0 = Clock::now();
+      result.scan = scan();
+      next_scan_time_s += 1.0 / config.lidar.rate_hz;
+      ++profile.scans;
+      profile.lidar_s += secondsSince(t0);
+    }
+    result.time_s = time_s;
+    ++profile.ticks;
+    return result;
+  }
+
+  Config config;
+  b2World world;
+  ContactMonitor contacts;
+  MotorIntegrator motors;
+  RandomStream build_random, odometry_random, lidar_random;
+  b2Body* walls = nullptr;
+  b2Body* robot = nullptr;
+  std::vector<Marble> marbles;
+  std::vector<b2Body*> marble_bodies;
+  double true_wheel_radius_left = 0, true_wheel_radius_right = 0, true_track_width = 0;
+  Pose2 pose;       // true pose (double precision)
+  Pose2 odom_pose;  // odometry frame, starts at zero
+  double last_true_speed = 0, last_true_turn_rate = 0;
+  double time_s = 0.0;
+  std::uint64_t tick_count = 0;
+  double next_scan_time_s = 0.0;
+  int collision_count = 0;
+  std::vector<Point2> collision_points;
+  WorldInfo info;
+  SimulatorProfile profile;
+};
+
+Simulator::Simulator(const OccupancyGrid& grid, const Config& config, const Pose2& start)
+    : impl_(std::make_unique<Impl>(grid, config, start)) {}
+Simulator::~Simulator() = default;
+
+StepResult Simulator::step(const VelocityCommand& command) {
+  return impl_->step(command);
+}
+double Simulator::time() const {
+  return impl_->time_s;
+}
+std::uint64_t Simulator::ticks() const {
+  return impl_->tick_count;
+}
+const WorldInfo& Simulator::info() const {
+  return impl_->info;
+}
+const SimulatorProfile& Simulator::profile() const {
+  return impl_->profile;
+}
+const MotorIntegratorStats& Simulator::motorStats() const {
+  return impl_->motors.stats();
+}
+Pose2 Simulator::truePose() const {
+  return impl_->pose;
+}
+VelocityCommand Simulator::trueVelocity() const {
+  return {impl_->last_true_speed, impl_->last_true_turn_rate};
+}
+int Simulator::collisionCount() const {
+  return impl_->collision_count;
+}
+const std::vector<Point2>& Simulator::collisionPoints() const {
+  return impl_->collision_points;
+}
+const std::vector<Marble>& Simulator::marbles() const {
+  return impl_->marbles;
+}
+
+void Simulator::teleport(const Pose2& pose) {
+  impl_->pose = pose;
+  impl_->robot->SetTransform(b2Vec2(static_cast<float>(pose.x), static_cast<float>(pose.y)),
+                             static_cast<float>(pose.theta));
+}
+
+}  // namespace marblebot
