@@ -23,12 +23,14 @@ const LoadedMap& bigworld() {
 // command_pattern 0: the wander behaviour, deciding on every scan (10 Hz).
 // command_pattern 1: a new command every 100 ms whatever the scan says (worst case for the
 // motor integrator: it re-initialises at every change).
+// command_pattern 2: as 0, with the lidar cast on the grid instead of by Box2D.
 void simulatorBigworld(benchmark::State& state) {
   const int command_pattern = static_cast<int>(state.range(0));
   Config config;
+  config.lidar.box2d_ray_cast = command_pattern != 2;
   const LoadedMap& map = bigworld();
   Simulator sim(map.grid, config, *map.start_pose);
-  ReactiveWander wander(config.wander, config.robot);
+  ReactiveWander wander(config.wander, config.robot, RandomStream(1, "behaviour"));
   VelocityCommand command;
   std::uint64_t tick = 0;
   for (auto _ : state) {
@@ -53,7 +55,7 @@ void simulatorBigworld(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
   state.SetLabel("items_per_second = real-time factor");
 }
-BENCHMARK(simulatorBigworld)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(simulatorBigworld)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace marblebot

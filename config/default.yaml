@@ -34,6 +34,7 @@ lidar:
   noise_stddev_m: 0.01  # range noise (m)
   rate_hz: 10.0  # scans per sim second
   mount_x_m: 0.1  # forward offset of the scanner from the robot centre (m)
+  box2d_ray_cast: true  # cast beams with Box2D (faster) instead of the equal grid traversal
 marbles:
   count: 20  # marbles spawned
   radius_m: 0.5  # marble radius (m)

@@ -1,5 +1,7 @@
 #include "commands.h"
 
+#include <charconv>
+
 #include "marblebot/core/error.h"
 
 namespace marblebot::app {
@@ -25,7 +27,18 @@ void Commands::addRun(CLI::App& app) {
   run->add_option("--start", o.start,
                   "Start pose x,y[,theta] in m, m, rad (default: the map's start, else the most "
                   "open free place)");
-  run->add_option("--seed", o.seed, "Run seed (sim.seed)");
+  // CLI11 converts "-1" to 2^64-1 and saturates values above it: accept only what fits.
+  const CLI::Validator seed_check(
+      [](std::string& text) -> std::string {
+        unsigned long long value = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, error] = std::from_chars(text.data(), end, value);
+        if (error != std::errc() || ptr != end)
+          return "'" + text + "' is not an integer in [0, 18446744073709551615]";
+        return {};
+      },
+      "");
+  run->add_option("--seed", o.seed, "Run seed (sim.seed)")->check(seed_check);
   run->add_option("--duration", o.duration_s, "Time limit in sim seconds (sim.duration_s)");
   run->add_option("--marbles", o.marbles, "Number of marbles (marbles.count)");
   run->add_option("--out", o.out_dir, "Output folder")->capture_default_str();

@@ -23,10 +23,14 @@ int reportError(const char* kind, const std::string& message, int code) {
 int main(int argc, char** argv) {
   CLI::App app{
       "marblebot: a simulator-in-the-loop robot stack that finds marbles in an indoor map"};
-  app.set_version_flag("--version", std::string("marblebot ") + MARBLEBOT_VERSION);
+  const std::string version = std::string("marblebot ") + MARBLEBOT_VERSION;
+  app.set_version_flag("--version", version);
   app.require_subcommand(1, 1);
   app.fallthrough(false);
   marblebot::app::Commands commands(app);
+  // DESIGN.md: --help and --version everywhere.
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    sub->set_version_flag("--version", version);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -36,6 +40,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    // CLI11 reports an unknown first word only as "A subcommand is required": name it.
+    if (argc > 1 && argv[1][0] != '-' && app.get_subcommands().empty()) {
+      std::string known;
+      for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+        known += (known.empty() ? "" : ", ") + sub->get_name();
+      return reportError("",
+                         std::string("unknown subcommand '") + argv[1] + "'; expected one of " +
+                             known + " (see marblebot --help)",
+                         2);
+    }
     return reportError("", std::string(e.what()) + " (see marblebot --help)", 2);
   }
   try {

@@ -1,6 +1,7 @@
 // `marblebot run`: validate everything first (no output folder is touched on bad input), then
 // run the tick loop and write the outputs.
 #include <atomic>
+#include <charconv>
 #include <csignal>
 #include <iostream>
 
@@ -36,10 +37,17 @@ void rejectUnbuiltModes(const RunOptions& o) {
   if (o.gui) throw InputError("--gui: not built yet (issue #8)");
 }
 
+// Shortest text that reads back as the same double (std::to_string keeps only 6 decimals).
+std::string exactText(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
 std::vector<std::string> configOverrides(const RunOptions& o) {
   std::vector<std::string> overrides = o.overrides;
   if (o.seed) overrides.push_back("sim.seed=" + std::to_string(*o.seed));
-  if (o.duration_s) overrides.push_back("sim.duration_s=" + std::to_string(*o.duration_s));
+  if (o.duration_s) overrides.push_back("sim.duration_s=" + exactText(*o.duration_s));
   if (o.marbles) overrides.push_back("marbles.count=" + std::to_string(*o.marbles));
   return overrides;
 }
@@ -52,6 +60,7 @@ MapLoadOptions mapOptions(const Config& config) {
 }  // namespace
 
 int runCommand(const RunOptions& o) {
+  if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
   if (!o.print_config) rejectUnbuiltModes(o);
   RunRequest request;
   request.config = loadConfig(resolveDataPath(o.config_path), configOverrides(o));

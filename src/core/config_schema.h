@@ -79,6 +79,8 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.field("rate_hz", c.lidar.rate_hz, aboveUpTo(0.0, 1000.0), "scans per sim second");
   v.field("mount_x_m", c.lidar.mount_x_m, between(-5.0, 5.0),
           "forward offset of the scanner from the robot centre (m)");
+  v.field("box2d_ray_cast", c.lidar.box2d_ray_cast, anyValue(),
+          "cast beams with Box2D (faster) instead of the equal grid traversal");
 
   v.section("marbles");
   v.field("count", c.marbles.count, between(0, 10000), "marbles spawned");

@@ -7,8 +7,8 @@ namespace marblebot {
 void throwInternalError(const char* condition, const char* file, int line,
                         const std::string& message) {
   std::ostringstream text;
-  text << "internal error: " << message << " (" << condition << " failed at " << file << ":"
-       << line << ")";
+  text << "internal error: " << message << " (" << condition << " failed at " << file << ":" << line
+       << ")";
   throw InternalError(text.str());
 }
 

@@ -24,8 +24,9 @@ ScanClearance measureClearance(const LaserScan& scan, double half_width_m) {
   return c;
 }
 
-ReactiveWander::ReactiveWander(const WanderConfig& wander, const RobotConfig& robot)
-    : wander_(wander), robot_(robot) {}
+ReactiveWander::ReactiveWander(const WanderConfig& wander, const RobotConfig& robot,
+                               RandomStream random)
+    : wander_(wander), robot_(robot), random_(random) {}
 
 VelocityCommand ReactiveWander::decide(const LaserScan& scan) {
   const double half_width = robot_.radius_m + 0.15;
@@ -34,7 +35,14 @@ VelocityCommand ReactiveWander::decide(const LaserScan& scan) {
   // some margin (hysteresis), so the robot does not dither in corners.
   const double clear_again = wander_.stop_distance_m * 1.5;
   if (c.ahead_m < wander_.stop_distance_m || (turn_direction_ != 0 && c.ahead_m < clear_again)) {
-    if (turn_direction_ == 0) turn_direction_ = c.left_m >= c.right_m ? +1 : -1;
+    if (turn_direction_ == 0) {
+      turn_direction_ = c.left_m >= c.right_m ? +1 : -1;
+      extra_turn_scans_ = static_cast<int>(random_.uniformIndex(15));  // up to 1.5 s more
+    }
+    return {0.0, turn_direction_ * wander_.turn_rate_rad_s};
+  }
+  if (turn_direction_ != 0 && extra_turn_scans_ > 0) {
+    --extra_turn_scans_;
     return {0.0, turn_direction_ * wander_.turn_rate_rad_s};
   }
   turn_direction_ = 0;

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "marblebot/core/error.h"
+#include "marblebot/core/random.h"
 #include "marblebot/map/raster.h"
 #include "marblebot/mission/wander.h"
 #include "marblebot/report/output_directory.h"
@@ -151,7 +152,7 @@ RunOutcome runMission(const RunRequest& request) {
   // mix of two runs.
   const OutputDirectory out(request.out_dir, runOutputFiles());
   Simulator sim(request.map->grid, config, request.start);
-  ReactiveWander behaviour(config.wander, config.robot);
+  ReactiveWander behaviour(config.wander, config.robot, RandomStream(config.sim.seed, "behaviour"));
   LoopProfile profile;
 
   const double dt = config.sim.dt_s;

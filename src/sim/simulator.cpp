@@ -11,6 +11,7 @@
 #include "marblebot/core/error.h"
 #include "marblebot/core/random.h"
 #include "marblebot/map/distance_field.h"
+#include "marblebot/map/raster.h"
 #include "wall_builder.h"
 
 namespace marblebot {
@@ -114,6 +115,7 @@ class ClosestHit : public b2RayCastCallback {
 struct Simulator::Impl {
   Impl(const OccupancyGrid& grid, const Config& config, const Pose2& start)
       : config(config),
+        grid(grid),
         world(b2Vec2(0.0f, 0.0f)),
         motors(config.motor),
         build_random(config.sim.seed, "robot-build"),
@@ -299,22 +301,63 @@ struct Simulator::Impl {
     s.angle_min_rad = l.beams > 1 ? -fov / 2 : 0.0;
     s.ranges.resize(l.beams);
     const Pose2 scanner = pose.compose(s.mount);
-    const b2Vec2 from(static_cast<float>(scanner.x), static_cast<float>(scanner.y));
+    const std::vector<const Marble*> nearby = marblesWithin(scanner, l.range_max_m);
     for (int i = 0; i < l.beams; ++i) {
       const double angle = scanner.theta + s.beamAngle(i);
-      const b2Vec2 to(static_cast<float>(scanner.x + l.range_max_m * std::cos(angle)),
-                      static_cast<float>(scanner.y + l.range_max_m * std::sin(angle)));
-      ClosestHit hit;
-      world.RayCast(&hit, from, to);
+      const double hit =
+          l.box2d_ray_cast ? box2dRange(scanner, angle) : gridRange(scanner, angle, nearby);
       double range = std::numeric_limits<double>::infinity();
-      if (hit.fraction() <= 1.0f) {
-        range = hit.fraction() * l.range_max_m + lidar_random.gaussian(0.0, l.noise_stddev_m);
+      if (std::isfinite(hit)) {
+        range = hit + lidar_random.gaussian(0.0, l.noise_stddev_m);
         if (range < l.range_min_m || range > l.range_max_m)
           range = std::numeric_limits<double>::infinity();
       }
       s.ranges[i] = range;
     }
     return s;
+  }
+
+  // Marbles still in the world whose sphere may be within `range` of the scanner.
+  std::vector<const Marble*> marblesWithin(const Pose2& scanner, double range) const {
+    std::vector<const Marble*> nearby;
+    for (const Marble& m : marbles)
+      if (!m.collected &&
+          distance(m.position, Point2{scanner.x, scanner.y}) < range + config.marbles.radius_m)
+        nearby.push_back(&m);
+    return nearby;
+  }
+
+  // Distance to the first wall cell (exact grid traversal) or marble (exact ray-circle
+  // intersection: the lidar plane cuts each sphere in its largest circle), +inf if none.
+  double gridRange(const Pose2& scanner, double angle,
+                   const std::vector<const Marble*>& nearby) const {
+    const double max_range = config.lidar.range_max_m;
+    const std::optional<double> wall =
+        castRayOnGrid(grid, {scanner.x, scanner.y}, angle, max_range);
+    double best = wall ? *wall : std::numeric_limits<double>::infinity();
+    const double dx = std::cos(angle), dy = std::sin(angle);
+    const double r2 = config.marbles.radius_m * config.marbles.radius_m;
+    for (const Marble* m : nearby) {
+      const double ox = m->position.x - scanner.x, oy = m->position.y - scanner.y;
+      const double along = ox * dx + oy * dy;                  // closest approach along the beam
+      const double miss2 = ox * ox + oy * oy - along * along;  // squared distance from the beam
+      if (miss2 > r2) continue;
+      const double entry = along - std::sqrt(r2 - miss2);
+      if (entry >= 0.0 && entry < best) best = entry;
+    }
+    return best <= max_range ? best : std::numeric_limits<double>::infinity();
+  }
+
+  // The same with Box2D's world ray cast (float precision), kept for comparison.
+  double box2dRange(const Pose2& scanner, double angle) {
+    const double max_range = config.lidar.range_max_m;
+    const b2Vec2 from(static_cast<float>(scanner.x), static_cast<float>(scanner.y));
+    const b2Vec2 to(static_cast<float>(scanner.x + max_range * std::cos(angle)),
+                    static_cast<float>(scanner.y + max_range * std::sin(angle)));
+    ClosestHit hit;
+    world.RayCast(&hit, from, to);
+    return hit.fraction() <= 1.0f ? hit.fraction() * max_range
+                                  : std::numeric_limits<double>::infinity();
   }
 
   StepResult step(const VelocityCommand& command) {
@@ -356,6 +399,7 @@ struct Simulator::Impl {
   }
 
   Config config;
+  OccupancyGrid grid;  // the walls, for the grid ray caster
   b2World world;
   ContactMonitor contacts;
   MotorIntegrator motors;

@@ -24,13 +24,14 @@ double marchOnImage(const OccupancyGrid& grid, Point2 from, double angle, double
   return std::numeric_limits<double>::infinity();
 }
 
-double agreementOnMap(const std::string& relative_path, int poses) {
+double agreementOnMap(const std::string& relative_path, int poses, bool box2d) {
   const LoadedMap map = loadMap(std::string(MARBLEBOT_SOURCE_DIR) + "/" + relative_path);
   const DistanceField field(map.grid);
   Config c;
   c.lidar.noise_stddev_m = 0.0;
   c.lidar.rate_hz = 1.0 / c.sim.dt_s;  // a scan every tick
   c.marbles.count = 0;
+  c.lidar.box2d_ray_cast = box2d;
   RandomStream random(17);
   Simulator sim(map.grid, c, *map.start_pose);
   int agree = 0, total = 0;
@@ -64,14 +65,56 @@ double agreementOnMap(const std::string& relative_path, int poses) {
   return static_cast<double>(agree) / total;
 }
 
+// Box2D's world ray cast (the default) and the grid ray caster (exact traversal plus ray-sphere
+// tests for marbles) give the same ranges, marbles included.
+TEST(Lidar, GridRayCasterEqualsBox2dRayCast) {
+  const LoadedMap map = loadMap(std::string(MARBLEBOT_SOURCE_DIR) + "/maps/smallworld.yaml");
+  Config c;
+  c.lidar.noise_stddev_m = 0.0;
+  c.marbles.count = 8;
+  c.lidar.box2d_ray_cast = false;
+  Config box2d = c;
+  box2d.lidar.box2d_ray_cast = true;
+  Simulator grid_sim(map.grid, c, *map.start_pose), box2d_sim(map.grid, box2d, *map.start_pose);
+  int beams = 0, equal = 0, marble_hits = 0;
+  for (int tick = 0; tick < 3000; ++tick) {
+    const VelocityCommand command{0.6, 0.5 * std::sin(tick * 0.004)};
+    const StepResult a = grid_sim.step(command), b = box2d_sim.step(command);
+    ASSERT_EQ(a.scan.has_value(), b.scan.has_value());
+    if (!a.scan) continue;
+    for (std::size_t i = 0; i < a.scan->ranges.size(); ++i) {
+      const double ra = a.scan->ranges[i], rb = b.scan->ranges[i];
+      ++beams;
+      // Box2D works in float: agree to 1 mm, or both without a return.
+      if ((!std::isfinite(ra) && !std::isfinite(rb)) || std::abs(ra - rb) < 1e-3) ++equal;
+    }
+    // Count beams that end on a marble, so the test is known to exercise them.
+    const Pose2 scanner = grid_sim.truePose().compose(a.scan->mount);
+    for (std::size_t i = 0; i < a.scan->ranges.size(); ++i) {
+      if (!std::isfinite(a.scan->ranges[i])) continue;
+      const double angle = scanner.theta + a.scan->beamAngle(i);
+      const Point2 end{scanner.x + a.scan->ranges[i] * std::cos(angle),
+                       scanner.y + a.scan->ranges[i] * std::sin(angle)};
+      for (const Marble& m : grid_sim.marbles())
+        if (!m.collected && std::abs(distance(end, m.position) - c.marbles.radius_m) < 1e-3)
+          ++marble_hits;
+    }
+  }
+  EXPECT_GT(marble_hits, 100);
+  EXPECT_GE(static_cast<double>(equal) / beams, 0.999) << equal << " of " << beams;
+}
+
 TEST(Lidar, AgreesWithARayMarchOnTheImage) {
   for (const std::string map :
        {"maps/bigworld.yaml", "maps/smallworld.yaml", "maps/fixtures/empty_box.yaml",
         "maps/fixtures/corridor.yaml", "maps/fixtures/l_room.yaml", "maps/fixtures/maze.yaml",
         "maps/fixtures/dead_end.yaml"}) {
-    const double agreement = agreementOnMap(map, 40);
-    EXPECT_GE(agreement, 0.99) << map;
-    std::printf("%s: %.4f of beams within one cell\n", map.c_str(), agreement);
+    for (const bool box2d : {true, false}) {
+      const double agreement = agreementOnMap(map, 40, box2d);
+      EXPECT_GE(agreement, 0.99) << map;
+      std::printf("%s (%s): %.4f of beams within one cell\n", map.c_str(), box2d ? "box2d" : "grid",
+                  agreement);
+    }
   }
 }
 

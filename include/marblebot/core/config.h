@@ -60,6 +60,10 @@ struct LidarConfig {
   double noise_stddev_m = 0.01;
   double rate_hz = 10.0;
   double mount_x_m = 0.1;  ///< forward offset of the scanner from the robot centre
+  /// Cast beams with Box2D's world ray cast (its tree of wall boxes: about 5x faster on
+  /// bigworld, sim_bench pattern 0 vs 2); false casts them on the grid (exact traversal plus
+  /// ray-sphere tests for marbles). tests/sim/lidar_test checks that the two agree.
+  bool box2d_ray_cast = true;
 };
 
 /// Marbles: spheres resting on the floor, spawned at random reachable free places.

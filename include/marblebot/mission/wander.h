@@ -4,6 +4,7 @@
 // spot towards the more open side until the way is clear. Robot stack: sees only the scan.
 #include "marblebot/core/config.h"
 #include "marblebot/core/pose.h"
+#include "marblebot/core/random.h"
 #include "marblebot/core/sensors.h"
 
 namespace marblebot {
@@ -20,14 +21,18 @@ ScanClearance measureClearance(const LaserScan& scan, double half_width_m);
 
 class ReactiveWander {
  public:
-  ReactiveWander(const WanderConfig& wander, const RobotConfig& robot);
+  /// `random` seeds the extra turn taken after the way is clear, so the robot explores instead
+  /// of tracing one room's walls forever.
+  ReactiveWander(const WanderConfig& wander, const RobotConfig& robot, RandomStream random);
   /// The command for this scan (robot frame; CCW turn rate positive).
   VelocityCommand decide(const LaserScan& scan);
 
  private:
   WanderConfig wander_;
   RobotConfig robot_;
-  int turn_direction_ = 0;  ///< +1 left, -1 right while turning away; 0 when driving
+  RandomStream random_;
+  int turn_direction_ = 0;    ///< +1 left, -1 right while turning away; 0 when driving
+  int extra_turn_scans_ = 0;  ///< scans still to turn after the way is clear
 };
 
 }  // namespace marblebot
