@@ -42,7 +42,7 @@ marbles:
   min_spacing_m: 1.0  # gap between two marbles' surfaces (m)
 map:
   resolution_m: 0.05  # metres per pixel of a bare PNG
-  negate: false  # bare PNG: black is free
+  negate: false  # bare PNG: true reads dark pixels as free (false: dark is wall)
   occupied_thresh: 0.65  # bare PNG: occupancy above this is a wall
   free_thresh: 0.196  # bare PNG: occupancy below this is free
 wander:

@@ -35,7 +35,7 @@ template <class Visitor, class ConfigT>
 void visitConfig(ConfigT& c, Visitor& v) {
   v.section("sim");
   v.field("dt_s", c.sim.dt_s, aboveUpTo(0.0, 0.1), "fixed tick (s of sim time)");
-  v.field("duration_s", c.sim.duration_s, above(0.0), "time limit of a run (sim s)");
+  v.field("duration_s", c.sim.duration_s, aboveUpTo(0.0, 1e7), "time limit of a run (sim s)");
   v.field("seed", c.sim.seed, anyValue(), "run seed; every random stream derives from it");
 
   v.section("robot");
@@ -93,7 +93,8 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.section("map");
   v.field("resolution_m", c.map.resolution_m, aboveUpTo(0.0, 100.0),
           "metres per pixel of a bare PNG");
-  v.field("negate", c.map.negate, anyValue(), "bare PNG: black is free");
+  v.field("negate", c.map.negate, anyValue(),
+          "bare PNG: true reads dark pixels as free (false: dark is wall)");
   v.field("occupied_thresh", c.map.occupied_thresh, between(0.0, 1.0),
           "bare PNG: occupancy above this is a wall");
   v.field("free_thresh", c.map.free_thresh, between(0.0, 1.0),

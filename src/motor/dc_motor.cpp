@@ -51,6 +51,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <string>
 #include <utility>
 
@@ -134,6 +135,8 @@ struct MotorIntegrator::Impl {
 
   Impl(const MotorConfig& m, const WheelMotorState& initial);
   ~Impl();
+  void setUpSolver(const MotorConfig& m);  // vectors, matrix, linear solver, CVODE options
+  void release();                          // frees whatever was created
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
 
@@ -165,6 +168,16 @@ MotorIntegrator::Impl::Impl(const MotorConfig& m, const WheelMotorState& initial
   current_per_volt = b / (Kt * Ke + b * R);
 
   if (SUNContext_Create(nullptr, &ctx) != 0) throw RunError("SUNDIALS: SUNContext_Create failed");
+  // A constructor that throws runs no destructor: free what was made before rethrowing.
+  try {
+    setUpSolver(m);
+  } catch (...) {
+    release();
+    throw;
+  }
+}
+
+void MotorIntegrator::Impl::setUpSolver(const MotorConfig& m) {
   y = N_VNew_Serial(kStates, ctx);
   abstol = N_VNew_Serial(kStates, ctx);
   jac = SUNDenseMatrix(kStates, kStates, ctx);
@@ -191,18 +204,31 @@ MotorIntegrator::Impl::Impl(const MotorConfig& m, const WheelMotorState& initial
 }
 
 MotorIntegrator::Impl::~Impl() {
+  release();
+}
+
+void MotorIntegrator::Impl::release() {
   if (cvode) CVodeFree(&cvode);
   if (solver) SUNLinSolFree(solver);
   if (jac) SUNMatDestroy(jac);
   if (abstol) N_VDestroy(abstol);
   if (y) N_VDestroy(y);
   if (ctx) SUNContext_Free(&ctx);
+  cvode = nullptr;
+  solver = nullptr;
+  jac = nullptr;
+  abstol = y = nullptr;
+  ctx = nullptr;
 }
 
 void MotorIntegrator::Impl::check(int flag, const char* what) const {
   if (flag < 0) {
+    // CVodeGetReturnFlagName returns a malloc'ed string that the caller frees.
+    char* name = CVodeGetReturnFlagName(flag);
+    const std::string flag_name = name ? name : "?";
+    std::free(name);
     throw RunError(std::string("motor integration: ") + what + " failed with CVODE flag " +
-                   std::to_string(flag) + " (" + CVodeGetReturnFlagName(flag) + ")" +
+                   std::to_string(flag) + " (" + flag_name + ")" +
                    (last_error.empty() ? "" : ": " + last_error));
   }
 }

@@ -1,0 +1,6 @@
+# Scenario tests: run the real `marblebot` binary on small maps and check the user-facing
+# contract of DESIGN.md (exit codes, stderr, the files in --out, determinism, Ctrl-C).
+marblebot_test(run_scenario_test SOURCES run_scenario_test.cpp
+               LIBS marblebot_opencv nlohmann_json::nlohmann_json
+               LABELS scenario)
+add_dependencies(run_scenario_test marblebot)

@@ -1,0 +1,818 @@
+// Scenario tests of `marblebot run`: they start the real binary (MARBLEBOT_BINARY) on small maps
+// and check the user-facing contract of DESIGN.md: exit codes, the one stderr line on bad input,
+// the files in --out, determinism, a second run into the same folder, Ctrl-C.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+const std::string kSource = MARBLEBOT_SOURCE_DIR;
+const std::string kSmallWorld = kSource + "/maps/smallworld.yaml";
+const std::string kEmptyBox = kSource + "/maps/fixtures/empty_box.yaml";
+const std::vector<std::string> kRunFiles = {"summary.json", "trajectory.csv",  "marbles.csv",
+                                            "overview.png", "groundtruth.tum", "estimate.tum",
+                                            "config.yaml"};
+
+// ---------------------------------------------------------------- running the binary
+
+struct ProcessResult {
+  int exit_code = -1;  ///< -1 unless the process exited normally
+  int signal = 0;      ///< the signal that ended it, if any
+  bool timed_out = false;
+  std::string out, err;
+};
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void writeFile(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+}
+
+// A started marblebot process; stdout and stderr go to files in `dir`, stdin is /dev/null.
+class Child {
+ public:
+  Child(const std::vector<std::string>& args, const fs::path& dir) {
+    static int counter = 0;
+    const std::string tag = std::to_string(++counter);
+    out_path_ = dir / ("stdout." + tag);
+    err_path_ = dir / ("stderr." + tag);
+    std::vector<std::string> storage{MARBLEBOT_BINARY};
+    storage.insert(storage.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& s : storage) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    const std::string out = out_path_.string(), err = err_path_.string(), cwd = dir.string();
+    pid_ = fork();
+    if (pid_ == 0) {  // child: async-signal-safe calls only
+      const int in_fd = open("/dev/null", O_RDONLY);
+      const int out_fd = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int err_fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (in_fd < 0 || out_fd < 0 || err_fd < 0) _exit(126);
+      dup2(in_fd, STDIN_FILENO);
+      dup2(out_fd, STDOUT_FILENO);
+      dup2(err_fd, STDERR_FILENO);
+      if (chdir(cwd.c_str()) != 0) _exit(126);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  ~Child() {
+    if (pid_ > 0 && !reaped_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+
+  bool started() const { return pid_ > 0; }
+  void signal(int sig) const { kill(pid_, sig); }
+
+  /// Waits at most `timeout`; on timeout kills the process (SIGKILL) and says so.
+  ProcessResult wait(std::chrono::milliseconds timeout) {
+    ProcessResult r;
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    int status = 0;
+    for (;;) {
+      const pid_t done = waitpid(pid_, &status, WNOHANG);
+      if (done == pid_) break;
+      if (done < 0) return r;
+      if (std::chrono::steady_clock::now() > deadline) {
+        r.timed_out = true;
+        kill(pid_, SIGKILL);
+        waitpid(pid_, &status, 0);
+        break;
+      }
+      std::this_thread::sleep_for(5ms);
+    }
+    reaped_ = true;
+    if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+    if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+    r.out = readFile(out_path_);
+    r.err = readFile(err_path_);
+    return r;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+  fs::path out_path_, err_path_;
+};
+
+std::string describe(const ProcessResult& r) {
+  std::ostringstream text;
+  text << "exit " << r.exit_code << ", signal " << r.signal << (r.timed_out ? ", TIMED OUT" : "")
+       << "\n--- stdout:\n"
+       << r.out << "\n--- stderr:\n"
+       << r.err;
+  return text.str();
+}
+
+// ---------------------------------------------------------------- reading the outputs
+
+std::vector<std::string> splitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> items;
+  std::string item;
+  std::istringstream in(text);
+  while (std::getline(in, item, sep)) items.push_back(item);
+  if (!text.empty() && text.back() == sep) items.emplace_back();
+  return items;
+}
+
+// Whitespace-separated fields.
+std::vector<std::string> fields(const std::string& line) {
+  std::vector<std::string> items;
+  std::istringstream in(line);
+  for (std::string item; in >> item;) items.push_back(item);
+  return items;
+}
+
+bool parseNumber(const std::string& text, double& value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && std::isfinite(value);
+}
+
+struct Csv {
+  std::string header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+Csv readCsv(const fs::path& path) {
+  Csv csv;
+  const auto lines = splitLines(readFile(path));
+  if (lines.empty()) return csv;
+  csv.header = lines.front();
+  for (std::size_t i = 1; i < lines.size(); ++i) csv.rows.push_back(split(lines[i], ','));
+  return csv;
+}
+
+/// The numeric trajectory rows (t,x,y,theta,est_x,...), failing the test on a bad field.
+std::vector<std::vector<double>> trajectoryRows(const fs::path& path) {
+  std::vector<std::vector<double>> rows;
+  const Csv csv = readCsv(path);
+  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
+    std::vector<double> row;
+    for (const auto& item : csv.rows[i]) {
+      double v = 0;
+      EXPECT_TRUE(parseNumber(item, v)) << path << " row " << i + 1 << ": '" << item << "'";
+      row.push_back(v);
+    }
+    EXPECT_EQ(row.size(), 12u) << path << " row " << i + 1;
+    row.resize(12, 0.0);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+double lastTrajectoryTime(const fs::path& path) {
+  const auto rows = trajectoryRows(path);
+  return rows.empty() ? -1.0 : rows.back()[0];
+}
+
+json readJson(const fs::path& path) {
+  try {
+    return json::parse(readFile(path));
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << path << ": does not parse as JSON: " << e.what();
+    return json();
+  }
+}
+
+json withoutWallClock(json j) {
+  for (const char* key : {"wall_time_s", "real_time_factor", "profile"}) j.erase(key);
+  return j;
+}
+
+// ---------------------------------------------------------------- fixture
+
+class Scenario : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = (fs::temp_directory_path() / "marblebot-scenario-XXXXXX").string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    tmp_ = pattern;
+  }
+  void TearDown() override {
+    if (HasFailure()) {
+      std::cerr << "(kept " << tmp_ << " for inspection)\n";
+      return;
+    }
+    std::error_code ignored;
+    fs::remove_all(tmp_, ignored);
+  }
+
+  ProcessResult marblebot(const std::vector<std::string>& args,
+                          std::chrono::milliseconds timeout = 60s) {
+    Child child(args, tmp_);
+    EXPECT_TRUE(child.started());
+    return child.wait(timeout);
+  }
+
+  /// `marblebot run --map MAP --out OUT --quiet EXTRA...`; expects exit 0.
+  ProcessResult runOk(const std::string& map, const fs::path& out,
+                      const std::vector<std::string>& extra) {
+    std::vector<std::string> args{"run", "--map", map, "--out", out.string(), "--quiet"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    ProcessResult r = marblebot(args);
+    EXPECT_EQ(r.exit_code, 0) << describe(r);
+    return r;
+  }
+
+  fs::path tmp_;
+};
+
+// ---------------------------------------------------------------- 1. determinism
+
+TEST_F(Scenario, SameSeedGivesByteIdenticalOutputs) {
+  const std::vector<std::string> args{"--seed", "42", "--duration", "30", "--marbles", "5"};
+  runOk(kSmallWorld, tmp_ / "a", args);
+  runOk(kSmallWorld, tmp_ / "b", args);
+  for (const char* name :
+       {"trajectory.csv", "marbles.csv", "groundtruth.tum", "estimate.tum", "config.yaml"}) {
+    const std::string a = readFile(tmp_ / "a" / name), b = readFile(tmp_ / "b" / name);
+    EXPECT_FALSE(a.empty()) << name;
+    EXPECT_TRUE(a == b) << name << " differs between two runs with the same seed";
+  }
+  const json a = readJson(tmp_ / "a" / "summary.json");
+  const json b = readJson(tmp_ / "b" / "summary.json");
+  ASSERT_TRUE(a.is_object());
+  EXPECT_EQ(withoutWallClock(a), withoutWallClock(b))
+      << "diff: " << json::diff(withoutWallClock(a), withoutWallClock(b)).dump();
+  // Not vacuous: the run moved and placed the marbles it was asked for.
+  EXPECT_GT(a.value("distance_m", 0.0), 0.5);
+  EXPECT_EQ(readCsv(tmp_ / "a" / "marbles.csv").rows.size(), 5u);
+}
+
+TEST_F(Scenario, DifferentSeedGivesDifferentMarbleLayout) {
+  runOk(kSmallWorld, tmp_ / "a", {"--seed", "42", "--duration", "5", "--marbles", "5"});
+  runOk(kSmallWorld, tmp_ / "b", {"--seed", "43", "--duration", "5", "--marbles", "5"});
+  auto positions = [](const fs::path& path) {
+    const Csv csv = readCsv(path);
+    EXPECT_EQ(csv.header.rfind("id,x,y,", 0), 0u) << csv.header;
+    std::vector<std::pair<std::string, std::string>> xy;
+    for (const auto& row : csv.rows)
+      if (row.size() >= 3) xy.emplace_back(row[1], row[2]);
+    return xy;
+  };
+  const auto a = positions(tmp_ / "a" / "marbles.csv");
+  const auto b = positions(tmp_ / "b" / "marbles.csv");
+  EXPECT_EQ(a.size(), 5u);
+  EXPECT_EQ(b.size(), 5u);
+  EXPECT_NE(a, b) << "seeds 42 and 43 placed the marbles identically";
+}
+
+// ---------------------------------------------------------------- 2. outputs
+
+TEST_F(Scenario, SummaryHasTheContractKeys) {
+  runOk(kSmallWorld, tmp_ / "out", {"--seed", "7", "--duration", "30", "--marbles", "5"});
+  const json s = readJson(tmp_ / "out" / "summary.json");
+  ASSERT_TRUE(s.is_object());
+  auto number = [&](const json& j, const std::string& key) {
+    EXPECT_TRUE(j.contains(key) && j[key].is_number()) << key << " in " << j.dump();
+    return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
+  };
+  auto integer = [&](const json& j, const std::string& key) {
+    EXPECT_TRUE(j.contains(key) && j[key].is_number_integer()) << key << " in " << j.dump();
+    return j.contains(key) && j[key].is_number_integer() ? j[key].get<long long>() : -1LL;
+  };
+  auto object = [&](const std::string& key) {
+    EXPECT_TRUE(s.contains(key) && s[key].is_object()) << key;
+    return s.contains(key) && s[key].is_object() ? s[key] : json::object();
+  };
+  EXPECT_EQ(s.value("version", ""), "0.1.0");
+  EXPECT_EQ(integer(s, "seed"), 7);
+  EXPECT_NE(s.value("map", "").find("smallworld"), std::string::npos) << s["map"];
+  EXPECT_DOUBLE_EQ(number(s, "sim_time_s"), 30.0);
+  EXPECT_GE(number(s, "wall_time_s"), 0.0);
+  EXPECT_GT(number(s, "real_time_factor"), 0.0);
+  EXPECT_EQ(integer(s, "ticks"), 3000);  // 30 s at the default dt 0.01 s
+  EXPECT_GE(integer(s, "collisions"), 0);
+  EXPECT_GT(number(s, "distance_m"), 0.5);
+  EXPECT_TRUE(s.contains("completed") && s["completed"].is_boolean() && s["completed"].get<bool>());
+  EXPECT_TRUE(s.contains("exit_reason") && s["exit_reason"].is_string() &&
+              !s["exit_reason"].get<std::string>().empty());
+  EXPECT_NE(s.value("exit_reason", ""), "interrupted");
+
+  const json modules = object("modules");
+  EXPECT_FALSE(modules.empty());
+  EXPECT_EQ(modules.value("localization", ""), "odom");
+  const json rooms = object("rooms");
+  EXPECT_GE(integer(rooms, "total"), 0);
+  EXPECT_GE(integer(rooms, "visited"), 0);
+  EXPECT_LE(integer(rooms, "visited"), integer(rooms, "total"));
+  const json marbles = object("marbles");
+  EXPECT_EQ(integer(marbles, "total"), 5);
+  EXPECT_GE(integer(marbles, "mapped"), 0);
+  EXPECT_GE(integer(marbles, "collected"), 0);
+  EXPECT_LE(integer(marbles, "collected"), 5);
+  ASSERT_TRUE(marbles.contains("position_error_m"));
+  EXPECT_TRUE(marbles["position_error_m"].is_null() || marbles["position_error_m"].is_number());
+  const json loc = object("localization");
+  EXPECT_EQ(loc.value("mode", ""), "odom");
+  const double rmse = number(loc, "rmse_m"), max_error = number(loc, "max_error_m");
+  EXPECT_GE(rmse, 0.0);
+  EXPECT_GE(max_error, rmse);
+  EXPECT_GE(number(loc, "heading_rmse_deg"), 0.0);
+  const json profile = object("profile");
+  EXPECT_FALSE(profile.empty());
+  for (const auto& [phase, seconds] : profile.items())
+    EXPECT_TRUE(seconds.is_number() && seconds.get<double>() >= 0.0) << phase;
+}
+
+TEST_F(Scenario, TrajectoryHasTheHeaderAndTheConfiguredRate) {
+  const std::string header = "t,x,y,theta,est_x,est_y,est_theta,odom_x,odom_y,odom_theta,v,omega";
+  for (const double rate_hz : {10.0, 4.0}) {
+    SCOPED_TRACE("trajectory_rate_hz " + std::to_string(rate_hz));
+    const fs::path out = tmp_ / ("rate" + std::to_string(static_cast<int>(rate_hz)));
+    std::vector<std::string> extra{"--duration", "30", "--marbles", "3"};
+    if (rate_hz != 10.0) extra.insert(extra.end(), {"--set", "output.trajectory_rate_hz=4"});
+    runOk(kSmallWorld, out, extra);
+    EXPECT_EQ(readCsv(out / "trajectory.csv").header, header);
+    const auto rows = trajectoryRows(out / "trajectory.csv");
+    ASSERT_EQ(rows.size(), static_cast<std::size_t>(30 * rate_hz + 1));
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      ASSERT_NEAR(rows[i][0], static_cast<double>(i) / rate_hz, 1e-3) << "row " << i + 1;
+    // The first row is the start pose of smallworld.yaml (start: [2.5, 7.5, 0.0]).
+    EXPECT_NEAR(rows.front()[1], 2.5, 1e-9);
+    EXPECT_NEAR(rows.front()[2], 7.5, 1e-9);
+    EXPECT_NEAR(rows.front()[3], 0.0, 1e-9);
+  }
+}
+
+TEST_F(Scenario, TumFilesAreWellFormedAndMatchTheTrajectory) {
+  const fs::path out = tmp_ / "out";
+  runOk(kSmallWorld, out, {"--duration", "20", "--marbles", "3"});
+  const auto rows = trajectoryRows(out / "trajectory.csv");
+  ASSERT_FALSE(rows.empty());
+  for (const auto& [name, x_column] :
+       std::vector<std::pair<std::string, int>>{{"groundtruth.tum", 1}, {"estimate.tum", 4}}) {
+    SCOPED_TRACE(name);
+    std::vector<std::vector<double>> poses;
+    for (const auto& line : splitLines(readFile(out / name))) {
+      if (line.empty() || line[0] == '#') continue;
+      const auto items = fields(line);
+      ASSERT_EQ(items.size(), 8u) << line;
+      std::vector<double> v(8);
+      for (int i = 0; i < 8; ++i) ASSERT_TRUE(parseNumber(items[i], v[i])) << line;
+      const double norm = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7]);
+      ASSERT_NEAR(norm, 1.0, 1e-5) << line;
+      poses.push_back(v);
+    }
+    ASSERT_EQ(poses.size(), rows.size());
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      if (i > 0) {
+        ASSERT_GT(poses[i][0], poses[i - 1][0]) << "timestamps must increase";
+      }
+      ASSERT_NEAR(poses[i][0], rows[i][0], 1e-3);
+      ASSERT_NEAR(poses[i][1], rows[i][x_column], 1e-4);
+      ASSERT_NEAR(poses[i][2], rows[i][x_column + 1], 1e-4);
+      // A rotation about z only, by theta.
+      const double theta = rows[i][x_column + 2];
+      ASSERT_NEAR(std::abs(poses[i][6]), std::abs(std::sin(theta / 2)), 1e-4);
+      ASSERT_NEAR(std::abs(poses[i][7]), std::abs(std::cos(theta / 2)), 1e-4);
+    }
+  }
+}
+
+TEST_F(Scenario, OverviewPngDecodes) {
+  const fs::path out = tmp_ / "out";
+  runOk(kSmallWorld, out, {"--duration", "10", "--marbles", "5"});
+  ASSERT_TRUE(fs::exists(out / "overview.png"));
+  EXPECT_GT(fs::file_size(out / "overview.png"), 5000u);
+  const cv::Mat image = cv::imread((out / "overview.png").string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty()) << "overview.png does not decode";
+  EXPECT_GE(std::min(image.cols, image.rows), 100);
+  // Not one flat colour: map, path and marbles are drawn.
+  cv::Mat gray;
+  image.reshape(1).copyTo(gray);
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(gray, &lo, &hi);
+  EXPECT_GT(hi - lo, 100.0);
+  // No temporary files are left behind.
+  for (const auto& entry : fs::directory_iterator(out))
+    EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos) << entry.path();
+}
+
+TEST_F(Scenario, SimTimeEqualsDuration) {
+  const fs::path out = tmp_ / "out";
+  runOk(kEmptyBox, out, {"--duration", "12.5", "--marbles", "2"});
+  const json s = readJson(out / "summary.json");
+  EXPECT_DOUBLE_EQ(s.value("sim_time_s", -1.0), 12.5);
+  EXPECT_EQ(s.value("ticks", -1), 1250);
+  EXPECT_NEAR(lastTrajectoryTime(out / "trajectory.csv"), 12.5, 1e-9);
+}
+
+TEST_F(Scenario, TruthLocalizationHasZeroError) {
+  const fs::path out = tmp_ / "out";
+  runOk(kSmallWorld, out, {"--duration", "30", "--marbles", "3", "--localization", "truth"});
+  const json loc = readJson(out / "summary.json").value("localization", json::object());
+  EXPECT_EQ(loc.value("mode", ""), "truth");
+  EXPECT_EQ(loc.value("rmse_m", -1.0), 0.0);
+  EXPECT_EQ(loc.value("max_error_m", -1.0), 0.0);
+  EXPECT_EQ(loc.value("heading_rmse_deg", -1.0), 0.0);
+  for (const auto& row : trajectoryRows(out / "trajectory.csv")) {
+    ASSERT_EQ(row[4], row[1]);
+    ASSERT_EQ(row[5], row[2]);
+    ASSERT_EQ(row[6], row[3]);
+  }
+}
+
+TEST_F(Scenario, OdometryLocalizationDrifts) {
+  const fs::path out = tmp_ / "out";
+  runOk(kSmallWorld, out, {"--duration", "30", "--marbles", "3", "--localization", "odom"});
+  const json loc = readJson(out / "summary.json").value("localization", json::object());
+  EXPECT_EQ(loc.value("mode", ""), "odom");
+  EXPECT_GT(loc.value("rmse_m", 0.0), 1e-3);
+  EXPECT_GT(loc.value("max_error_m", 0.0), loc.value("rmse_m", 0.0));
+  // In odom mode the estimate is the odometry, and it leaves the truth.
+  const auto rows = trajectoryRows(out / "trajectory.csv");
+  ASSERT_FALSE(rows.empty());
+  for (const auto& row : rows) {
+    ASSERT_EQ(row[4], row[7]);
+    ASSERT_EQ(row[5], row[8]);
+  }
+  EXPECT_GT(std::hypot(rows.back()[1] - rows.back()[4], rows.back()[2] - rows.back()[5]), 1e-3);
+}
+
+// ---------------------------------------------------------------- 3. bad input
+
+// Fixture files for the bad-input cases, made fresh in the test's temporary folder.
+struct BadInputFiles {
+  explicit BadInputFiles(const fs::path& dir) : dir(dir) {
+    writeFile(dir / "map.png", "this is a text file, not an image\n");
+    writeFile(dir / "empty.png", "");
+    const std::string png = readFile(kSource + "/maps/fixtures/empty_box.png");
+    writeFile(dir / "truncated.png", png.substr(0, png.size() / 2));
+    cv::imwrite((dir / "black.png").string(), cv::Mat(100, 100, CV_8UC1, cv::Scalar(0)));
+    cv::Mat narrow(100, 100, CV_8UC1, cv::Scalar(0));
+    narrow.colRange(48, 52).setTo(255);  // 4 px = 0.2 m free: the 0.25 m robot does not fit
+    cv::imwrite((dir / "narrow.png").string(), narrow);
+    const std::string image = "image: " + kSource + "/maps/fixtures/empty_box.png\n";
+    writeFile(dir / "wrong_type.yaml", image + "resolution: abc\norigin: [0.0, 0.0, 0.0]\n");
+    writeFile(dir / "unknown_key.yaml",
+              image + "resolution: 0.05\norigin: [0.0, 0.0, 0.0]\ncolour: blue\n");
+    writeFile(dir / "negative_resolution.yaml",
+              image + "resolution: -0.05\norigin: [0.0, 0.0, 0.0]\n");
+    writeFile(dir / "config_unknown.yaml", "lidar:\n  beams: 100\n  laser_colour: red\n");
+    writeFile(dir / "config_beams.yaml", "lidar:\n  beams: 0\n");
+    writeFile(dir / "config_dt0.yaml", "sim:\n  dt_s: 0\n");
+    writeFile(dir / "config_dtneg.yaml", "sim:\n  dt_s: -0.01\n");
+    writeFile(dir / "a_file", "not a folder\n");
+  }
+  std::string operator()(const std::string& name) const { return (dir / name).string(); }
+  fs::path dir;
+};
+
+struct BadInputCase {
+  std::string name;
+  /// The arguments, given the fixture files and the (not yet existing) --out folder.
+  std::function<std::vector<std::string>(const BadInputFiles&, const std::string& out)> args;
+  std::vector<std::string> stderr_names;  ///< what the one stderr line must mention
+};
+
+std::vector<std::string> runArgs(const std::string& map, const std::string& out,
+                                 std::vector<std::string> extra = {}) {
+  std::vector<std::string> args{"run", "--map", map, "--out", out};
+  if (std::find(extra.begin(), extra.end(), "--duration") == extra.end())
+    args.insert(args.end(), {"--duration", "5"});
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+// Test names and gtest's parameter printout show the case name, not the bytes of the struct.
+void PrintTo(const BadInputCase& c, std::ostream* os) {
+  *os << c.name;
+}
+
+using Files = const BadInputFiles&;
+using Out = const std::string&;
+
+const std::vector<BadInputCase> kBadInputCases = {
+    {"MissingMapFile",
+     [](Files f, Out o) { return runArgs(f("no_such_map.yaml"), o); },
+     {"no_such_map.yaml"}},
+    {"TextFileNamedPng", [](Files f, Out o) { return runArgs(f("map.png"), o); }, {"map.png"}},
+    {"EmptyPng", [](Files f, Out o) { return runArgs(f("empty.png"), o); }, {"empty.png"}},
+    {"TruncatedPng",
+     [](Files f, Out o) { return runArgs(f("truncated.png"), o); },
+     {"truncated.png"}},
+    {"AllBlackMap", [](Files f, Out o) { return runArgs(f("black.png"), o); }, {"black.png"}},
+    {"FreeSpaceTooNarrowForTheRobot",
+     [](Files f, Out o) { return runArgs(f("narrow.png"), o); },
+     {"narrow.png"}},
+    {"MapYamlWrongType",
+     [](Files f, Out o) { return runArgs(f("wrong_type.yaml"), o); },
+     {"wrong_type.yaml", "resolution", "abc"}},
+    {"MapYamlUnknownKey",
+     [](Files f, Out o) { return runArgs(f("unknown_key.yaml"), o); },
+     {"unknown_key.yaml", "colour"}},
+    {"MapYamlNegativeResolution",
+     [](Files f, Out o) { return runArgs(f("negative_resolution.yaml"), o); },
+     {"negative_resolution.yaml", "resolution", "-0.05"}},
+    {"ConfigUnknownKey",
+     [](Files f, Out o) {
+       return runArgs(kEmptyBox, o, {"--config", f("config_unknown.yaml")});
+     },
+     {"config_unknown.yaml", "laser_colour"}},
+    {"ConfigZeroBeams",
+     [](Files f, Out o) {
+       return runArgs(kEmptyBox, o, {"--config", f("config_beams.yaml")});
+     },
+     {"config_beams.yaml", "lidar.beams"}},
+    {"ConfigZeroDt",
+     [](Files f, Out o) {
+       return runArgs(kEmptyBox, o, {"--config", f("config_dt0.yaml")});
+     },
+     {"config_dt0.yaml", "dt_s"}},
+    {"ConfigNegativeDt",
+     [](Files f, Out o) {
+       return runArgs(kEmptyBox, o, {"--config", f("config_dtneg.yaml")});
+     },
+     {"config_dtneg.yaml", "dt_s", "-0.01"}},
+    {"MissingConfigFile",
+     [](Files f, Out o) {
+       return runArgs(kEmptyBox, o, {"--config", f("no_such_config.yaml")});
+     },
+     {"no_such_config.yaml"}},
+    {"SetWrongType",
+     [](Files, Out o) {
+       return runArgs(kEmptyBox, o, {"--set", "lidar.beams=zero"});
+     },
+     {"lidar.beams", "zero"}},
+    {"SetZeroBeams",
+     [](Files, Out o) {
+       return runArgs(kEmptyBox, o, {"--set", "lidar.beams=0"});
+     },
+     {"lidar.beams"}},
+    {"SetUnknownKey",
+     [](Files, Out o) {
+       return runArgs(kEmptyBox, o, {"--set", "lidar.colour=red"});
+     },
+     {"lidar.colour"}},
+    {"NegativeDuration",
+     [](Files, Out o) {
+       return runArgs(kEmptyBox, o, {"--duration", "-3"});
+     },
+     {"duration"}},
+    {"TooManyMarbles",
+     [](Files, Out o) {
+       return runArgs(kEmptyBox, o, {"--marbles", "10000"});
+     },
+     {"marbles"}},
+    {"StartInsideAWall",
+     [](Files, Out o) {
+       return runArgs(kEmptyBox, o, {"--start", "0.02,0.02"});
+     },
+     {"--start", "0.02"}},
+    {"StartOutsideTheMap",
+     [](Files, Out o) {
+       return runArgs(kEmptyBox, o, {"--start", "-50,3"});
+     },
+     {"--start", "-50"}},
+    {"StartNotANumber",
+     [](Files, Out o) {
+       return runArgs(kEmptyBox, o, {"--start", "1,y"});
+     },
+     {"--start", "y"}},
+    {"NegativeSeed",
+     [](Files, Out o) {
+       return runArgs(kEmptyBox, o, {"--seed", "-1"});
+     },
+     {"--seed", "-1"}},
+    {"SeedAboveUint64",
+     [](Files, Out o) {
+       return runArgs(kEmptyBox, o, {"--seed", "18446744073709551616"});
+     },
+     {"--seed", "18446744073709551616"}},
+    {"EmptyOut", [](Files, Out) { return runArgs(kEmptyBox, ""); }, {"--out"}},
+    {"UnknownFlag",
+     [](Files, Out o) { return runArgs(kEmptyBox, o, {"--frobnicate"}); },
+     {"--frobnicate"}},
+    {"UnknownSubcommand",
+     [](Files, Out o) {
+       return std::vector<std::string>{"frobnicate", "--map", kEmptyBox, "--out", o};
+     },
+     {"frobnicate"}},
+    {"LocalizationPfNotBuilt",
+     [](Files, Out o) {
+       return runArgs(kEmptyBox, o, {"--localization", "pf"});
+     },
+     {"--localization", "pf"}},
+    {"LocalizationBogus",
+     [](Files, Out o) {
+       return runArgs(kEmptyBox, o, {"--localization", "bogus"});
+     },
+     {"--localization", "bogus"}},
+    {"OutIsAFile", [](Files f, Out) { return runArgs(kEmptyBox, f("a_file")); }, {"a_file"}},
+};
+
+class BadInput : public Scenario, public ::testing::WithParamInterface<BadInputCase> {};
+
+TEST_P(BadInput, ExitsTwoWithOneLineNamingTheCulpritAndWritesNoSummary) {
+  const BadInputCase& c = GetParam();
+  const BadInputFiles files(tmp_);
+  const fs::path out = tmp_ / "fresh" / "out";
+  const ProcessResult r = marblebot(c.args(files, out.string()));
+  SCOPED_TRACE(describe(r));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.signal, 0);
+  EXPECT_FALSE(r.timed_out);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "expected exactly one line";
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.back(), '\n');
+  EXPECT_EQ(r.err.rfind("marblebot: ", 0), 0u);
+  for (const std::string& name : c.stderr_names)
+    EXPECT_NE(r.err.find(name), std::string::npos) << "stderr does not name '" << name << "'";
+  for (const char* noise : {"Aborted", "terminate called", "Sanitizer", "runtime error",
+                            "Segmentation", "internal error", "core dumped"})
+    EXPECT_EQ(r.err.find(noise), std::string::npos) << noise;
+  EXPECT_TRUE(r.out.empty()) << "nothing on stdout on bad input";
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  EXPECT_FALSE(fs::exists(tmp_ / "fresh" / "summary.json"));
+  EXPECT_FALSE(fs::exists(tmp_ / "summary.json"));
+  EXPECT_FALSE(fs::exists(tmp_ / "out")) << "a default out/ folder was created";
+}
+
+INSTANTIATE_TEST_SUITE_P(Run, BadInput, ::testing::ValuesIn(kBadInputCases),
+                         [](const auto& info) { return info.param.name; });
+
+// --duration and --seed reach the config unchanged (not rounded, not wrapped).
+TEST_F(Scenario, DurationAndSeedAreTakenExactly) {
+  const ProcessResult r = marblebot({"run", "--map", kEmptyBox, "--print-config", "--duration",
+                                     "12.3456789", "--seed", "18446744073709551615"});
+  EXPECT_EQ(r.exit_code, 0) << describe(r);
+  EXPECT_NE(r.out.find("duration_s: 12.3456789"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("seed: 18446744073709551615"), std::string::npos) << r.out;
+
+  const fs::path out = tmp_ / "out";
+  runOk(kEmptyBox, out, {"--duration", "1", "--marbles", "2", "--seed", "18446744073709551615"});
+  const json s = readJson(out / "summary.json");
+  ASSERT_TRUE(s.contains("seed") && s["seed"].is_number_unsigned()) << s.dump();
+  EXPECT_EQ(s["seed"].get<std::uint64_t>(), 18446744073709551615ULL);
+}
+
+// ---------------------------------------------------------------- 4. a second run, same --out
+
+// Every run file in `out` is either absent or byte-identical to `before`, and a summary.json
+// present belongs to the trajectory next to it.
+void expectFirstRunIntactOrAbsent(const fs::path& out,
+                                  const std::map<std::string, std::string>& before) {
+  for (const auto& name : kRunFiles) {
+    if (fs::exists(out / name)) {
+      EXPECT_TRUE(readFile(out / name) == before.at(name)) << name << " was changed";
+    }
+  }
+  if (fs::exists(out / "summary.json")) {
+    ASSERT_TRUE(fs::exists(out / "trajectory.csv")) << "summary.json without its trajectory";
+    const json s = readJson(out / "summary.json");
+    EXPECT_EQ(s.value("seed", -1), 5);
+    EXPECT_NEAR(s.value("sim_time_s", -1.0), lastTrajectoryTime(out / "trajectory.csv"), 1e-6);
+  }
+}
+
+TEST_F(Scenario, SecondRunIntoTheSameFolder) {
+  const fs::path out = tmp_ / "out";
+  runOk(kSmallWorld, out, {"--seed", "5", "--duration", "10", "--marbles", "4"});
+  std::map<std::string, std::string> before;
+  for (const auto& name : kRunFiles) {
+    ASSERT_TRUE(fs::exists(out / name)) << name;
+    before[name] = readFile(out / name);
+  }
+  // Bad input found before the run starts, and bad input found while building the world.
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"--set", "lidar.beams=0"}, {"--marbles", "100000"}}) {
+    SCOPED_TRACE(bad[0] + " " + bad[1]);
+    std::vector<std::string> args{"run",    "--map", kSmallWorld,  "--out", out.string(),
+                                  "--seed", "9",     "--duration", "20",    "--quiet"};
+    args.insert(args.end(), bad.begin(), bad.end());
+    const ProcessResult r = marblebot(args);
+    EXPECT_EQ(r.exit_code, 2) << describe(r);
+    expectFirstRunIntactOrAbsent(out, before);
+  }
+  // A good second run replaces every file.
+  const std::vector<std::string> second{"--seed", "9", "--duration", "20", "--marbles", "4"};
+  runOk(kSmallWorld, out, second);
+  const json s = readJson(out / "summary.json");
+  EXPECT_EQ(s.value("seed", -1), 9);
+  EXPECT_DOUBLE_EQ(s.value("sim_time_s", -1.0), 20.0);
+  EXPECT_NEAR(lastTrajectoryTime(out / "trajectory.csv"), 20.0, 1e-9);
+  // ... with exactly what a run into a fresh folder writes.
+  runOk(kSmallWorld, tmp_ / "fresh", second);
+  for (const char* name :
+       {"trajectory.csv", "marbles.csv", "groundtruth.tum", "estimate.tum", "config.yaml"})
+    EXPECT_TRUE(readFile(out / name) == readFile(tmp_ / "fresh" / name)) << name;
+  EXPECT_EQ(withoutWallClock(s), withoutWallClock(readJson(tmp_ / "fresh" / "summary.json")));
+  for (const auto& entry : fs::directory_iterator(out))
+    EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos) << entry.path();
+}
+
+// ---------------------------------------------------------------- 5. Ctrl-C
+
+class Interrupt : public Scenario, public ::testing::WithParamInterface<int> {};
+
+TEST_P(Interrupt, WritesAnIncompleteSummaryAndExitsOne) {
+  const fs::path out = tmp_ / "out";
+  Child child(
+      {"run", "--map", kSmallWorld, "--duration", "100000", "--out", out.string(), "--quiet"},
+      tmp_);
+  ASSERT_TRUE(child.started());
+  // The run creates --out after its signal handlers are in place: on a loaded machine, wait for
+  // that rather than signal a process that is still loading the map. Then let it drive a while.
+  const auto started = std::chrono::steady_clock::now();
+  while (!fs::exists(out) && std::chrono::steady_clock::now() - started < 20s)
+    std::this_thread::sleep_for(10ms);
+  std::this_thread::sleep_for(std::max<std::chrono::steady_clock::duration>(
+      300ms, 1500ms - (std::chrono::steady_clock::now() - started)));
+  child.signal(GetParam());
+  const ProcessResult r = child.wait(30s);
+  ASSERT_FALSE(r.timed_out) << "did not stop within 30 s of the signal; killed";
+  EXPECT_EQ(r.signal, 0) << describe(r);
+  EXPECT_EQ(r.exit_code, 1) << describe(r);
+  ASSERT_TRUE(fs::exists(out / "summary.json"));
+  const json s = readJson(out / "summary.json");
+  ASSERT_TRUE(s.is_object());
+  EXPECT_EQ(s.value("completed", true), false);
+  EXPECT_EQ(s.value("exit_reason", ""), "interrupted");
+  const double sim_time = s.value("sim_time_s", -1.0);
+  EXPECT_GT(sim_time, 0.0);
+  EXPECT_LT(sim_time, 100000.0);
+  EXPECT_NEAR(s.value("ticks", 0) * 0.01, sim_time, 1e-6);
+  const double rate_hz = 10.0;  // output.trajectory_rate_hz default
+  const double last_t = lastTrajectoryTime(out / "trajectory.csv");
+  EXPECT_LE(std::abs(last_t - sim_time), 1.0 / rate_hz + 1e-9)
+      << "trajectory ends at " << last_t << " s, summary says " << sim_time << " s";
+  for (const auto& name : kRunFiles) EXPECT_TRUE(fs::exists(out / name)) << name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Run, Interrupt, ::testing::Values(SIGINT, SIGTERM), [](const auto& info) {
+  return std::string(info.param == SIGINT ? "Sigint" : "Sigterm");
+});
+
+// ---------------------------------------------------------------- 6. --help, --version
+
+TEST_F(Scenario, HelpAndVersion) {
+  const ProcessResult help = marblebot({"--help"});
+  EXPECT_EQ(help.exit_code, 0) << describe(help);
+  EXPECT_NE(help.out.find("run"), std::string::npos) << help.out;
+  EXPECT_TRUE(help.err.empty()) << help.err;
+
+  const ProcessResult version = marblebot({"--version"});
+  EXPECT_EQ(version.exit_code, 0) << describe(version);
+  EXPECT_NE(version.out.find("marblebot"), std::string::npos) << version.out;
+  EXPECT_NE(version.out.find("0.1.0"), std::string::npos) << version.out;
+  EXPECT_TRUE(version.err.empty()) << version.err;
+
+  const ProcessResult run_help = marblebot({"run", "--help"});
+  EXPECT_EQ(run_help.exit_code, 0) << describe(run_help);
+  for (const char* option : {"--map", "--seed", "--localization", "--set", "--duration", "--out",
+                             "--start", "--config", "--marbles", "--quiet"})
+    EXPECT_NE(run_help.out.find(option), std::string::npos) << option;
+  EXPECT_FALSE(fs::exists(tmp_ / "out"));
+}
+
+// DESIGN.md: "--help, --version everywhere".
+TEST_F(Scenario, VersionOnASubcommand) {
+  const ProcessResult r = marblebot({"run", "--version"});
+  EXPECT_EQ(r.exit_code, 0) << describe(r);
+  EXPECT_NE(r.out.find("marblebot 0.1.0"), std::string::npos) << describe(r);
+}
+
+}  // namespace
