@@ -27,7 +27,15 @@ std::string formatNumber(double value) {
   return text;
 }
 
+// Shortest form for messages: "1" rather than "1.0".
+std::string formatForMessage(double value) {
+  char buffer[64];
+  auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
 std::string describeRange(const Range& r) {
+  const auto formatNumber = formatForMessage;
   const bool has_min = std::isfinite(r.min), has_max = std::isfinite(r.max);
   if (has_min && has_max)
     return std::string(r.min_open ? "(" : "[") + formatNumber(r.min) + ", " + formatNumber(r.max) +

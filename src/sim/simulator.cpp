@@ -360,39 +360,56 @@ struct Simulator::Impl {
                                   : std::numeric_limits<double>::infinity();
   }
 
-  StepResult step(const VelocityCommand& command) {
-    const double dt = config.sim.dt_s;
-    StepResult result;
+  // Wheel rotation (rad) of each wheel during one tick.
+  struct WheelTurn {
+    double left_rad = 0.0;
+    double right_rad = 0.0;
+  };
 
-    auto t0 = Clock::now();
+  // Phase 1: the motor driver and the motor ODE over the tick.
+  WheelTurn stepMotors(const VelocityCommand& command, double dt) {
     driveMotors(command);
     const WheelMotorState before = motors.state();
     const WheelMotorState& after = motors.advance(dt);
-    const double dphi_left = after.angle_left_rad - before.angle_left_rad;
-    const double dphi_right = after.angle_right_rad - before.angle_right_rad;
-    profile.motor_s += secondsSince(t0);
+    return {after.angle_left_rad - before.angle_left_rad,
+            after.angle_right_rad - before.angle_right_rad};
+  }
 
-    t0 = Clock::now();
-    const double left = dphi_left * true_wheel_radius_left;
-    const double right = dphi_right * true_wheel_radius_right;
+  // Phase 2: the body moves as its true wheels roll; Box2D resolves contacts; marbles touched
+  // are collected.
+  void stepBody(const WheelTurn& turn, double dt, StepResult& result) {
+    const double left = turn.left_rad * true_wheel_radius_left;
+    const double right = turn.right_rad * true_wheel_radius_right;
     stepPhysics((left + right) / 2, (right - left) / true_track_width, dt);
     ++tick_count;
     time_s = tick_count * dt;  // integer ticks: no accumulated rounding
     result.new_collisions = contacts.newCollisions();
     collectTouchedMarbles(result);
-    profile.physics_s += secondsSince(t0);
+  }
 
-    t0 = Clock::now();
-    updateOdometry(dphi_left, dphi_right, dt, result.odometry);
-    profile.odometry_s += secondsSince(t0);
+  // Phase 4: the lidar, when it is due on sim time.
+  void scanIfDue(StepResult& result) {
+    if (time_s + 1e-9 < next_scan_time_s) return;
+    result.scan = scan();
+    next_scan_time_s += 1.0 / config.lidar.rate_hz;
+    ++profile.scans;
+  }
 
-    if (time_s + 1e-9 >= next_scan_time_s) {
-      t0 = Clock::now();
-      result.scan = scan();
-      next_scan_time_s += 1.0 / config.lidar.rate_hz;
-      ++profile.scans;
-      profile.lidar_s += secondsSince(t0);
-    }
+  // One tick as a pipeline of named, timed phases.
+  StepResult step(const VelocityCommand& command) {
+    const double dt = config.sim.dt_s;
+    StepResult result;
+    auto timed = [](double& total, auto&& phase) {
+      const auto t0 = Clock::now();
+      phase();
+      total += secondsSince(t0);
+    };
+    WheelTurn turn;
+    timed(profile.motor_s, [&] { turn = stepMotors(command, dt); });
+    timed(profile.physics_s, [&] { stepBody(turn, dt, result); });
+    timed(profile.odometry_s,
+          [&] { updateOdometry(turn.left_rad, turn.right_rad, dt, result.odometry); });
+    timed(profile.lidar_s, [&] { scanIfDue(result); });
     result.time_s = time_s;
     ++profile.ticks;
     return result;
