@@ -51,9 +51,13 @@ std::string localizationName(LocalizationMode mode) {
   return mode == LocalizationMode::kTruth ? "truth" : "odom";
 }
 
+int collectedCount(const Simulator& sim) {
+  return static_cast<int>(std::count_if(sim.marbles().begin(), sim.marbles().end(),
+                                        [](const Marble& m) { return m.collected; }));
+}
+
 void printProgress(const Simulator& sim, double duration_s, double wall_s) {
-  const int collected = static_cast<int>(std::count_if(
-      sim.marbles().begin(), sim.marbles().end(), [](const Marble& m) { return m.collected; }));
+  const int collected = collectedCount(sim);
   std::fprintf(stderr, "\rsim %8.1f / %.0f s  %6.0fx real time  collisions %d  marbles %d/%zu ",
                sim.time(), duration_s, wall_s > 0 ? sim.time() / wall_s : 0.0, sim.collisionCount(),
                collected, sim.marbles().size());
@@ -227,8 +231,7 @@ RunOutcome runMission(const RunRequest& request) {
   s.exit_reason = exit_reason;
   s.modules = request.modules;
   s.marbles_total = static_cast<int>(sim.marbles().size());
-  s.marbles_collected = static_cast<int>(std::count_if(
-      sim.marbles().begin(), sim.marbles().end(), [](const Marble& m) { return m.collected; }));
+  s.marbles_collected = collectedCount(sim);
   s.localization_mode = localizationName(request.localization);
   s.localization = errors.stats();
   s.odometry_final_error_m = distance(sim.truePose(), odometry_world);
