@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "subcommand.h"
+
 namespace marblebot::app {
 
 /// Options of `marblebot run`.
@@ -32,6 +34,7 @@ struct RunOptions {
 
 int runCommand(const RunOptions& options);
 
+/// Every subcommand, registered on the app.
 class Commands {
  public:
   explicit Commands(CLI::App& app);
@@ -39,13 +42,7 @@ class Commands {
   int runSelected();
 
  private:
-  void addRun(CLI::App& app);
-  void addNotYetBuilt(CLI::App& app, const std::string& name, const std::string& description,
-                      const std::string& issue);
-
-  RunOptions run_;
-  CLI::App* run_command_ = nullptr;
-  std::vector<std::pair<CLI::App*, std::string>> pending_;  ///< subcommands not built yet
+  std::vector<Subcommand> subcommands_;
 };
 
 }  // namespace marblebot::app

@@ -114,6 +114,7 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "trajectory rows per sim second");
   v.field("overview_max_px", c.output.overview_max_px, between(100, 20000),
           "longest side of overview.png (px)");
+  // ---- module sections: each module adds its section above this line ----
 }
 
 }  // namespace marblebot::config_schema

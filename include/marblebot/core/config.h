@@ -97,6 +97,8 @@ struct OutputConfig {
   int overview_max_px = 1600;        ///< longest side of overview.png
 };
 
+// ---- module config structs: each module adds its struct above this line ----
+
 struct Config {
   SimConfig sim;
   RobotConfig robot;
@@ -107,6 +109,7 @@ struct Config {
   MapConfig map;
   WanderConfig wander;
   OutputConfig output;
+  // ---- module config members: each module adds its member above this line ----
 };
 
 /// Loads config: the built-in defaults, then `path` (if not empty), then each override
