@@ -69,7 +69,7 @@ class RangeChecker {
   void section(const char* name) { section_ = name; }
   template <class T>
   void field(const char* key, const T& value, const Range& range, const char*) {
-    if constexpr (std::is_same_v<T, bool>) {
+    if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, std::string>) {
       return;
     } else {
       if (!inRange(static_cast<double>(value), range)) {
@@ -144,7 +144,9 @@ class YamlReader {
     const std::string text = node.IsScalar() ? node.Scalar() : std::string("(not a scalar)");
     try {
       if (!node.IsScalar()) throw YAML::BadConversion(node.Mark());
-      if constexpr (std::is_same_v<T, bool>) {
+      if constexpr (std::is_same_v<T, std::string>) {
+        return node.Scalar();
+      } else if constexpr (std::is_same_v<T, bool>) {
         return node.as<bool>();
       } else if constexpr (std::is_integral_v<T>) {
         // yaml-cpp would wrap "-1" into a huge unsigned value; reject signs for unsigned.

@@ -31,6 +31,7 @@ inline Range anyValue() {
 }
 
 /// Calls visitor.section(name) then visitor.field(key, member, range, description) for each key.
+/// Members may be double, int, std::uint64_t, bool or std::string (strings take anyValue()).
 template <class Visitor, class ConfigT>
 void visitConfig(ConfigT& c, Visitor& v) {
   v.section("sim");
