@@ -187,7 +187,9 @@ class YamlWriter {
   template <class T>
   void field(const char* key, const T& value, const Range&, const char* description) {
     out_ << "  " << key << ": ";
-    if constexpr (std::is_same_v<T, bool>)
+    if constexpr (std::is_same_v<T, std::string>)
+      out_ << YAML::Node(value);  // quoted when YAML needs it
+    else if constexpr (std::is_same_v<T, bool>)
       out_ << (value ? "true" : "false");
     else if constexpr (std::is_integral_v<T>)
       out_ << value;
