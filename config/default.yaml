@@ -53,3 +53,103 @@ wander:
 output:
   trajectory_rate_hz: 10.0  # trajectory rows per sim second
   overview_max_px: 1600  # longest side of overview.png (px)
+camera:
+  width_px: 320  # image width (px)
+  height_px: 240  # image height (px)
+  hfov_rad: 1.047  # horizontal field of view (rad)
+  cx_px: 160.0  # principal point x (px)
+  cy_px: 120.0  # principal point y (px)
+  k1: 0.25  # radial distortion k1 (OpenCV)
+  k2: -0.12  # radial distortion k2
+  p1: -0.00028  # tangential distortion p1
+  p2: -5e-05  # tangential distortion p2
+  k3: 0.0  # radial distortion k3
+  mount_x_m: 0.1  # forward offset of the camera from the robot centre (m)
+  mount_height_m: 0.4  # camera height above the floor (m), below the wall height
+  pitch_rad: 0.0  # camera pitch, down positive (rad)
+  rate_hz: 5.0  # frames per sim second
+  wall_height_m: 2.5  # height the map's walls are extruded to (m)
+  max_range_m: 40.0  # longest distance walls are drawn at (m)
+  noise_stddev: 0.0  # Gaussian pixel noise (grey levels)
+  marble_b: 40  # marble colour, blue
+  marble_g: 40  # marble colour, green
+  marble_r: 220  # marble colour, red
+vision:
+  hough_gradient_alt: false  # use HOUGH_GRADIENT_ALT instead of HOUGH_GRADIENT
+  blur_sigma_px: 1.0  # blur before Hough (px)
+  canny_threshold: 60.0  # Hough param1: upper Canny threshold
+  accumulator_threshold: 12.0  # Hough param2 (gradient_alt: perfectness, below 1)
+  min_radius_px: 3.0  # smallest circle (px)
+  max_radius_px: 200.0  # largest circle (px)
+  min_centre_distance_px: 6.0  # Hough minDist between centres (px)
+  max_edge_pixels: 12000  # frames with more Canny edges give no detections (bounds the cost)
+  max_circles: 20  # candidates examined per frame
+  min_colour_fraction: 0.7  # fraction of a circle's pixels that must have the marble colour
+  marble_b: 40  # expected marble colour, blue
+  marble_g: 40  # expected marble colour, green
+  marble_r: 220  # expected marble colour, red
+  marble_radius_m: 0.5  # known marble radius (m)
+  max_range_m: 12.0  # farthest detection (m)
+  map_gate_m: 1.0  # association gate of the marble map (m)
+  bearing_sigma_rad: 0.003  # bearing noise for the marble map (rad)
+  range_sigma_rel: 0.01  # relative range noise for the marble map
+  robust_loss_scale: 2.0  # Huber loss scale (sigmas)
+localization:
+  min_particles: 500  # KLD-sampling lower bound on particles
+  max_particles: 20000  # KLD-sampling upper bound on particles (and the size of a global start)
+  global_candidates: 600000  # uniform poses scored against the first scan for a global start
+  global_sigma_hit_m: 0.3  # likelihood-field width used to score global and recovery candidates (m)
+  alpha1: 0.005  # odometry model: rotation noise from rotation
+  alpha2: 0.01  # odometry model: rotation noise from translation (rad^2/m^2)
+  alpha3: 0.002  # odometry model: translation noise from translation
+  alpha4: 0.001  # odometry model: translation noise from rotation (m^2/rad^2)
+  max_beams: 60  # beams used per update
+  sigma_hit_m: 0.08  # likelihood field: Gaussian width (m)
+  z_hit: 0.9  # likelihood field: hit weight
+  z_rand: 0.1  # likelihood field: random-measurement weight (unmapped obstacles)
+  beam_exponent: 0.3  # scale of each beam's log-likelihood (beams are not independent)
+  global_beam_exponent: 0.03  # beam_exponent while localizing globally or recovering (keeps hypotheses alive)
+  update_min_distance_m: 0.1  # travel that triggers a filter update (m)
+  update_min_angle_deg: 6.0  # turn that triggers a filter update (deg)
+  resample_ess_fraction: 0.5  # resample when the effective sample size falls below this fraction
+  kld_epsilon: 0.05  # KLD-sampling error bound
+  kld_z: 2.33  # KLD-sampling standard normal quantile
+  kld_bin_m: 0.5  # KLD-sampling bin size, x and y (m)
+  kld_bin_deg: 10.0  # KLD-sampling bin size, heading (deg)
+  alpha_slow: 0.001  # augmented MCL: long-term likelihood average rate
+  alpha_fast: 0.1  # augmented MCL: short-term likelihood average rate
+  recovery_threshold: 0.5  # augmented MCL: inject random particles when w_fast / w_slow falls below this
+  recovery_candidates: 20  # an injected particle is the best-fitting of this many random poses
+  free_space_clearance_m: 0.25  # random poses keep this clearance from walls (m)
+  initial_stddev_m: 0.1  # spread of a start from a known pose, x and y (m)
+  initial_stddev_deg: 5.0  # spread of a start from a known pose, heading (deg)
+rooms:
+  node_merge_distance_m: 1.25  # nodes closer than this merge (m)
+  coverage_range_m: 8.0  # camera's useful detection range for coverage (m)
+  clearance_margin_m: 0.05  # clearance beyond robot.radius_m for nodes and paths (m)
+  sliver_width_m: 0.3  # cells narrower than this merge into a neighbour (m)
+  speck_max_cells: 4  # wall and free specks up to this many cells are cleaned
+  geodesic_cell_m: 0.2  # cell of the grid the route's shortest paths run on (m)
+  tsp_restarts: 64  # multi-start count of tsp
+  prune_redundant_nodes: true  # drop nodes whose view adds nothing to the other nodes'
+planning:
+  time_limit_s: 1.0  # wall-clock bound of one OMPL query (s)
+  simplify: true  # shortcut and reduce vertices
+  smooth: true  # B-spline smoothing where it stays valid
+control:
+  settle_s: 1.0  # open loop: coasting time measured after a command's end (s)
+  lookahead_min_m: 0.3  # path follower: shortest look-ahead (m)
+  lookahead_time_s: 0.5  # path follower: look-ahead added per m/s of speed (s)
+  max_speed_m_s: 1.0  # path follower: cruise speed (m/s)
+  lateral_accel_m_s2: 0.6  # path follower: lateral acceleration limit in curves (m/s^2)
+  decel_m_s2: 0.6  # path follower: deceleration before corners and the goal (m/s^2)
+  corner_speed_m_s: 0.15  # path follower: speed at a corner of 90 deg or more (m/s)
+  goal_tolerance_m: 0.1  # path follower: arrival distance (m)
+  turn_in_place_rad: 1.0  # path follower: heading error that turns on the spot (rad)
+  heading_gain: 2.5  # path follower: turn rate per rad of heading error on the spot (1/s)
+avoidance:
+  rules_file: config/avoidance.fll  # fuzzylite FLL rule base (relative: against the data directory)
+  centre_fraction: 0.2  # share of the lidar field of view in the centre sector
+  escape_enter_m: 0.55  # centre range that starts turning in place (m)
+  escape_exit_m: 1.1  # centre range that ends turning in place (m)
+  escape_turn_rate_rad_s: 1.5  # turn rate while escaping (rad/s)

@@ -115,6 +115,174 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "trajectory rows per sim second");
   v.field("overview_max_px", c.output.overview_max_px, between(100, 20000),
           "longest side of overview.png (px)");
+  v.section("camera");
+  v.field("width_px", c.camera.width_px, between(8, 4096), "image width (px)");
+  v.field("height_px", c.camera.height_px, between(8, 4096), "image height (px)");
+  v.field("hfov_rad", c.camera.hfov_rad, aboveUpTo(0.0, 2.5), "horizontal field of view (rad)");
+  v.field("cx_px", c.camera.cx_px, between(0.0, 4096.0), "principal point x (px)");
+  v.field("cy_px", c.camera.cy_px, between(0.0, 4096.0), "principal point y (px)");
+  v.field("k1", c.camera.k1, between(-2.0, 2.0), "radial distortion k1 (OpenCV)");
+  v.field("k2", c.camera.k2, between(-2.0, 2.0), "radial distortion k2");
+  v.field("p1", c.camera.p1, between(-0.1, 0.1), "tangential distortion p1");
+  v.field("p2", c.camera.p2, between(-0.1, 0.1), "tangential distortion p2");
+  v.field("k3", c.camera.k3, between(-2.0, 2.0), "radial distortion k3");
+  v.field("mount_x_m", c.camera.mount_x_m, between(-5.0, 5.0),
+          "forward offset of the camera from the robot centre (m)");
+  v.field("mount_height_m", c.camera.mount_height_m, aboveUpTo(0.0, 10.0),
+          "camera height above the floor (m), below the wall height");
+  v.field("pitch_rad", c.camera.pitch_rad, between(-1.2, 1.2), "camera pitch, down positive (rad)");
+  v.field("rate_hz", c.camera.rate_hz, aboveUpTo(0.0, 1000.0), "frames per sim second");
+  v.field("wall_height_m", c.camera.wall_height_m, aboveUpTo(0.0, 100.0),
+          "height the map's walls are extruded to (m)");
+  v.field("max_range_m", c.camera.max_range_m, aboveUpTo(0.0, 1000.0),
+          "longest distance walls are drawn at (m)");
+  v.field("noise_stddev", c.camera.noise_stddev, between(0.0, 100.0),
+          "Gaussian pixel noise (grey levels)");
+  v.field("marble_b", c.camera.marble_b, between(0, 255), "marble colour, blue");
+  v.field("marble_g", c.camera.marble_g, between(0, 255), "marble colour, green");
+  v.field("marble_r", c.camera.marble_r, between(0, 255), "marble colour, red");
+
+  v.section("vision");
+  v.field("hough_gradient_alt", c.vision.hough_gradient_alt, anyValue(),
+          "use HOUGH_GRADIENT_ALT instead of HOUGH_GRADIENT");
+  v.field("blur_sigma_px", c.vision.blur_sigma_px, between(0.0, 10.0), "blur before Hough (px)");
+  v.field("canny_threshold", c.vision.canny_threshold, aboveUpTo(0.0, 1000.0),
+          "Hough param1: upper Canny threshold");
+  v.field("accumulator_threshold", c.vision.accumulator_threshold, aboveUpTo(0.0, 1000.0),
+          "Hough param2 (gradient_alt: perfectness, below 1)");
+  v.field("min_radius_px", c.vision.min_radius_px, between(1.0, 1000.0), "smallest circle (px)");
+  v.field("max_radius_px", c.vision.max_radius_px, between(1.0, 4000.0), "largest circle (px)");
+  v.field("min_centre_distance_px", c.vision.min_centre_distance_px, aboveUpTo(0.0, 1000.0),
+          "Hough minDist between centres (px)");
+  v.field("max_edge_pixels", c.vision.max_edge_pixels, between(0, 100000000),
+          "frames with more Canny edges give no detections (bounds the cost)");
+  v.field("max_circles", c.vision.max_circles, between(1, 1000), "candidates examined per frame");
+  v.field("min_colour_fraction", c.vision.min_colour_fraction, between(0.0, 1.0),
+          "fraction of a circle's pixels that must have the marble colour");
+  v.field("marble_b", c.vision.marble_b, between(0, 255), "expected marble colour, blue");
+  v.field("marble_g", c.vision.marble_g, between(0, 255), "expected marble colour, green");
+  v.field("marble_r", c.vision.marble_r, between(0, 255), "expected marble colour, red");
+  v.field("marble_radius_m", c.vision.marble_radius_m, aboveUpTo(0.0, 10.0),
+          "known marble radius (m)");
+  v.field("max_range_m", c.vision.max_range_m, aboveUpTo(0.0, 1000.0), "farthest detection (m)");
+  v.field("map_gate_m", c.vision.map_gate_m, aboveUpTo(0.0, 100.0),
+          "association gate of the marble map (m)");
+  v.field("bearing_sigma_rad", c.vision.bearing_sigma_rad, aboveUpTo(0.0, 1.0),
+          "bearing noise for the marble map (rad)");
+  v.field("range_sigma_rel", c.vision.range_sigma_rel, aboveUpTo(0.0, 1.0),
+          "relative range noise for the marble map");
+  v.field("robust_loss_scale", c.vision.robust_loss_scale, aboveUpTo(0.0, 100.0),
+          "Huber loss scale (sigmas)");
+  v.section("localization");
+  v.field("min_particles", c.localization.min_particles, between(1, 1000000),
+          "KLD-sampling lower bound on particles");
+  v.field("max_particles", c.localization.max_particles, between(1, 1000000),
+          "KLD-sampling upper bound on particles (and the size of a global start)");
+  v.field("global_candidates", c.localization.global_candidates, between(1, 100000000),
+          "uniform poses scored against the first scan for a global start");
+  v.field("global_sigma_hit_m", c.localization.global_sigma_hit_m, aboveUpTo(0.0, 10.0),
+          "likelihood-field width used to score global and recovery candidates (m)");
+  v.field("alpha1", c.localization.alpha1, between(0.0, 10.0),
+          "odometry model: rotation noise from rotation");
+  v.field("alpha2", c.localization.alpha2, between(0.0, 10.0),
+          "odometry model: rotation noise from translation (rad^2/m^2)");
+  v.field("alpha3", c.localization.alpha3, between(0.0, 10.0),
+          "odometry model: translation noise from translation");
+  v.field("alpha4", c.localization.alpha4, between(0.0, 10.0),
+          "odometry model: translation noise from rotation (m^2/rad^2)");
+  v.field("max_beams", c.localization.max_beams, between(1, 10000), "beams used per update");
+  v.field("sigma_hit_m", c.localization.sigma_hit_m, aboveUpTo(0.0, 10.0),
+          "likelihood field: Gaussian width (m)");
+  v.field("z_hit", c.localization.z_hit, between(0.0, 1.0), "likelihood field: hit weight");
+  v.field("z_rand", c.localization.z_rand, between(0.0, 1.0),
+          "likelihood field: random-measurement weight (unmapped obstacles)");
+  v.field("beam_exponent", c.localization.beam_exponent, aboveUpTo(0.0, 1.0),
+          "scale of each beam's log-likelihood (beams are not independent)");
+  v.field("global_beam_exponent", c.localization.global_beam_exponent, aboveUpTo(0.0, 1.0),
+          "beam_exponent while localizing globally or recovering (keeps hypotheses alive)");
+  v.field("update_min_distance_m", c.localization.update_min_distance_m, between(0.0, 100.0),
+          "travel that triggers a filter update (m)");
+  v.field("update_min_angle_deg", c.localization.update_min_angle_deg, between(0.0, 360.0),
+          "turn that triggers a filter update (deg)");
+  v.field("resample_ess_fraction", c.localization.resample_ess_fraction, between(0.0, 1.0),
+          "resample when the effective sample size falls below this fraction");
+  v.field("kld_epsilon", c.localization.kld_epsilon, aboveUpTo(0.0, 1.0),
+          "KLD-sampling error bound");
+  v.field("kld_z", c.localization.kld_z, aboveUpTo(0.0, 10.0),
+          "KLD-sampling standard normal quantile");
+  v.field("kld_bin_m", c.localization.kld_bin_m, aboveUpTo(0.0, 100.0),
+          "KLD-sampling bin size, x and y (m)");
+  v.field("kld_bin_deg", c.localization.kld_bin_deg, aboveUpTo(0.0, 360.0),
+          "KLD-sampling bin size, heading (deg)");
+  v.field("alpha_slow", c.localization.alpha_slow, between(0.0, 1.0),
+          "augmented MCL: long-term likelihood average rate");
+  v.field("alpha_fast", c.localization.alpha_fast, between(0.0, 1.0),
+          "augmented MCL: short-term likelihood average rate");
+  v.field("recovery_threshold", c.localization.recovery_threshold, aboveUpTo(0.0, 1.0),
+          "augmented MCL: inject random particles when w_fast / w_slow falls below this");
+  v.field("recovery_candidates", c.localization.recovery_candidates, between(1, 10000),
+          "an injected particle is the best-fitting of this many random poses");
+  v.field("free_space_clearance_m", c.localization.free_space_clearance_m, between(0.0, 100.0),
+          "random poses keep this clearance from walls (m)");
+  v.field("initial_stddev_m", c.localization.initial_stddev_m, between(0.0, 100.0),
+          "spread of a start from a known pose, x and y (m)");
+  v.field("initial_stddev_deg", c.localization.initial_stddev_deg, between(0.0, 360.0),
+          "spread of a start from a known pose, heading (deg)");
+  v.section("rooms");
+  v.field("node_merge_distance_m", c.rooms.node_merge_distance_m, between(0.0, 100.0),
+          "nodes closer than this merge (m)");
+  v.field("coverage_range_m", c.rooms.coverage_range_m, aboveUpTo(0.0, 100.0),
+          "camera's useful detection range for coverage (m)");
+  v.field("clearance_margin_m", c.rooms.clearance_margin_m, between(0.0, 5.0),
+          "clearance beyond robot.radius_m for nodes and paths (m)");
+  v.field("sliver_width_m", c.rooms.sliver_width_m, between(0.0, 10.0),
+          "cells narrower than this merge into a neighbour (m)");
+  v.field("speck_max_cells", c.rooms.speck_max_cells, between(0, 10000),
+          "wall and free specks up to this many cells are cleaned");
+  v.field("geodesic_cell_m", c.rooms.geodesic_cell_m, aboveUpTo(0.0, 2.0),
+          "cell of the grid the route's shortest paths run on (m)");
+  v.field("tsp_restarts", c.rooms.tsp_restarts, between(1, 10000), "multi-start count of tsp");
+  v.field("prune_redundant_nodes", c.rooms.prune_redundant_nodes, anyValue(),
+          "drop nodes whose view adds nothing to the other nodes'");
+
+  v.section("planning");
+  v.field("time_limit_s", c.planning.time_limit_s, aboveUpTo(0.0, 600.0),
+          "wall-clock bound of one OMPL query (s)");
+  v.field("simplify", c.planning.simplify, anyValue(), "shortcut and reduce vertices");
+  v.field("smooth", c.planning.smooth, anyValue(), "B-spline smoothing where it stays valid");
+  v.section("control");
+  v.field("settle_s", c.control.settle_s, between(0.0, 10.0),
+          "open loop: coasting time measured after a command's end (s)");
+  v.field("lookahead_min_m", c.control.lookahead_min_m, aboveUpTo(0.0, 5.0),
+          "path follower: shortest look-ahead (m)");
+  v.field("lookahead_time_s", c.control.lookahead_time_s, between(0.0, 5.0),
+          "path follower: look-ahead added per m/s of speed (s)");
+  v.field("max_speed_m_s", c.control.max_speed_m_s, aboveUpTo(0.0, 20.0),
+          "path follower: cruise speed (m/s)");
+  v.field("lateral_accel_m_s2", c.control.lateral_accel_m_s2, aboveUpTo(0.0, 20.0),
+          "path follower: lateral acceleration limit in curves (m/s^2)");
+  v.field("decel_m_s2", c.control.decel_m_s2, aboveUpTo(0.0, 20.0),
+          "path follower: deceleration before corners and the goal (m/s^2)");
+  v.field("corner_speed_m_s", c.control.corner_speed_m_s, between(0.0, 20.0),
+          "path follower: speed at a corner of 90 deg or more (m/s)");
+  v.field("goal_tolerance_m", c.control.goal_tolerance_m, aboveUpTo(0.0, 5.0),
+          "path follower: arrival distance (m)");
+  v.field("turn_in_place_rad", c.control.turn_in_place_rad, aboveUpTo(0.0, 3.1416),
+          "path follower: heading error that turns on the spot (rad)");
+  v.field("heading_gain", c.control.heading_gain, aboveUpTo(0.0, 100.0),
+          "path follower: turn rate per rad of heading error on the spot (1/s)");
+
+  v.section("avoidance");
+  v.field("rules_file", c.avoidance.rules_file, anyValue(),
+          "fuzzylite FLL rule base (relative: against the data directory)");
+  v.field("centre_fraction", c.avoidance.centre_fraction, aboveUpTo(0.0, 0.9),
+          "share of the lidar field of view in the centre sector");
+  v.field("escape_enter_m", c.avoidance.escape_enter_m, aboveUpTo(0.0, 10.0),
+          "centre range that starts turning in place (m)");
+  v.field("escape_exit_m", c.avoidance.escape_exit_m, aboveUpTo(0.0, 10.0),
+          "centre range that ends turning in place (m)");
+  v.field("escape_turn_rate_rad_s", c.avoidance.escape_turn_rate_rad_s, aboveUpTo(0.0, 50.0),
+          "turn rate while escaping (rad/s)");
   // ---- module sections: each module adds its section above this line ----
 }
 

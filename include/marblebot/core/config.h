@@ -97,6 +97,132 @@ struct OutputConfig {
   int overview_max_px = 1600;        ///< longest side of overview.png
 };
 
+/// Robot camera (rendered by the simulator, read by vision): OpenCV pinhole model with Brown
+/// distortion (k1, k2, p1, p2, k3) in focal-normalised coordinates; fx = fy from the horizontal
+/// FOV (seed section 7.1: f = width / (2 tan(hfov / 2)) = 277.2 px). Pixel centres at integer
+/// coordinates (OpenCV). Mounting in the robot frame; pitch down positive.
+struct CameraConfig {
+  int width_px = 320;
+  int height_px = 240;
+  double hfov_rad = 1.047;
+  double cx_px = 160.0;
+  double cy_px = 120.0;
+  double k1 = 0.25;
+  double k2 = -0.12;
+  double p1 = -0.00028;
+  double p2 = -0.00005;
+  double k3 = 0.0;
+  double mount_x_m = 0.1;       ///< forward offset of the optical centre from the robot centre
+  double mount_height_m = 0.4;  ///< optical centre above the floor
+  double pitch_rad = 0.0;       ///< tilt of the optical axis, down positive
+  double rate_hz = 5.0;         ///< frames per sim second
+  double wall_height_m = 2.5;   ///< walls extruded from the map to this height
+  double max_range_m = 40.0;    ///< walls farther than this along a ray are not drawn (sky)
+  double noise_stddev = 0.0;    ///< Gaussian pixel noise (grey levels, 0 = none)
+  int marble_b = 40;            ///< marble albedo (BGR, 0..255): one distinct colour
+  int marble_g = 40;
+  int marble_r = 220;
+};
+
+/// Marble vision (robot stack): undistort, Hough circles on a marble-colour contrast image,
+/// sub-pixel limb refinement, range/bearing, marble map.
+struct VisionConfig {
+  bool hough_gradient_alt = false;      ///< false: HOUGH_GRADIENT, true: HOUGH_GRADIENT_ALT
+  double blur_sigma_px = 1.0;           ///< Gaussian blur before Hough
+  double canny_threshold = 60.0;        ///< Hough param1 (upper Canny threshold)
+  double accumulator_threshold = 12.0;  ///< Hough param2 (gradient_alt: circle perfectness < 1)
+  double min_radius_px = 3.0;
+  double max_radius_px = 200.0;
+  double min_centre_distance_px = 6.0;
+  int max_edge_pixels = 12000;       ///< frames with more edges are rejected (bounds Hough's cost)
+  int max_circles = 20;              ///< Hough candidates examined per frame
+  double min_colour_fraction = 0.7;  ///< of the pixels inside a circle matching the marble colour
+  int marble_b = 40;                 ///< expected marble colour (BGR)
+  int marble_g = 40;
+  int marble_r = 220;
+  double marble_radius_m = 0.5;      ///< known marble radius
+  double max_range_m = 12.0;         ///< detections farther than this are dropped
+  double map_gate_m = 1.0;           ///< a detection within this of a mapped marble is associated
+  double bearing_sigma_rad = 0.003;  ///< bearing measurement noise for the map
+  double range_sigma_rel = 0.01;     ///< relative range noise for the map
+  double robust_loss_scale = 2.0;    ///< Huber loss scale (in sigmas)
+};
+
+/// Monte Carlo localization (issue #5; include/marblebot/localization/monte_carlo_localizer.h
+/// documents each parameter's meaning and source). Units: m, rad unless named _deg.
+struct LocalizationConfig {
+  int min_particles = 500;             ///< KLD lower bound
+  int max_particles = 20000;           ///< KLD upper bound (also the size of a global start)
+  int global_candidates = 600000;      ///< uniform poses scored against the first scan (global)
+  double global_sigma_hit_m = 0.3;     ///< wider likelihood field to score global / random poses
+  double alpha1 = 0.005;               ///< rotation noise from rotation (sd form, -)
+  double alpha2 = 0.01;                ///< rotation noise from translation (rad^2/m^2)
+  double alpha3 = 0.002;               ///< translation noise from translation (-)
+  double alpha4 = 0.001;               ///< translation noise from rotation (m^2/rad^2)
+  int max_beams = 60;                  ///< beams used per update (evenly subsampled)
+  double sigma_hit_m = 0.08;           ///< likelihood-field Gaussian width
+  double z_hit = 0.9;                  ///< weight of the hit component
+  double z_rand = 0.1;                 ///< weight of the random component (marbles, clutter)
+  double beam_exponent = 0.3;          ///< per-beam log-likelihood scale (beams are correlated)
+  double global_beam_exponent = 0.03;  ///< same while localizing globally or recovering
+  double update_min_distance_m = 0.1;  ///< travel that triggers an update
+  double update_min_angle_deg = 6.0;   ///< turn that triggers an update
+  double resample_ess_fraction = 0.5;  ///< resample when ESS < fraction * particles
+  double kld_epsilon = 0.05;           ///< KLD bound on the KL divergence
+  double kld_z = 2.33;                 ///< standard normal quantile (0.99)
+  double kld_bin_m = 0.5;              ///< KLD histogram bin, x and y
+  double kld_bin_deg = 10.0;           ///< KLD histogram bin, heading
+  double alpha_slow = 0.001;           ///< long-term likelihood average rate
+  double alpha_fast = 0.1;             ///< short-term likelihood average rate
+  double recovery_threshold = 0.5;     ///< inject when w_fast / w_slow falls below this (Thrun: 1)
+  int recovery_candidates = 20;        ///< an injected particle is the best of this many poses
+  double free_space_clearance_m = 0.25;  ///< random poses keep this clearance from walls
+  double initial_stddev_m = 0.1;         ///< initialiseAt default spread (runner), x and y
+  double initial_stddev_deg = 5.0;       ///< same, heading
+};
+
+/// Rooms (issue #3): decomposition, viewpoint nodes, coverage, route ordering.
+struct RoomsConfig {
+  double node_merge_distance_m = 1.25;  ///< nodes closer than this merge (seed: 25 px at 5 cm)
+  double coverage_range_m = 8.0;        ///< the camera's useful detection range for coverage
+  double clearance_margin_m = 0.05;     ///< extra clearance beyond robot.radius_m for nodes/paths
+  double sliver_width_m = 0.3;          ///< cells narrower than this merge into a neighbour
+  int speck_max_cells = 4;              ///< wall / free specks up to this many cells are cleaned
+  double geodesic_cell_m = 0.2;         ///< cell of the grid the route's shortest paths run on
+  int tsp_restarts = 64;                ///< multi-start count of the tsp route
+  bool prune_redundant_nodes = true;    ///< drop nodes whose view adds nothing to the others'
+};
+
+/// Paths between nodes (issue #3): OMPL RRT-Connect, simplified and smoothed.
+struct PlanningConfig {
+  double time_limit_s = 1.0;  ///< wall-clock bound of one OMPL query (a safety net)
+  bool simplify = true;       ///< shortcut and reduce vertices
+  bool smooth = true;         ///< B-spline smoothing (kept only where it stays valid)
+};
+
+/// Open-loop timed commands and the path follower (issue #4).
+struct ControlConfig {
+  double settle_s = 1.0;            ///< open loop: time after a command's end it may still coast
+  double lookahead_min_m = 0.3;     ///< path follower: shortest pure-pursuit look-ahead
+  double lookahead_time_s = 0.5;    ///< look-ahead grows by speed * this (s)
+  double max_speed_m_s = 1.0;       ///< path follower's cruise speed
+  double lateral_accel_m_s2 = 0.6;  ///< speed limit in curves: v^2 * curvature <= this
+  double decel_m_s2 = 0.6;          ///< speed limit before corners and the goal
+  double corner_speed_m_s = 0.15;   ///< speed at a sharp corner (>= 90 deg turn)
+  double goal_tolerance_m = 0.1;    ///< arrived when this close to the last point
+  double turn_in_place_rad = 1.0;   ///< heading error above which it turns on the spot
+  double heading_gain = 2.5;        ///< turn rate per rad of heading error when turning in place
+};
+
+/// Fuzzy obstacle avoidance (issue #4): rules in an FLL file, plus the escape state.
+struct AvoidanceConfig {
+  std::string rules_file = "config/avoidance.fll";  ///< relative paths: against the data dir
+  double centre_fraction = 0.2;         ///< share of the lidar's field of view in the centre
+  double escape_enter_m = 0.55;         ///< centre range that starts turning in place
+  double escape_exit_m = 1.1;           ///< centre range that ends it
+  double escape_turn_rate_rad_s = 1.5;  ///< turn rate while escaping
+};
+
 // ---- module config structs: each module adds its struct above this line ----
 
 struct Config {
@@ -109,6 +235,13 @@ struct Config {
   MapConfig map;
   WanderConfig wander;
   OutputConfig output;
+  CameraConfig camera;
+  VisionConfig vision;
+  LocalizationConfig localization;
+  RoomsConfig rooms;
+  PlanningConfig planning;
+  ControlConfig control;
+  AvoidanceConfig avoidance;
   // ---- module config members: each module adds its member above this line ----
 };
 

@@ -1,0 +1,58 @@
+#pragma once
+// Closed-loop path following: pure pursuit (Coulter, "Implementation of the Pure Pursuit Path
+// Tracking Algorithm", CMU-RI-TR-92-01, 1992) on the robot's pose estimate, with a look-ahead
+// that grows with speed, speed limits from the curvature, before sharp corners and before the
+// goal (v^2 = v_corner^2 + 2 a d), and a turn on the spot when the path lies far off the
+// heading. Progress along the path only moves forward, so a path that passes near itself is
+// not short-cut.
+#include <vector>
+
+#include "marblebot/core/config.h"
+#include "marblebot/core/pose.h"
+
+namespace marblebot {
+
+enum class FollowerStatus {
+  kIdle,       ///< no path
+  kFollowing,  ///< driving along the path
+  kArrived,    ///< within goal_tolerance_m of the last point; commands are zero
+};
+const char* followerStatusName(FollowerStatus status);
+
+class PathFollower {
+ public:
+  /// Throws InputError for options out of range (names the key).
+  PathFollower(const ControlConfig& control, const RobotConfig& robot);
+
+  /// A new path (world m, >= 1 point, finite; else InputError); progress restarts at its start.
+  void setPath(std::vector<Point2> path);
+  /// The command for this tick from the pose estimate (world frame). Zero when idle or arrived.
+  VelocityCommand command(const Pose2& estimate);
+
+  FollowerStatus status() const { return status_; }
+  /// Distance (m) from p to the path polyline (0 for an empty path).
+  double crossTrackError(const Point2& p) const;
+  /// Path length (m) still ahead of the last projection.
+  double remainingDistance() const { return total_length_ - progress_m_; }
+  /// Bearing (rad, robot frame, CCW) of the current look-ahead point: a goal direction for
+  /// the fuzzy avoidance to blend with.
+  double lookaheadBearing() const { return lookahead_bearing_rad_; }
+  const std::vector<Point2>& path() const { return path_; }
+
+ private:
+  Point2 pointAt(double arc_m) const;
+  void updateProgress(const Point2& p);
+  double cornerSpeedLimit() const;
+  ControlConfig control_;
+  RobotConfig robot_;
+  std::vector<Point2> path_;
+  std::vector<double> arc_;  ///< arc length at each vertex
+  double total_length_ = 0.0;
+  double progress_m_ = 0.0;
+  std::size_t segment_ = 0;
+  double last_speed_ = 0.0;
+  double lookahead_bearing_rad_ = 0.0;
+  FollowerStatus status_ = FollowerStatus::kIdle;
+};
+
+}  // namespace marblebot

@@ -1,0 +1,168 @@
+#include "marblebot/control/path_follower.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "marblebot/core/error.h"
+
+namespace marblebot {
+namespace {
+
+// How far along the path (m) progress may jump forward in one call, so that a stretch of path
+// passing close to an earlier one is not mistaken for it.
+constexpr double kProgressWindowM = 2.0;
+// Corners farther ahead than this (m) do not limit the speed (at 1.2 m/s and 0.6 m/s^2 the
+// braking distance is 1.2 m).
+constexpr double kCornerHorizonM = 4.0;
+// Slowest forward speed while following (m/s), so the goal is reached in finite time.
+constexpr double kCreepSpeedM_S = 0.05;
+
+struct Projection {
+  double distance = INFINITY;
+  double arc = 0.0;
+};
+
+Projection projectOnSegment(const Point2& p, const Point2& a, const Point2& b, double arc_a) {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double len2 = dx * dx + dy * dy;
+  double t = len2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / len2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  const Point2 q{a.x + t * dx, a.y + t * dy};
+  return {distance(p, q), arc_a + t * std::sqrt(len2)};
+}
+
+void requirePositive(const char* key, double value) {
+  if (!(value > 0.0) || !std::isfinite(value))
+    throw InputError(std::string("control.") + key + " " + std::to_string(value) +
+                     ": expected a finite value > 0");
+}
+
+}  // namespace
+
+const char* followerStatusName(FollowerStatus status) {
+  switch (status) {
+    case FollowerStatus::kIdle:
+      return "idle";
+    case FollowerStatus::kFollowing:
+      return "following";
+    case FollowerStatus::kArrived:
+      return "arrived";
+  }
+  return "?";
+}
+
+PathFollower::PathFollower(const ControlConfig& control, const RobotConfig& robot)
+    : control_(control), robot_(robot) {
+  requirePositive("lookahead_min_m", control.lookahead_min_m);
+  requirePositive("max_speed_m_s", control.max_speed_m_s);
+  requirePositive("lateral_accel_m_s2", control.lateral_accel_m_s2);
+  requirePositive("decel_m_s2", control.decel_m_s2);
+  requirePositive("goal_tolerance_m", control.goal_tolerance_m);
+  requirePositive("turn_in_place_rad", control.turn_in_place_rad);
+  requirePositive("heading_gain", control.heading_gain);
+}
+
+void PathFollower::setPath(std::vector<Point2> path) {
+  if (path.empty()) throw InputError("path follower: empty path");
+  for (const Point2& p : path)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
+      throw InputError("path follower: path point not finite");
+  path_ = std::move(path);
+  arc_.assign(path_.size(), 0.0);
+  for (std::size_t i = 1; i < path_.size(); ++i)
+    arc_[i] = arc_[i - 1] + distance(path_[i - 1], path_[i]);
+  total_length_ = arc_.back();
+  progress_m_ = 0.0;
+  segment_ = 0;
+  status_ = FollowerStatus::kFollowing;
+}
+
+Point2 PathFollower::pointAt(double arc_m) const {
+  if (arc_m >= total_length_) return path_.back();
+  const auto it = std::upper_bound(arc_.begin(), arc_.end(), arc_m);
+  const std::size_t i = static_cast<std::size_t>(std::max<std::ptrdiff_t>(1, it - arc_.begin()));
+  const double len = arc_[i] - arc_[i - 1];
+  const double t = len > 0 ? (arc_m - arc_[i - 1]) / len : 0.0;
+  return {path_[i - 1].x + t * (path_[i].x - path_[i - 1].x),
+          path_[i - 1].y + t * (path_[i].y - path_[i - 1].y)};
+}
+
+void PathFollower::updateProgress(const Point2& p) {
+  if (path_.size() < 2) return;
+  Projection best;
+  std::size_t best_segment = segment_;
+  for (std::size_t i = segment_; i + 1 < path_.size(); ++i) {
+    if (arc_[i] > progress_m_ + kProgressWindowM) break;
+    const Projection q = projectOnSegment(p, path_[i], path_[i + 1], arc_[i]);
+    if (q.distance < best.distance - 1e-9) best = q, best_segment = i;
+  }
+  if (best.arc >= progress_m_) {
+    progress_m_ = best.arc;
+    segment_ = best_segment;
+  }
+}
+
+double PathFollower::crossTrackError(const Point2& p) const {
+  if (path_.empty()) return 0.0;
+  if (path_.size() == 1) return distance(p, path_[0]);
+  double best = INFINITY;
+  for (std::size_t i = 0; i + 1 < path_.size(); ++i)
+    best = std::min(best, projectOnSegment(p, path_[i], path_[i + 1], 0.0).distance);
+  return best;
+}
+
+// Speed allowed now by the corners ahead: at a vertex turning by beta the robot may pass at
+// corner_speed (beta >= 90 deg) up to max speed (beta -> 0), and it brakes at decel_m_s2.
+double PathFollower::cornerSpeedLimit() const {
+  double limit = control_.max_speed_m_s;
+  for (std::size_t i = segment_ + 1; i + 1 < path_.size(); ++i) {
+    const double d = arc_[i] - progress_m_;
+    if (d > kCornerHorizonM) break;
+    const double in = std::atan2(path_[i].y - path_[i - 1].y, path_[i].x - path_[i - 1].x);
+    const double out = std::atan2(path_[i + 1].y - path_[i].y, path_[i + 1].x - path_[i].x);
+    const double beta = std::abs(angleDifference(out, in));
+    const double share = std::clamp(1.0 - beta / (kPi / 2.0), 0.0, 1.0);
+    const double v_corner =
+        control_.corner_speed_m_s + (control_.max_speed_m_s - control_.corner_speed_m_s) * share;
+    limit = std::min(limit,
+                     std::sqrt(v_corner * v_corner + 2.0 * control_.decel_m_s2 * std::max(0.0, d)));
+  }
+  return limit;
+}
+
+VelocityCommand PathFollower::command(const Pose2& estimate) {
+  if (status_ != FollowerStatus::kFollowing) return {};
+  const Point2 here{estimate.x, estimate.y};
+  updateProgress(here);
+  const double to_goal = distance(here, path_.back());
+  if (to_goal < control_.goal_tolerance_m &&
+      remainingDistance() < 2.0 * control_.goal_tolerance_m) {
+    status_ = FollowerStatus::kArrived;
+    last_speed_ = 0.0;
+    return {};
+  }
+  const double lookahead =
+      control_.lookahead_min_m + control_.lookahead_time_s * std::abs(last_speed_);
+  const Point2 target = pointAt(progress_m_ + lookahead);
+  const double dx = target.x - here.x, dy = target.y - here.y;
+  const double chord = std::max(std::hypot(dx, dy), 1e-6);
+  const double alpha = angleDifference(std::atan2(dy, dx), estimate.theta);
+  lookahead_bearing_rad_ = alpha;
+  const double max_turn = robot_.max_turn_rate_rad_s;
+  if (std::abs(alpha) > control_.turn_in_place_rad) {
+    last_speed_ = 0.0;
+    return {0.0, std::clamp(control_.heading_gain * alpha, -max_turn, max_turn)};
+  }
+  // Pure pursuit: the arc through the look-ahead point has curvature 2 sin(alpha) / chord.
+  const double curvature = 2.0 * std::sin(alpha) / chord;
+  double v = std::min({control_.max_speed_m_s, robot_.max_speed_m_s, cornerSpeedLimit(),
+                       std::sqrt(2.0 * control_.decel_m_s2 * remainingDistance())});
+  if (std::abs(curvature) > 1e-9)
+    v = std::min(v, std::sqrt(control_.lateral_accel_m_s2 / std::abs(curvature)));
+  if (std::abs(curvature) * v > max_turn) v = max_turn / std::abs(curvature);
+  v = std::max(v, kCreepSpeedM_S);
+  last_speed_ = v;
+  return {v, std::clamp(v * curvature, -max_turn, max_turn)};
+}
+
+}  // namespace marblebot

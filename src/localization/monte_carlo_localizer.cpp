@@ -1,0 +1,676 @@
+// Monte Carlo localization: the filter loop (sources and departures in the public header).
+#include "marblebot/localization/monte_carlo_localizer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "likelihood_field.h"
+#include "marblebot/core/error.h"
+#include "marblebot/core/random.h"
+#include "marblebot/map/distance_field.h"
+#include "motion_model.h"
+
+namespace marblebot {
+
+using localization_detail::LikelihoodField;
+using localization_detail::MotionNoise;
+using localization_detail::OdometryIncrement;
+
+namespace {
+
+template <class T>
+void requireRange(const char* key, T value, double min, double max) {
+  const double v = static_cast<double>(value);
+  if (!(std::isfinite(v) && v >= min && v <= max)) {
+    std::ostringstream message;
+    message << "localization." << key << " = " << value << " is out of range; expected [" << min
+            << ", " << max << "]";
+    throw InputError(message.str());
+  }
+}
+
+template <class T>
+void requirePositive(const char* key, T value, double max) {
+  const double v = static_cast<double>(value);
+  if (!(std::isfinite(v) && v > 0.0 && v <= max)) {
+    std::ostringstream message;
+    message << "localization." << key << " = " << value << " is out of range; expected (0, " << max
+            << "]";
+    throw InputError(message.str());
+  }
+}
+
+// Fox (2003), eq. 12: particles needed so that, with probability 1 - delta (z its standard
+// normal quantile), the KL divergence between the sample-based and the true posterior over
+// `bins` occupied bins stays below epsilon (Wilson-Hilferty approximation of chi-square).
+double kldParticleBound(std::size_t bins, double epsilon, double z) {
+  if (bins <= 1) return 1.0;
+  const double k = static_cast<double>(bins - 1);
+  const double a = 2.0 / (9.0 * k);
+  const double b = 1.0 - a + std::sqrt(a) * z;
+  return k / (2.0 * epsilon) * b * b * b;
+}
+
+// Mean and covariance of a weighted set of poses; the heading by its circular mean.
+struct WeightedMoments {
+  double w = 0.0, x = 0.0, y = 0.0, s = 0.0, c = 0.0;
+};
+
+}  // namespace
+
+void validateLocalizationOptions(const LocalizationOptions& o) {
+  requireRange("min_particles", o.min_particles, 1, 1000000);
+  requireRange("max_particles", o.max_particles, 1, 1000000);
+  if (o.min_particles > o.max_particles) {
+    throw InputError("localization.min_particles = " + std::to_string(o.min_particles) +
+                     " is above localization.max_particles = " + std::to_string(o.max_particles) +
+                     "; expected min <= max");
+  }
+  requireRange("global_candidates", o.global_candidates, 1, 100000000);
+  requirePositive("global_sigma_hit_m", o.global_sigma_hit_m, 10.0);
+  requireRange("alpha1", o.alpha1, 0.0, 10.0);
+  requireRange("alpha2", o.alpha2, 0.0, 10.0);
+  requireRange("alpha3", o.alpha3, 0.0, 10.0);
+  requireRange("alpha4", o.alpha4, 0.0, 10.0);
+  requireRange("max_beams", o.max_beams, 1, 10000);
+  requirePositive("sigma_hit_m", o.sigma_hit_m, 10.0);
+  requireRange("z_hit", o.z_hit, 0.0, 1.0);
+  requireRange("z_rand", o.z_rand, 0.0, 1.0);
+  if (!(o.z_hit + o.z_rand > 0.0)) {
+    throw InputError("localization.z_hit + localization.z_rand = 0; expected a positive sum");
+  }
+  requirePositive("beam_exponent", o.beam_exponent, 1.0);
+  requirePositive("global_beam_exponent", o.global_beam_exponent, 1.0);
+  requireRange("update_min_distance_m", o.update_min_distance_m, 0.0, 100.0);
+  requireRange("update_min_angle_deg", o.update_min_angle_deg, 0.0, 360.0);
+  requireRange("resample_ess_fraction", o.resample_ess_fraction, 0.0, 1.0);
+  requirePositive("kld_epsilon", o.kld_epsilon, 1.0);
+  requirePositive("kld_z", o.kld_z, 10.0);
+  requirePositive("kld_bin_m", o.kld_bin_m, 100.0);
+  requirePositive("kld_bin_deg", o.kld_bin_deg, 360.0);
+  requireRange("alpha_slow", o.alpha_slow, 0.0, 1.0);
+  requireRange("alpha_fast", o.alpha_fast, 0.0, 1.0);
+  requirePositive("recovery_threshold", o.recovery_threshold, 1.0);
+  requireRange("recovery_candidates", o.recovery_candidates, 1, 10000);
+  requireRange("free_space_clearance_m", o.free_space_clearance_m, 0.0, 100.0);
+  requireRange("initial_stddev_m", o.initial_stddev_m, 0.0, 100.0);
+  requireRange("initial_stddev_deg", o.initial_stddev_deg, 0.0, 360.0);
+}
+
+PoseCovariance diagonalCovariance(double sx, double sy, double st) {
+  return {sx * sx, 0.0, 0.0, 0.0, sy * sy, 0.0, 0.0, 0.0, st * st};
+}
+
+const char* toString(LocalizerStatus status) {
+  switch (status) {
+    case LocalizerStatus::kNotInitialised:
+      return "not_initialised";
+    case LocalizerStatus::kConverging:
+      return "converging";
+    case LocalizerStatus::kTracking:
+      return "tracking";
+    case LocalizerStatus::kLost:
+      return "lost";
+  }
+  return "unknown";
+}
+
+struct MonteCarloLocalizer::Impl {
+  using Clock = std::chrono::steady_clock;
+
+  Impl(const OccupancyGrid& grid, const LocalizationOptions& o, std::uint64_t seed)
+      : options(o),
+        field(grid, o.sigma_hit_m, o.z_hit, o.z_rand),
+        wide_field(grid, o.global_sigma_hit_m, o.z_hit, o.z_rand),
+        random(seed, "localization"),
+        resolution(grid.resolution()),
+        noise{o.alpha1, o.alpha2, o.alpha3, o.alpha4} {
+    collectFreeCells(grid);
+  }
+
+  // ---- state ----
+  LocalizationOptions options;
+  LikelihoodField field;
+  LikelihoodField wide_field;  ///< global_sigma_hit_m: a wide basin to find candidates in
+  RandomStream random;
+  double resolution;
+  MotionNoise noise;
+  std::vector<Pose2> free_cell_centres;  ///< cells with the required clearance (sampling)
+
+  std::vector<Pose2> poses, scratch_poses;
+  std::vector<double> weights, log_weights, scores, cumulative;
+  std::vector<float> beam_x, beam_y;  ///< selected beam endpoints, robot frame (m)
+
+  bool initialised = false;
+  bool pending_global = false;  ///< score global candidates on the next usable scan
+  bool global_mode = false;     ///< global start or recovery: tempered weights until converged
+  bool force_update = false;    ///< first scan after initialisation updates regardless of motion
+  bool have_odometry = false;
+  bool lost = false;
+  Pose2 odometry_now;        ///< latest finite odometry pose (odom frame)
+  Pose2 odometry_at_update;  ///< odometry pose the particles correspond to
+  double w_slow = 0.0, w_fast = 0.0;
+  std::uint64_t average_steps = 0;  ///< for the bias correction of w_slow / w_fast
+  double recovery_probability = 0.0;
+  LocalizationEstimate estimate;
+  LocalizationSummary summary;
+  double update_time_total_s = 0.0;
+  double particles_total = 0.0;
+
+  // ---- set-up ----
+  void collectFreeCells(const OccupancyGrid& grid) {
+    if (grid.cols() == 0 || grid.rows() == 0) return;
+    const DistanceField distance(grid);
+    for (int row = 0; row < grid.rows(); ++row)
+      for (int col = 0; col < grid.cols(); ++col)
+        if (grid.isFree({col, row}) && distance.at({col, row}) >= options.free_space_clearance_m) {
+          const Point2 c = grid.cellCentre({col, row});
+          free_cell_centres.push_back({c.x, c.y, 0.0});
+        }
+  }
+
+  Pose2 randomFreePose() {
+    const Pose2& cell = free_cell_centres[random.uniformIndex(free_cell_centres.size())];
+    const double h = 0.5 * resolution;
+    return {cell.x + random.uniform(-h, h), cell.y + random.uniform(-h, h),
+            normalizeAngle(random.uniform(-kPi, kPi))};
+  }
+
+  void resetFilterState() {
+    initialised = true;
+    lost = false;
+    force_update = true;
+    odometry_at_update = odometry_now;
+    w_slow = w_fast = 0.0;
+    average_steps = 0;
+    recovery_probability = 0.0;
+  }
+
+  void setUniformWeights() {
+    const std::size_t n = poses.size();
+    weights.assign(n, n ? 1.0 / static_cast<double>(n) : 0.0);
+  }
+
+  // ---- the update ----
+  // Selects up to max_beams usable beams, evenly spread over the usable ones, as endpoints in
+  // the robot frame. Skipped: NaN, +-inf, <= 0, below range_min, at or beyond range_max.
+  int selectBeams(const LaserScan& scan) {
+    beam_x.clear();
+    beam_y.clear();
+    std::vector<std::size_t> usable;
+    usable.reserve(scan.ranges.size());
+    const double max_range = std::isfinite(scan.range_max_m) && scan.range_max_m > 0.0
+                                 ? scan.range_max_m
+                                 : std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+      const double r = scan.ranges[i];
+      if (!std::isfinite(r) || r <= 0.0 || r < scan.range_min_m || r >= max_range) continue;
+      if (!std::isfinite(scan.beamAngle(i))) continue;
+      usable.push_back(i);
+    }
+    if (!scan.mount.isFinite()) return 0;
+    const std::size_t wanted = std::min<std::size_t>(usable.size(), options.max_beams);
+    for (std::size_t k = 0; k < wanted; ++k) {
+      const std::size_t i = usable[k * usable.size() / wanted];
+      const double a = scan.beamAngle(i), r = scan.ranges[i];
+      const Point2 p = scan.mount.transform({r * std::cos(a), r * std::sin(a)});
+      beam_x.push_back(static_cast<float>(p.x));
+      beam_y.push_back(static_cast<float>(p.y));
+    }
+    return static_cast<int>(beam_x.size());
+  }
+
+  double score(const Pose2& p) const {
+    return field.scoreScan(beam_x.data(), beam_y.data(), static_cast<int>(beam_x.size()), p.x, p.y,
+                           p.theta);
+  }
+  double wideScore(const Pose2& p) const {
+    return wide_field.scoreScan(beam_x.data(), beam_y.data(), static_cast<int>(beam_x.size()), p.x,
+                                p.y, p.theta);
+  }
+
+  void applyMotion() {
+    const OdometryIncrement inc =
+        localization_detail::decomposeOdometry(odometry_at_update, odometry_now);
+    for (Pose2& p : poses) p = localization_detail::sampleOdometryMotion(p, inc, noise, random);
+  }
+
+  // Global start (see the header): scores global_candidates uniform free poses on the wide
+  // field and keeps the best max_particles; their scores are this update's measurement. The wide
+  // field is what makes a candidate 0.3 m / 10 deg off the truth rank above look-alike places, so a
+  // few hundred thousand candidates cover a whole floor.
+  void scoreGlobalCandidates() {
+    const std::size_t keep = static_cast<std::size_t>(options.max_particles);
+    std::vector<std::pair<double, Pose2>> best;
+    best.reserve(2 * keep + 1);
+    auto by_score = [](const auto& a, const auto& b) { return a.first > b.first; };
+    for (int i = 0; i < options.global_candidates; ++i) {
+      const Pose2 p = randomFreePose();
+      best.emplace_back(wideScore(p), p);
+      if (best.size() >= 2 * keep) {
+        std::nth_element(best.begin(), best.begin() + keep, best.end(), by_score);
+        best.resize(keep);
+      }
+    }
+    if (best.size() > keep) {
+      std::nth_element(best.begin(), best.begin() + keep, best.end(), by_score);
+      best.resize(keep);
+    }
+    poses.clear();
+    scores.clear();
+    for (const auto& candidate : best) {
+      poses.push_back(candidate.second);
+      scores.push_back(candidate.first);
+    }
+    setUniformWeights();
+  }
+
+  // Importance weights from the scores; returns false when every weight is zero (collapse).
+  bool weightParticles(int beam_count) {
+    const std::size_t n = poses.size();
+    log_weights.resize(n);
+    double average = 0.0;  // augmented MCL: expected per-beam likelihood under the prior weights
+    double max_log = -std::numeric_limits<double>::infinity();
+    const double exponent = global_mode ? options.global_beam_exponent : options.beam_exponent;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double s = scores[i];
+      if (std::isfinite(s)) average += weights[i] * std::exp(s / beam_count);
+      log_weights[i] = std::log(weights[i]) + exponent * s;
+      if (std::isnan(log_weights[i])) log_weights[i] = -std::numeric_limits<double>::infinity();
+      max_log = std::max(max_log, log_weights[i]);
+    }
+    updateLikelihoodAverages(average);
+    if (!std::isfinite(max_log)) return false;
+    double total = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      weights[i] = std::exp(log_weights[i] - max_log);
+      total += weights[i];
+    }
+    for (double& w : weights) w /= total;  // total >= 1: the best particle has weight 1
+    return true;
+  }
+
+  // Thrun et al. table 8.3, with the averages' start-up bias removed (they start at 0 and would
+  // otherwise need ~1/alpha_slow updates before a collapse can be told from the start-up).
+  void updateLikelihoodAverages(double average) {
+    ++average_steps;
+    w_slow += options.alpha_slow * (average - w_slow);
+    w_fast += options.alpha_fast * (average - w_fast);
+    const double steps = static_cast<double>(average_steps);
+    const double slow = w_slow / (1.0 - std::pow(1.0 - options.alpha_slow, steps));
+    const double fast = w_fast / (1.0 - std::pow(1.0 - options.alpha_fast, steps));
+    const double ratio = fast / (slow * options.recovery_threshold);
+    recovery_probability =
+        (slow > 0.0 && std::isfinite(ratio)) ? std::clamp(1.0 - ratio, 0.0, 1.0) : 0.0;
+    if (options.alpha_slow == 0.0 || options.alpha_fast == 0.0) recovery_probability = 0.0;
+  }
+
+  double effectiveSampleSize() const {
+    double sum_sq = 0.0;
+    for (double w : weights) sum_sq += w * w;
+    return sum_sq > 0.0 ? 1.0 / sum_sq : 0.0;
+  }
+
+  std::uint64_t binKey(const Pose2& p) const {
+    const auto ix = static_cast<std::int64_t>(std::floor(p.x / options.kld_bin_m));
+    const auto iy = static_cast<std::int64_t>(std::floor(p.y / options.kld_bin_m));
+    const auto it =
+        static_cast<std::int64_t>(std::floor((p.theta + kPi) / degToRad(options.kld_bin_deg)));
+    return (static_cast<std::uint64_t>(ix & 0x1FFFFF) << 42) |
+           (static_cast<std::uint64_t>(iy & 0x1FFFFF) << 21) |
+           static_cast<std::uint64_t>(it & 0x1FFFFF);
+  }
+
+  std::size_t drawIndex(double u) const {
+    const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), u);
+    return std::min<std::size_t>(static_cast<std::size_t>(it - cumulative.begin()),
+                                 poses.size() - 1);
+  }
+
+  // KLD-sampling fixes the size of the new set: draws from the posterior (and, with the
+  // augmented-MCL probability, random poses, each counted as a new bin) until the count passes
+  // Fox's bound for the bins occupied so far. The new set itself is then drawn by the
+  // low-variance sampler (Thrun et al. table 4.4) for the posterior part, plus the random part.
+  void resample() {
+    const std::size_t n_old = poses.size();
+    cumulative.resize(n_old);
+    std::partial_sum(weights.begin(), weights.end(), cumulative.begin());
+    const double total = cumulative.back();
+    const std::size_t min_n = static_cast<std::size_t>(options.min_particles);
+    const std::size_t max_n = static_cast<std::size_t>(options.max_particles);
+    std::unordered_set<std::uint64_t> bins;
+    bins.reserve(2 * max_n);
+    std::size_t count = 0, random_count = 0, random_bins = 0;
+    while (count < max_n) {
+      if (recovery_probability > 0.0 && random.uniform01() < recovery_probability) {
+        ++random_count;
+        ++random_bins;
+      } else {
+        bins.insert(binKey(poses[drawIndex(random.uniform01() * total)]));
+      }
+      ++count;
+      const double bound =
+          kldParticleBound(bins.size() + random_bins, options.kld_epsilon, options.kld_z);
+      if (count >= min_n && static_cast<double>(count) >= bound) break;
+    }
+    const std::size_t posterior_count = count - random_count;
+    scratch_poses.clear();
+    if (posterior_count > 0) {
+      const double step = total / static_cast<double>(posterior_count);
+      double u = random.uniform01() * step;
+      std::size_t i = 0;
+      for (std::size_t m = 0; m < posterior_count; ++m) {
+        while (i + 1 < n_old && u > cumulative[i]) ++i;
+        scratch_poses.push_back(poses[i]);
+        u += step;
+      }
+    }
+    for (std::size_t m = 0; m < random_count; ++m) scratch_poses.push_back(bestOfRandomPoses());
+    poses.swap(scratch_poses);
+    setUniformWeights();
+    ++summary.resamples;
+    if (random_count > 0) {
+      ++summary.recoveries;
+      summary.injected_particles += random_count;
+    }
+  }
+
+  Pose2 bestOfRandomPoses() {
+    Pose2 best = randomFreePose();
+    double best_score = wideScore(best);
+    for (int k = 1; k < options.recovery_candidates; ++k) {
+      const Pose2 p = randomFreePose();
+      const double s = wideScore(p);
+      if (s > best_score) {
+        best = p;
+        best_score = s;
+      }
+    }
+    return best;
+  }
+
+  // ---- the estimate: the dominant cluster ----
+  // Clusters are 8-connected groups of occupied x-y bins (kld_bin_m); the one holding the most
+  // weight gives the mean (circular for the heading) and covariance.
+  void computeEstimate() {
+    const std::size_t n = poses.size();
+    if (n == 0) return;
+    const double bin = options.kld_bin_m;
+    auto key = [](std::int64_t ix, std::int64_t iy) {
+      return (static_cast<std::uint64_t>(ix & 0xFFFFFFFF) << 32) |
+             static_cast<std::uint64_t>(iy & 0xFFFFFFFF);
+    };
+    std::unordered_map<std::uint64_t, int> bin_index;
+    std::vector<std::pair<std::int64_t, std::int64_t>> bin_cells;
+    std::vector<double> bin_weight;
+    std::vector<int> particle_bin(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto ix = static_cast<std::int64_t>(std::floor(poses[i].x / bin));
+      const auto iy = static_cast<std::int64_t>(std::floor(poses[i].y / bin));
+      auto [it, inserted] = bin_index.try_emplace(key(ix, iy), static_cast<int>(bin_cells.size()));
+      if (inserted) {
+        bin_cells.emplace_back(ix, iy);
+        bin_weight.push_back(0.0);
+      }
+      bin_weight[it->second] += weights[i];
+      particle_bin[i] = it->second;
+    }
+    std::vector<int> label(bin_cells.size(), -1);
+    std::vector<double> cluster_weight;
+    std::vector<int> stack;
+    for (std::size_t b = 0; b < bin_cells.size(); ++b) {
+      if (label[b] >= 0) continue;
+      const int id = static_cast<int>(cluster_weight.size());
+      cluster_weight.push_back(0.0);
+      stack.assign(1, static_cast<int>(b));
+      label[b] = id;
+      while (!stack.empty()) {
+        const int cur = stack.back();
+        stack.pop_back();
+        cluster_weight[id] += bin_weight[cur];
+        for (int dx = -1; dx <= 1; ++dx)
+          for (int dy = -1; dy <= 1; ++dy) {
+            const auto found =
+                bin_index.find(key(bin_cells[cur].first + dx, bin_cells[cur].second + dy));
+            if (found != bin_index.end() && label[found->second] < 0) {
+              label[found->second] = id;
+              stack.push_back(found->second);
+            }
+          }
+      }
+    }
+    const int best = static_cast<int>(
+        std::max_element(cluster_weight.begin(), cluster_weight.end()) - cluster_weight.begin());
+    WeightedMoments m;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (label[particle_bin[i]] != best) continue;
+      const double w = weights[i];
+      m.w += w;
+      m.x += w * poses[i].x;
+      m.y += w * poses[i].y;
+      m.s += w * std::sin(poses[i].theta);
+      m.c += w * std::cos(poses[i].theta);
+    }
+    if (!(m.w > 0.0) || !std::isfinite(m.x) || !std::isfinite(m.y)) return;  // keep the last
+    const Pose2 mean{m.x / m.w, m.y / m.w, std::atan2(m.s, m.c)};
+    PoseCovariance cov{};
+    for (std::size_t i = 0; i < n; ++i) {
+      if (label[particle_bin[i]] != best) continue;
+      const double w = weights[i] / m.w;
+      const double d[3] = {poses[i].x - mean.x, poses[i].y - mean.y,
+                           angleDifference(poses[i].theta, mean.theta)};
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) cov[r * 3 + c] += w * d[r] * d[c];
+    }
+    estimate.pose = mean;
+    estimate.covariance = cov;
+    estimate.cluster_weight = std::min(1.0, m.w);
+    estimate.clusters = static_cast<int>(cluster_weight.size());
+  }
+
+  LocalizerStatus currentStatus() const {
+    if (!initialised) return LocalizerStatus::kNotInitialised;
+    if (lost || poses.empty()) return LocalizerStatus::kLost;
+    const double spread = std::sqrt(estimate.covariance[0] + estimate.covariance[4]);
+    const double heading_spread = std::sqrt(estimate.covariance[8]);
+    if (!pending_global && !global_mode && estimate.cluster_weight > 0.9 && spread < 0.5 &&
+        heading_spread < 0.2)
+      return LocalizerStatus::kTracking;
+    return LocalizerStatus::kConverging;
+  }
+
+  void recordUpdate(Clock::time_point start) {
+    const double dt = std::chrono::duration<double>(Clock::now() - start).count();
+    ++summary.updates;
+    update_time_total_s += dt;
+    summary.update_time_max_s = std::max(summary.update_time_max_s, dt);
+    summary.update_time_mean_s = update_time_total_s / static_cast<double>(summary.updates);
+    const std::size_t n = poses.size();
+    summary.particles_min = summary.updates == 1 ? n : std::min(summary.particles_min, n);
+    summary.particles_max = std::max(summary.particles_max, n);
+    particles_total += static_cast<double>(n);
+    summary.particles_mean = particles_total / static_cast<double>(summary.updates);
+  }
+
+  bool update(const LaserScan& scan) {
+    ++summary.scans;
+    if (!initialised || poses.empty()) return false;
+    const OdometryIncrement moved =
+        localization_detail::decomposeOdometry(odometry_at_update, odometry_now);
+    const double turned = std::abs(angleDifference(odometry_now.theta, odometry_at_update.theta));
+    const bool due = force_update || pending_global ||
+                     std::abs(moved.trans) >= options.update_min_distance_m ||
+                     turned >= degToRad(options.update_min_angle_deg);
+    if (!due) return false;
+    const int beam_count = selectBeams(scan);
+    if (beam_count == 0) {
+      ++summary.rejected_readings;
+      return false;
+    }
+    const Clock::time_point start = Clock::now();
+    if (pending_global) {
+      scoreGlobalCandidates();
+      pending_global = false;
+    } else {
+      applyMotion();
+      scores.resize(poses.size());
+      // Global mode weighs on the wide field: a hypothesis 0.2 m off is still the right one.
+      for (std::size_t i = 0; i < poses.size(); ++i)
+        scores[i] = global_mode ? wideScore(poses[i]) : score(poses[i]);
+    }
+    odometry_at_update = odometry_now;
+    force_update = false;
+    if (!weightParticles(beam_count)) {
+      // Every particle explains the scan with probability 0: keep the set, forget the weights,
+      // and let recovery inject particles (the fit has collapsed by definition).
+      ++summary.weight_collapses;
+      lost = true;
+      setUniformWeights();
+      if (!free_cell_centres.empty()) recovery_probability = std::max(recovery_probability, 0.5);
+    } else {
+      lost = false;
+    }
+    if (free_cell_centres.empty()) recovery_probability = 0.0;
+    if (recovery_probability > 0.0) global_mode = true;
+    if (recovery_probability > 0.0 ||
+        effectiveSampleSize() < options.resample_ess_fraction * static_cast<double>(poses.size()))
+      resample();
+    computeEstimate();
+    // Tempered weighting (global_beam_exponent) keeps look-alike hypotheses alive while the
+    // robot drives and sees more; it ends once one tight cluster holds nearly all the weight.
+    if (global_mode && recovery_probability == 0.0 && estimate.cluster_weight > 0.95 &&
+        estimate.covariance[0] + estimate.covariance[4] < 0.2 * 0.2 &&
+        estimate.covariance[8] < degToRad(5.0) * degToRad(5.0))
+      global_mode = false;
+    recordUpdate(start);
+    return true;
+  }
+};
+
+MonteCarloLocalizer::MonteCarloLocalizer(const OccupancyGrid& grid,
+                                         const LocalizationOptions& options, std::uint64_t seed) {
+  validateLocalizationOptions(options);
+  impl_ = std::make_unique<Impl>(grid, options, seed);
+}
+
+MonteCarloLocalizer::~MonteCarloLocalizer() = default;
+
+void MonteCarloLocalizer::initialiseAt(const Pose2& pose, const PoseCovariance& cov) {
+  if (!pose.isFinite()) throw InputError("localization: initial pose is not finite");
+  // Cholesky factor L of the covariance (3x3, by hand); a tiny negative pivot (rounding) is 0.
+  double l[3][3] = {};
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c <= r; ++c) {
+      double sum = cov[r * 3 + c];
+      for (int k = 0; k < c; ++k) sum -= l[r][k] * l[c][k];
+      if (r == c) {
+        if (!std::isfinite(sum) || sum < -1e-12)
+          throw InputError("localization: initial covariance is not positive semi-definite");
+        l[r][r] = std::sqrt(std::max(0.0, sum));
+      } else {
+        l[r][c] = l[c][c] > 0.0 ? sum / l[c][c] : 0.0;
+      }
+    }
+  }
+  Impl& m = *impl_;
+  const std::size_t n = static_cast<std::size_t>(
+      std::min(m.options.max_particles, std::max(m.options.min_particles, 1000)));
+  m.poses.resize(n);
+  for (Pose2& p : m.poses) {
+    const double g[3] = {m.random.gaussian(0, 1), m.random.gaussian(0, 1), m.random.gaussian(0, 1)};
+    p = {pose.x + l[0][0] * g[0], pose.y + l[1][0] * g[0] + l[1][1] * g[1],
+         normalizeAngle(pose.theta + l[2][0] * g[0] + l[2][1] * g[1] + l[2][2] * g[2])};
+  }
+  m.setUniformWeights();
+  m.resetFilterState();
+  m.pending_global = false;
+  m.global_mode = false;
+  m.estimate = {};
+  m.estimate.pose = pose;
+  m.estimate.covariance = cov;
+  m.estimate.cluster_weight = 1.0;
+  m.estimate.clusters = 1;
+}
+
+void MonteCarloLocalizer::initialiseGlobal() {
+  Impl& m = *impl_;
+  m.resetFilterState();
+  m.estimate = {};
+  m.poses.clear();
+  if (m.free_cell_centres.empty()) {
+    m.lost = true;
+    m.pending_global = false;
+    m.weights.clear();
+    return;
+  }
+  m.poses.resize(static_cast<std::size_t>(m.options.max_particles));
+  for (Pose2& p : m.poses) p = m.randomFreePose();
+  m.setUniformWeights();
+  m.pending_global = true;
+  m.global_mode = true;
+  m.computeEstimate();
+}
+
+void MonteCarloLocalizer::addOdometry(const OdometryReading& odometry) {
+  Impl& m = *impl_;
+  ++m.summary.odometry_readings;
+  if (!odometry.pose.isFinite()) {
+    ++m.summary.rejected_readings;
+    return;
+  }
+  if (!m.have_odometry) {
+    // The first reading defines where the particles are in odometry terms.
+    m.odometry_at_update = odometry.pose;
+    m.have_odometry = true;
+  }
+  m.odometry_now = odometry.pose;
+}
+
+bool MonteCarloLocalizer::addScan(const LaserScan& scan) {
+  return impl_->update(scan);
+}
+
+Pose2 MonteCarloLocalizer::estimate() const {
+  const Impl& m = *impl_;
+  const Pose2 since = m.odometry_at_update.inverse().compose(m.odometry_now);
+  const Pose2 carried = m.estimate.pose.compose(since);
+  return carried.isFinite() ? carried : m.estimate.pose;
+}
+
+const LocalizationEstimate& MonteCarloLocalizer::lastEstimate() const {
+  impl_->estimate.status = impl_->currentStatus();
+  return impl_->estimate;
+}
+
+LocalizerStatus MonteCarloLocalizer::status() const {
+  return impl_->currentStatus();
+}
+
+const LocalizationSummary& MonteCarloLocalizer::summary() const {
+  impl_->summary.status = impl_->currentStatus();
+  return impl_->summary;
+}
+
+std::size_t MonteCarloLocalizer::particleCount() const {
+  return impl_->poses.size();
+}
+
+std::vector<Particle> MonteCarloLocalizer::particles() const {
+  std::vector<Particle> out;
+  out.reserve(impl_->poses.size());
+  for (std::size_t i = 0; i < impl_->poses.size(); ++i)
+    out.push_back({impl_->poses[i], impl_->weights[i]});
+  return out;
+}
+
+double MonteCarloLocalizer::recoveryProbability() const {
+  return impl_->recovery_probability;
+}
+
+}  // namespace marblebot

@@ -1,0 +1,408 @@
+// Marble detection: see include/marblebot/vision/marble_detector.h.
+#include "marblebot/vision/marble_detector.h"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "marblebot/core/error.h"
+
+namespace marblebot {
+namespace {
+
+constexpr int kProfiles = 72;  // radial profiles per candidate
+
+double focalLength(const CameraConfig& c) {
+  return c.width_px / (2.0 * std::tan(c.hfov_rad / 2.0));
+}
+
+// Camera -> robot rotation, pitch down positive (columns: camera x right, y down, z forward).
+std::array<double, 9> mountRotation(double pitch) {
+  const double c = std::cos(pitch), s = std::sin(pitch);
+  return {0.0, -s, c, -1.0, 0.0, 0.0, 0.0, -c, -s};
+}
+
+void requireRange(const std::string& key, double value, double lo, double hi) {
+  if (!(value >= lo && value <= hi))
+    throw InputError(key + " = " + std::to_string(value) + ": expected in [" + std::to_string(lo) +
+                     ", " + std::to_string(hi) + "]");
+}
+
+float bilinear(const cv::Mat& img, double u, double v) {
+  const int x0 = static_cast<int>(std::floor(u)), y0 = static_cast<int>(std::floor(v));
+  if (x0 < 0 || y0 < 0 || x0 + 1 >= img.cols || y0 + 1 >= img.rows) return -1.f;
+  const float fx = static_cast<float>(u - x0), fy = static_cast<float>(v - y0);
+  const float* r0 = img.ptr<float>(y0);
+  const float* r1 = img.ptr<float>(y0 + 1);
+  return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) +
+         fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
+}
+
+struct ConeFit {
+  bool ok = false;
+  std::array<double, 3> axis{};
+  double half_angle = 0;
+  double rms = 0;
+  int inliers = 0;
+};
+
+// Least squares w . r_i = 1 over unit rays r_i; axis = w / |w|, cos(beta) = 1 / |w|.
+ConeFit fitCone(const std::vector<std::array<double, 3>>& rays, std::vector<char>& use) {
+  ConeFit fit;
+  for (int pass = 0; pass < 3; ++pass) {
+    cv::Matx33d a = cv::Matx33d::zeros();
+    cv::Vec3d b(0, 0, 0);
+    int n = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      if (!use[i]) continue;
+      const cv::Vec3d r(rays[i][0], rays[i][1], rays[i][2]);
+      a += r * r.t();
+      b += r;
+      ++n;
+    }
+    if (n < 8) return fit;
+    if (!(std::abs(cv::determinant(a)) > 1e-18)) return fit;
+    const cv::Vec3d w = a.solve(b, cv::DECOMP_LU);
+    const double norm = cv::norm(w);
+    if (!(norm > 1.0)) return fit;
+    fit.axis = {w[0] / norm, w[1] / norm, w[2] / norm};
+    fit.half_angle = std::acos(1.0 / norm);
+    // Angular residuals; drop points beyond 3 robust sigmas (occlusion, image border).
+    std::vector<double> residual(rays.size(), 0.0), magnitudes;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      const double c =
+          std::clamp(fit.axis[0] * rays[i][0] + fit.axis[1] * rays[i][1] + fit.axis[2] * rays[i][2],
+                     -1.0, 1.0);
+      residual[i] = std::acos(c) - fit.half_angle;
+      if (use[i]) magnitudes.push_back(std::abs(residual[i]));
+    }
+    std::nth_element(magnitudes.begin(), magnitudes.begin() + magnitudes.size() / 2,
+                     magnitudes.end());
+    const double sigma = std::max(1.4826 * magnitudes[magnitudes.size() / 2], 1e-5);
+    double sum2 = 0;
+    int inliers = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      use[i] = use[i] && std::abs(residual[i]) <= 3.0 * sigma;
+      if (use[i]) {
+        sum2 += residual[i] * residual[i];
+        ++inliers;
+      }
+    }
+    fit.inliers = inliers;
+    fit.rms = inliers > 0 ? std::sqrt(sum2 / inliers) : 0.0;
+  }
+  fit.ok = fit.inliers >= 8;
+  return fit;
+}
+
+}  // namespace
+
+const char* toString(DetectionStatus status) {
+  switch (status) {
+    case DetectionStatus::kOk:
+      return "ok";
+    case DetectionStatus::kEmptyImage:
+      return "empty_image";
+    case DetectionStatus::kWrongSize:
+      return "wrong_size";
+    case DetectionStatus::kTooTextured:
+      return "too_textured";
+  }
+  return "unknown";
+}
+
+struct MarbleDetector::Impl {
+  CameraConfig camera;
+  VisionConfig vision;
+  double f = 0;
+  cv::Mat map1, map2;  // undistortion maps (built once)
+  cv::Mat valid_mask;  // undistorted pixels that come from inside the frame (eroded)
+  std::array<double, 3> chroma_unit{};  // unit marble chroma direction (BGR minus grey)
+  float contrast_gain = 1.f;
+  float marble_level = 0.f;  // contrast of the darkest lit marble pixel (shade 0.45)
+  std::array<double, 9> mount{};
+
+  double rayFromPixel(double u, double v, std::array<double, 3>& ray) const {
+    const double x = (u - camera.cx_px) / f, y = (v - camera.cy_px) / f;
+    const double n = std::sqrt(x * x + y * y + 1.0);
+    ray = {x / n, y / n, 1.0 / n};
+    return n;
+  }
+  cv::Mat contrastImage(const BgrImageView& frame) const;
+  bool refine(const cv::Mat& contrast, const cv::Vec3f& circle, MarbleDetection& out) const;
+};
+
+MarbleDetector::MarbleDetector(const CameraConfig& camera, const VisionConfig& vision)
+    : impl_(std::make_unique<Impl>()) {
+  requireRange("camera.width_px", camera.width_px, 8, 4096);
+  requireRange("camera.height_px", camera.height_px, 8, 4096);
+  requireRange("camera.hfov_rad", camera.hfov_rad, 1e-3, 2.5);
+  requireRange("vision.min_radius_px", vision.min_radius_px, 1.0, vision.max_radius_px);
+  requireRange("vision.marble_radius_m", vision.marble_radius_m, 1e-6, 10.0);
+  if (vision.hough_gradient_alt)
+    requireRange("vision.accumulator_threshold (gradient_alt)", vision.accumulator_threshold, 1e-6,
+                 0.999);  // ALT returns nothing for param2 >= 1 (DEPENDENCIES.md)
+  Impl& m = *impl_;
+  m.camera = camera;
+  m.vision = vision;
+  m.f = focalLength(camera);
+  m.mount = mountRotation(camera.pitch_rad);
+  const cv::Matx33d k(m.f, 0, camera.cx_px, 0, m.f, camera.cy_px, 0, 0, 1);
+  const cv::Mat dist =
+      (cv::Mat_<double>(1, 5) << camera.k1, camera.k2, camera.p1, camera.p2, camera.k3);
+  const cv::Size size(camera.width_px, camera.height_px);
+  // Fixed-point maps (CV_16SC2): the fastest remap, 1/32 px interpolation steps.
+  cv::initUndistortRectifyMap(k, dist, cv::Mat(), k, size, CV_16SC2, m.map1, m.map2);
+  cv::Mat ones(size, CV_8UC1, cv::Scalar(255));
+  cv::remap(ones, m.valid_mask, m.map1, m.map2, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
+  cv::erode(m.valid_mask, m.valid_mask, cv::Mat(), cv::Point(-1, -1), 2);
+  // Marble chroma direction: albedo minus its grey level.
+  const double b = vision.marble_b, g = vision.marble_g, r = vision.marble_r;
+  const double grey = (b + g + r) / 3.0;
+  const double cb = b - grey, cg = g - grey, cr = r - grey;
+  const double norm = std::sqrt(cb * cb + cg * cg + cr * cr);
+  if (!(norm > 20.0))
+    throw InputError("vision.marble_b/g/r: the marble colour (" + std::to_string(vision.marble_b) +
+                     ", " + std::to_string(vision.marble_g) + ", " +
+                     std::to_string(vision.marble_r) +
+                     ") is too close to grey to tell from floor and walls");
+  m.chroma_unit = {cb / norm, cg / norm, cr / norm};
+  m.contrast_gain = static_cast<float>(200.0 / norm);  // full-lit marble -> 200
+  m.marble_level = 0.45f * 200.f;
+}
+
+MarbleDetector::~MarbleDetector() = default;
+
+cv::Mat MarbleDetector::Impl::contrastImage(const BgrImageView& frame) const {
+  cv::Mat contrast(frame.height, frame.width, CV_8UC1);
+  const float ub = static_cast<float>(chroma_unit[0]), ug = static_cast<float>(chroma_unit[1]),
+              ur = static_cast<float>(chroma_unit[2]);
+  for (int y = 0; y < frame.height; ++y) {
+    const std::uint8_t* p = frame.data + static_cast<std::size_t>(y) * frame.width * 3;
+    std::uint8_t* out = contrast.ptr<std::uint8_t>(y);
+    for (int x = 0; x < frame.width; ++x, p += 3) {
+      const float grey = (p[0] + p[1] + p[2]) * (1.f / 3.f);
+      const float value =
+          ((p[0] - grey) * ub + (p[1] - grey) * ug + (p[2] - grey) * ur) * contrast_gain;
+      out[x] = static_cast<std::uint8_t>(std::clamp(value, 0.f, 255.f) + 0.5f);
+    }
+  }
+  return contrast;
+}
+
+bool MarbleDetector::Impl::refine(const cv::Mat& contrast, const cv::Vec3f& circle,
+                                  MarbleDetection& out) const {
+  const double cu = circle[0], cv0 = circle[1], r = circle[2];
+  std::vector<std::array<double, 3>> rays;
+  rays.reserve(kProfiles);
+  const double step = 0.25;
+  for (int k = 0; k < kProfiles; ++k) {
+    const double phi = 2.0 * kPi * k / kProfiles;
+    const double du = std::cos(phi), dv = std::sin(phi);
+    // Inside level: the brightest of the profile just inside the circle.
+    float inside = 0.f;
+    for (double s = 0.5 * r; s <= 0.9 * r; s += 0.5)
+      inside = std::max(inside, bilinear(contrast, cu + s * du, cv0 + s * dv));
+    const double outer = 1.35 * r + 3.0;
+    const float outside = std::max(0.f, bilinear(contrast, cu + outer * du, cv0 + outer * dv));
+    if (inside < 0.5f * marble_level || inside <= outside + 10.f) continue;
+    const float level = 0.5f * (inside + outside);
+    // From outside inwards: the first sample at or above the level, interpolated.
+    float previous = -1.f;
+    double crossing = -1.0;
+    for (double s = outer; s >= 0.5 * r; s -= step) {
+      const float value = bilinear(contrast, cu + s * du, cv0 + s * dv);
+      if (value < 0.f) break;  // left the image
+      if (value >= level && previous >= 0.f) {
+        crossing = s + step * (value - level) / (value - previous);
+        break;
+      }
+      previous = value;
+    }
+    if (crossing < 0.0) continue;
+    const double u = cu + crossing * du, v = cv0 + crossing * dv;
+    const int iu = static_cast<int>(std::lround(u)), iv = static_cast<int>(std::lround(v));
+    if (iu < 1 || iv < 1 || iu >= contrast.cols - 1 || iv >= contrast.rows - 1) continue;
+    if (!valid_mask.at<std::uint8_t>(iv, iu)) continue;
+    std::array<double, 3> ray{};
+    rayFromPixel(u, v, ray);
+    rays.push_back(ray);
+  }
+  std::vector<char> use(rays.size(), 1);
+  const ConeFit fit = fitCone(rays, use);
+  if (!fit.ok || fit.half_angle <= 0.0 || fit.half_angle >= kPi / 2) return false;
+  out.hough_u_px = cu;
+  out.hough_v_px = cv0;
+  out.hough_radius_px = r;
+  const auto& a = fit.axis;
+  out.centre_u_px = camera.cx_px + f * a[0] / a[2];
+  out.centre_v_px = camera.cy_px + f * a[1] / a[2];
+  out.half_angle_rad = fit.half_angle;
+  out.radius_px = f * std::tan(fit.half_angle);
+  out.range_m = vision.marble_radius_m / std::sin(fit.half_angle);
+  out.limb_points = fit.inliers;
+  out.fit_rms_rad = fit.rms;
+  // Robot frame: mount rotation, then the camera's offset.
+  const std::array<double, 3> d{mount[0] * a[0] + mount[1] * a[1] + mount[2] * a[2],
+                                mount[3] * a[0] + mount[4] * a[1] + mount[5] * a[2],
+                                mount[6] * a[0] + mount[7] * a[1] + mount[8] * a[2]};
+  out.bearing_rad = std::atan2(d[1], d[0]);
+  out.elevation_rad = std::atan2(d[2], std::hypot(d[0], d[1]));
+  out.position_robot = {camera.mount_x_m + out.range_m * d[0], out.range_m * d[1],
+                        camera.mount_height_m + out.range_m * d[2]};
+  return true;
+}
+
+DetectionResult MarbleDetector::detect(const BgrImageView& frame) const {
+  const Impl& m = *impl_;
+  DetectionResult result;
+  if (frame.data == nullptr || frame.width <= 0 || frame.height <= 0) {
+    result.status = DetectionStatus::kEmptyImage;
+    return result;
+  }
+  if (frame.width != m.camera.width_px || frame.height != m.camera.height_px) {
+    result.status = DetectionStatus::kWrongSize;
+    return result;
+  }
+  const cv::Mat contrast = m.contrastImage(frame);
+  cv::Mat undistorted, blurred8, blurred, edges;
+  cv::remap(contrast, undistorted, m.map1, m.map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+  if (m.vision.blur_sigma_px > 0.0)
+    cv::GaussianBlur(undistorted, blurred8, cv::Size(0, 0), m.vision.blur_sigma_px);
+  else
+    blurred8 = undistorted;
+  // Bound Hough's cost: its work grows with the edge pixels (DEPENDENCIES.md).
+  cv::Canny(blurred8, edges, m.vision.canny_threshold / 2.0, m.vision.canny_threshold);
+  result.edge_pixels = cv::countNonZero(edges);
+  if (result.edge_pixels > m.vision.max_edge_pixels) {
+    result.status = DetectionStatus::kTooTextured;
+    return result;
+  }
+  if (result.edge_pixels == 0) return result;
+  std::vector<cv::Vec3f> circles;
+  const int method = m.vision.hough_gradient_alt ? cv::HOUGH_GRADIENT_ALT : cv::HOUGH_GRADIENT;
+  cv::HoughCircles(blurred8, circles, method, 1.0, m.vision.min_centre_distance_px,
+                   m.vision.canny_threshold, m.vision.accumulator_threshold,
+                   static_cast<int>(m.vision.min_radius_px),
+                   static_cast<int>(m.vision.max_radius_px));
+  result.hough_candidates = static_cast<int>(circles.size());
+  if (!circles.empty()) blurred8.convertTo(blurred, CV_32F);
+  if (circles.size() > static_cast<std::size_t>(m.vision.max_circles))
+    circles.resize(m.vision.max_circles);
+  for (const cv::Vec3f& c : circles) {
+    // A candidate centred inside a marble already found is that marble again (Hough returns
+    // many concentric circles): skip it before the costly refinement.
+    bool known = false;
+    for (const MarbleDetection& d : result.marbles)
+      known = known || std::hypot(c[0] - d.centre_u_px, c[1] - d.centre_v_px) < d.radius_px;
+    if (known) continue;
+    // Colour check: most pixels within 0.7 r must have the marble colour.
+    const double r = c[2];
+    int inside = 0, coloured = 0;
+    const double probe = 0.7 * r;
+    const int step = std::max(1, static_cast<int>(probe / 6.0));
+    for (int dv = -static_cast<int>(probe); dv <= probe; dv += step) {
+      for (int du = -static_cast<int>(probe); du <= probe; du += step) {
+        if (du * du + dv * dv > probe * probe) continue;
+        const int u = static_cast<int>(std::lround(c[0])) + du;
+        const int v = static_cast<int>(std::lround(c[1])) + dv;
+        if (u < 0 || v < 0 || u >= blurred.cols || v >= blurred.rows) continue;
+        if (!m.valid_mask.at<std::uint8_t>(v, u)) continue;
+        ++inside;
+        if (blurred.at<float>(v, u) >= 0.5f * m.marble_level) ++coloured;
+      }
+    }
+    if (inside == 0) continue;
+    const double fraction = static_cast<double>(coloured) / inside;
+    if (fraction < m.vision.min_colour_fraction) continue;
+    MarbleDetection d;
+    d.colour_fraction = fraction;
+    if (!m.refine(blurred, c, d)) continue;
+    if (!(d.range_m <= m.vision.max_range_m)) continue;
+    // The same marble found twice (concentric candidates): keep the better-supported one.
+    bool merged = false;
+    std::array<double, 3> axis{};
+    m.rayFromPixel(d.centre_u_px, d.centre_v_px, axis);
+    for (MarbleDetection& other : result.marbles) {
+      std::array<double, 3> other_axis{};
+      m.rayFromPixel(other.centre_u_px, other.centre_v_px, other_axis);
+      const double cosine =
+          axis[0] * other_axis[0] + axis[1] * other_axis[1] + axis[2] * other_axis[2];
+      // Centres closer than the larger half-angle: one marble (a real pair would have to
+      // interpenetrate, or one be hidden mostly behind the other).
+      if (std::acos(std::clamp(cosine, -1.0, 1.0)) <
+          std::max(other.half_angle_rad, d.half_angle_rad)) {
+        if (d.limb_points > other.limb_points) other = d;
+        merged = true;
+        break;
+      }
+    }
+    if (!merged) result.marbles.push_back(d);
+  }
+  return result;
+}
+
+Point2 MarbleDetector::worldPosition(const MarbleDetection& d, const Pose2& robot) {
+  if (!robot.isFinite()) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return {nan, nan};
+  }
+  return robot.transform({d.position_robot[0], d.position_robot[1]});
+}
+
+void cameraExtrinsics(const CameraConfig& camera, const Pose2& robot,
+                      std::array<double, 9>& rotation, std::array<double, 3>& position) {
+  const std::array<double, 9> mount = mountRotation(camera.pitch_rad);
+  const double c = std::cos(robot.theta), s = std::sin(robot.theta);
+  const std::array<double, 9> yaw{c, -s, 0, s, c, 0, 0, 0, 1};
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k)
+      rotation[r * 3 + k] =
+          yaw[r * 3] * mount[k] + yaw[r * 3 + 1] * mount[3 + k] + yaw[r * 3 + 2] * mount[6 + k];
+  const Point2 p = robot.transform({camera.mount_x_m, 0.0});
+  position = {p.x, p.y, camera.mount_height_m};
+}
+
+std::vector<ProjectedPoint> projectWorldPoints(const CameraConfig& camera, const Pose2& robot,
+                                               const std::vector<std::array<double, 3>>& points) {
+  std::vector<ProjectedPoint> out(points.size());
+  if (points.empty() || !robot.isFinite()) return out;
+  std::array<double, 9> rot{};
+  std::array<double, 3> pos{};
+  cameraExtrinsics(camera, robot, rot, pos);
+  // World -> camera: R^T (p - c); OpenCV wants rvec, tvec of world -> camera.
+  const cv::Matx33d r_wc(rot[0], rot[3], rot[6], rot[1], rot[4], rot[7], rot[2], rot[5], rot[8]);
+  const cv::Vec3d t = -(r_wc * cv::Vec3d(pos[0], pos[1], pos[2]));
+  cv::Vec3d rvec;
+  cv::Rodrigues(r_wc, rvec);
+  const double f = focalLength(camera);
+  const cv::Matx33d k(f, 0, camera.cx_px, 0, f, camera.cy_px, 0, 0, 1);
+  const cv::Mat dist =
+      (cv::Mat_<double>(1, 5) << camera.k1, camera.k2, camera.p1, camera.p2, camera.k3);
+  std::vector<cv::Point3d> object;
+  for (const auto& p : points) object.emplace_back(p[0], p[1], p[2]);
+  std::vector<cv::Point2d> image;
+  cv::projectPoints(object, rvec, t, k, dist, image);
+  // The radial polynomial folds back beyond its monotone radius: such points are not in view.
+  double monotone = 0.0;
+  for (int i = 1; i <= 4000; ++i) {
+    const double rr = i * 0.001, r2 = rr * rr;
+    if (1.0 + r2 * (3.0 * camera.k1 + r2 * (5.0 * camera.k2 + 7.0 * camera.k3 * r2)) <= 0.0) break;
+    monotone = rr;
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const cv::Vec3d pc = r_wc * cv::Vec3d(points[i][0], points[i][1], points[i][2]) + t;
+    out[i].u_px = image[i].x;
+    out[i].v_px = image[i].y;
+    out[i].in_front = pc[2] > 1e-9 && std::hypot(pc[0] / pc[2], pc[1] / pc[2]) <= monotone;
+    out[i].in_view = out[i].in_front && image[i].x >= -0.5 && image[i].y >= -0.5 &&
+                     image[i].x <= camera.width_px - 0.5 && image[i].y <= camera.height_px - 0.5;
+  }
+  return out;
+}
+
+}  // namespace marblebot

@@ -1,0 +1,3 @@
+marblebot_test(lidar_sectors_test SOURCES lidar_sectors_test.cpp LIBS marblebot::avoidance)
+marblebot_test(fuzzy_avoidance_test SOURCES fuzzy_avoidance_test.cpp
+  LIBS marblebot::avoidance marblebot::sim marblebot::map)

@@ -1,0 +1,177 @@
+#include "marblebot/control/path_follower.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <queue>
+
+#include "marblebot/core/error.h"
+#include "marblebot/map/distance_field.h"
+#include "marblebot/map/occupancy_grid.h"
+#include "marblebot/sim/simulator.h"
+
+namespace marblebot {
+namespace {
+
+TEST(PathFollower, CrossTrackErrorIsTheDistanceToThePolyline) {
+  PathFollower f(ControlConfig{}, RobotConfig{});
+  f.setPath({{0, 0}, {4, 0}, {4, 3}});
+  EXPECT_DOUBLE_EQ(f.crossTrackError({2, 1}), 1.0);   // above the first segment
+  EXPECT_DOUBLE_EQ(f.crossTrackError({5, 2}), 1.0);   // right of the second
+  EXPECT_DOUBLE_EQ(f.crossTrackError({-3, 4}), 5.0);  // beyond the start: 3-4-5
+  EXPECT_DOUBLE_EQ(f.crossTrackError({4, 0}), 0.0);
+}
+
+TEST(PathFollower, RejectsBadInput) {
+  ControlConfig bad;
+  bad.max_speed_m_s = 0;
+  EXPECT_THROW(PathFollower(bad, RobotConfig{}), InputError);
+  PathFollower f(ControlConfig{}, RobotConfig{});
+  EXPECT_THROW(f.setPath({}), InputError);
+  EXPECT_THROW(f.setPath({{0, NAN}}), InputError);
+  EXPECT_EQ(f.status(), FollowerStatus::kIdle);
+  EXPECT_DOUBLE_EQ(f.command({0, 0, 0}).speed_m_s, 0.0);
+}
+
+// With an ideal unicycle (the command applied exactly; independent of the motors) the follower
+// converges onto a straight path from 0.4 m off it, turns a corner and stops at the goal.
+TEST(PathFollower, IdealUnicycleConvergesAndArrives) {
+  PathFollower f(ControlConfig{}, RobotConfig{});
+  f.setPath({{0, 0}, {6, 0}, {6, 4}});
+  Pose2 pose{0, 0.4, 0};
+  double late_error = 0;
+  int steps = 0;
+  for (; steps < 6000 && f.status() == FollowerStatus::kFollowing; ++steps) {
+    const VelocityCommand c = f.command(pose);
+    EXPECT_LE(std::abs(c.speed_m_s), RobotConfig{}.max_speed_m_s);
+    EXPECT_LE(std::abs(c.turn_rate_rad_s), RobotConfig{}.max_turn_rate_rad_s + 1e-12);
+    const double dt = 0.01;
+    pose.x += c.speed_m_s * std::cos(pose.theta) * dt;
+    pose.y += c.speed_m_s * std::sin(pose.theta) * dt;
+    pose.theta = normalizeAngle(pose.theta + c.turn_rate_rad_s * dt);
+    if (pose.x > 3 && pose.x < 5)
+      late_error = std::max(late_error, f.crossTrackError({pose.x, pose.y}));
+  }
+  EXPECT_EQ(f.status(), FollowerStatus::kArrived);
+  EXPECT_LT(late_error, 0.03);
+  EXPECT_LT(distance(Point2{pose.x, pose.y}, Point2{6, 4}), ControlConfig{}.goal_tolerance_m);
+}
+
+// ---- bigworld: grid A* through the doors, then the follower in the simulator ----
+
+// A* on 0.2 m cells over cells with clearance >= min_clearance (distance field), with a cost
+// that prefers clearance (so paths run through door centres); then greedy line-of-sight
+// shortcuts that keep the clearance. Independent of the planning module.
+std::vector<Point2> planTestPath(const OccupancyGrid& grid, const DistanceField& field, Point2 from,
+                                 Point2 to, double min_clearance) {
+  const double cell = 0.2;
+  const int cols = static_cast<int>(grid.widthMetres() / cell),
+            rows = static_cast<int>(grid.heightMetres() / cell);
+  auto centre = [&](int c, int r) {
+    return Point2{grid.origin().x + (c + 0.5) * cell, grid.origin().y + (r + 0.5) * cell};
+  };
+  auto ok = [&](int c, int r) {
+    return c >= 0 && r >= 0 && c < cols && r < rows && field.atWorld(centre(c, r)) >= min_clearance;
+  };
+  auto index = [&](int c, int r) { return r * cols + c; };
+  const int sc = static_cast<int>((from.x - grid.origin().x) / cell),
+            sr = static_cast<int>((from.y - grid.origin().y) / cell);
+  const int gc = static_cast<int>((to.x - grid.origin().x) / cell),
+            gr = static_cast<int>((to.y - grid.origin().y) / cell);
+  std::vector<double> g(cols * rows, INFINITY);
+  std::vector<int> parent(cols * rows, -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  g[index(sc, sr)] = 0;
+  open.push({0, index(sc, sr)});
+  while (!open.empty()) {
+    const auto [f, i] = open.top();
+    open.pop();
+    if (i == index(gc, gr)) break;
+    const int c = i % cols, r = i / cols;
+    for (int dc = -1; dc <= 1; ++dc)
+      for (int dr = -1; dr <= 1; ++dr) {
+        if ((dc == 0 && dr == 0) || !ok(c + dc, r + dr)) continue;
+        const double clearance = field.atWorld(centre(c + dc, r + dr));
+        const double step =
+            std::hypot(dc, dr) * cell * (1.0 + 3.0 * std::max(0.0, 1.2 - clearance));
+        const int j = index(c + dc, r + dr);
+        if (g[i] + step < g[j]) {
+          g[j] = g[i] + step;
+          parent[j] = i;
+          open.push({g[j] + std::hypot(c + dc - gc, r + dr - gr) * cell, j});
+        }
+      }
+  }
+  std::vector<Point2> raw;
+  for (int i = index(gc, gr); i != -1; i = parent[i]) raw.push_back(centre(i % cols, i / cols));
+  std::reverse(raw.begin(), raw.end());
+  auto visible = [&](Point2 a, Point2 b) {
+    const int n = static_cast<int>(distance(a, b) / 0.05) + 1;
+    for (int k = 0; k <= n; ++k) {
+      const double t = double(k) / n;
+      if (field.atWorld({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}) < min_clearance)
+        return false;
+    }
+    return true;
+  };
+  std::vector<Point2> path{raw.front()};
+  std::size_t at = 0;
+  while (at + 1 < raw.size()) {
+    std::size_t next = at + 1;
+    for (std::size_t k = raw.size() - 1; k > at + 1; --k)
+      if (visible(raw[at], raw[k])) {
+        next = k;
+        break;
+      }
+    path.push_back(raw[next]);
+    at = next;
+  }
+  return path;
+}
+
+TEST(PathFollowerBigworld, TracksPlannedPathsWithinTenCentimetresRmsWithoutCollision) {
+  const LoadedMap map = loadMap(std::string(MARBLEBOT_SOURCE_DIR) + "/maps/bigworld.yaml");
+  const DistanceField field(map.grid);
+  struct Leg {
+    Point2 from, to;
+  };
+  // Entrance hall -> library (main corridor, two doors); lab -> gym (three rooms and the south
+  // corridor); conference -> open plan.
+  const Leg legs[] = {
+      {{75.0, 27.5}, {7.0, 19.0}}, {{21.5, 19.0}, {54.0, 22.0}}, {{7.0, 35.0}, {62.0, 38.0}}};
+  for (const Leg& leg : legs) {
+    const std::vector<Point2> path = planTestPath(map.grid, field, leg.from, leg.to, 0.55);
+    ASSERT_GE(path.size(), 2u) << "no test path to " << leg.to.x << "," << leg.to.y
+                               << " (clearance " << field.atWorld(leg.from) << ", "
+                               << field.atWorld(leg.to) << ")";
+    Config config;
+    config.marbles.count = 0;
+    const double heading = std::atan2(path[1].y - path[0].y, path[1].x - path[0].x);
+    Simulator sim(map.grid, config, {path[0].x, path[0].y, heading});
+    PathFollower follower(config.control, config.robot);
+    follower.setPath(path);
+    double sum_sq = 0, max_error = 0;
+    int samples = 0, ticks = 0;
+    VelocityCommand cmd;
+    for (; ticks < 60000 && follower.status() == FollowerStatus::kFollowing; ++ticks) {
+      sim.step(cmd);
+      const Pose2 truth = sim.truePose();
+      cmd = follower.command(truth);  // the estimate: ground truth, to judge the follower alone
+      const double e = follower.crossTrackError({truth.x, truth.y});
+      sum_sq += e * e;
+      max_error = std::max(max_error, e);
+      ++samples;
+    }
+    const double rms = std::sqrt(sum_sq / samples);
+    EXPECT_EQ(follower.status(), FollowerStatus::kArrived) << leg.to.x << "," << leg.to.y;
+    EXPECT_EQ(sim.collisionCount(), 0);
+    EXPECT_LE(rms, 0.10);
+    RecordProperty("rms_m_" + std::to_string(static_cast<int>(leg.to.x)), std::to_string(rms));
+    std::printf("leg to (%.1f, %.1f): %zu vertices, %.1f s, cross-track RMS %.4f m, max %.3f m\n",
+                leg.to.x, leg.to.y, path.size(), sim.time(), rms, max_error);
+  }
+}
+
+}  // namespace
+}  // namespace marblebot

@@ -1,0 +1,77 @@
+// ROBOTLASER1 lines: field order and values as MRPT's carmen2rawlog reads them
+// (/work/shared/DEPENDENCIES.md), checked field by field against hand-written values.
+#include "marblebot/localization/carmen_log.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace marblebot {
+namespace {
+
+std::vector<std::string> tokens(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> out;
+  for (std::string t; in >> t;) out.push_back(t);
+  return out;
+}
+
+TEST(CarmenLog, RobotLaserLineFields) {
+  LaserScan scan;
+  scan.stamp_s = 12.5;
+  scan.angle_min_rad = -1.5;
+  scan.angle_increment_rad = 1.5;
+  scan.range_min_m = 0.08;
+  scan.range_max_m = 10.0;
+  scan.mount = {0.1, 0.0, 0.0};
+  scan.ranges = {2.5, std::numeric_limits<double>::infinity(),
+                 std::numeric_limits<double>::quiet_NaN()};
+  OdometryReading odom;
+  odom.pose = {1.0, 2.0, kPi / 2};
+  odom.speed_m_s = 0.5;
+  odom.turn_rate_rad_s = -0.25;
+  const std::vector<std::string> t = tokens(carmenRobotLaserLine(scan, odom, "host"));
+  ASSERT_EQ(t.size(), 9u + 3u + 1u + 6u + 2u + 3u + 3u);
+  EXPECT_EQ(t[0], "ROBOTLASER1");
+  EXPECT_DOUBLE_EQ(std::stod(t[2]), -1.5);  // start angle
+  EXPECT_DOUBLE_EQ(std::stod(t[3]), 3.0);   // fov = increment * (N - 1)
+  EXPECT_DOUBLE_EQ(std::stod(t[4]), 1.5);
+  EXPECT_DOUBLE_EQ(std::stod(t[5]), 10.0);
+  EXPECT_EQ(t[8], "3");
+  EXPECT_DOUBLE_EQ(std::stod(t[9]), 2.5);
+  EXPECT_DOUBLE_EQ(std::stod(t[10]), 10.0);  // no return -> max range (invalid to readers)
+  EXPECT_DOUBLE_EQ(std::stod(t[11]), 0.0);   // NaN -> 0 (invalid)
+  EXPECT_EQ(t[12], "0");                     // no remissions
+  // Laser pose: odometry (1, 2, pi/2) with the scanner 0.1 m ahead -> (1, 2.1, pi/2).
+  EXPECT_NEAR(std::stod(t[13]), 1.0, 1e-12);
+  EXPECT_NEAR(std::stod(t[14]), 2.1, 1e-12);
+  EXPECT_NEAR(std::stod(t[15]), kPi / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(std::stod(t[16]), 1.0);
+  EXPECT_DOUBLE_EQ(std::stod(t[17]), 2.0);
+  EXPECT_DOUBLE_EQ(std::stod(t[19]), 0.5);
+  EXPECT_DOUBLE_EQ(std::stod(t[20]), -0.25);
+  EXPECT_DOUBLE_EQ(std::stod(t[24]), 12.5);
+  EXPECT_EQ(t[25], "host");
+  EXPECT_DOUBLE_EQ(std::stod(t[26]), 12.5);
+}
+
+TEST(CarmenLog, WholeLogHasOneLinePerRecord) {
+  CarmenScanRecord record;
+  record.scan.ranges = {1.0, 2.0};
+  record.scan.range_max_m = 5.0;
+  std::ostringstream out;
+  writeCarmenLog(out, {record, record, record});
+  std::istringstream in(out.str());
+  int lines = 0, laser_lines = 0;
+  for (std::string line; std::getline(in, line); ++lines)
+    if (line.rfind("ROBOTLASER1 ", 0) == 0) ++laser_lines;
+  EXPECT_EQ(laser_lines, 3);
+  EXPECT_EQ(lines, 4);  // plus the comment header
+}
+
+}  // namespace
+}  // namespace marblebot
