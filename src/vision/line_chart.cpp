@@ -57,7 +57,11 @@ void drawPanel(cv::Mat& img, const cv::Rect& area, const LineChart& chart, const
     cv::putText(img, label(x), {a.x - 8, a.y + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.38,
                 cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
-  cv::putText(img, chart.x_label, {plot.x + plot.width / 2 - 40, area.y + area.height - 6},
+  int baseline = 0;
+  const int label_w =
+      cv::getTextSize(chart.x_label, cv::FONT_HERSHEY_SIMPLEX, 0.42, 1, &baseline).width;
+  cv::putText(img, chart.x_label,
+              {std::max(area.x + 2, plot.x + (plot.width - label_w) / 2), area.y + area.height - 6},
               cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   if (p.reference >= 0 && p.reference <= y1) {
     const int y = px(x0, p.reference).y;
