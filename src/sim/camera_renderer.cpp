@@ -189,9 +189,12 @@ void CameraRenderer::Impl::renderScene(const CameraPose& camera, double yaw, con
   const std::size_t n = static_cast<std::size_t>(w) * h;
   image.width = w;
   image.height = h;
-  image.bgr.assign(n * 3, 0);
-  std::vector<float> colour(n * 3);
-  std::vector<float> depth(n);  // distance along the unit ray (m)
+  image.bgr.resize(n * 3);
+  // Scratch buffers kept across frames (per thread): every pixel is written below, so they
+  // need no clearing, and a frame allocates and faults in no new pages.
+  thread_local std::vector<float> colour, depth;
+  colour.resize(n * 3);
+  depth.resize(n);  // distance along the unit ray (m)
 
   // Walls: horizontal distance to the first non-free cell per azimuth bin, and the face hit.
   const Point2 origin{camera.position[0], camera.position[1]};
@@ -347,10 +350,16 @@ void CameraRenderer::Impl::renderScene(const CameraPose& camera, double yaw, con
   }
 
   const bool add_noise = noise != nullptr && config.noise_stddev > 0.0;
-  for (std::size_t k = 0; k < n * 3; ++k) {
-    float value = colour[k];
-    if (add_noise) value += static_cast<float>(noise->gaussian(0.0, config.noise_stddev));
-    image.bgr[k] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+  // Round to the nearest grey level and clamp to [0, 255] (value + 0.5 truncated).
+  auto toByte = [](float value) {
+    return static_cast<std::uint8_t>(std::clamp(value + 0.5f, 0.0f, 255.0f));
+  };
+  if (add_noise) {
+    for (std::size_t k = 0; k < n * 3; ++k)
+      image.bgr[k] =
+          toByte(colour[k] + static_cast<float>(noise->gaussian(0.0, config.noise_stddev)));
+  } else {
+    for (std::size_t k = 0; k < n * 3; ++k) image.bgr[k] = toByte(colour[k]);
   }
 }
 
