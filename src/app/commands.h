@@ -27,6 +27,7 @@ struct RunOptions {
   std::string collect = "on";
   bool video = false;
   bool gui = false;
+  std::string carmen_log;
   bool quiet = false;
   bool print_config = false;
   std::vector<std::string> overrides;

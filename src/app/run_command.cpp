@@ -29,7 +29,6 @@ void rejectUnbuiltModes(const RunOptions& o) {
     throw InputError(flag + " " + value + ": not built yet (issue " + issue +
                      "); available: " + available);
   };
-  if (o.localization == "pf") reject("--localization", o.localization, "#5", "odom, truth");
   if (o.route != "none") reject("--route", o.route, "#3/#6", "none");
   if (o.planner == "ompl") reject("--planner", o.planner, "#3", "straight");
   if (o.avoidance == "fuzzy") reject("--avoidance", o.avoidance, "#4", "off");
@@ -78,8 +77,10 @@ int runCommand(const RunOptions& o) {
 
   request.map = &map;
   request.out_dir = o.out_dir;
-  request.localization =
-      o.localization == "truth" ? LocalizationMode::kTruth : LocalizationMode::kOdometry;
+  request.localization = o.localization == "truth" ? LocalizationMode::kTruth
+                         : o.localization == "pf"  ? LocalizationMode::kParticleFilter
+                                                   : LocalizationMode::kOdometry;
+  request.carmen_log_path = o.carmen_log;
   request.modules = {{"localization", o.localization},
                      {"route", o.route},
                      {"planner", o.planner},
@@ -130,8 +131,8 @@ Subcommand addRunCommand(CLI::App& app) {
   run->add_option("--marbles", o.marbles, "Number of marbles (marbles.count)");
   run->add_option("--out", o.out_dir, "Output folder")->capture_default_str();
   run->add_option("--localization", o.localization,
-                  "pf (particle filter, not built yet) | odom (wheel odometry) | truth (ground "
-                  "truth, for comparison)")
+                  "pf (particle filter) | odom (wheel odometry) | truth (ground truth, for "
+                  "comparison)")
       ->check(CLI::IsMember({"pf", "odom", "truth"}))
       ->capture_default_str();
   run->add_option("--route", o.route,
@@ -153,6 +154,8 @@ Subcommand addRunCommand(CLI::App& app) {
       ->capture_default_str();
   run->add_flag("--video", o.video, "Write video.mp4 (not built yet)");
   run->add_flag("--gui", o.gui, "Show the run live in a window (not built yet)");
+  run->add_option("--carmen-log", o.carmen_log,
+                  "Also write odometry and scans as a CARMEN log (ROBOTLASER1 lines) to FILE");
   run->add_flag("--quiet", o.quiet, "No progress or closing message");
   run->add_flag("--print-config", o.print_config,
                 "Print the config in force (defaults + --config + --set) as YAML and exit");

@@ -70,6 +70,9 @@ std::string summaryJson(const RunSummary& s) {
                        {"heading_rmse_deg", numberOrNull(s.localization.heading_rmse_deg)},
                        {"samples", s.localization.samples},
                        {"odometry_final_error_m", numberOrNull(s.odometry_final_error_m)}};
+  if (!s.localization_status.empty()) j["localization"]["status"] = s.localization_status;
+  for (const auto& [name, value] : s.localization_filter)
+    j["localization"]["filter"][name] = numberOrNull(value);
   nlohmann::ordered_json world = nlohmann::ordered_json::object();
   for (const auto& [name, value] : s.world) world[name] = value;
   j["world"] = world;

@@ -2,5 +2,5 @@
 marblebot_module(runner
   SOURCES run.cpp
   PUBLIC_DEPS marblebot::core marblebot::map marblebot::report
-  PRIVATE_DEPS marblebot::sim marblebot::mission)
+  PRIVATE_DEPS marblebot::sim marblebot::mission marblebot::localization)
 target_compile_definitions(marblebot_runner PRIVATE MARBLEBOT_VERSION="${PROJECT_VERSION}")

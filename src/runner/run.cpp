@@ -4,10 +4,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "marblebot/core/error.h"
 #include "marblebot/core/random.h"
+#include "marblebot/localization/carmen_log.h"
+#include "marblebot/localization/monte_carlo_localizer.h"
 #include "marblebot/map/raster.h"
 #include "marblebot/mission/wander.h"
 #include "marblebot/report/output_directory.h"
@@ -39,16 +44,91 @@ struct LoopProfile {
   double output_s = 0.0;
 };
 
-// The robot's pose estimate in this mode. `odom` composes wheel odometry onto the known start;
-// `truth` is the comparison that reads ground truth (and says so in summary.json).
-Pose2 estimatePose(LocalizationMode mode, const Pose2& start, const OdometryReading& odometry,
-                   const Simulator& sim) {
-  if (mode == LocalizationMode::kTruth) return sim.truePose();
-  return start.compose(odometry.pose);
-}
+// The robot's pose estimate. `pf` is the robot stack's particle filter, fed odometry every
+// tick and each scan; `odom` composes wheel odometry onto the known start; `truth` is the
+// comparison that reads ground truth (and says so in summary.json).
+class PoseEstimator {
+ public:
+  PoseEstimator(const RunRequest& request) : mode_(request.localization), start_(request.start) {
+    if (mode_ != LocalizationMode::kParticleFilter) return;
+    const LocalizationConfig& options = request.config.localization;
+    filter_ = std::make_unique<MonteCarloLocalizer>(
+        request.map->grid, options, deriveSeed(request.config.sim.seed, "localization"));
+    const double s = options.initial_stddev_m;
+    filter_->initialiseAt(start_, diagonalCovariance(s, s, degToRad(options.initial_stddev_deg)));
+  }
+
+  Pose2 update(const StepResult& step, const Simulator& sim) {
+    switch (mode_) {
+      case LocalizationMode::kTruth:
+        return sim.truePose();
+      case LocalizationMode::kOdometry:
+        return start_.compose(step.odometry.pose);
+      case LocalizationMode::kParticleFilter:
+        filter_->addOdometry(step.odometry);
+        if (step.scan) filter_->addScan(*step.scan);
+        return filter_->estimate();
+    }
+    return start_;
+  }
+
+  void report(RunSummary& s) const {
+    if (!filter_) return;
+    const LocalizationSummary& f = filter_->summary();
+    s.localization_status = toString(filter_->status());
+    s.localization_filter = {{"updates", static_cast<double>(f.updates)},
+                             {"resamples", static_cast<double>(f.resamples)},
+                             {"recoveries", static_cast<double>(f.recoveries)},
+                             {"particles_min", static_cast<double>(f.particles_min)},
+                             {"particles_max", static_cast<double>(f.particles_max)},
+                             {"particles_mean", f.particles_mean},
+                             {"update_time_mean_s", f.update_time_mean_s},
+                             {"update_time_max_s", f.update_time_max_s}};
+  }
+
+ private:
+  LocalizationMode mode_;
+  Pose2 start_;
+  std::unique_ptr<MonteCarloLocalizer> filter_;
+};
+
+// Odometry and scans as CARMEN ROBOTLASER1 lines, written to `path` under a temporary name and
+// moved into place when the run ends.
+class CarmenLogStream {
+ public:
+  explicit CarmenLogStream(const std::string& path) : path_(path) {
+    if (path_.empty()) return;
+    out_.open(temporary(), std::ios::trunc);
+    if (!out_) throw InputError(path_ + ": cannot write the CARMEN log");
+    out_ << "# CARMEN log from marblebot: ROBOTLASER1 lines, poses are wheel odometry\n";
+  }
+  void add(const StepResult& step) {
+    if (out_.is_open() && step.scan)
+      out_ << carmenRobotLaserLine(*step.scan, step.odometry) << '\n';
+  }
+  void finish() {
+    if (!out_.is_open()) return;
+    out_.close();
+    if (!out_) throw RunError(path_ + ": writing the CARMEN log failed");
+    std::filesystem::rename(temporary(), path_);
+  }
+
+ private:
+  std::string temporary() const { return path_ + ".partial"; }
+  std::string path_;
+  std::ofstream out_;
+};
 
 std::string localizationName(LocalizationMode mode) {
-  return mode == LocalizationMode::kTruth ? "truth" : "odom";
+  switch (mode) {
+    case LocalizationMode::kParticleFilter:
+      return "pf";
+    case LocalizationMode::kTruth:
+      return "truth";
+    case LocalizationMode::kOdometry:
+      return "odom";
+  }
+  return "odom";
 }
 
 int collectedCount(const Simulator& sim) {
@@ -158,6 +238,8 @@ RunOutcome runMission(const RunRequest& request) {
   Simulator sim(request.map->grid, config, request.start);
   ReactiveWander behaviour(config.wander, config.robot, RandomStream(config.sim.seed, "behaviour"));
   LoopProfile profile;
+  PoseEstimator estimator(request);
+  CarmenLogStream carmen_log(request.carmen_log_path);
 
   const double dt = config.sim.dt_s;
   const auto total_ticks = static_cast<std::uint64_t>(std::llround(config.sim.duration_s / dt));
@@ -188,7 +270,8 @@ RunOutcome runMission(const RunRequest& request) {
 
     auto t0 = Clock::now();
     odometry_world = request.start.compose(step.odometry.pose);
-    estimate = estimatePose(request.localization, request.start, step.odometry, sim);
+    estimate = estimator.update(step, sim);
+    carmen_log.add(step);
     profile.localization_s += secondsSince(t0);
 
     t0 = Clock::now();
@@ -236,6 +319,8 @@ RunOutcome runMission(const RunRequest& request) {
   s.localization = errors.stats();
   s.odometry_final_error_m = distance(sim.truePose(), odometry_world);
   s.start = request.start;
+  estimator.report(s);
+  carmen_log.finish();
   const SimulatorProfile& sp = sim.profile();
   s.profile = {{"sim_motor", sp.motor_s},
                {"sim_physics", sp.physics_s},

@@ -455,6 +455,28 @@ TEST_F(Scenario, TruthLocalizationHasZeroError) {
   }
 }
 
+// The particle filter feeds the estimate: it stays near the truth while odometry drifts, and
+// --carmen-log writes one ROBOTLASER1 line per scan with odometry (never truth) poses.
+TEST_F(Scenario, ParticleFilterTracksAndWritesACarmenLog) {
+  const fs::path out = tmp_ / "out";
+  const fs::path log = tmp_ / "run.carmen";
+  runOk(
+      kSmallWorld, out,
+      {"--duration", "60", "--marbles", "3", "--localization", "pf", "--carmen-log", log.string()});
+  const json loc = readJson(out / "summary.json").value("localization", json::object());
+  EXPECT_EQ(loc.value("mode", ""), "pf");
+  EXPECT_LT(loc.value("rmse_m", 1e9), 0.10);
+  EXPECT_GT(loc.value("odometry_final_error_m", 0.0), loc.value("rmse_m", 1e9));
+  EXPECT_GT(loc.value("filter", json::object()).value("updates", 0.0), 10.0);
+  std::ifstream in(log);
+  ASSERT_TRUE(in) << log;
+  int lines = 0;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("ROBOTLASER1 ", 0) == 0) ++lines;
+  EXPECT_EQ(lines, 601);  // 10 Hz for 60 s, plus the scan at t = 0.01 s
+  EXPECT_FALSE(fs::exists(log.string() + ".partial"));
+}
+
 TEST_F(Scenario, OdometryLocalizationDrifts) {
   const fs::path out = tmp_ / "out";
   runOk(kSmallWorld, out, {"--duration", "30", "--marbles", "3", "--localization", "odom"});
@@ -631,11 +653,11 @@ const std::vector<BadInputCase> kBadInputCases = {
        return std::vector<std::string>{"frobnicate", "--map", kEmptyBox, "--out", o};
      },
      {"frobnicate"}},
-    {"LocalizationPfNotBuilt",
+    {"AvoidanceFuzzyNotWiredYet",
      [](Files, Out o) {
-       return runArgs(kEmptyBox, o, {"--localization", "pf"});
+       return runArgs(kEmptyBox, o, {"--avoidance", "fuzzy"});
      },
-     {"--localization", "pf"}},
+     {"--avoidance", "fuzzy"}},
     {"LocalizationBogus",
      [](Files, Out o) {
        return runArgs(kEmptyBox, o, {"--localization", "bogus"});

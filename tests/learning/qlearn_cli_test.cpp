@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -19,8 +20,11 @@ struct Outcome {
   std::string err;
 };
 
+// One folder per test process: ctest runs the tests of this program in parallel.
 fs::path scratch() {
-  const fs::path dir = fs::temp_directory_path() / "marblebot_qlearn_cli_test";
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const fs::path dir = fs::temp_directory_path() /
+                       ("marblebot_qlearn_cli_test_" + test + "_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return dir;
 }

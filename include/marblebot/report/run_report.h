@@ -74,6 +74,8 @@ struct RunSummary {
   std::string localization_mode;
   LocalizationStats localization;
   double odometry_final_error_m = 0.0;  ///< drift of raw odometry at the end
+  std::vector<std::pair<std::string, double>> localization_filter;  ///< filter summary, if any
+  std::string localization_status;  ///< filter status at the end, if any
   Pose2 start;
   std::vector<std::pair<std::string, double>> profile;  ///< phase -> wall seconds
   std::vector<std::pair<std::string, double>> world;    ///< sizes and counters of the world

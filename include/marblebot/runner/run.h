@@ -16,7 +16,9 @@
 
 namespace marblebot {
 
-enum class LocalizationMode { kOdometry, kTruth };
+/// The robot's pose estimate: particle filter (the robot stack's own), wheel odometry from the
+/// known start, or ground truth (a comparison that reads the simulator; said in summary.json).
+enum class LocalizationMode { kParticleFilter, kOdometry, kTruth };
 
 struct RunRequest {
   Config config;
@@ -25,8 +27,9 @@ struct RunRequest {
   std::string out_dir;
   LocalizationMode localization = LocalizationMode::kOdometry;
   std::vector<std::pair<std::string, std::string>> modules;  ///< recorded in summary.json
-  bool show_progress = false;                                ///< progress line on stderr
-  const std::atomic<bool>* stop_requested = nullptr;         ///< set by Ctrl-C
+  std::string carmen_log_path;  ///< if set: odometry and scans as CARMEN ROBOTLASER1 lines
+  bool show_progress = false;   ///< progress line on stderr
+  const std::atomic<bool>* stop_requested = nullptr;  ///< set by Ctrl-C
 };
 
 struct RunOutcome {
