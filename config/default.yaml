@@ -153,3 +153,26 @@ avoidance:
   escape_enter_m: 0.55  # centre range that starts turning in place (m)
   escape_exit_m: 1.1  # centre range that ends turning in place (m)
   escape_turn_rate_rad_s: 1.5  # turn rate while escaping (rad/s)
+mission:
+  look_turn_deg: 320.0  # turn on the spot at each node (deg)
+  look_turn_rate_rad_s: 0.8  # turn rate while looking around (rad/s)
+  frame_rate_turning_hz: 4.0  # camera frames per sim second while looking around a node
+  frame_rate_approach_hz: 2.0  # camera frames per sim second while driving to a marble
+  frame_rate_driving_hz: 1.0  # camera frames per sim second while driving between nodes
+  fetch_min_observations: 2  # detections of a mapped marble before it is worth fetching
+  fetch_radius_m: 15.0  # after a look-around, fetch mapped marbles this close (m); the rest at the end
+  fetch_reach_m: 0.45  # a marble counts as fetched when the estimate is this close to it (m)
+  max_attempts: 3  # plans per goal (node or marble) before it is skipped
+  wide_clearance_margin_m: 0.25  # paths first try to keep robot radius + this from walls (m)
+  avoidance_engage_m: 0.45  # front lidar range under which fuzzy avoidance shapes the command (m)
+  marble_mask_margin_m: 0.2  # lidar returns this close to a mapped marble's surface are not obstacles (m)
+  stuck_window_s: 10.0  # window of the stuck test (sim s)
+  stuck_distance_m: 0.2  # moving less than this in the window while driving means stuck (m)
+  backoff_s: 1.5  # reverse this long when stuck, then replan (sim s)
+  backoff_speed_m_s: 0.25  # reversing speed when stuck (m/s)
+  lost_position_sd_m: 0.35  # position spread of the estimate above which the robot stops to relocalize (m)
+  relocalize_turn_rate_rad_s: 0.5  # turn rate while relocalizing (rad/s)
+  relocalize_timeout_s: 60.0  # give up relocalizing and carry on after this (sim s)
+  qlearn_clusters: 16  # --route qlearn: rooms grouped into at most this many road-map nodes
+  qlearn_episodes: 200000  # --route qlearn: Q-learning training episodes
+  video_frame_interval_s: 0.5  # --video and --gui: sim seconds between frames

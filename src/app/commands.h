@@ -19,11 +19,11 @@ struct RunOptions {
   std::optional<double> duration_s;
   std::optional<int> marbles;
   std::string out_dir = "out";
-  std::string localization = "odom";
-  std::string route = "none";
-  std::string planner = "straight";
-  std::string avoidance = "off";
-  std::string vision = "off";
+  std::string localization = "pf";
+  std::string route = "tsp";
+  std::string planner = "ompl";
+  std::string avoidance = "fuzzy";
+  std::string vision = "on";
   std::string collect = "on";
   bool video = false;
   bool gui = false;

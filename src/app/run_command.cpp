@@ -10,6 +10,7 @@
 #include "commands.h"
 #include "marblebot/core/error.h"
 #include "marblebot/map/distance_field.h"
+#include "marblebot/report/run_video.h"
 #include "marblebot/runner/run.h"
 
 namespace marblebot::app {
@@ -22,19 +23,17 @@ extern "C" void requestStop(int) {
   g_stop_requested.store(true);
 }
 
-// Module flags whose module has not landed yet are bad input: say which issue brings it.
-void rejectUnbuiltModes(const RunOptions& o) {
-  auto reject = [](const std::string& flag, const std::string& value, const std::string& issue,
-                   const std::string& available) {
-    throw InputError(flag + " " + value + ": not built yet (issue " + issue +
-                     "); available: " + available);
-  };
-  if (o.route != "none") reject("--route", o.route, "#3/#6", "none");
-  if (o.planner == "ompl") reject("--planner", o.planner, "#3", "straight");
-  if (o.avoidance == "fuzzy") reject("--avoidance", o.avoidance, "#4", "off");
-  if (o.vision == "on") reject("--vision", o.vision, "#7", "off");
-  if (o.video) throw InputError("--video: not built yet (issue #8)");
-  if (o.gui) throw InputError("--gui: not built yet (issue #8)");
+// --gui needs a display: without one, a clear error before anything runs (OpenCV's Qt
+// backend would abort the process).
+void checkGui(const RunOptions& o) {
+  std::string why_not;
+  if (o.gui && !displayAvailable(why_not))
+    throw InputError("--gui: " + why_not + "; use --video to record the same view to video.mp4");
+}
+
+// The avoidance rule base named in the config, resolved against the data directory.
+void resolveRulesFile(Config& config) {
+  config.avoidance.rules_file = resolveDataPath(config.avoidance.rules_file);
 }
 
 // Shortest text that reads back as the same double (std::to_string keeps only 6 decimals).
@@ -61,7 +60,7 @@ MapLoadOptions mapOptions(const Config& config) {
 
 int runCommand(const RunOptions& o) {
   if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
-  if (!o.print_config) rejectUnbuiltModes(o);
+  if (!o.print_config) checkGui(o);
   RunRequest request;
   request.config = loadConfig(resolveDataPath(o.config_path), configOverrides(o));
   if (o.print_config) {
@@ -81,13 +80,22 @@ int runCommand(const RunOptions& o) {
                          : o.localization == "pf"  ? LocalizationMode::kParticleFilter
                                                    : LocalizationMode::kOdometry;
   request.carmen_log_path = o.carmen_log;
+  request.behaviour.mission = o.route != "none";
+  if (request.behaviour.mission) request.behaviour.options.route = parseRouteMode(o.route);
+  request.behaviour.options.ompl = o.planner == "ompl";
+  request.behaviour.options.avoidance = o.avoidance == "fuzzy";
+  request.behaviour.options.vision = o.vision == "on";
+  request.behaviour.options.collect = o.collect == "on";
+  if (request.behaviour.options.avoidance) resolveRulesFile(request.config);
+  if (o.video) request.video_path = "video.mp4";
+  request.gui = o.gui;
   request.modules = {{"localization", o.localization},
                      {"route", o.route},
                      {"planner", o.planner},
                      {"avoidance", o.avoidance},
                      {"vision", o.vision},
                      {"collect", o.collect},
-                     {"behaviour", "wander (placeholder until the mission lands)"}};
+                     {"behaviour", request.behaviour.mission ? "mission" : "wander (no route)"}};
   request.show_progress = !o.quiet && stderrIsTerminal();
   request.stop_requested = &g_stop_requested;
   std::signal(SIGINT, requestStop);
@@ -136,24 +144,32 @@ Subcommand addRunCommand(CLI::App& app) {
       ->check(CLI::IsMember({"pf", "odom", "truth"}))
       ->capture_default_str();
   run->add_option("--route", o.route,
-                  "tsp | greedy | qlearn (rooms module, not built yet) | none (wander)")
+                  "tsp (shortest tour) | greedy (seed 2.2) | qlearn (Q-learned order of room "
+                  "groups) | none (no mission: reactive wander)")
       ->check(CLI::IsMember({"tsp", "greedy", "qlearn", "none"}))
       ->capture_default_str();
-  run->add_option("--planner", o.planner, "ompl (not built yet) | straight")
+  run->add_option("--planner", o.planner,
+                  "ompl (RRT-Connect, simplified) | straight (straight segments, followed even "
+                  "when blocked)")
       ->check(CLI::IsMember({"ompl", "straight"}))
       ->capture_default_str();
-  run->add_option("--avoidance", o.avoidance, "fuzzy (not built yet) | off")
+  run->add_option("--avoidance", o.avoidance,
+                  "fuzzy (fuzzylite rules shape the command near unexpected obstacles) | off")
       ->check(CLI::IsMember({"fuzzy", "off"}))
       ->capture_default_str();
-  run->add_option("--vision", o.vision, "on (not built yet) | off")
+  run->add_option("--vision", o.vision,
+                  "on (camera + Hough detection -> marble map) | off (no mapping: only marbles "
+                  "touched by chance count)")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   run->add_option("--collect", o.collect,
-                  "on | off: drive to mapped marbles (touching always collects)")
+                  "on (drive to each mapped marble) | off (map only; touching still collects)")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
-  run->add_flag("--video", o.video, "Write video.mp4 (not built yet)");
-  run->add_flag("--gui", o.gui, "Show the run live in a window (not built yet)");
+  run->add_flag("--video", o.video,
+                "Write video.mp4: map view and camera view, a frame every "
+                "mission.video_frame_interval_s sim seconds");
+  run->add_flag("--gui", o.gui, "Show the same view live in a window (needs a display)");
   run->add_option("--carmen-log", o.carmen_log,
                   "Also write odometry and scans as a CARMEN log (ROBOTLASER1 lines) to FILE");
   run->add_flag("--quiet", o.quiet, "No progress or closing message");

@@ -283,6 +283,52 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "centre range that ends turning in place (m)");
   v.field("escape_turn_rate_rad_s", c.avoidance.escape_turn_rate_rad_s, aboveUpTo(0.0, 50.0),
           "turn rate while escaping (rad/s)");
+
+  v.section("mission");
+  v.field("look_turn_deg", c.mission.look_turn_deg, between(0.0, 720.0),
+          "turn on the spot at each node (deg)");
+  v.field("look_turn_rate_rad_s", c.mission.look_turn_rate_rad_s, aboveUpTo(0.0, 10.0),
+          "turn rate while looking around (rad/s)");
+  v.field("frame_rate_turning_hz", c.mission.frame_rate_turning_hz, between(0.0, 100.0),
+          "camera frames per sim second while looking around a node");
+  v.field("frame_rate_approach_hz", c.mission.frame_rate_approach_hz, between(0.0, 100.0),
+          "camera frames per sim second while driving to a marble");
+  v.field("frame_rate_driving_hz", c.mission.frame_rate_driving_hz, between(0.0, 100.0),
+          "camera frames per sim second while driving between nodes");
+  v.field("fetch_min_observations", c.mission.fetch_min_observations, between(1, 1000),
+          "detections of a mapped marble before it is worth fetching");
+  v.field("fetch_radius_m", c.mission.fetch_radius_m, between(0.0, 1e4),
+          "after a look-around, fetch mapped marbles this close (m); the rest at the end");
+  v.field("fetch_reach_m", c.mission.fetch_reach_m, aboveUpTo(0.0, 10.0),
+          "a marble counts as fetched when the estimate is this close to it (m)");
+  v.field("max_attempts", c.mission.max_attempts, between(1, 100),
+          "plans per goal (node or marble) before it is skipped");
+  v.field("wide_clearance_margin_m", c.mission.wide_clearance_margin_m, between(0.0, 10.0),
+          "paths first try to keep robot radius + this from walls (m)");
+  v.field("avoidance_engage_m", c.mission.avoidance_engage_m, between(0.0, 10.0),
+          "front lidar range under which fuzzy avoidance shapes the command (m)");
+  v.field("marble_mask_margin_m", c.mission.marble_mask_margin_m, between(0.0, 10.0),
+          "lidar returns this close to a mapped marble's surface are not obstacles (m)");
+  v.field("stuck_window_s", c.mission.stuck_window_s, aboveUpTo(0.0, 1e4),
+          "window of the stuck test (sim s)");
+  v.field("stuck_distance_m", c.mission.stuck_distance_m, between(0.0, 100.0),
+          "moving less than this in the window while driving means stuck (m)");
+  v.field("backoff_s", c.mission.backoff_s, between(0.0, 100.0),
+          "reverse this long when stuck, then replan (sim s)");
+  v.field("backoff_speed_m_s", c.mission.backoff_speed_m_s, between(0.0, 10.0),
+          "reversing speed when stuck (m/s)");
+  v.field("lost_position_sd_m", c.mission.lost_position_sd_m, aboveUpTo(0.0, 1e3),
+          "position spread of the estimate above which the robot stops to relocalize (m)");
+  v.field("relocalize_turn_rate_rad_s", c.mission.relocalize_turn_rate_rad_s,
+          between(0.0, 10.0), "turn rate while relocalizing (rad/s)");
+  v.field("relocalize_timeout_s", c.mission.relocalize_timeout_s, aboveUpTo(0.0, 1e5),
+          "give up relocalizing and carry on after this (sim s)");
+  v.field("qlearn_clusters", c.mission.qlearn_clusters, between(2, 20),
+          "--route qlearn: rooms grouped into at most this many road-map nodes");
+  v.field("qlearn_episodes", c.mission.qlearn_episodes, between(1, 100000000),
+          "--route qlearn: Q-learning training episodes");
+  v.field("video_frame_interval_s", c.mission.video_frame_interval_s, aboveUpTo(0.0, 1e4),
+          "--video and --gui: sim seconds between frames");
   // ---- module sections: each module adds its section above this line ----
 }
 

@@ -1,4 +1,7 @@
-# The robot's behaviour. Robot stack: never links sim (only its plain sensor headers).
+# The robot's behaviour: the mission, tying the robot-stack modules together, and the wander
+# placeholder. Robot stack: never links sim (only its plain sensor headers).
 marblebot_module(mission
-  SOURCES wander.cpp
-  PUBLIC_DEPS marblebot::core)
+  SOURCES wander.cpp mission.cpp mission_route.cpp
+  PUBLIC_DEPS marblebot::core marblebot::map
+  PRIVATE_DEPS marblebot::rooms marblebot::planning marblebot::control marblebot::avoidance
+               marblebot::vision marblebot::learning)

@@ -3,10 +3,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "marblebot/core/error.h"
+#include "canvas.h"
 #include "marblebot/report/run_report.h"
 
 namespace marblebot {
 namespace {
+
+using report_detail::Canvas;
 
 // Colours (BGR).
 const cv::Scalar kTruePath(200, 90, 20);      // blue
@@ -15,43 +18,10 @@ const cv::Scalar kMarble(60, 170, 40);        // green
 const cv::Scalar kMapped(200, 40, 200);       // magenta
 const cv::Scalar kCollision(0, 0, 230);       // red
 const cv::Scalar kText(30, 30, 30);
-
-// World metres -> overview pixels.
-class Canvas {
- public:
-  Canvas(const OccupancyGrid& grid, int max_px) : grid_(grid) {
-    const int longest = std::max(grid.cols(), grid.rows());
-    scale_ = std::min(4.0, static_cast<double>(max_px) / longest);  // px per cell
-    image_ = cv::Mat(static_cast<int>(grid.rows() * scale_), static_cast<int>(grid.cols() * scale_),
-                     CV_8UC3);
-    drawMap();
-  }
-  cv::Point toPixel(Point2 p) const {
-    double col, row;
-    grid_.worldToContinuous(p, col, row);
-    return {static_cast<int>(std::lround(col * scale_)),
-            static_cast<int>(std::lround(row * scale_))};
-  }
-  int metresToPixels(double m) const {
-    return std::max(1, static_cast<int>(std::lround(m / grid_.resolution() * scale_)));
-  }
-  cv::Mat& image() { return image_; }
-
- private:
-  void drawMap() {
-    cv::Mat cells(grid_.rows(), grid_.cols(), CV_8UC3);
-    for (int r = 0; r < grid_.rows(); ++r)
-      for (int c = 0; c < grid_.cols(); ++c) {
-        const CellState s = grid_.at({c, r});
-        const uchar v = s == CellState::kFree ? 250 : s == CellState::kOccupied ? 40 : 170;
-        cells.at<cv::Vec3b>(r, c) = {v, v, v};
-      }
-    cv::resize(cells, image_, image_.size(), 0, 0, cv::INTER_AREA);
-  }
-  const OccupancyGrid& grid_;
-  double scale_ = 1.0;
-  cv::Mat image_;
-};
+const cv::Scalar kRoom(215, 200, 170);     // light blue-grey outlines
+const cv::Scalar kRoute(150, 150, 150);    // grey
+const cv::Scalar kVisited(40, 120, 40);    // dark green
+const cv::Scalar kSkipped(0, 0, 170);      // dark red
 
 void drawPath(Canvas& canvas, const std::vector<TrajectorySample>& samples, bool estimate,
               const cv::Scalar& colour) {
@@ -76,6 +46,32 @@ void drawMarbles(Canvas& canvas, const std::vector<MarbleRecord>& marbles, doubl
   }
 }
 
+void drawFalseMarbles(Canvas& canvas, const std::vector<Point2>& marbles, double radius_m) {
+  const int size = 2 * canvas.metresToPixels(radius_m) + 4;
+  for (const Point2& p : marbles)
+    cv::drawMarker(canvas.image(), canvas.toPixel(p), kMapped, cv::MARKER_TILTED_CROSS, size, 1);
+}
+
+void drawRooms(Canvas& canvas, const std::vector<std::vector<Point2>>& outlines) {
+  for (const auto& outline : outlines) {
+    std::vector<cv::Point> points;
+    for (const Point2& p : outline) points.push_back(canvas.toPixel(p));
+    if (points.size() >= 3) cv::polylines(canvas.image(), points, true, kRoom, 1, cv::LINE_AA);
+  }
+}
+
+void drawRoute(Canvas& canvas, const std::vector<Point2>& route) {
+  std::vector<cv::Point> points;
+  for (const Point2& p : route) points.push_back(canvas.toPixel(p));
+  if (points.size() >= 2) cv::polylines(canvas.image(), points, false, kRoute, 1, cv::LINE_8);
+}
+
+void drawNodes(Canvas& canvas, const std::vector<Point2>& nodes, const cv::Scalar& colour,
+               int marker) {
+  for (const Point2& p : nodes)
+    cv::drawMarker(canvas.image(), canvas.toPixel(p), colour, marker, 9, 2);
+}
+
 void drawCollisions(Canvas& canvas, const std::vector<Point2>& collisions) {
   for (const Point2& c : collisions)
     cv::drawMarker(canvas.image(), canvas.toPixel(c), kCollision, cv::MARKER_TILTED_CROSS, 14, 2);
@@ -98,7 +94,9 @@ void drawLegend(cv::Mat& image, const std::string& title) {
   const Entry entries[] = {{"true path", kTruePath},
                            {"estimated path", kEstimatePath},
                            {"marble (filled: collected)", kMarble},
-                           {"mapped marble", kMapped},
+                           {"mapped marble (x: matches none)", kMapped},
+                           {"room cells / route", kRoom},
+                           {"node visited (+) / skipped (x)", kVisited},
                            {"collision", kCollision}};
   const double font = image.cols >= 800 ? 0.55 : 0.4;
   const int line = image.cols >= 800 ? 20 : 15;
@@ -107,7 +105,7 @@ void drawLegend(cv::Mat& image, const std::string& title) {
   const int title_width =
       cv::getTextSize(title, cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline).width;
   const cv::Rect panel(0, 0, std::min(image.cols, std::max(title_width, 10 * line) + 16),
-                       std::min(image.rows, line * 7));
+                       std::min(image.rows, line * 9));
   cv::Mat region = image(panel);
   cv::addWeighted(region, 0.25, cv::Mat(region.size(), region.type(), cv::Scalar(255, 255, 255)),
                   0.75, 0.0, region);
@@ -126,9 +124,15 @@ void writeOverviewPng(const OverviewContent& content, int max_px, const std::str
   MB_ASSERT(content.grid && content.trajectory && content.marbles && content.collisions,
             "overview content incomplete");
   Canvas canvas(*content.grid, max_px);
+  if (content.room_outlines) drawRooms(canvas, *content.room_outlines);
+  if (content.route) drawRoute(canvas, *content.route);
+  if (content.visited_nodes) drawNodes(canvas, *content.visited_nodes, kVisited, cv::MARKER_CROSS);
+  if (content.skipped_nodes)
+    drawNodes(canvas, *content.skipped_nodes, kSkipped, cv::MARKER_TILTED_CROSS);
   drawPath(canvas, *content.trajectory, false, kTruePath);
   drawPath(canvas, *content.trajectory, true, kEstimatePath);
   drawMarbles(canvas, *content.marbles, content.marble_radius_m);
+  if (content.false_marbles) drawFalseMarbles(canvas, *content.false_marbles, content.marble_radius_m);
   drawCollisions(canvas, *content.collisions);
   if (!content.trajectory->empty()) {
     drawRobot(canvas, content.trajectory->front().truth, content.robot_radius_m, kText);

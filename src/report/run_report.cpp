@@ -1,5 +1,6 @@
 #include "marblebot/report/run_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -60,6 +61,9 @@ std::string summaryJson(const RunSummary& s) {
   j["rooms"] = {{"total", s.rooms_total}, {"visited", s.rooms_visited}};
   j["marbles"] = {{"total", s.marbles_total},
                   {"mapped", s.marbles_mapped},
+                  {"mapped_within_0_3m", s.marbles_mapped_within_0_3m},
+                  {"false_mapped", s.marbles_false < 0 ? nlohmann::json(nullptr)
+                                                       : nlohmann::json(s.marbles_false)},
                   {"collected", s.marbles_collected},
                   {"position_error_m", s.marble_position_error_m < 0
                                            ? nlohmann::json(nullptr)
@@ -76,6 +80,16 @@ std::string summaryJson(const RunSummary& s) {
   nlohmann::ordered_json world = nlohmann::ordered_json::object();
   for (const auto& [name, value] : s.world) world[name] = value;
   j["world"] = world;
+  if (s.has_mission) {
+    nlohmann::ordered_json mission = nlohmann::ordered_json::object();
+    mission["route"] = s.route;
+    mission["phase"] = s.mission_phase;
+    for (const auto& [name, value] : s.mission) mission[name] = value;
+    nlohmann::ordered_json events = nlohmann::ordered_json::array();
+    for (const auto& [t, text] : s.events) events.push_back({{"t_s", t}, {"event", text}});
+    mission["events"] = events;
+    j["mission"] = mission;
+  }
   nlohmann::ordered_json profile = nlohmann::ordered_json::object();
   for (const auto& [phase, seconds] : s.profile) profile[phase] = seconds;
   j["profile"] = profile;
@@ -122,6 +136,36 @@ std::string marblesCsv(const std::vector<MarbleRecord>& marbles) {
     out << '\n';
   }
   return out.str();
+}
+
+std::vector<int> matchMappedMarbles(std::vector<MarbleRecord>& marbles,
+                                    const std::vector<Point2>& mapped, double gate_m) {
+  struct Pair {
+    double d;
+    int mapped, truth;
+  };
+  std::vector<Pair> pairs;
+  for (std::size_t i = 0; i < mapped.size(); ++i)
+    for (std::size_t j = 0; j < marbles.size(); ++j) {
+      const double d = distance(mapped[i], marbles[j].truth);
+      if (d <= gate_m) pairs.push_back({d, static_cast<int>(i), static_cast<int>(j)});
+    }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+    return a.d != b.d ? a.d < b.d : a.mapped != b.mapped ? a.mapped < b.mapped : a.truth < b.truth;
+  });
+  std::vector<bool> used(mapped.size(), false);
+  for (const Pair& p : pairs) {
+    MarbleRecord& m = marbles[p.truth];
+    if (used[p.mapped] || m.mapped) continue;
+    used[p.mapped] = true;
+    m.mapped = true;
+    m.mapped_position = mapped[p.mapped];
+    m.error_m = p.d;
+  }
+  std::vector<int> unmatched;
+  for (std::size_t i = 0; i < mapped.size(); ++i)
+    if (!used[i]) unmatched.push_back(static_cast<int>(i));
+  return unmatched;
 }
 
 }  // namespace marblebot

@@ -223,6 +223,33 @@ struct AvoidanceConfig {
   double escape_turn_rate_rad_s = 1.5;  ///< turn rate while escaping
 };
 
+/// The mission (issue #8): how the robot stack strings the modules together. Units: m, s, rad
+/// unless named otherwise.
+struct MissionConfig {
+  double look_turn_deg = 320.0;          ///< turn on the spot at each node (360 - camera FOV + overlap)
+  double look_turn_rate_rad_s = 0.8;     ///< turn rate while looking around
+  double frame_rate_turning_hz = 4.0;    ///< camera frames while looking around a node
+  double frame_rate_approach_hz = 2.0;   ///< while driving to a marble
+  double frame_rate_driving_hz = 1.0;    ///< while driving between nodes
+  int fetch_min_observations = 2;        ///< a mapped marble seen this often is worth fetching
+  double fetch_radius_m = 15.0;          ///< after a look-around, fetch mapped marbles this close
+  double fetch_reach_m = 0.45;           ///< fetched when the estimate is this close to the marble
+  int max_attempts = 3;                  ///< plans per goal (node or marble) before skipping it
+  double wide_clearance_margin_m = 0.25;  ///< paths first try radius + this from walls
+  double avoidance_engage_m = 0.45;      ///< front range under which fuzzy avoidance takes over
+  double marble_mask_margin_m = 0.2;     ///< lidar returns this close to a mapped marble are not obstacles
+  double stuck_window_s = 10.0;          ///< moved less than stuck_distance_m in this: stuck
+  double stuck_distance_m = 0.2;
+  double backoff_s = 1.5;                ///< reverse this long when stuck, then replan
+  double backoff_speed_m_s = 0.25;
+  double lost_position_sd_m = 0.35;      ///< estimate spread above which the robot stops and relocalizes
+  double relocalize_turn_rate_rad_s = 0.5;
+  double relocalize_timeout_s = 60.0;    ///< give up relocalizing and carry on after this
+  int qlearn_clusters = 16;              ///< --route qlearn: rooms grouped into at most this many
+  int qlearn_episodes = 200000;          ///< --route qlearn: training episodes
+  double video_frame_interval_s = 0.5;   ///< --video / --gui: sim seconds between frames
+};
+
 // ---- module config structs: each module adds its struct above this line ----
 
 struct Config {
@@ -242,6 +269,7 @@ struct Config {
   PlanningConfig planning;
   ControlConfig control;
   AvoidanceConfig avoidance;
+  MissionConfig mission;
   // ---- module config members: each module adds its member above this line ----
 };
 

@@ -68,7 +68,9 @@ struct RunSummary {
   int rooms_total = 0;
   int rooms_visited = 0;
   int marbles_total = 0;
-  int marbles_mapped = 0;
+  int marbles_mapped = 0;              ///< true marbles with a mapped marble matched to them
+  int marbles_mapped_within_0_3m = 0;  ///< of those, mapped within 0.3 m (issue #8's tolerance)
+  int marbles_false = -1;              ///< mapped marbles matching no true marble (-1: no vision)
   int marbles_collected = 0;
   double marble_position_error_m = -1.0;  ///< mean over mapped marbles; null when none
   std::string localization_mode;
@@ -79,7 +81,18 @@ struct RunSummary {
   Pose2 start;
   std::vector<std::pair<std::string, double>> profile;  ///< phase -> wall seconds
   std::vector<std::pair<std::string, double>> world;    ///< sizes and counters of the world
+  bool has_mission = false;                             ///< a mission ran (not the wander)
+  std::string route;                                    ///< the route planner's one line
+  std::string mission_phase;                            ///< phase at the end
+  std::vector<std::pair<std::string, double>> mission;  ///< mission counters
+  std::vector<std::pair<double, std::string>> events;   ///< (sim s, what the mission decided)
 };
+
+/// Matches mapped marbles to true ones: repeatedly the closest remaining (mapped, true) pair
+/// within gate_m. Fills mapped / mapped_position / error_m of `marbles`; returns the indices of
+/// the mapped positions that matched nothing (false marbles).
+std::vector<int> matchMappedMarbles(std::vector<MarbleRecord>& marbles,
+                                    const std::vector<Point2>& mapped, double gate_m);
 
 /// summary.json text (DESIGN.md keys). Wall-clock fields: wall_time_s, real_time_factor, profile.
 std::string summaryJson(const RunSummary& summary);
@@ -98,6 +111,13 @@ struct OverviewContent {
   double marble_radius_m = 0.5;
   double robot_radius_m = 0.25;
   std::string title;
+  // Optional (the mission's plan): room outlines, the route through the nodes (start first),
+  // the nodes visited and skipped, and mapped marbles that match no true marble.
+  const std::vector<std::vector<Point2>>* room_outlines = nullptr;
+  const std::vector<Point2>* route = nullptr;
+  const std::vector<Point2>* visited_nodes = nullptr;
+  const std::vector<Point2>* skipped_nodes = nullptr;
+  const std::vector<Point2>* false_marbles = nullptr;
 };
 /// Draws the overview (map, true and estimated paths, marbles true/mapped/collected, start,
 /// collisions, legend) and writes it as PNG at `png_path`. Longest side max_px.

@@ -12,6 +12,7 @@
 #include "marblebot/core/config.h"
 #include "marblebot/map/distance_field.h"
 #include "marblebot/map/occupancy_grid.h"
+#include "marblebot/mission/mission.h"
 #include "marblebot/report/run_report.h"
 
 namespace marblebot {
@@ -20,8 +21,17 @@ namespace marblebot {
 /// known start, or ground truth (a comparison that reads the simulator; said in summary.json).
 enum class LocalizationMode { kParticleFilter, kOdometry, kTruth };
 
+/// What drives the robot: the mission (issue #8) or the reactive wander (no route).
+struct BehaviourRequest {
+  bool mission = true;
+  MissionOptions options;
+};
+
 struct RunRequest {
   Config config;
+  BehaviourRequest behaviour;
+  std::string video_path;  ///< if set: map view and camera view side by side, as MP4
+  bool gui = false;        ///< the same view live in a window (the app checks for a display)
   const LoadedMap* map = nullptr;
   Pose2 start;
   std::string out_dir;

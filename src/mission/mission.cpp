@@ -1,0 +1,613 @@
+#include "marblebot/mission/mission.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <sstream>
+
+#include "marblebot/avoidance/fuzzy_avoidance.h"
+#include "marblebot/control/path_follower.h"
+#include "marblebot/core/error.h"
+#include "marblebot/map/distance_field.h"
+#include "marblebot/map/raster.h"
+#include "marblebot/planning/path_planner.h"
+#include "marblebot/rooms/decomposition.h"
+#include "marblebot/vision/marble_detector.h"
+#include "marblebot/vision/marble_map.h"
+#include "mission_route.h"
+
+namespace marblebot {
+
+const char* missionPhaseName(MissionPhase phase) {
+  switch (phase) {
+    case MissionPhase::kDriveToNode:
+      return "drive_to_node";
+    case MissionPhase::kLookAround:
+      return "look_around";
+    case MissionPhase::kFetchMarble:
+      return "fetch_marble";
+    case MissionPhase::kBackOff:
+      return "back_off";
+    case MissionPhase::kRelocalize:
+      return "relocalize";
+    case MissionPhase::kDone:
+      return "done";
+  }
+  return "done";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string pointText(Point2 p) {
+  std::ostringstream out;
+  out.precision(4);
+  out << "(" << p.x << ", " << p.y << ")";
+  return out.str();
+}
+
+// A mapped marble's state in the mission.
+enum class MarbleTask { kPending, kDone, kGivenUp };
+
+enum class GoalKind { kNone, kNode, kMarble };
+
+}  // namespace
+
+struct Mission::Impl {
+  Impl(const OccupancyGrid& map_grid, const Config& cfg, const MissionOptions& opts,
+       const Pose2& start)
+      : grid(map_grid),
+        config(cfg),
+        options(opts),
+        field(map_grid),
+        follower(cfg.control, cfg.robot) {
+    if (!start.isFinite()) throw InputError("mission: the start estimate must be finite");
+    const RoomsOptions rooms_options = roomsOptionsFromConfig(config);
+    rooms = decomposeRooms(grid, field, rooms_options, Point2{start.x, start.y});
+    for (const RoomCell& cell : rooms.cells) outlines.push_back(cell.polygon);
+    for (const RoomNode& n : rooms.nodes) nodes.push_back({n.id, n.position, false, false});
+    const mission_detail::MissionRoute planned = mission_detail::planMissionRoute(
+        grid, field, rooms, {start.x, start.y}, options.route, config);
+    route = planned.order;
+    route_description = planned.description;
+    if (!rooms.message.empty()) addEvent(0.0, "rooms: " + rooms.message);
+    for (int id : planned.unreachable) {
+      nodes[id].skipped = true;
+      ++counters.skipped_nodes;
+      addEvent(0.0, "node " + std::to_string(id) + " at " + pointText(nodes[id].position) +
+                        " cannot be reached from the start: skipped");
+    }
+    makePlanners();
+    if (options.avoidance) avoidance = std::make_unique<FuzzyAvoidance>(config.avoidance, config.robot);
+    if (options.vision) {
+      detector = std::make_unique<MarbleDetector>(config.camera, config.vision);
+      marble_map = std::make_unique<MarbleMap>(config.camera, config.vision);
+    }
+  }
+
+  void makePlanners() {
+    const PlannerKind kind = options.ompl ? PlannerKind::kOmpl : PlannerKind::kStraight;
+    PlannerOptions narrow_options = plannerOptionsFromConfig(config, kind);
+    PlannerOptions wide_options = narrow_options;
+    wide_options.clearance_m = config.robot.radius_m + config.mission.wide_clearance_margin_m;
+    if (wide_options.clearance_m > narrow_options.clearance_m)
+      wide = std::make_unique<PathPlanner>(grid, field, wide_options);
+    narrow = std::make_unique<PathPlanner>(grid, field, narrow_options);
+    if (options.ompl) {
+      PlannerOptions straight_options = plannerOptionsFromConfig(config, PlannerKind::kStraight);
+      straight = std::make_unique<PathPlanner>(grid, field, straight_options);
+    }
+  }
+
+  void addEvent(double t, std::string text) { events.push_back({t, std::move(text)}); }
+
+  // ---- planning ----
+
+  // The nearest place within 0.75 m where the robot fits with the planner's clearance.
+  std::optional<Point2> nearestValid(Point2 p, double clearance) const {
+    if (field.atWorld(p) >= clearance) return p;
+    const double step = grid.resolution();
+    const int reach = static_cast<int>(std::ceil(0.75 / step));
+    std::optional<Point2> best;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int dy = -reach; dy <= reach; ++dy)
+      for (int dx = -reach; dx <= reach; ++dx) {
+        const Point2 q{p.x + dx * step, p.y + dy * step};
+        const double d = std::hypot(dx * step, dy * step);
+        if (d < best_d && field.atWorld(q) >= clearance) best_d = d, best = q;
+      }
+    return best;
+  }
+
+  // Wide clearance first (keeps away from walls where there is room), then the planner's
+  // own; a start or goal just inside the clearance moves to the nearest valid place; an OMPL
+  // failure falls back to the straight segment when that keeps the clearance.
+  std::optional<std::vector<Point2>> planPath(double t, Point2 from, Point2 to) {
+    const auto t0 = Clock::now();
+    ++counters.plans;
+    std::optional<std::vector<Point2>> path;
+    if (wide) {
+      const PlanResult r = wide->plan(from, to);
+      if (r.ok()) path = r.waypoints;
+    }
+    if (!path) {
+      const double clearance = narrow->options().clearance_m;
+      const std::optional<Point2> a = nearestValid(from, clearance);
+      const std::optional<Point2> b = nearestValid(to, clearance);
+      if (a && b) {
+        PlanResult r = narrow->plan(*a, *b);
+        if (!r.ok() && r.status == PlanStatus::kNoPath && straight) {
+          const PlanResult s = straight->plan(*a, *b);
+          if (s.ok()) {
+            ++counters.straight_fallbacks;
+            addEvent(t, "planner found no path to " + pointText(to) +
+                            "; the straight segment keeps the clearance: using it");
+            r = s;
+          }
+        }
+        // --planner straight: a blocked straight segment is followed anyway (avoidance and the
+        // stuck test handle what it runs into); that is what the comparison measures.
+        if (r.ok() || r.status == PlanStatus::kStraightBlocked) {
+          std::vector<Point2> waypoints = r.waypoints;
+          if (distance(waypoints.front(), from) > 1e-9) waypoints.insert(waypoints.begin(), from);
+          path = std::move(waypoints);
+        }
+      }
+    }
+    if (!path) ++counters.plan_failures;
+    planning_s += secondsSince(t0);
+    return path;
+  }
+
+  // ---- goals ----
+
+  void startGoal(double t, const PoseBelief& belief, GoalKind kind, int id, Point2 point) {
+    if (kind != goal_kind || id != goal_id) goal_attempts = 0;
+    goal_kind = kind;
+    goal_id = id;
+    goal_point = point;
+    for (;;) {
+      ++goal_attempts;
+      if (goal_attempts > config.mission.max_attempts) {
+        giveUpGoal(t, "after " + std::to_string(config.mission.max_attempts) + " attempts");
+        advance(t, belief);
+        return;
+      }
+      const std::optional<std::vector<Point2>> path =
+          planPath(t, {belief.pose.x, belief.pose.y}, point);
+      if (!path) {
+        giveUpGoal(t, "no path");
+        advance(t, belief);
+        return;
+      }
+      follower.setPath(*path);
+      paths_driven.push_back(*path);
+      setPhase(t, kind == GoalKind::kNode ? MissionPhase::kDriveToNode : MissionPhase::kFetchMarble);
+      return;
+    }
+  }
+
+  void giveUpGoal(double t, const std::string& why) {
+    if (goal_kind == GoalKind::kNode) {
+      nodes[goal_id].skipped = true;
+      ++counters.skipped_nodes;
+      ++route_index;
+      addEvent(t, "node " + std::to_string(goal_id) + " at " + pointText(goal_point) +
+                      " unreachable (" + why + "): skipped");
+    } else if (goal_kind == GoalKind::kMarble) {
+      marble_tasks[goal_id] = MarbleTask::kGivenUp;
+      ++counters.skipped_marbles;
+      addEvent(t, "marble at " + pointText(goal_point) + " unreachable (" + why + "): left");
+    }
+    goal_kind = GoalKind::kNone;
+    goal_id = -1;
+  }
+
+  // The next thing to do: a marble worth fetching near here, else the next node, else the
+  // marbles left anywhere, else done.
+  void advance(double t, const PoseBelief& belief) {
+    const bool route_done = route_index >= route.size();
+    if (options.collect) {
+      const int marble = nearestFetchable(belief.pose, route_done);
+      if (marble >= 0) {
+        startGoal(t, belief, GoalKind::kMarble, marble, marble_map->marbles()[marble].position);
+        return;
+      }
+    }
+    if (!route_done) {
+      const int id = route[route_index];
+      startGoal(t, belief, GoalKind::kNode, id, nodes[id].position);
+      return;
+    }
+    if (phase != MissionPhase::kDone) {
+      setPhase(t, MissionPhase::kDone);
+      addEvent(t, "route done and no mapped marble left to fetch: mission complete");
+    }
+  }
+
+  int nearestFetchable(const Pose2& at, bool anywhere) const {
+    if (!marble_map) return -1;
+    const std::vector<MappedMarble>& mapped = marble_map->marbles();
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < mapped.size(); ++i) {
+      if (marble_tasks[i] != MarbleTask::kPending) continue;
+      if (mapped[i].observations < config.mission.fetch_min_observations) continue;
+      const double d = std::hypot(mapped[i].position.x - at.x, mapped[i].position.y - at.y);
+      if (!anywhere && d > config.mission.fetch_radius_m) continue;
+      if (d < best_d) best_d = d, best = static_cast<int>(i);
+    }
+    return best;
+  }
+
+  void setPhase(double t, MissionPhase next) {
+    if (next == MissionPhase::kLookAround || next != phase) next_frame_t = std::min(next_frame_t, t);
+    phase = next;
+    progress.clear();
+  }
+
+  // ---- per decision ----
+
+  VelocityCommand decide(double t, const PoseBelief& belief, const LaserScan& scan) {
+    ++counters.decisions;
+    if (!started) {
+      started = true;
+      advance(t, belief);
+    }
+    if (phase == MissionPhase::kDone) return {};
+    if (isLost(belief) && phase != MissionPhase::kRelocalize) {
+      std::ostringstream text;
+      text.precision(3);
+      text << "localization " << (belief.lost ? "lost" : "uncertain") << " (spread "
+           << belief.position_sd_m << " m): stopping to relocalize";
+      addEvent(t, text.str());
+      ++counters.relocalizations;
+      resume_phase = phase;
+      relocalize_since = t;
+      phase = MissionPhase::kRelocalize;
+    }
+    switch (phase) {
+      case MissionPhase::kRelocalize:
+        return relocalize(t, belief);
+      case MissionPhase::kBackOff:
+        if (t < backoff_until) return {-config.mission.backoff_speed_m_s, 0.0};
+        resumeGoal(t, belief);
+        return {};
+      case MissionPhase::kLookAround:
+        return lookAround(t, belief);
+      case MissionPhase::kDriveToNode:
+      case MissionPhase::kFetchMarble:
+        return drive(t, belief, scan);
+      case MissionPhase::kDone:
+        break;
+    }
+    return {};
+  }
+
+  bool isLost(const PoseBelief& belief) const {
+    return belief.lost || !(belief.position_sd_m <= config.mission.lost_position_sd_m);
+  }
+
+  VelocityCommand relocalize(double t, const PoseBelief& belief) {
+    const bool settled =
+        !belief.lost && belief.position_sd_m <= 0.7 * config.mission.lost_position_sd_m;
+    const bool timed_out = t - relocalize_since > config.mission.relocalize_timeout_s;
+    if (!settled && !timed_out) return {0.0, config.mission.relocalize_turn_rate_rad_s};
+    std::ostringstream text;
+    text.precision(3);
+    if (settled)
+      text << "relocalized after " << t - relocalize_since << " s";
+    else
+      text << "relocalization timed out after " << t - relocalize_since << " s: carrying on";
+    addEvent(t, text.str());
+    phase = resume_phase;
+    if (phase == MissionPhase::kLookAround) {
+      last_heading = belief.pose.theta;
+      return {};
+    }
+    resumeGoal(t, belief);
+    return {};
+  }
+
+  void resumeGoal(double t, const PoseBelief& belief) {
+    if (goal_kind == GoalKind::kNone) {
+      advance(t, belief);
+      return;
+    }
+    startGoal(t, belief, goal_kind, goal_id, goal_point);
+  }
+
+  VelocityCommand lookAround(double t, const PoseBelief& belief) {
+    look_turned += std::abs(angleDifference(belief.pose.theta, last_heading));
+    last_heading = belief.pose.theta;
+    if (look_turned < degToRad(config.mission.look_turn_deg))
+      return {0.0, config.mission.look_turn_rate_rad_s};
+    advance(t, belief);
+    return {};
+  }
+
+  void arrived(double t, const PoseBelief& belief) {
+    if (goal_kind == GoalKind::kNode) {
+      nodes[goal_id].visited = true;
+      ++route_index;
+      goal_kind = GoalKind::kNone;
+      if (config.mission.look_turn_deg > 0) {
+        look_turned = 0.0;
+        last_heading = belief.pose.theta;
+        setPhase(t, MissionPhase::kLookAround);
+        return;
+      }
+    } else if (goal_kind == GoalKind::kMarble) {
+      marble_tasks[goal_id] = MarbleTask::kDone;
+      ++counters.fetched_marbles;
+      goal_kind = GoalKind::kNone;
+    }
+    advance(t, belief);
+  }
+
+  bool stuck(double t, const Pose2& pose) {
+    progress.push_back({t, {pose.x, pose.y}});
+    while (progress.size() > 2 && t - progress[1].first >= config.mission.stuck_window_s)
+      progress.pop_front();
+    if (t - progress.front().first < config.mission.stuck_window_s) return false;
+    return distance(progress.front().second, Point2{pose.x, pose.y}) <
+           config.mission.stuck_distance_m;
+  }
+
+  VelocityCommand drive(double t, const PoseBelief& belief, const LaserScan& scan) {
+    if (goal_kind == GoalKind::kNone) {  // the marble was reported collected on the way
+      advance(t, belief);
+      return {};
+    }
+    const Point2 here{belief.pose.x, belief.pose.y};
+    const bool at_marble = goal_kind == GoalKind::kMarble &&
+                           distance(here, goal_point) < config.mission.fetch_reach_m;
+    VelocityCommand command = follower.command(belief.pose);
+    if (at_marble || follower.status() == FollowerStatus::kArrived) {
+      arrived(t, belief);
+      return {};
+    }
+    if (stuck(t, belief.pose)) {
+      ++counters.stuck_backoffs;
+      addEvent(t, "stuck near " + pointText(here) + ": backing off and replanning");
+      backoff_until = t + config.mission.backoff_s;
+      phase = MissionPhase::kBackOff;
+      progress.clear();
+      return {-config.mission.backoff_speed_m_s, 0.0};
+    }
+    if (avoidance) command = shapeWithAvoidance(command, belief, scan);
+    return command;
+  }
+
+  // Fuzzy avoidance takes over when something is close ahead that the map does not explain
+  // (or anything is very close): the planned path already keeps the clearance from mapped
+  // walls, so walls the path passes do not make the robot swerve. Returns from mapped marbles
+  // are masked: they are targets, and touching one collects it.
+  VelocityCommand shapeWithAvoidance(const VelocityCommand& follow, const PoseBelief& belief,
+                                     const LaserScan& scan) {
+    masked = scan;
+    maskMappedMarbles(masked, belief.pose);
+    const double half_centre = 0.5 * config.avoidance.centre_fraction *
+                               (scan.angle_increment_rad * (scan.ranges.size() - 1));
+    const double emergency = config.robot.radius_m + 0.15;
+    bool engage = false;
+    const Pose2 scanner = belief.pose.compose(scan.mount);
+    for (std::size_t i = 0; i < masked.ranges.size() && !engage; ++i) {
+      const double angle = scan.beamAngle(i) + scan.mount.theta;
+      if (std::abs(normalizeAngle(angle)) > half_centre) continue;
+      const double r = masked.ranges[i];
+      if (!(r < config.mission.avoidance_engage_m)) continue;
+      if (r < emergency) {
+        engage = true;
+        break;
+      }
+      const std::optional<double> expected =
+          castRayOnGrid(grid, {scanner.x, scanner.y}, scanner.theta + scan.beamAngle(i),
+                        scan.range_max_m);
+      engage = !expected || r < *expected - 0.3;
+    }
+    if (!engage) return follow;
+    ++counters.avoidance_ticks;
+    return avoidance->decide(masked, follower.lookaheadBearing());
+  }
+
+  void maskMappedMarbles(LaserScan& scan, const Pose2& pose) const {
+    if (!marble_map) return;
+    const Pose2 scanner = pose.compose(scan.mount);
+    const double radius = config.vision.marble_radius_m + config.mission.marble_mask_margin_m;
+    const std::vector<MappedMarble>& mapped = marble_map->marbles();
+    for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+      const double r = scan.ranges[i];
+      if (!std::isfinite(r)) continue;
+      const double a = scanner.theta + scan.beamAngle(i);
+      const Point2 hit{scanner.x + r * std::cos(a), scanner.y + r * std::sin(a)};
+      for (std::size_t m = 0; m < mapped.size(); ++m)
+        if (marble_tasks[m] == MarbleTask::kPending && distance(hit, mapped[m].position) < radius) {
+          scan.ranges[i] = std::numeric_limits<double>::infinity();
+          break;
+        }
+    }
+  }
+
+  // ---- sensors ----
+
+  void collectorTriggered(double t, const PoseBelief& belief) {
+    ++counters.collector_triggers;
+    if (!marble_map) return;
+    const std::vector<MappedMarble>& mapped = marble_map->marbles();
+    const double reach = config.robot.radius_m + config.vision.marble_radius_m + 0.6;
+    int best = -1;
+    double best_d = reach;
+    for (std::size_t i = 0; i < mapped.size(); ++i) {
+      const double d = std::hypot(mapped[i].position.x - belief.pose.x,
+                                  mapped[i].position.y - belief.pose.y);
+      if (marble_tasks[i] == MarbleTask::kPending && d < best_d) best_d = d, best = static_cast<int>(i);
+    }
+    if (best < 0) return;
+    marble_tasks[best] = MarbleTask::kDone;
+    if (goal_kind == GoalKind::kMarble && goal_id == best) {
+      ++counters.fetched_marbles;
+      goal_kind = GoalKind::kNone;  // drive() moves on at the next decision
+    }
+    (void)t;
+  }
+
+  double frameRate() const {
+    double rate = 0.0;
+    switch (phase) {
+      case MissionPhase::kLookAround:
+        rate = config.mission.frame_rate_turning_hz;
+        break;
+      case MissionPhase::kFetchMarble:
+        rate = config.mission.frame_rate_approach_hz;
+        break;
+      case MissionPhase::kDriveToNode:
+        rate = config.mission.frame_rate_driving_hz;
+        break;
+      default:
+        rate = 0.0;  // backing off, relocalizing (the pose is doubtful), done
+    }
+    return std::min(rate, config.camera.rate_hz);
+  }
+
+  bool wantsFrame(double t) const {
+    if (!detector) return false;
+    const double rate = frameRate();
+    return rate > 0.0 && t + 1e-9 >= next_frame_t;
+  }
+
+  void addFrame(double t, const BgrImageView& frame, const PoseBelief& belief) {
+    if (!detector) return;
+    const auto t0 = Clock::now();
+    const double rate = frameRate();
+    next_frame_t = t + (rate > 0 ? 1.0 / rate : 1.0);
+    ++counters.frames;
+    last_detections.clear();
+    if (!isLost(belief)) {
+      const DetectionResult result = detector->detect(frame);
+      counters.detections += static_cast<int>(result.marbles.size());
+      last_detections = result.marbles;
+      if (!result.marbles.empty())
+        marble_map->addObservations(result.marbles, belief.pose,
+                                    {belief.position_sd_m, belief.heading_sd_rad});
+      marble_tasks.resize(marble_map->marbles().size(), MarbleTask::kPending);
+    }
+    vision_s += secondsSince(t0);
+  }
+
+  const OccupancyGrid& grid;
+  Config config;
+  MissionOptions options;
+  DistanceField field;
+  RoomDecomposition rooms;
+  std::vector<int> route;
+  std::string route_description;
+  std::size_t route_index = 0;
+  std::vector<NodeRecord> nodes;
+  std::vector<std::vector<Point2>> outlines;
+  std::vector<std::vector<Point2>> paths_driven;
+
+  std::unique_ptr<PathPlanner> wide, narrow, straight;
+  PathFollower follower;
+  std::unique_ptr<FuzzyAvoidance> avoidance;
+  LaserScan masked;
+  std::unique_ptr<MarbleDetector> detector;
+  std::unique_ptr<MarbleMap> marble_map;
+  std::vector<MarbleTask> marble_tasks;
+  std::vector<MarbleDetection> last_detections;
+
+  bool started = false;
+  MissionPhase phase = MissionPhase::kDriveToNode;
+  MissionPhase resume_phase = MissionPhase::kDriveToNode;
+  GoalKind goal_kind = GoalKind::kNone;
+  int goal_id = -1;
+  Point2 goal_point{};
+  int goal_attempts = 0;
+  double look_turned = 0.0, last_heading = 0.0;
+  double backoff_until = 0.0;
+  double relocalize_since = 0.0;
+  std::deque<std::pair<double, Point2>> progress;  // (t, estimate) per decision while driving
+  double next_frame_t = 0.0;
+
+  std::vector<MissionEvent> events;
+  MissionCounters counters;
+  double vision_s = 0.0, planning_s = 0.0;
+};
+
+Mission::Mission(const OccupancyGrid& grid, const Config& config, const MissionOptions& options,
+                 const Pose2& start_estimate)
+    : impl_(std::make_unique<Impl>(grid, config, options, start_estimate)) {}
+Mission::~Mission() = default;
+
+VelocityCommand Mission::decide(double t_s, const PoseBelief& belief, const LaserScan& scan) {
+  return impl_->decide(t_s, belief, scan);
+}
+void Mission::collectorTriggered(double t_s, const PoseBelief& belief) {
+  impl_->collectorTriggered(t_s, belief);
+}
+bool Mission::wantsFrame(double t_s) const {
+  return impl_->wantsFrame(t_s);
+}
+void Mission::addFrame(double t_s, const BgrImageView& frame, const PoseBelief& belief) {
+  impl_->addFrame(t_s, frame, belief);
+}
+bool Mission::finished() const {
+  return impl_->phase == MissionPhase::kDone;
+}
+MissionPhase Mission::phase() const {
+  return impl_->phase;
+}
+const std::vector<MissionEvent>& Mission::events() const {
+  return impl_->events;
+}
+const MissionCounters& Mission::counters() const {
+  return impl_->counters;
+}
+const std::vector<NodeRecord>& Mission::nodes() const {
+  return impl_->nodes;
+}
+const std::vector<int>& Mission::routeOrder() const {
+  return impl_->route;
+}
+std::string Mission::routeDescription() const {
+  return impl_->route_description;
+}
+const std::vector<std::vector<Point2>>& Mission::roomOutlines() const {
+  return impl_->outlines;
+}
+const std::vector<std::vector<Point2>>& Mission::pathsDriven() const {
+  return impl_->paths_driven;
+}
+const std::vector<Point2>& Mission::currentPath() const {
+  static const std::vector<Point2> kNone;
+  const MissionPhase p = impl_->phase;
+  return p == MissionPhase::kDriveToNode || p == MissionPhase::kFetchMarble
+             ? impl_->follower.path()
+             : kNone;
+}
+const std::vector<MappedMarble>& Mission::mappedMarbles() const {
+  static const std::vector<MappedMarble> kNone;
+  return impl_->marble_map ? impl_->marble_map->marbles() : kNone;
+}
+std::vector<bool> Mission::marblesDone() const {
+  std::vector<bool> done;
+  for (MarbleTask t : impl_->marble_tasks) done.push_back(t == MarbleTask::kDone);
+  return done;
+}
+const std::vector<MarbleDetection>& Mission::lastDetections() const {
+  return impl_->last_detections;
+}
+double Mission::visionSeconds() const {
+  return impl_->vision_s;
+}
+double Mission::planningSeconds() const {
+  return impl_->planning_s;
+}
+
+}  // namespace marblebot
