@@ -115,9 +115,15 @@ class PoseEstimator {
                              {"recoveries", static_cast<double>(f.recoveries)},
                              {"particles_min", static_cast<double>(f.particles_min)},
                              {"particles_max", static_cast<double>(f.particles_max)},
-                             {"particles_mean", f.particles_mean},
-                             {"update_time_mean_s", f.update_time_mean_s},
-                             {"update_time_max_s", f.update_time_max_s}};
+                             {"particles_mean", f.particles_mean}};
+  }
+
+  /// Wall-clock figures of the filter, for the profile (they differ between identical runs).
+  void reportTiming(RunSummary& s) const {
+    if (!filter_) return;
+    const LocalizationSummary& f = filter_->summary();
+    s.profile.emplace_back("localization_update_mean", f.update_time_mean_s);
+    s.profile.emplace_back("localization_update_max", f.update_time_max_s);
   }
 
  private:
@@ -584,6 +590,7 @@ RunOutcome runMission(const RunRequest& request) {
                {"behaviour", profile.behaviour_s - planning_s},
                {"live_view", profile.live_view_s},
                {"record", profile.record_s}};
+  estimator.reportTiming(s);
   const MotorIntegratorStats& ms = sim.motorStats();
   s.world = {{"wall_boxes", sim.info().wall_boxes},
              {"scans", static_cast<double>(sp.scans)},

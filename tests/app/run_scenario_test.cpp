@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -333,7 +334,11 @@ TEST_F(Scenario, SummaryHasTheContractKeys) {
 
   const json modules = object("modules");
   EXPECT_FALSE(modules.empty());
-  EXPECT_EQ(modules.value("localization", ""), "odom");
+  // The defaults of `run`: every module on (issue #8).
+  const std::map<std::string, std::string> defaults{
+      {"localization", "pf"}, {"route", "tsp"},   {"planner", "ompl"},  {"avoidance", "fuzzy"},
+      {"vision", "on"},       {"collect", "on"},  {"behaviour", "mission"}};
+  for (const auto& [module, mode] : defaults) EXPECT_EQ(modules.value(module, ""), mode) << module;
   const json rooms = object("rooms");
   EXPECT_GE(integer(rooms, "total"), 0);
   EXPECT_GE(integer(rooms, "visited"), 0);
@@ -346,13 +351,21 @@ TEST_F(Scenario, SummaryHasTheContractKeys) {
   ASSERT_TRUE(marbles.contains("position_error_m"));
   EXPECT_TRUE(marbles["position_error_m"].is_null() || marbles["position_error_m"].is_number());
   const json loc = object("localization");
-  EXPECT_EQ(loc.value("mode", ""), "odom");
+  EXPECT_EQ(loc.value("mode", ""), "pf");
   const double rmse = number(loc, "rmse_m"), max_error = number(loc, "max_error_m");
   EXPECT_GE(rmse, 0.0);
   EXPECT_GE(max_error, rmse);
   EXPECT_GE(number(loc, "heading_rmse_deg"), 0.0);
+  EXPECT_GT(integer(marbles, "mapped_within_0_3m"), -1);
+  const json mission = object("mission");
+  for (const char* key : {"nodes_skipped", "marbles_fetched", "plans", "camera_frames"})
+    EXPECT_GE(number(mission, key), 0.0) << key;
+  EXPECT_TRUE(mission.contains("events") && mission["events"].is_array());
+  EXPECT_TRUE(mission.contains("route") && mission["route"].is_string());
   const json profile = object("profile");
   EXPECT_FALSE(profile.empty());
+  for (const char* phase : {"sim_lidar", "localization", "camera_render", "vision", "planning"})
+    EXPECT_TRUE(profile.contains(phase)) << phase;
   for (const auto& [phase, seconds] : profile.items())
     EXPECT_TRUE(seconds.is_number() && seconds.get<double>() >= 0.0) << phase;
 }
@@ -653,11 +666,11 @@ const std::vector<BadInputCase> kBadInputCases = {
        return std::vector<std::string>{"frobnicate", "--map", kEmptyBox, "--out", o};
      },
      {"frobnicate"}},
-    {"AvoidanceFuzzyNotWiredYet",
+    {"RouteBogus",
      [](Files, Out o) {
-       return runArgs(kEmptyBox, o, {"--avoidance", "fuzzy"});
+       return runArgs(kEmptyBox, o, {"--route", "bogus"});
      },
-     {"--avoidance", "fuzzy"}},
+     {"--route", "bogus"}},
     {"LocalizationBogus",
      [](Files, Out o) {
        return runArgs(kEmptyBox, o, {"--localization", "bogus"});
@@ -766,6 +779,147 @@ TEST_F(Scenario, SecondRunIntoTheSameFolder) {
     EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos) << entry.path();
 }
 
+// ---------------------------------------------------------------- 4b. the mission (issue #8)
+
+// The whole mission on smallworld: every room visited, every marble seen, mapped near where
+// the simulator put it (marbles.csv: ground truth beside the robot's map), and collected,
+// without a collision, the particle filter tracking the truth.
+TEST_F(Scenario, MissionMapsAndCollectsEveryMarbleOnSmallworld) {
+  const fs::path out = tmp_ / "out";
+  runOk(kSmallWorld, out, {"--seed", "3", "--duration", "600", "--marbles", "5"});
+  const json s = readJson(out / "summary.json");
+  EXPECT_EQ(s.value("exit_reason", ""), "mission_complete");
+  EXPECT_LT(s.value("sim_time_s", 1e9), 600.0);
+  EXPECT_EQ(s.value("collisions", -1), 0);
+  const json rooms = s.value("rooms", json::object());
+  EXPECT_GT(rooms.value("total", 0), 1);
+  EXPECT_EQ(rooms.value("visited", -1), rooms.value("total", 0));
+  const Csv marbles = readCsv(out / "marbles.csv");
+  ASSERT_EQ(marbles.rows.size(), 5u);
+  for (const auto& row : marbles.rows) {
+    ASSERT_GE(row.size(), 9u);
+    EXPECT_EQ(row[3], "1") << "marble " << row[0] << " not collected";
+    ASSERT_EQ(row[5], "1") << "marble " << row[0] << " not mapped";
+    const double error = std::hypot(std::stod(row[6]) - std::stod(row[1]),
+                                    std::stod(row[7]) - std::stod(row[2]));
+    EXPECT_LT(error, 0.3) << "marble " << row[0];
+  }
+  const json loc = s.value("localization", json::object());
+  EXPECT_LT(loc.value("rmse_m", 1e9), 0.08);
+  EXPECT_LT(loc.value("max_error_m", 1e9), 0.3);
+  EXPECT_GT(loc.value("odometry_final_error_m", 0.0), loc.value("rmse_m", 1e9));
+}
+
+// Module toggles: each run completes and the summary shows the module off or swapped.
+struct ToggleCase {
+  std::string name;
+  std::vector<std::string> flags;
+  std::function<void(const json& summary)> check;
+};
+
+const std::vector<ToggleCase> kToggleCases = {
+    {"VisionOff",
+     {"--vision", "off"},
+     [](const json& s) {
+       EXPECT_EQ(s["marbles"].value("mapped", -1), 0);
+       EXPECT_TRUE(s["marbles"]["false_mapped"].is_null());
+       EXPECT_EQ(s["mission"].value("camera_frames", -1.0), 0.0);
+     }},
+    {"CollectOff",
+     {"--collect", "off"},
+     [](const json& s) {
+       EXPECT_GE(s["marbles"].value("mapped", 0), 3);
+       EXPECT_EQ(s["mission"].value("marbles_fetched", -1.0), 0.0);
+     }},
+    {"RouteGreedy",
+     {"--route", "greedy"},
+     [](const json& s) { EXPECT_EQ(s["mission"].value("route", "").rfind("greedy", 0), 0u); }},
+    {"RouteQLearn",
+     {"--route", "qlearn", "--set", "mission.qlearn_episodes=20000"},
+     [](const json& s) { EXPECT_EQ(s["mission"].value("route", "").rfind("qlearn", 0), 0u); }},
+    {"PlannerStraight", {"--planner", "straight"}, [](const json&) {}},
+    {"AvoidanceOff",
+     {"--avoidance", "off"},
+     [](const json& s) { EXPECT_EQ(s["mission"].value("avoidance_decisions", -1.0), 0.0); }},
+    {"LocalizationTruth",
+     {"--localization", "truth"},
+     [](const json& s) { EXPECT_EQ(s["localization"].value("rmse_m", -1.0), 0.0); }},
+    {"LocalizationOdom",
+     {"--localization", "odom"},
+     [](const json& s) { EXPECT_GT(s["localization"].value("rmse_m", 0.0), 0.0); }},
+};
+
+class Toggle : public Scenario, public ::testing::WithParamInterface<ToggleCase> {};
+
+TEST_P(Toggle, RunsToCompletion) {
+  const ToggleCase& c = GetParam();
+  std::vector<std::string> args{"--seed", "4", "--duration", "600", "--marbles", "4"};
+  args.insert(args.end(), c.flags.begin(), c.flags.end());
+  runOk(kSmallWorld, tmp_ / "out", args);
+  const json s = readJson(tmp_ / "out" / "summary.json");
+  ASSERT_TRUE(s.is_object());
+  EXPECT_TRUE(s.value("completed", false));
+  EXPECT_NE(s.value("exit_reason", ""), "interrupted");
+  EXPECT_EQ(s["rooms"].value("visited", -1) + s["mission"].value("nodes_skipped", 0.0),
+            s["rooms"].value("total", -2));
+  c.check(s);
+}
+
+INSTANTIATE_TEST_SUITE_P(Mission, Toggle, ::testing::ValuesIn(kToggleCases),
+                         [](const auto& info) { return info.param.name; });
+
+// The fixture maps (a corridor, an L, a maze, a dead end): the mission ends by itself, having
+// collected what it saw, without touching a wall.
+class FixtureMission : public Scenario, public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(FixtureMission, CompletesWithoutCollision) {
+  const std::string map = kSource + "/maps/fixtures/" + GetParam() + ".yaml";
+  runOk(map, tmp_ / "out", {"--seed", "2", "--duration", "900", "--marbles", "3"});
+  const json s = readJson(tmp_ / "out" / "summary.json");
+  EXPECT_EQ(s.value("exit_reason", ""), "mission_complete");
+  EXPECT_EQ(s.value("collisions", -1), 0);
+  EXPECT_EQ(s["marbles"].value("collected", -1), 3);
+  EXPECT_EQ(s["rooms"].value("visited", -1), s["rooms"].value("total", -2));
+}
+
+INSTANTIATE_TEST_SUITE_P(Mission, FixtureMission,
+                         ::testing::Values("corridor", "l_room", "maze", "dead_end"));
+
+// --video writes an MP4 that OpenCV reads back, one frame per video_frame_interval_s.
+TEST_F(Scenario, VideoHasOneFramePerInterval) {
+  const fs::path out = tmp_ / "out";
+  runOk(kSmallWorld, out,
+        {"--duration", "10", "--marbles", "3", "--video", "--set",
+         "mission.video_frame_interval_s=0.5"});
+  cv::VideoCapture video((out / "video.mp4").string());
+  ASSERT_TRUE(video.isOpened());
+  int frames = 0;
+  cv::Mat frame, first;
+  while (video.read(frame)) {
+    if (frames++ == 0) first = frame.clone();
+  }
+  EXPECT_EQ(frames, 20);  // t = 0.01 s, 0.51 s, ... 9.51 s
+  ASSERT_FALSE(first.empty());
+  EXPECT_EQ(first.rows, 480);
+  EXPECT_GT(first.cols, 640);  // the map view beside the 640 x 480 camera view
+  EXPECT_FALSE(fs::exists(out / ".video.partial.mp4"));
+}
+
+// --gui without a display: one clear line and exit 2, never an abort, nothing written.
+TEST_F(Scenario, GuiWithoutADisplayIsBadInput) {
+  unsetenv("DISPLAY");
+  unsetenv("WAYLAND_DISPLAY");
+  const fs::path out = tmp_ / "out";
+  const ProcessResult r = marblebot(
+      {"run", "--map", kSmallWorld, "--out", out.string(), "--gui", "--duration", "5"});
+  EXPECT_EQ(r.exit_code, 2) << describe(r);
+  EXPECT_EQ(r.signal, 0);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("--gui"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("display"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
 // ---------------------------------------------------------------- 5. Ctrl-C
 
 class Interrupt : public Scenario, public ::testing::WithParamInterface<int> {};
@@ -781,8 +935,7 @@ TEST_P(Interrupt, WritesAnIncompleteSummaryAndExitsOne) {
   const auto started = std::chrono::steady_clock::now();
   while (!fs::exists(out) && std::chrono::steady_clock::now() - started < 20s)
     std::this_thread::sleep_for(10ms);
-  std::this_thread::sleep_for(std::max<std::chrono::steady_clock::duration>(
-      300ms, 1500ms - (std::chrono::steady_clock::now() - started)));
+  std::this_thread::sleep_for(2500ms);  // past the mission's setup (rooms, route), into the ticks
   child.signal(GetParam());
   const ProcessResult r = child.wait(30s);
   ASSERT_FALSE(r.timed_out) << "did not stop within 30 s of the signal; killed";
