@@ -50,6 +50,11 @@ wander:
   stop_distance_m: 0.9  # front range that stops forward motion (m)
   front_sector_deg: 60.0  # front sector width (deg)
   turn_rate_rad_s: 1.2  # turn rate when blocked (rad/s)
+  explore_min_s: 2.0  # shortest drive before turning into a side opening (sim s)
+  explore_max_s: 8.0  # longest drive before turning into a side opening (sim s; >= explore_min_s)
+  gap_range_m: 2.0  # a beam at least this long is open (m)
+  heading_change_s: 60.0  # mean time between changes of the preferred direction (sim s)
+  explore_random_share: 0.3  # share of side openings chosen at random, not by the preferred direction
 output:
   trajectory_rate_hz: 10.0  # trajectory rows per sim second
   overview_max_px: 1600  # longest side of overview.png (px)
@@ -168,8 +173,7 @@ mission:
   marble_mask_margin_m: 0.2  # lidar returns this close to a mapped marble's surface are not obstacles (m)
   stuck_window_s: 10.0  # window of the stuck test (sim s)
   stuck_distance_m: 0.2  # moving less than this in the window while driving means stuck (m)
-  backoff_s: 1.5  # reverse this long when stuck, then replan (sim s)
-  backoff_speed_m_s: 0.25  # reversing speed when stuck (m/s)
+  backoff_s: 3.0  # when stuck, turn on the spot towards open space this long at most, then replan (s)
   lost_position_sd_m: 0.35  # position spread of the estimate above which the robot stops to relocalize (m)
   relocalize_turn_rate_rad_s: 0.5  # turn rate while relocalizing (rad/s)
   relocalize_timeout_s: 60.0  # give up relocalizing and carry on after this (sim s)

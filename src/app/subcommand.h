@@ -33,8 +33,4 @@ Subcommand addEvalHoughCommand(CLI::App& eval);         // issue #7
 Subcommand addEvalDistanceCommand(CLI::App& eval);      // issue #7
 Subcommand addEvalMissionCommand(CLI::App& eval);       // issue #8
 
-/// Registers `name` under `parent`; running it fails with exit 2 "not built yet (issue ...)".
-Subcommand notYetBuilt(CLI::App& parent, const std::string& name, const std::string& description,
-                       const std::string& issue);
-
 }  // namespace marblebot::app

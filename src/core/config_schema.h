@@ -109,6 +109,16 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "front sector width (deg)");
   v.field("turn_rate_rad_s", c.wander.turn_rate_rad_s, above(0.0),
           "turn rate when blocked (rad/s)");
+  v.field("explore_min_s", c.wander.explore_min_s, between(0.1, 600.0),
+          "shortest drive before turning into a side opening (sim s)");
+  v.field("explore_max_s", c.wander.explore_max_s, between(0.1, 600.0),
+          "longest drive before turning into a side opening (sim s; >= explore_min_s)");
+  v.field("gap_range_m", c.wander.gap_range_m, aboveUpTo(0.0, 100.0),
+          "a beam at least this long is open (m)");
+  v.field("heading_change_s", c.wander.heading_change_s, between(1.0, 1e6),
+          "mean time between changes of the preferred direction (sim s)");
+  v.field("explore_random_share", c.wander.explore_random_share, between(0.0, 1.0),
+          "share of side openings chosen at random, not by the preferred direction");
 
   v.section("output");
   v.field("trajectory_rate_hz", c.output.trajectory_rate_hz, aboveUpTo(0.0, 1000.0),
@@ -314,9 +324,7 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.field("stuck_distance_m", c.mission.stuck_distance_m, between(0.0, 100.0),
           "moving less than this in the window while driving means stuck (m)");
   v.field("backoff_s", c.mission.backoff_s, between(0.0, 100.0),
-          "reverse this long when stuck, then replan (sim s)");
-  v.field("backoff_speed_m_s", c.mission.backoff_speed_m_s, between(0.0, 10.0),
-          "reversing speed when stuck (m/s)");
+          "when stuck, turn on the spot towards open space this long at most, then replan (s)");
   v.field("lost_position_sd_m", c.mission.lost_position_sd_m, aboveUpTo(0.0, 1e3),
           "position spread of the estimate above which the robot stops to relocalize (m)");
   v.field("relocalize_turn_rate_rad_s", c.mission.relocalize_turn_rate_rad_s,

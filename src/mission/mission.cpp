@@ -84,6 +84,7 @@ struct Mission::Impl {
                         " cannot be reached from the start: skipped");
     }
     makePlanners();
+    if (!options.ompl) buildNodeVisibility();
     if (options.avoidance) avoidance = std::make_unique<FuzzyAvoidance>(config.avoidance, config.robot);
     if (options.vision) {
       detector = std::make_unique<MarbleDetector>(config.camera, config.vision);
@@ -106,6 +107,66 @@ struct Mission::Impl {
   }
 
   void addEvent(double t, std::string text) { events.push_back({t, std::move(text)}); }
+
+  // --planner straight: which room nodes see each other with a straight segment that keeps
+  // the clearance (the seed's section 2.2 moves only along such segments).
+  bool straightClear(Point2 a, Point2 b) const {
+    return segmentKeepsClearance(field, a, b, 0.5 * grid.resolution(),
+                                 narrow->options().clearance_m);
+  }
+  // Vertices: the room nodes and the room cells' centroids where the robot fits.
+  void buildNodeVisibility() {
+    for (const RoomNode& node : rooms.nodes) chain_points.push_back(node.position);
+    for (const RoomCell& cell : rooms.cells)
+      if (field.atWorld(cell.centroid) >= narrow->options().clearance_m)
+        chain_points.push_back(cell.centroid);
+    const std::size_t n = chain_points.size();
+    node_sees.assign(n * n, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j)
+        node_sees[i * n + j] = node_sees[j * n + i] =
+            straightClear(chain_points[i], chain_points[j]);
+  }
+
+  // Shortest chain of clear straight segments from `from` to `to` through room nodes and cell
+  // centroids (Dijkstra on the visibility graph); none when no chain exists.
+  std::optional<std::vector<Point2>> straightChain(Point2 from, Point2 to) const {
+    const std::size_t n = chain_points.size(), source = n, target = n + 1;
+    auto position = [&](std::size_t i) {
+      return i < n ? chain_points[i] : i == source ? from : to;
+    };
+    std::vector<char> sees_from(n), sees_to(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      sees_from[i] = straightClear(from, chain_points[i]);
+      sees_to[i] = straightClear(chain_points[i], to);
+    }
+    auto linked = [&](std::size_t a, std::size_t b) -> bool {
+      if (a == source) return b == target ? false : sees_from[b];
+      if (b == target) return sees_to[a];
+      return node_sees[a * n + b];
+    };
+    std::vector<double> cost(n + 2, std::numeric_limits<double>::infinity());
+    std::vector<std::size_t> previous(n + 2, n + 2);
+    std::vector<bool> done(n + 2, false);
+    cost[source] = 0.0;
+    for (;;) {
+      std::size_t u = n + 2;
+      for (std::size_t i = 0; i < n + 2; ++i)
+        if (!done[i] && std::isfinite(cost[i]) && (u == n + 2 || cost[i] < cost[u])) u = i;
+      if (u == n + 2 || u == target) break;
+      done[u] = true;
+      for (std::size_t v = 0; v < n + 2; ++v) {
+        if (v == source || done[v] || v == u || !linked(u, v)) continue;
+        const double c = cost[u] + distance(position(u), position(v));
+        if (c < cost[v]) cost[v] = c, previous[v] = u;
+      }
+    }
+    if (!std::isfinite(cost[target])) return std::nullopt;
+    std::vector<Point2> chain;
+    for (std::size_t v = target; v != n + 2; v = previous[v]) chain.push_back(position(v));
+    std::reverse(chain.begin(), chain.end());
+    return chain;
+  }
 
   // ---- planning ----
 
@@ -151,9 +212,16 @@ struct Mission::Impl {
             r = s;
           }
         }
-        // --planner straight: a blocked straight segment is followed anyway (avoidance and the
-        // stuck test handle what it runs into); that is what the comparison measures.
-        if (r.ok() || r.status == PlanStatus::kStraightBlocked) {
+        // --planner straight: a blocked straight segment becomes a chain of clear straight
+        // segments through room nodes and cell centroids; with no such chain the goal cannot
+        // be reached this way (driving into the wall would not help).
+        if (r.status == PlanStatus::kStraightBlocked) {
+          if (const auto chain = straightChain(*a, *b)) {
+            r.status = PlanStatus::kOk;
+            r.waypoints = *chain;
+          }
+        }
+        if (r.ok()) {
           std::vector<Point2> waypoints = r.waypoints;
           if (distance(waypoints.front(), from) > 1e-9) waypoints.insert(waypoints.begin(), from);
           path = std::move(waypoints);
@@ -275,10 +343,17 @@ struct Mission::Impl {
     switch (phase) {
       case MissionPhase::kRelocalize:
         return relocalize(t, belief);
-      case MissionPhase::kBackOff:
-        if (t < backoff_until) return {-config.mission.backoff_speed_m_s, 0.0};
+      case MissionPhase::kBackOff: {
+        // A round robot turning on the spot touches nothing new; reversing blind (the lidar
+        // does not see behind) could.
+        const double error = angleDifference(backoff_heading, belief.pose.theta);
+        if (t < backoff_until && std::abs(error) > 0.15)
+          return {0.0, std::clamp(config.control.heading_gain * error,
+                                  -config.robot.max_turn_rate_rad_s,
+                                  config.robot.max_turn_rate_rad_s)};
         resumeGoal(t, belief);
         return {};
+      }
       case MissionPhase::kLookAround:
         return lookAround(t, belief);
       case MissionPhase::kDriveToNode:
@@ -375,14 +450,28 @@ struct Mission::Impl {
     }
     if (stuck(t, belief.pose)) {
       ++counters.stuck_backoffs;
-      addEvent(t, "stuck near " + pointText(here) + ": backing off and replanning");
+      addEvent(t, "stuck near " + pointText(here) + ": turning to open space and replanning");
       backoff_until = t + config.mission.backoff_s;
+      backoff_heading = belief.pose.theta + mostOpenBearing(scan);
       phase = MissionPhase::kBackOff;
       progress.clear();
-      return {-config.mission.backoff_speed_m_s, 0.0};
+      return {};
     }
     if (avoidance) command = shapeWithAvoidance(command, belief, scan);
     return command;
+  }
+
+  // Bearing (robot frame) of the longest lidar return, averaged over a few neighbours.
+  static double mostOpenBearing(const LaserScan& scan) {
+    const std::size_t n = scan.ranges.size();
+    double best = -1.0, bearing = 0.0;
+    for (std::size_t i = 2; i + 2 < n; ++i) {
+      double sum = 0.0;
+      for (std::size_t k = i - 2; k <= i + 2; ++k)
+        sum += std::isfinite(scan.ranges[k]) ? scan.ranges[k] : scan.range_max_m;
+      if (sum > best) best = sum, bearing = scan.beamAngle(i) + scan.mount.theta;
+    }
+    return bearing;
   }
 
   // Fuzzy avoidance takes over when something is close ahead that the map does not explain
@@ -395,14 +484,22 @@ struct Mission::Impl {
     maskMappedMarbles(masked, belief.pose);
     const double half_centre = 0.5 * config.avoidance.centre_fraction *
                                (scan.angle_increment_rad * (scan.ranges.size() - 1));
-    const double emergency = config.robot.radius_m + 0.15;
+    // Very close returns engage whatever the map says (the estimate may be off): ahead within
+    // 10 cm of the body, beside (up to 90 degrees) within 3 cm. Paths keep >= 5 cm.
+    const double emergency = config.robot.radius_m + 0.10;
+    const double side_emergency = config.robot.radius_m + 0.03;
+    // Something beyond the end of the path is not in the way.
+    const double goal_range = follower.remainingDistance() + config.robot.radius_m;
     bool engage = false;
     const Pose2 scanner = belief.pose.compose(scan.mount);
     for (std::size_t i = 0; i < masked.ranges.size() && !engage; ++i) {
-      const double angle = scan.beamAngle(i) + scan.mount.theta;
-      if (std::abs(normalizeAngle(angle)) > half_centre) continue;
+      const double angle = std::abs(normalizeAngle(scan.beamAngle(i) + scan.mount.theta));
       const double r = masked.ranges[i];
-      if (!(r < config.mission.avoidance_engage_m)) continue;
+      if (angle > half_centre) {
+        engage = angle < 0.5 * kPi && r < side_emergency;
+        continue;
+      }
+      if (!(r < config.mission.avoidance_engage_m) || r > goal_range) continue;
       if (r < emergency) {
         engage = true;
         break;
@@ -531,6 +628,9 @@ struct Mission::Impl {
   int goal_attempts = 0;
   double look_turned = 0.0, last_heading = 0.0;
   double backoff_until = 0.0;
+  double backoff_heading = 0.0;
+  std::vector<Point2> chain_points;  // --planner straight: vertices of the visibility graph
+  std::vector<char> node_sees;       // their mutual visibility, n x n
   double relocalize_since = 0.0;
   std::deque<std::pair<double, Point2>> progress;  // (t, estimate) per decision while driving
   double next_frame_t = 0.0;

@@ -89,6 +89,18 @@ struct WanderConfig {
   double stop_distance_m = 0.9;    ///< closest range in the front sector that stops forward motion
   double front_sector_deg = 60.0;  ///< width of the front sector
   double turn_rate_rad_s = 1.2;
+  /// Exploration: after driving a random time in [explore_min_s, explore_max_s] (sim s, drawn
+  /// from the behaviour's RandomStream) it turns into a randomly chosen side opening of the
+  /// scan (beams at least gap_range_m long, wide enough for the robot), so it leaves corridors
+  /// through doors instead of shuttling along them.
+  double explore_min_s = 1.0;
+  double explore_max_s = 3.0;
+  double gap_range_m = 2.0;
+  /// The opening taken is the one nearest a preferred direction (odometry-free: the heading is
+  /// dead-reckoned from its own turn commands), redrawn every 0.5-1.5 x this (sim s), so the
+  /// robot crosses rooms and corridors instead of random-walking inside one room.
+  double heading_change_s = 60.0;
+  double explore_random_share = 0.1;  ///< share of openings taken at random instead
 };
 
 /// Output files.
@@ -240,8 +252,7 @@ struct MissionConfig {
   double marble_mask_margin_m = 0.2;     ///< lidar returns this close to a mapped marble are not obstacles
   double stuck_window_s = 10.0;          ///< moved less than stuck_distance_m in this: stuck
   double stuck_distance_m = 0.2;
-  double backoff_s = 1.5;                ///< reverse this long when stuck, then replan
-  double backoff_speed_m_s = 0.25;
+  double backoff_s = 3.0;                ///< when stuck, turn towards open space this long at most
   double lost_position_sd_m = 0.35;      ///< estimate spread above which the robot stops and relocalizes
   double relocalize_turn_rate_rad_s = 0.5;
   double relocalize_timeout_s = 60.0;    ///< give up relocalizing and carry on after this
