@@ -50,11 +50,11 @@ wander:
   stop_distance_m: 0.9  # front range that stops forward motion (m)
   front_sector_deg: 60.0  # front sector width (deg)
   turn_rate_rad_s: 1.2  # turn rate when blocked (rad/s)
-  explore_min_s: 2.0  # shortest drive before turning into a side opening (sim s)
-  explore_max_s: 8.0  # longest drive before turning into a side opening (sim s; >= explore_min_s)
+  explore_min_s: 1.0  # shortest drive before turning into a side opening (sim s)
+  explore_max_s: 3.0  # longest drive before turning into a side opening (sim s; >= explore_min_s)
   gap_range_m: 2.0  # a beam at least this long is open (m)
   heading_change_s: 60.0  # mean time between changes of the preferred direction (sim s)
-  explore_random_share: 0.3  # share of side openings chosen at random, not by the preferred direction
+  explore_random_share: 0.1  # share of side openings chosen at random, not by the preferred direction
 output:
   trajectory_rate_hz: 10.0  # trajectory rows per sim second
   overview_max_px: 1600  # longest side of overview.png (px)

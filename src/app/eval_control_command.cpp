@@ -72,6 +72,11 @@ struct Row {
   int runs = 0, within = 0;
   double mean_abs_end = 0, max_abs_end = 0, mean_abs_final = 0, max_abs_final = 0;
   double tolerance = 0;
+  // Default wheels only: misses split by cause. A miss is the wheel error's when the same
+  // profile on the nominal robot is within tolerance (the shaping is right) and the run's
+  // error is its systematic scale times the request; a miss of the nominal robot is shaping's.
+  int missed_wheel = 0, missed_shaping = 0;
+  double max_abs_scale_pct = 0;  ///< largest |achieved / achieved on the nominal robot - 1| (%)
 };
 
 std::string fmt(double v, const char* f = "%.4g") {
@@ -119,7 +124,7 @@ int runEvalControl(const EvalControlOptions& o) {
 
   std::ostringstream runs_csv;
   runs_csv << "kind,amount,unit,duration_s,shape,wheels,seed,achieved_at_end,achieved_final,"
-              "error_at_end,error_final,tolerance\n";
+              "error_at_end,error_final,tolerance,nominal_final,wheel_scale_error_pct,cause\n";
   std::vector<Row> rows;
   for (const TimedCommand& c : grid) {
     const bool is_turn = c.kind == TimedCommandKind::kTurn;
@@ -134,6 +139,12 @@ int runEvalControl(const EvalControlOptions& o) {
         // run on the same requests (and is itself within the limits there).
         row.feasible = shaped.feasible && profile.feasible;
         if (row.feasible) {
+          // The same profile on the nominal robot (wheel errors 0): what the shaping achieves.
+          Config nominal = ideal;
+          nominal.sim.seed = o.seed;
+          const Achieved on_nominal = runOne(world, nominal, profile);
+          const bool nominal_ok = std::abs(on_nominal.at_end - c.amount) <= tolerance &&
+                                  std::abs(on_nominal.final - c.amount) <= tolerance;
           const int seeds = std::string(wheels) == "ideal" ? 1 : o.seeds;
           for (int s = 0; s < seeds; ++s) {
             Config config = std::string(wheels) == "ideal" ? ideal : base;
@@ -141,7 +152,15 @@ int runEvalControl(const EvalControlOptions& o) {
             const Achieved a = runOne(world, config, profile);
             const double e_end = a.at_end - c.amount, e_final = a.final - c.amount;
             ++row.runs;
-            row.within += std::abs(e_end) <= tolerance && std::abs(e_final) <= tolerance;
+            const bool ok = std::abs(e_end) <= tolerance && std::abs(e_final) <= tolerance;
+            row.within += ok;
+            // The run's systematic scale: the motion is linear in the wheel geometry, so the
+            // ratio to the nominal robot's result is the per-run wheel / track error.
+            const double scale_pct =
+                on_nominal.final != 0.0 ? 100.0 * (a.final / on_nominal.final - 1.0) : 0.0;
+            row.max_abs_scale_pct = std::max(row.max_abs_scale_pct, std::abs(scale_pct));
+            const char* cause = ok ? "ok" : (nominal_ok ? "wheel_error" : "shaping");
+            if (!ok) ++(nominal_ok ? row.missed_wheel : row.missed_shaping);
             row.mean_abs_end += std::abs(e_end);
             row.mean_abs_final += std::abs(e_final);
             row.max_abs_end = std::max(row.max_abs_end, std::abs(e_end));
@@ -151,7 +170,8 @@ int runEvalControl(const EvalControlOptions& o) {
                      << profileShapeName(shape) << "," << wheels << "," << config.sim.seed << ","
                      << fmt(a.at_end, "%.6g") << "," << fmt(a.final, "%.6g") << ","
                      << fmt(e_end, "%.6g") << "," << fmt(e_final, "%.6g") << "," << fmt(tolerance)
-                     << "\n";
+                     << "," << fmt(on_nominal.final, "%.6g") << "," << fmt(scale_pct, "%.4f") << ","
+                     << cause << "\n";
           }
           row.mean_abs_end /= row.runs;
           row.mean_abs_final /= row.runs;
@@ -163,10 +183,13 @@ int runEvalControl(const EvalControlOptions& o) {
   std::ostringstream summary;
   summary << "kind,amount,unit,duration_s,shape,wheels,feasible,runs,within_tolerance,"
              "mean_abs_error_at_end,max_abs_error_at_end,mean_abs_error_final,"
-             "max_abs_error_final,tolerance\n";
+             "max_abs_error_final,tolerance,missed_wheel_error,missed_shaping,"
+             "max_abs_wheel_scale_error_pct\n";
   std::cout << "kind  amount  dur_s  shape   wheels   runs  within  mean|err|end  max|err|end  "
                "mean|err|final  max|err|final  tol\n";
-  int totals[2][2][2] = {};  // [shape][wheels][runs, within]
+  // [shape][wheels][runs, within, missed from the wheel error, missed from shaping]
+  int totals[2][2][4] = {};
+  double max_scale_pct[2] = {};  // [turn, move], shaped runs with the default wheels
   for (const Row& r : rows) {
     const bool is_turn = r.command.kind == TimedCommandKind::kTurn;
     summary << (is_turn ? "turn," : "move,") << fmt(r.command.amount) << ","
@@ -174,7 +197,8 @@ int runEvalControl(const EvalControlOptions& o) {
             << profileShapeName(r.shape) << "," << r.wheels << "," << (r.feasible ? 1 : 0) << ","
             << r.runs << "," << r.within << "," << fmt(r.mean_abs_end) << "," << fmt(r.max_abs_end)
             << "," << fmt(r.mean_abs_final) << "," << fmt(r.max_abs_final) << ","
-            << fmt(r.tolerance) << "\n";
+            << fmt(r.tolerance) << "," << r.missed_wheel << "," << r.missed_shaping << ","
+            << fmt(r.max_abs_scale_pct) << "\n";
     char line[256];
     if (!r.feasible)
       std::snprintf(line, sizeof line, "%-4s  %6g  %5g  %-6s  %-7s  infeasible\n",
@@ -190,12 +214,35 @@ int runEvalControl(const EvalControlOptions& o) {
     const int s = r.shape == ProfileShape::kShaped ? 0 : 1, w = r.wheels == "ideal" ? 1 : 0;
     totals[s][w][0] += r.runs;
     totals[s][w][1] += r.within;
+    totals[s][w][2] += r.missed_wheel;
+    totals[s][w][3] += r.missed_shaping;
+    if (s == 0 && w == 0)
+      max_scale_pct[is_turn ? 0 : 1] =
+          std::max(max_scale_pct[is_turn ? 0 : 1], r.max_abs_scale_pct);
   }
   for (int s = 0; s < 2; ++s)
     for (int w = 0; w < 2; ++w)
       std::cout << (s == 0 ? "shaped" : "naive ") << " "
                 << (w == 0 ? "default wheels" : "ideal wheels  ") << ": " << totals[s][w][1] << "/"
-                << totals[s][w][0] << " runs within tolerance (at the end and settled)\n";
+                << totals[s][w][0]
+                << " runs within tolerance (at the end and settled); misses: " << totals[s][w][2]
+                << " from the per-run wheel error, " << totals[s][w][3] << " from shaping\n";
+  // The per-run systematic error the open-loop command cannot see (simulator: each wheel radius
+  // and the track scaled by 1 + N(0, stddev)). A turn scales by (r_l + r_r) / 2r / (T / T0),
+  // a move by (r_l + r_r) / 2r, to first order.
+  const double sr = base.odometry.wheel_radius_error_stddev;
+  const double st = base.odometry.track_width_error_stddev;
+  const double sigma_turn = std::sqrt(st * st + sr * sr / 2.0), sigma_move = sr / std::sqrt(2.0);
+  auto beyond = [](double sigma) {
+    return sigma > 0 ? std::erfc(0.01 / (sigma * std::sqrt(2.0))) : 0.0;
+  };
+  std::cout << "per-run wheel error (odometry.*_error_stddev): turn scale sigma "
+            << fmt(100 * sigma_turn, "%.2f") << "% (beyond 1% in "
+            << fmt(100 * beyond(sigma_turn), "%.1f") << "% of runs), move scale sigma "
+            << fmt(100 * sigma_move, "%.2f") << "% (beyond 1% in "
+            << fmt(100 * beyond(sigma_move), "%.2g") << "%); largest seen here: turn "
+            << fmt(max_scale_pct[0], "%.2f") << "%, move " << fmt(max_scale_pct[1], "%.2f")
+            << "%\n";
   out.writeText("control_runs.csv", runs_csv.str());
   out.writeText("control_summary.csv", summary.str());
   BarChart chart;

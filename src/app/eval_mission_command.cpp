@@ -142,9 +142,8 @@ std::string runsCsvRow(const RunRow& r) {
       << fmt(s.real_time_factor, 1) << ',' << s.collisions << ',' << fmt(s.distance_m, 2) << ','
       << s.rooms_total << ',' << s.rooms_visited << ',' << s.marbles_total << ','
       << s.marbles_mapped << ',' << s.marbles_mapped_within_0_3m << ','
-      << (s.marbles_false < 0 ? "" : std::to_string(s.marbles_false)) << ','
-      << s.marbles_collected << ','
-      << (s.marble_position_error_m < 0 ? "" : fmt(s.marble_position_error_m, 4)) << ','
+      << (s.marbles_false < 0 ? "" : std::to_string(s.marbles_false)) << ',' << s.marbles_collected
+      << ',' << (s.marble_position_error_m < 0 ? "" : fmt(s.marble_position_error_m, 4)) << ','
       << fmt(s.localization.rmse_m, 4) << '\n';
   return out.str();
 }
@@ -170,14 +169,14 @@ void printTable(const std::vector<Aggregate>& table) {
                "collisions  distance_m  sim_s(max)      rtf\n";
   for (const Aggregate& g : table) {
     char line[320];
-    std::snprintf(line, sizeof line,
-                  "%-10s %-20s %4d  %4d  %11.1f%%  %8.1f%%  %5s  %10d  %10.0f  %5.0f(%4.0f)  %7.0f\n",
-                  g.map.c_str(), g.variant.c_str(), g.runs, g.mission_complete,
-                  100 * g.mapped_03 / std::max(1.0, g.marbles),
-                  100 * g.collected / std::max(1.0, g.marbles),
-                  g.error_runs ? fmt(g.error_sum / g.error_runs, 3).c_str() : "-", g.collisions,
-                  g.distance / g.runs, g.sim_time / g.runs, g.max_sim_time,
-                  g.wall_time > 0 ? g.sim_time / g.wall_time : 0.0);
+    std::snprintf(
+        line, sizeof line,
+        "%-10s %-20s %4d  %4d  %11.1f%%  %8.1f%%  %5s  %10d  %10.0f  %5.0f(%4.0f)  %7.0f\n",
+        g.map.c_str(), g.variant.c_str(), g.runs, g.mission_complete,
+        100 * g.mapped_03 / std::max(1.0, g.marbles), 100 * g.collected / std::max(1.0, g.marbles),
+        g.error_runs ? fmt(g.error_sum / g.error_runs, 3).c_str() : "-", g.collisions,
+        g.distance / g.runs, g.sim_time / g.runs, g.max_sim_time,
+        g.wall_time > 0 ? g.sim_time / g.wall_time : 0.0);
     std::cout << line;
   }
 }
@@ -230,9 +229,9 @@ int runEvalMission(const EvalMissionOptions& o) {
   std::vector<std::unique_ptr<MapEntry>> maps;
   for (const std::string& path : o.maps) {
     auto entry = std::make_unique<MapEntry>();
-    entry->map = loadMap(resolveDataPath(path), {config.map.resolution_m, config.map.negate,
-                                                 config.map.occupied_thresh,
-                                                 config.map.free_thresh});
+    entry->map =
+        loadMap(resolveDataPath(path), {config.map.resolution_m, config.map.negate,
+                                        config.map.occupied_thresh, config.map.free_thresh});
     const DistanceField field(entry->map.grid);
     checkMapFitsRobot(entry->map, field, config.robot.radius_m);
     entry->start = chooseStartPose(std::nullopt, entry->map, field, config.robot.radius_m);
@@ -252,8 +251,8 @@ int runEvalMission(const EvalMissionOptions& o) {
         const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(i);
         const std::string run_dir =
             out.file("runs/" + map_name + "_" + v.name + "_" + std::to_string(seed));
-        const RunOutcome outcome = runMission(
-            makeRequest(config, maps[m]->map, maps[m]->start, v, seed, run_dir));
+        const RunOutcome outcome =
+            runMission(makeRequest(config, maps[m]->map, maps[m]->start, v, seed, run_dir));
         runs_csv << runsCsvRow({map_name, v.name, seed, outcome.summary});
         addToAggregate(g, outcome.summary);
         if (!o.quiet)

@@ -12,7 +12,11 @@
 #include "marblebot/learning/optimal_policy.h"
 #include "marblebot/learning/plots.h"
 #include "marblebot/learning/q_learning.h"
+#include "marblebot/map/distance_field.h"
+#include "marblebot/mission/room_road_map.h"
 #include "marblebot/report/output_directory.h"
+#include "marblebot/rooms/decomposition.h"
+#include "marblebot/runner/run.h"
 #include "subcommand.h"
 
 namespace marblebot::app {
@@ -46,11 +50,26 @@ std::string curveCsv(const std::vector<learning::LearningCurvePoint>& curve) {
   return out.str();
 }
 
+// --map: the road map `run --route qlearn` learns on (groups of rooms, room_road_map.h).
+learning::RoadMap roadMapOfRooms(const std::string& map_path) {
+  const Config config = loadConfig("");
+  const LoadedMap map =
+      loadMap(resolveDataPath(map_path), {config.map.resolution_m, config.map.negate,
+                                          config.map.occupied_thresh, config.map.free_thresh});
+  const DistanceField field(map.grid);
+  const RoomsOptions rooms_options = roomsOptionsFromConfig(config);
+  checkMapFitsRobot(map, field, rooms_options.clearance());
+  const Pose2 start = chooseStartPose(std::nullopt, map, field, rooms_options.clearance());
+  const RoomDecomposition rooms =
+      decomposeRooms(map.grid, field, rooms_options, Point2{start.x, start.y});
+  std::optional<learning::RoadMap> road_map =
+      roomRoadMap(map.grid, field, rooms, {start.x, start.y}, config);
+  if (!road_map)
+    throw InputError("--map " + map_path + ": fewer than two groups of rooms, nothing to learn");
+  return *road_map;
+}
+
 int runQlearn(QlearnCliOptions& o) {
-  if (!o.map.empty())
-    throw InputError("--map " + o.map +
-                     ": a road map from the room graph needs the rooms module (not built yet, "
-                     "issue #3); use --roadmap FILE");
   if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
   o.learning.alpha_schedule = learning::parseSchedule(o.alpha_schedule, "--alpha-schedule");
   o.learning.epsilon_schedule = learning::parseSchedule(o.epsilon_schedule, "--epsilon-schedule");
@@ -59,7 +78,8 @@ int runQlearn(QlearnCliOptions& o) {
     throw InputError("--eval-episodes " + std::to_string(o.eval_episodes) +
                      ": expected an integer in [1, 10000000]");
   if (o.k_moves < 1) throw InputError("--k-moves " + std::to_string(o.k_moves) + ": expected >= 1");
-  const learning::RoadMap map = learning::loadRoadMap(resolveDataPath(o.roadmap));
+  const learning::RoadMap map =
+      o.map.empty() ? learning::loadRoadMap(resolveDataPath(o.roadmap)) : roadMapOfRooms(o.map);
   const learning::QLearningOptions& options = o.learning;
 
   const auto dp_start = std::chrono::steady_clock::now();
@@ -172,7 +192,9 @@ Subcommand addQlearnCommand(CLI::App& app) {
   learning::QLearningOptions& l = o.learning;
   sub->add_option("--roadmap", o.roadmap, "Road-map YAML (start, nodes, edges)")
       ->capture_default_str();
-  sub->add_option("--map", o.map, "Build the road map from a map's rooms (rooms module, #3)");
+  sub->add_option(
+      "--map", o.map,
+      "Instead of --roadmap: the road map of a map's rooms, as `run --route qlearn` uses it");
   sub->add_option("--episodes", l.episodes, "Training episodes")->capture_default_str();
   sub->add_option("--alpha", l.alpha, "Learning rate (first episode or first visit)")
       ->capture_default_str();

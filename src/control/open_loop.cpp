@@ -190,26 +190,40 @@ std::vector<double> OpenLoopPlanner::predict(TimedCommandKind kind,
 std::vector<double> OpenLoopPlanner::holdAndBrakeValues(TimedCommandKind kind, double amount,
                                                         int ticks, int settle_ticks) const {
   // Brake time for a first-order lag at full speed against the same command reversed:
-  // tau ln 2. The tick where braking starts carries a fraction, found by linearity.
+  // tau ln 2. The ticks [ticks - brake_ticks, ticks) carry the reverse command and the tick
+  // before them a fraction in [-1, 1], found by linearity, so that the wheels stop at the end.
+  // That fraction only exists when the zero crossing of the end speed lies within that one
+  // tick: the brake length is searched around tau ln 2 / dt (with ceil() alone the brake was
+  // up to a tick too long, the wheels ended turning backwards and the robot coasted back by
+  // ~1 deg after the command's end).
   const double tau = mechanicalTimeConstant(motor_);
-  const int brake_ticks = std::max(1, static_cast<int>(std::ceil(tau * std::log(2.0) / dt_s_)));
-  if (ticks <= brake_ticks + 1) return std::vector<double>(ticks, amount / (ticks * dt_s_));
-  auto build = [&](double boundary_value) {
+  const double nominal_ticks = tau * std::log(2.0) / dt_s_;
+  auto build = [&](int brake_ticks, double boundary_value) {
     std::vector<double> v(ticks, 1.0);
     for (int k = ticks - brake_ticks; k < ticks; ++k) v[k] = -1.0;
     v[ticks - brake_ticks - 1] = boundary_value;
     return v;
   };
-  // Speed at the end (model, per unit command) for boundary values 1 and -1; zero in between.
+  // Speed at the end (model, per unit command): mean speed over the tick after the end.
   auto end_speed = [&](const std::vector<double>& v) {
     const std::vector<double> done = predict(kind, v, 1);
-    return (done[ticks] - done[ticks - 1]) / dt_s_;  // mean speed over the tick after the end
+    return (done[ticks] - done[ticks - 1]) / dt_s_;
   };
-  const double s_plus = end_speed(build(1.0)), s_minus = end_speed(build(-1.0));
-  const double boundary = std::abs(s_plus - s_minus) > 0
-                              ? std::clamp(1.0 - 2.0 * s_plus / (s_plus - s_minus), -1.0, 1.0)
-                              : 1.0;
-  std::vector<double> values = build(boundary);
+  const int first = std::max(1, static_cast<int>(std::floor(nominal_ticks)) - 1);
+  const int last = static_cast<int>(std::ceil(nominal_ticks)) + 1;
+  if (ticks <= first + 1) return std::vector<double>(ticks, amount / (ticks * dt_s_));
+  std::vector<double> values;
+  double best_residual = INFINITY;
+  for (int brake_ticks = first; brake_ticks <= last && brake_ticks + 1 < ticks; ++brake_ticks) {
+    const double s_plus = end_speed(build(brake_ticks, 1.0));
+    const double s_minus = end_speed(build(brake_ticks, -1.0));
+    const double boundary = std::abs(s_plus - s_minus) > 0
+                                ? std::clamp(1.0 - 2.0 * s_plus / (s_plus - s_minus), -1.0, 1.0)
+                                : 1.0;
+    std::vector<double> candidate = build(brake_ticks, boundary);
+    const double residual = std::abs(end_speed(candidate));
+    if (residual < best_residual) best_residual = residual, values = std::move(candidate);
+  }
   const double achieved = predict(kind, values, settle_ticks).back();
   for (double& v : values) v *= amount / achieved;
   return values;

@@ -7,6 +7,47 @@
 #include "marblebot/map/distance_field.h"
 
 namespace marblebot::localization_detail {
+namespace {
+
+// Cells of "wall" around the inverted grid, so that the depth of the map's outer walls counts
+// the outside as wall too.
+constexpr int kDepthPadCells = 16;
+
+// log(z_hit * exp(-d^2 / (2 sigma^2)) + z_rand), in the log domain when z_rand is 0 so that a
+// far endpoint stays finite instead of underflowing to log(0).
+double logLikelihood(double d, double sigma, double z_hit, double z_rand) {
+  const double a = d * d / (2.0 * sigma * sigma);
+  if (z_rand == 0.0) return std::log(z_hit) - a;
+  return std::log(z_hit * std::exp(-a) + z_rand);
+}
+
+// Signed distance (m) at each cell centre, rows from the bottom: > 0 free, < 0 inside walls
+// (see the header).
+std::vector<double> signedCentreDistances(const OccupancyGrid& grid) {
+  const int cols = grid.cols(), rows = grid.rows();
+  const int p = kDepthPadCells;
+  const double res = grid.resolution();
+  // Depth inside walls: the distance field of the inverted grid (free <-> not free), padded.
+  OccupancyGrid inverted(cols + 2 * p, rows + 2 * p, res,
+                         {grid.origin().x - p * res, grid.origin().y - p * res}, CellState::kFree);
+  for (int row = 0; row < rows; ++row)
+    for (int col = 0; col < cols; ++col)
+      if (grid.isFree({col, row})) inverted.set({col + p, row + p}, CellState::kOccupied);
+  const DistanceField to_wall(grid);
+  const DistanceField to_free(inverted);
+  const double half_cell = 0.5 * res;
+  std::vector<double> signed_distance(static_cast<std::size_t>(cols) * rows);
+  for (int row = 0; row < rows; ++row) {
+    const int grid_row = rows - 1 - row;  // the grid's row 0 is the top
+    for (int col = 0; col < cols; ++col)
+      signed_distance[static_cast<std::size_t>(row) * cols + col] =
+          grid.isFree({col, grid_row}) ? to_wall.at({col, grid_row}) - half_cell
+                                       : -(to_free.at({col + p, grid_row + p}) - half_cell);
+  }
+  return signed_distance;
+}
+
+}  // namespace
 
 LikelihoodField::LikelihoodField(const OccupancyGrid& grid, double sigma_hit_m, double z_hit,
                                  double z_rand)
@@ -16,31 +57,33 @@ LikelihoodField::LikelihoodField(const OccupancyGrid& grid, double sigma_hit_m, 
       origin_y_(grid.origin().y),
       inverse_resolution_(1.0 / grid.resolution()),
       // log(0) = -inf when z_rand is 0: such beams then veto a particle, by the user's choice.
-      outside_log_likelihood_(std::log(z_rand)) {
+      outside_log_likelihood_(std::log(z_rand)),
+      outside_log_likelihood_f_(static_cast<float>(outside_log_likelihood_)) {
   const std::size_t cells = static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_);
-  log_likelihood_.assign(cells, static_cast<float>(outside_log_likelihood_));
-  free_.assign(cells, 0);
-  if (cells == 0) return;
-  const DistanceField field(grid);
-  const double half_cell = 0.5 * grid.resolution();
-  for (int row = 0; row < rows_; ++row) {
-    const int grid_row = rows_ - 1 - row;  // the grid's row 0 is the top
-    for (int col = 0; col < cols_; ++col) {
-      const bool free = grid.isFree({col, grid_row});
-      const double d = free ? std::max(0.0, field.at({col, grid_row}) - half_cell) : 0.0;
-      const double p = z_hit * std::exp(-d * d / (2.0 * sigma_hit_m * sigma_hit_m)) + z_rand;
-      const std::size_t i = static_cast<std::size_t>(row) * cols_ + col;
-      log_likelihood_[i] = static_cast<float>(std::log(p));
-      free_[i] = free ? 1 : 0;
-    }
+  if (cells == 0) {
+    cols_ = rows_ = 0;
+    return;
   }
-}
-
-double LikelihoodField::logLikelihoodAt(double wx, double wy) const {
-  const double fx = (wx - origin_x_) * inverse_resolution_;
-  const double fy = (wy - origin_y_) * inverse_resolution_;
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < cols_ && fy < rows_)) return outside_log_likelihood_;
-  return log_likelihood_[static_cast<std::size_t>(fy) * cols_ + static_cast<std::size_t>(fx)];
+  free_.resize(cells);
+  for (int row = 0; row < rows_; ++row)
+    for (int col = 0; col < cols_; ++col)
+      free_[static_cast<std::size_t>(row) * cols_ + col] = grid.isFree({col, rows_ - 1 - row});
+  const std::vector<double> centre = signedCentreDistances(grid);
+  const double outside = -0.5 * grid.resolution();  // beyond the grid: wall, half a cell deep
+  auto at = [&](int col, int row) {
+    if (col < 0 || row < 0 || col >= cols_ || row >= rows_) return outside;
+    return centre[static_cast<std::size_t>(row) * cols_ + col];
+  };
+  const int stride = cols_ + 1;
+  corner_log_likelihood_.resize(static_cast<std::size_t>(stride) * (rows_ + 1));
+  for (int row = 0; row <= rows_; ++row)
+    for (int col = 0; col <= cols_; ++col) {
+      // Corner (col, row) touches cells col-1..col, row-1..row.
+      const double d =
+          0.25 * (at(col - 1, row - 1) + at(col, row - 1) + at(col - 1, row) + at(col, row));
+      corner_log_likelihood_[static_cast<std::size_t>(row) * stride + col] =
+          static_cast<float>(logLikelihood(std::abs(d), sigma_hit_m, z_hit, z_rand));
+    }
 }
 
 }  // namespace marblebot::localization_detail

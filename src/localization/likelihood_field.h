@@ -1,14 +1,29 @@
 #pragma once
 // Likelihood-field range model (Thrun, Burgard, Fox, Probabilistic Robotics, ch. 6.4, table
-// 6.3), precomputed per cell as a log-likelihood table:
-//   log p(z | endpoint in cell) = log(z_hit * exp(-d^2 / (2 sigma_hit^2)) + z_rand)
-// with d the distance (m) from the cell's centre to the nearest non-free cell's edge, i.e. the
-// map's distance field (centre to centre) less half a cell, so an endpoint on a wall's surface
-// scores d = 0 whichever of the two cells it falls in. The Gaussian is left unnormalised (the
-// filter normalises weights; z_rand is then the floor of a beam's likelihood relative to a
-// perfect hit). Endpoints outside the grid score as random measurements, log(z_rand).
+// 6.3): a beam endpoint at distance d (m) from the nearest wall surface scores
+//   log p(z | endpoint) = log(z_hit * exp(-d^2 / (2 sigma_hit^2)) + z_rand).
+// The Gaussian is left unnormalised (the filter normalises weights; z_rand is then the floor of
+// a beam's likelihood relative to a perfect hit). Endpoints outside the grid score as random
+// measurements, log(z_rand).
+//
+// Two departures from the textbook's per-cell table, both measured on bigworld (issue #5):
+//  - d is the distance to the free / non-free boundary on both sides of it, so an endpoint
+//    INSIDE a wall scores by its depth. With d = 0 for every non-free cell (the textbook's, and
+//    AMCL's, table) a 0.1-0.15 m thick wall, or a solid block, scores all endpoints inside it as
+//    perfect hits: the pose is then free to slide towards the walls by their thickness, which was
+//    most of the tracking error (RMSE 0.05-0.07 m whatever the particle count or beam weight).
+//  - The log-likelihood is tabulated at cell CORNERS and interpolated bilinearly at the endpoint,
+//    so the score is continuous in the pose (not flat within a 0.05 m cell) and peaks on the wall
+//    surface, where the corners lie.
+// The distance at a corner is |mean of the signed distances at the centres of its 4 cells|: at a
+// free centre the map's distance field (centre to the nearest non-free centre) less half a cell,
+// at a non-free centre minus (the distance to the nearest free centre less half a cell). Both
+// are +-half a cell next to the boundary, so corners on a straight wall's surface get d = 0.
+// Cells outside the grid count as wall, half a cell deep (the simulator closes the map there).
 // Internal to the localization module.
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -27,29 +42,29 @@ class LikelihoodField {
                    double theta) const {
     if (!isFreeWorld(x, y)) return count * outside_log_likelihood_;
     const float c = static_cast<float>(std::cos(theta)), s = static_cast<float>(std::sin(theta));
-    // Continuous cell coordinates of the robot, shifted by kPad so that truncation floors for
-    // every endpoint within kPad cells of the grid (and further ones land outside anyway).
+    // Continuous coordinates on the lattice of cell corners (cell units; the grid's lower left
+    // corner at 0), shifted by kPad so that truncation floors for every endpoint within kPad cells
+    // of the grid (and further ones land outside anyway).
     const float px = static_cast<float>((x - origin_x_) * inverse_resolution_) + kPad;
     const float py = static_cast<float>((y - origin_y_) * inverse_resolution_) + kPad;
     const float k = static_cast<float>(inverse_resolution_);
-    const float* table = log_likelihood_.data();
-    double sum = 0.0;
+    const Lookup lookup = makeLookup();
+    float sum = 0.0F;  // 60-200 terms of order 1: float is ample, and faster
     for (int b = 0; b < count; ++b) {
       const float fx = px + k * (c * ex[b] - s * ey[b]);
       const float fy = py + k * (s * ex[b] + c * ey[b]);
-      const int col = static_cast<int>(fx) - kPadInt;
-      const int row = static_cast<int>(fy) - kPadInt;  // from the bottom
-      if (static_cast<unsigned>(col) < static_cast<unsigned>(cols_) &&
-          static_cast<unsigned>(row) < static_cast<unsigned>(rows_))
-        sum += table[static_cast<std::size_t>(row) * cols_ + col];
-      else
-        sum += outside_log_likelihood_;
+      sum += lookup(fx, fy);
     }
-    return sum;
+    return static_cast<double>(sum);
   }
 
   /// Log-likelihood of one endpoint at a world point (m).
-  double logLikelihoodAt(double wx, double wy) const;
+  double logLikelihoodAt(double wx, double wy) const {
+    const float fx = static_cast<float>((wx - origin_x_) * inverse_resolution_ + kPad);
+    const float fy = static_cast<float>((wy - origin_y_) * inverse_resolution_ + kPad);
+    if (!(std::isfinite(fx) && std::isfinite(fy))) return outside_log_likelihood_;
+    return makeLookup()(fx, fy);
+  }
   bool isFreeWorld(double x, double y) const {
     const double fx = (x - origin_x_) * inverse_resolution_;
     const double fy = (y - origin_y_) * inverse_resolution_;
@@ -61,13 +76,42 @@ class LikelihoodField {
  private:
   static constexpr float kPad = 4096.0F;
   static constexpr int kPadInt = 4096;
+
+  // The per-endpoint lookup with the field's constants in locals (so that the compiler keeps
+  // them in registers across a scan). (fx, fy): padded corner-lattice coordinates as in
+  // scoreScan. Endpoints outside the grid are random measurements.
+  struct Lookup {
+    const float* corners;
+    int stride;  ///< corners per row, cols + 1
+    unsigned cols, rows;
+    float outside;
+    float operator()(float fx, float fy) const {
+      const int col = static_cast<int>(fx) - kPadInt;
+      const int row = static_cast<int>(fy) - kPadInt;  // from the bottom
+      if (!(static_cast<unsigned>(col) < cols && static_cast<unsigned>(row) < rows)) return outside;
+      const float tx = fx - static_cast<float>(col + kPadInt);
+      const float ty = fy - static_cast<float>(row + kPadInt);
+      const float* r0 = corners + static_cast<std::ptrdiff_t>(row) * stride + col;
+      const float* r1 = r0 + stride;
+      const float bottom = r0[0] + tx * (r0[1] - r0[0]);
+      const float top = r1[0] + tx * (r1[1] - r1[0]);
+      return bottom + ty * (top - bottom);
+    }
+  };
+  Lookup makeLookup() const {
+    return {corner_log_likelihood_.data(), cols_ + 1, static_cast<unsigned>(cols_),
+            static_cast<unsigned>(rows_), outside_log_likelihood_f_};
+  }
+
   int cols_ = 0;
   int rows_ = 0;
   double origin_x_ = 0.0, origin_y_ = 0.0;
   double inverse_resolution_ = 20.0;
   double outside_log_likelihood_ = 0.0;
-  std::vector<float> log_likelihood_;  ///< rows from the bottom (world y up), cols_ per row
-  std::vector<std::uint8_t> free_;     ///< same layout: 1 for free cells
+  float outside_log_likelihood_f_ = 0.0F;
+  /// log p at the cell corners, (rows_ + 1) rows from the bottom (world y up) of cols_ + 1.
+  std::vector<float> corner_log_likelihood_;
+  std::vector<std::uint8_t> free_;  ///< per cell, rows from the bottom: 1 for free cells
 };
 
 }  // namespace marblebot::localization_detail

@@ -2,6 +2,5 @@
 # placeholder. Robot stack: never links sim (only its plain sensor headers).
 marblebot_module(mission
   SOURCES wander.cpp mission.cpp mission_route.cpp
-  PUBLIC_DEPS marblebot::core marblebot::map
-  PRIVATE_DEPS marblebot::rooms marblebot::planning marblebot::control marblebot::avoidance
-               marblebot::vision marblebot::learning)
+  PUBLIC_DEPS marblebot::core marblebot::map marblebot::rooms marblebot::learning
+  PRIVATE_DEPS marblebot::planning marblebot::control marblebot::avoidance marblebot::vision)

@@ -85,7 +85,8 @@ struct Mission::Impl {
     }
     makePlanners();
     if (!options.ompl) buildNodeVisibility();
-    if (options.avoidance) avoidance = std::make_unique<FuzzyAvoidance>(config.avoidance, config.robot);
+    if (options.avoidance)
+      avoidance = std::make_unique<FuzzyAvoidance>(config.avoidance, config.robot);
     if (options.vision) {
       detector = std::make_unique<MarbleDetector>(config.camera, config.vision);
       marble_map = std::make_unique<MarbleMap>(config.camera, config.vision);
@@ -256,7 +257,8 @@ struct Mission::Impl {
       }
       follower.setPath(*path);
       paths_driven.push_back(*path);
-      setPhase(t, kind == GoalKind::kNode ? MissionPhase::kDriveToNode : MissionPhase::kFetchMarble);
+      setPhase(t,
+               kind == GoalKind::kNode ? MissionPhase::kDriveToNode : MissionPhase::kFetchMarble);
       return;
     }
   }
@@ -315,7 +317,8 @@ struct Mission::Impl {
   }
 
   void setPhase(double t, MissionPhase next) {
-    if (next == MissionPhase::kLookAround || next != phase) next_frame_t = std::min(next_frame_t, t);
+    if (next == MissionPhase::kLookAround || next != phase)
+      next_frame_t = std::min(next_frame_t, t);
     phase = next;
     progress.clear();
   }
@@ -348,9 +351,9 @@ struct Mission::Impl {
         // does not see behind) could.
         const double error = angleDifference(backoff_heading, belief.pose.theta);
         if (t < backoff_until && std::abs(error) > 0.15)
-          return {0.0, std::clamp(config.control.heading_gain * error,
-                                  -config.robot.max_turn_rate_rad_s,
-                                  config.robot.max_turn_rate_rad_s)};
+          return {0.0,
+                  std::clamp(config.control.heading_gain * error, -config.robot.max_turn_rate_rad_s,
+                             config.robot.max_turn_rate_rad_s)};
         resumeGoal(t, belief);
         return {};
       }
@@ -419,7 +422,7 @@ struct Mission::Impl {
         return;
       }
     } else if (goal_kind == GoalKind::kMarble) {
-      marble_tasks[goal_id] = MarbleTask::kDone;
+      markDone(goal_id);
       ++counters.fetched_marbles;
       goal_kind = GoalKind::kNone;
     }
@@ -441,8 +444,8 @@ struct Mission::Impl {
       return {};
     }
     const Point2 here{belief.pose.x, belief.pose.y};
-    const bool at_marble = goal_kind == GoalKind::kMarble &&
-                           distance(here, goal_point) < config.mission.fetch_reach_m;
+    const bool at_marble =
+        goal_kind == GoalKind::kMarble && distance(here, goal_point) < config.mission.fetch_reach_m;
     VelocityCommand command = follower.command(belief.pose);
     if (at_marble || follower.status() == FollowerStatus::kArrived) {
       arrived(t, belief);
@@ -504,9 +507,8 @@ struct Mission::Impl {
         engage = true;
         break;
       }
-      const std::optional<double> expected =
-          castRayOnGrid(grid, {scanner.x, scanner.y}, scanner.theta + scan.beamAngle(i),
-                        scan.range_max_m);
+      const std::optional<double> expected = castRayOnGrid(
+          grid, {scanner.x, scanner.y}, scanner.theta + scan.beamAngle(i), scan.range_max_m);
       engage = !expected || r < *expected - 0.3;
     }
     if (!engage) return follow;
@@ -534,20 +536,42 @@ struct Mission::Impl {
 
   // ---- sensors ----
 
+  void markDone(int marble) {
+    marble_tasks[marble] = MarbleTask::kDone;
+    done_observations[marble] = marble_map->marbles()[marble].observations;
+  }
+
+  // A marble counted collected (by the collector near it, or by reaching it) that the camera
+  // keeps seeing is still there: fetch it again.
+  void reopenMarblesSeenAgain(double t) {
+    const std::vector<MappedMarble>& mapped = marble_map->marbles();
+    for (std::size_t i = 0; i < mapped.size(); ++i)
+      if (marble_tasks[i] == MarbleTask::kDone &&
+          mapped[i].observations >=
+              done_observations[i] + config.mission.fetch_min_observations + 1) {
+        marble_tasks[i] = MarbleTask::kPending;
+        addEvent(t, "marble at " + pointText(mapped[i].position) +
+                        " seen again after it was counted collected: fetching it");
+      }
+  }
+
   void collectorTriggered(double t, const PoseBelief& belief) {
     ++counters.collector_triggers;
     if (!marble_map) return;
     const std::vector<MappedMarble>& mapped = marble_map->marbles();
-    const double reach = config.robot.radius_m + config.vision.marble_radius_m + 0.6;
+    // Touching means centres robot_r + marble_r apart; marbles' centres are far further apart
+    // than the 0.3 m allowed here for the estimate's error.
+    const double reach = config.robot.radius_m + config.vision.marble_radius_m + 0.3;
     int best = -1;
     double best_d = reach;
     for (std::size_t i = 0; i < mapped.size(); ++i) {
-      const double d = std::hypot(mapped[i].position.x - belief.pose.x,
-                                  mapped[i].position.y - belief.pose.y);
-      if (marble_tasks[i] == MarbleTask::kPending && d < best_d) best_d = d, best = static_cast<int>(i);
+      const double d =
+          std::hypot(mapped[i].position.x - belief.pose.x, mapped[i].position.y - belief.pose.y);
+      if (marble_tasks[i] == MarbleTask::kPending && d < best_d)
+        best_d = d, best = static_cast<int>(i);
     }
     if (best < 0) return;
-    marble_tasks[best] = MarbleTask::kDone;
+    markDone(best);
     if (goal_kind == GoalKind::kMarble && goal_id == best) {
       ++counters.fetched_marbles;
       goal_kind = GoalKind::kNone;  // drive() moves on at the next decision
@@ -594,6 +618,8 @@ struct Mission::Impl {
         marble_map->addObservations(result.marbles, belief.pose,
                                     {belief.position_sd_m, belief.heading_sd_rad});
       marble_tasks.resize(marble_map->marbles().size(), MarbleTask::kPending);
+      done_observations.resize(marble_map->marbles().size(), 0);
+      if (!result.marbles.empty()) reopenMarblesSeenAgain(t);
     }
     vision_s += secondsSince(t0);
   }
@@ -617,6 +643,7 @@ struct Mission::Impl {
   std::unique_ptr<MarbleDetector> detector;
   std::unique_ptr<MarbleMap> marble_map;
   std::vector<MarbleTask> marble_tasks;
+  std::vector<int> done_observations;  // per mapped marble: its observations when counted done
   std::vector<MarbleDetection> last_detections;
 
   bool started = false;
@@ -687,9 +714,8 @@ const std::vector<std::vector<Point2>>& Mission::pathsDriven() const {
 const std::vector<Point2>& Mission::currentPath() const {
   static const std::vector<Point2> kNone;
   const MissionPhase p = impl_->phase;
-  return p == MissionPhase::kDriveToNode || p == MissionPhase::kFetchMarble
-             ? impl_->follower.path()
-             : kNone;
+  return p == MissionPhase::kDriveToNode || p == MissionPhase::kFetchMarble ? impl_->follower.path()
+                                                                            : kNone;
 }
 const std::vector<MappedMarble>& Mission::mappedMarbles() const {
   static const std::vector<MappedMarble> kNone;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include "marblebot/core/error.h"
@@ -92,7 +93,8 @@ std::vector<std::pair<int, int>> groupEdges(const RouteProblem& p, const RoomDec
       changed = false;
       for (int a = 0; a < k; ++a)
         for (int b = 0; b < k; ++b)
-          if (linked[a][b] && component[b] > component[a]) component[b] = component[a], changed = true;
+          if (linked[a][b] && component[b] > component[a])
+            component[b] = component[a], changed = true;
     }
   };
   for (relabel(); std::count(component.begin(), component.end(), 0) < k; relabel()) {
@@ -100,8 +102,7 @@ std::vector<std::pair<int, int>> groupEdges(const RouteProblem& p, const RoomDec
     int best_a = -1, best_b = -1;
     for (int a : nodes)
       for (int b : nodes)
-        if (component[group[a]] == 0 && component[group[b]] != 0 &&
-            nodeDistance(p, a, b) < best)
+        if (component[group[a]] == 0 && component[group[b]] != 0 && nodeDistance(p, a, b) < best)
           best = nodeDistance(p, a, b), best_a = group[a], best_b = group[b];
     if (best_a < 0) break;  // unreachable groups cannot be joined (they were filtered out)
     linked[best_a][best_b] = linked[best_b][best_a] = true;
@@ -126,42 +127,66 @@ std::vector<int> groupWorths(const RoomDecomposition& rooms, const std::vector<i
   std::iota(by_area.begin(), by_area.end(), 0);
   std::stable_sort(by_area.begin(), by_area.end(), [&](int a, int b) { return area[a] < area[b]; });
   std::vector<int> worth(k, 10);
-  for (int rank = 0; rank < k; ++rank) worth[by_area[rank]] = rank * 3 < k ? 5 : rank * 3 < 2 * k ? 10 : 15;
+  for (int rank = 0; rank < k; ++rank)
+    worth[by_area[rank]] = rank * 3 < k ? 5 : rank * 3 < 2 * k ? 10 : 15;
   return worth;
 }
 
-MissionRoute qlearnRoute(const RouteProblem& p, const RoomDecomposition& rooms,
-                         const Config& config, Point2 start) {
-  MissionRoute route;
-  std::vector<int> nodes;
+// The groups of reachable nodes and, when there are two or more, their road map.
+struct Grouping {
+  std::vector<int> nodes;        // reachable node ids
+  std::vector<int> unreachable;  // node ids
+  std::vector<int> group;        // per node id, -1 when unreachable
+  int groups = 0;
+  std::optional<learning::RoadMap> map;
+};
+
+Grouping groupRooms(const RouteProblem& p, const RoomDecomposition& rooms, const Config& config) {
+  Grouping g;
   for (int n = 0; n < p.size() - 1; ++n)
-    (std::isfinite(p.d(0, n + 1)) ? nodes : route.unreachable).push_back(n);
+    (std::isfinite(p.d(0, n + 1)) ? g.nodes : g.unreachable).push_back(n);
+  if (g.nodes.empty()) return g;
+  const int k = std::min<int>(config.mission.qlearn_clusters, static_cast<int>(g.nodes.size()));
+  g.groups = k;
+  g.group = groupNodes(p, g.nodes, k);
+  std::vector<learning::RoadMapNode> road_nodes(k);
+  const std::vector<int> worth = groupWorths(rooms, g.group, k);
+  for (int i = 0; i < k; ++i) {
+    Point2 sum{};
+    int count = 0;
+    for (int n : g.nodes)
+      if (g.group[n] == i)
+        sum.x += rooms.nodes[n].position.x, sum.y += rooms.nodes[n].position.y, ++count;
+    road_nodes[i] = {"group" + std::to_string(i), sum.x / count, sum.y / count, worth[i]};
+  }
+  int start_node = g.nodes.front();
+  for (int n : g.nodes)
+    if (p.d(0, n + 1) < p.d(0, start_node + 1)) start_node = n;
+  if (k >= 2)
+    g.map = learning::makeRoadMap(road_nodes, groupEdges(p, rooms, g.nodes, g.group, k),
+                                  g.group[start_node], "road map of the rooms");
+  return g;
+}
+
+MissionRoute qlearnRoute(const RouteProblem& p, const RoomDecomposition& rooms,
+                         const Config& config) {
+  MissionRoute route;
+  const Grouping grouping = groupRooms(p, rooms, config);
+  const std::vector<int>& nodes = grouping.nodes;
+  const std::vector<int>& group = grouping.group;
+  const int k = grouping.groups;
+  route.unreachable = grouping.unreachable;
   if (nodes.empty()) {
     route.description = "qlearn: no reachable node";
     return route;
   }
-  const int k = std::min<int>(config.mission.qlearn_clusters, static_cast<int>(nodes.size()));
-  const std::vector<int> group = groupNodes(p, nodes, k);
-  std::vector<learning::RoadMapNode> road_nodes(k);
-  const std::vector<int> worth = groupWorths(rooms, group, k);
-  for (int g = 0; g < k; ++g) {
-    Point2 sum{};
-    int count = 0;
-    for (int n : nodes)
-      if (group[n] == g) sum.x += rooms.nodes[n].position.x, sum.y += rooms.nodes[n].position.y, ++count;
-    road_nodes[g] = {"group" + std::to_string(g), sum.x / count, sum.y / count, worth[g]};
-  }
-  int start_node = nodes.front();
-  for (int n : nodes)
-    if (p.d(0, n + 1) < p.d(0, start_node + 1)) start_node = n;
   std::vector<int> group_order;
   std::ostringstream text;
-  if (k < 2) {
+  if (!grouping.map) {
     group_order = {0};
     text << "qlearn: one group, nothing to learn";
   } else {
-    const learning::RoadMap map = learning::makeRoadMap(
-        road_nodes, groupEdges(p, rooms, nodes, group, k), group[start_node], "mission road map");
+    const learning::RoadMap& map = *grouping.map;
     learning::QLearningOptions options;
     options.episodes = config.mission.qlearn_episodes;
     RandomStream random(config.sim.seed, "qlearn");
@@ -190,7 +215,6 @@ MissionRoute qlearnRoute(const RouteProblem& p, const RoomDecomposition& rooms,
       left.erase(nearest);
     }
   }
-  (void)start;
   route.description = text.str();
   return route;
 }
@@ -202,11 +226,11 @@ MissionRoute planMissionRoute(const OccupancyGrid& grid, const DistanceField& fi
                               const Config& config) {
   const RouteOptions options = routeOptionsFromConfig(config);
   const RouteProblem problem = makeRouteProblem(grid, field, rooms, start, options);
-  if (mode == RouteMode::kQLearn) return qlearnRoute(problem, rooms, config, start);
+  if (mode == RouteMode::kQLearn) return qlearnRoute(problem, rooms, config);
   RandomStream random(config.sim.seed, "route");
-  const Route route = planRoute(
-      problem, mode == RouteMode::kGreedy ? RouteStrategy::kGreedy : RouteStrategy::kTsp, options,
-      random);
+  const Route route =
+      planRoute(problem, mode == RouteMode::kGreedy ? RouteStrategy::kGreedy : RouteStrategy::kTsp,
+                options, random);
   MissionRoute result{route.order, route.unreachable, {}};
   std::ostringstream text;
   text.precision(4);
@@ -218,4 +242,13 @@ MissionRoute planMissionRoute(const OccupancyGrid& grid, const DistanceField& fi
 }
 
 }  // namespace mission_detail
+
+std::optional<learning::RoadMap> roomRoadMap(const OccupancyGrid& grid, const DistanceField& field,
+                                             const RoomDecomposition& rooms, Point2 start,
+                                             const Config& config) {
+  const RouteProblem problem =
+      makeRouteProblem(grid, field, rooms, start, routeOptionsFromConfig(config));
+  return mission_detail::groupRooms(problem, rooms, config).map;
+}
+
 }  // namespace marblebot

@@ -8,6 +8,7 @@
 #include "marblebot/map/distance_field.h"
 #include "marblebot/map/occupancy_grid.h"
 #include "marblebot/mission/mission.h"
+#include "marblebot/mission/room_road_map.h"
 #include "marblebot/rooms/decomposition.h"
 
 namespace marblebot::mission_detail {

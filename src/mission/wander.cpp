@@ -3,6 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "marblebot/core/error.h"
 
 namespace marblebot {
 
@@ -24,28 +29,208 @@ ScanClearance measureClearance(const LaserScan& scan, double half_width_m) {
   return c;
 }
 
+namespace {
+
+// Side openings must lie at least this far off the heading: straight ahead is where driving
+// goes anyway.
+constexpr double kMinSideBearingRad = kPi / 6.0;
+// Both sides count as equally open (a tie) when their closest returns differ by less (m).
+constexpr double kTieM = 0.25;
+// With no side opening in view, look again this soon (sim s).
+constexpr double kRetryS = 0.5;
+// Novelty memory: square cells of the dead-reckoned plane (m), and the scans a cell takes to
+// cross at about half the cruise speed (one "pass").
+constexpr double kVisitCellM = 2.0;
+constexpr double kScansPerPass = 40.0;
+// Distances along a bearing (m) at which the memory is read.
+constexpr double kLookM[] = {2.0, 5.0, 9.0};
+// Weight of straying from the preferred direction (passes per pi rad), and how much better
+// (passes) an opening must be than straight on to turn for it.
+constexpr double kAlignWeight = 0.5;
+constexpr double kTurnGain = 0.25;
+// Step of the bearings tried inside an opening (rad).
+constexpr double kBearingStepRad = kPi / 18.0;
+
+std::int64_t cellKey(double x_m, double y_m) {
+  const auto i = static_cast<std::int64_t>(std::floor(x_m / kVisitCellM));
+  const auto j = static_cast<std::int64_t>(std::floor(y_m / kVisitCellM));
+  return (i << 32) ^ (j & 0xffffffff);
+}
+
+}  // namespace
+
 ReactiveWander::ReactiveWander(const WanderConfig& wander, const RobotConfig& robot,
                                RandomStream random)
-    : wander_(wander), robot_(robot), random_(random) {}
+    : wander_(wander), robot_(robot), random_(random) {
+  if (wander_.explore_max_s < wander_.explore_min_s)
+    throw InputError("wander.explore_max_s " + std::to_string(wander_.explore_max_s) +
+                     ": expected >= wander.explore_min_s (" +
+                     std::to_string(wander_.explore_min_s) + ")");
+}
+
+void ReactiveWander::scheduleExploration(double now_s) {
+  next_explore_s_ = now_s + random_.uniform(wander_.explore_min_s, wander_.explore_max_s);
+  scheduled_look_ = true;
+}
+
+void ReactiveWander::trackHeading(double now_s) {
+  // Dead reckoning from the commands alone (the behaviour sees no odometry): the motor lag
+  // shifts a turn in time but keeps its angle, so the heading is good to a few degrees per
+  // minute, enough to hold a general direction.
+  if (last_stamp_s_ >= 0.0) {
+    const double dt = now_s - last_stamp_s_;
+    const double mid = heading_rad_ + 0.5 * last_turn_rate_ * dt;  // midpoint rule for the arc
+    x_m_ += last_speed_ * dt * std::cos(mid);
+    y_m_ += last_speed_ * dt * std::sin(mid);
+    heading_rad_ += last_turn_rate_ * dt;
+  }
+  last_stamp_s_ = now_s;
+  ++visits_[cellKey(x_m_, y_m_)];
+  if (now_s >= next_heading_change_s_) {
+    preferred_rad_ = random_.uniform(-kPi, kPi);
+    next_heading_change_s_ = now_s + wander_.heading_change_s * random_.uniform(0.5, 1.5);
+  }
+}
+
+int ReactiveWander::visitsAt(double x_m, double y_m) const {
+  const auto it = visits_.find(cellKey(x_m, y_m));
+  return it == visits_.end() ? 0 : it->second;
+}
+
+double ReactiveWander::explorationCost(double bearing_rad) const {
+  double passes = 0.0;
+  const double heading = heading_rad_ + bearing_rad;
+  for (double d : kLookM)
+    passes += visitsAt(x_m_ + d * std::cos(heading), y_m_ + d * std::sin(heading)) / kScansPerPass;
+  return passes + kAlignWeight * std::abs(normalizeAngle(preferredBearing() - bearing_rad)) / kPi;
+}
+
+double ReactiveWander::preferredBearing() const {
+  return normalizeAngle(preferred_rad_ - heading_rad_);
+}
+
+int ReactiveWander::tieBreak(const ScanClearance& c) {
+  // Ties used to break left, which made the robot trace the same walls round and round.
+  const bool tie =
+      (std::isinf(c.left_m) && std::isinf(c.right_m)) || std::abs(c.left_m - c.right_m) < kTieM;
+  if (tie) return random_.uniformIndex(2) == 0 ? +1 : -1;
+  return c.left_m > c.right_m ? +1 : -1;
+}
+
+bool ReactiveWander::pickSideOpening(const LaserScan& scan, bool may_pick_random,
+                                     double& bearing_rad) {
+  // Runs of consecutive open beams (range >= gap_range_m, or no return). A run's usable part
+  // leaves at each edge the angle the robot's half width (plus a margin) takes at the range of
+  // the obstacle that bounds it there (the closed beam next to the run; gap_range_m at the
+  // scan's ends), so a door narrower than the robot is never chosen and a door far away
+  // still is. Bearings are the beams' angles in the robot frame; the scanner's 0.1 m forward
+  // offset is neglected here.
+  const double half_width = robot_.radius_m + 0.15;
+  auto margin = [&](double edge_range_m) {
+    return std::asin(std::min(1.0, half_width / std::max(edge_range_m, half_width)));
+  };
+  std::vector<std::pair<double, double>> intervals;  // usable bearings [low, high] (rad)
+  auto close_run = [&](double first, double last, double first_edge_m, double last_edge_m) {
+    const double low = first + margin(first_edge_m), high = last - margin(last_edge_m);
+    if (low > high) return;
+    // Keep only the side parts: |bearing| >= kMinSideBearingRad.
+    if (high >= kMinSideBearingRad) intervals.emplace_back(std::max(low, kMinSideBearingRad), high);
+    if (low <= -kMinSideBearingRad)
+      intervals.emplace_back(low, std::min(high, -kMinSideBearingRad));
+  };
+  bool in_run = false;
+  double run_first = 0.0, run_last = 0.0, first_edge = wander_.gap_range_m;
+  double previous_range = wander_.gap_range_m;
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double r = scan.ranges[i];
+    const bool open = r >= wander_.gap_range_m;  // +inf (no return) is open, NaN is not
+    const double bearing = scan.mount.theta + scan.beamAngle(i);
+    if (open && !in_run) {
+      in_run = true;
+      run_first = bearing;
+      first_edge = std::isfinite(previous_range) ? previous_range : wander_.gap_range_m;
+    }
+    if (open) run_last = bearing;
+    if (!open && in_run) {
+      in_run = false;
+      close_run(run_first, run_last, first_edge, std::isfinite(r) ? r : wander_.gap_range_m);
+    }
+    previous_range = r;
+  }
+  if (in_run) close_run(run_first, run_last, first_edge, wander_.gap_range_m);
+  if (intervals.empty()) return false;
+  if (may_pick_random && random_.uniform01() < wander_.explore_random_share) {
+    // Every opening is equally likely (a door as likely as a wide hall), then a uniform
+    // bearing inside it.
+    const auto& chosen = intervals[random_.uniformIndex(intervals.size())];
+    bearing_rad = random_.uniform(chosen.first, chosen.second);
+    return true;
+  }
+  // The usable bearing towards the least visited places (and the preferred direction); taken
+  // only when clearly better than driving straight on.
+  double best = 0.0, best_cost = explorationCost(0.0) - kTurnGain;
+  for (const auto& [low, high] : intervals)
+    for (double b = low;; b = std::min(high, b + kBearingStepRad)) {
+      const double cost = explorationCost(b);
+      if (cost < best_cost) best = b, best_cost = cost;
+      if (b >= high) break;
+    }
+  if (best == 0.0) return false;
+  bearing_rad = best;
+  return true;
+}
 
 VelocityCommand ReactiveWander::decide(const LaserScan& scan) {
+  const double now = scan.stamp_s;
+  trackHeading(now);
+  if (next_explore_s_ < 0.0) scheduleExploration(now);
+  const VelocityCommand command = choose(scan, now);
+  last_turn_rate_ = command.turn_rate_rad_s;
+  last_speed_ = command.speed_m_s;
+  return command;
+}
+
+VelocityCommand ReactiveWander::choose(const LaserScan& scan, double now) {
   const double half_width = robot_.radius_m + 0.15;
   const ScanClearance c = measureClearance(scan, half_width);
   // Blocked ahead: turn on the spot; keep the chosen direction until the way is clear with
   // some margin (hysteresis), so the robot does not dither in corners.
   const double clear_again = wander_.stop_distance_m * 1.5;
-  if (c.ahead_m < wander_.stop_distance_m || (turn_direction_ != 0 && c.ahead_m < clear_again)) {
-    if (turn_direction_ == 0) {
-      turn_direction_ = c.left_m >= c.right_m ? +1 : -1;
+  if (c.ahead_m < wander_.stop_distance_m || (mode_ == Mode::kEscape && c.ahead_m < clear_again)) {
+    if (mode_ != Mode::kEscape) {
+      mode_ = Mode::kEscape;
+      turn_direction_ = tieBreak(c);
       extra_turn_scans_ = static_cast<int>(random_.uniformIndex(15));  // up to 1.5 s more
     }
     return {0.0, turn_direction_ * wander_.turn_rate_rad_s};
   }
-  if (turn_direction_ != 0 && extra_turn_scans_ > 0) {
+  if (mode_ == Mode::kEscape && extra_turn_scans_ > 0) {
     --extra_turn_scans_;
     return {0.0, turn_direction_ * wander_.turn_rate_rad_s};
   }
-  turn_direction_ = 0;
+  if (mode_ == Mode::kTurnToGap && now < turn_until_s_)
+    return {0.0, turn_direction_ * wander_.turn_rate_rad_s};
+  if (mode_ != Mode::kDrive) {
+    // After an escape, look for a less visited opening at once (a guided look, not a random
+    // one); after turning into an opening, drive into it for a while first.
+    const bool escaped = mode_ == Mode::kEscape;
+    mode_ = Mode::kDrive;
+    turn_direction_ = 0;
+    scheduleExploration(now);
+    if (escaped) next_explore_s_ = now, scheduled_look_ = false;
+  }
+  if (now >= next_explore_s_) {
+    double bearing = 0.0;
+    if (pickSideOpening(scan, scheduled_look_, bearing)) {
+      // Turn on the spot towards it for |bearing| / rate seconds, then drive on.
+      mode_ = Mode::kTurnToGap;
+      turn_direction_ = bearing > 0 ? +1 : -1;
+      turn_until_s_ = now + std::abs(bearing) / wander_.turn_rate_rad_s;
+      return {0.0, turn_direction_ * wander_.turn_rate_rad_s};
+    }
+    next_explore_s_ = now + kRetryS;
+    scheduled_look_ = false;
+  }
   // Slow down as the way ahead shortens; steer gently away from the nearer side wall.
   const double slow_down = std::clamp((c.ahead_m - wander_.stop_distance_m) / 2.0, 0.3, 1.0);
   // Only walls within a metre push, so the robot does not weave between distant walls.

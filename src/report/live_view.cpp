@@ -71,8 +71,8 @@ struct LiveView::Impl {
     cv::Mat map_view;
     const double s = static_cast<double>(kViewHeight) / canvas.image().rows;
     cv::resize(canvas.image(), map_view,
-               {std::max(1, static_cast<int>(std::lround(canvas.image().cols * s))), kViewHeight}, 0,
-               0, cv::INTER_AREA);
+               {std::max(1, static_cast<int>(std::lround(canvas.image().cols * s))), kViewHeight},
+               0, 0, cv::INTER_AREA);
     const int camera_width = kViewHeight * 4 / 3;
     cv::Mat camera_view(kViewHeight, camera_width, CV_8UC3, cv::Scalar(60, 60, 60));
     if (c.camera_bgr && c.camera_width > 0 && c.camera_height > 0) {
@@ -82,10 +82,10 @@ struct LiveView::Impl {
       const double k = static_cast<double>(camera_width) / c.camera_width;
       if (c.detections)
         for (const auto& d : *c.detections)
-          cv::circle(camera_view, {static_cast<int>(std::lround(d[0] * k)),
-                                   static_cast<int>(std::lround(d[1] * k))},
-                     std::max(2, static_cast<int>(std::lround(d[2] * k))), {0, 255, 0}, 2,
-                     cv::LINE_AA);
+          cv::circle(
+              camera_view,
+              {static_cast<int>(std::lround(d[0] * k)), static_cast<int>(std::lround(d[1] * k))},
+              std::max(2, static_cast<int>(std::lround(d[2] * k))), {0, 255, 0}, 2, cv::LINE_AA);
     }
     cv::Mat out;
     cv::hconcat(map_view, camera_view, out);
@@ -122,8 +122,8 @@ void LiveView::add(const LiveViewContent& content) {
   const cv::Mat frame = impl_->compose(content);
   if (!impl_->video_path.empty()) {
     if (!impl_->writer.isOpened()) {
-      impl_->writer.open(impl_->video_path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
-                         impl_->fps, frame.size());
+      impl_->writer.open(impl_->video_path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), impl_->fps,
+                         frame.size());
       if (!impl_->writer.isOpened())
         throw RunError(impl_->video_path + ": cannot open an MP4 video writer");
     }
@@ -160,8 +160,8 @@ bool displayAvailable(std::string& why_not) {
   if (name.front() == ':') {
     const std::string number = name.substr(1, name.find('.') - 1);
     if (!std::filesystem::exists("/tmp/.X11-unix/X" + number)) {
-      why_not = "no display (DISPLAY=" + name + " but no X server socket /tmp/.X11-unix/X" +
-                number + ")";
+      why_not =
+          "no display (DISPLAY=" + name + " but no X server socket /tmp/.X11-unix/X" + number + ")";
       return false;
     }
   }

@@ -2,8 +2,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "marblebot/core/error.h"
 #include "canvas.h"
+#include "marblebot/core/error.h"
 #include "marblebot/report/run_report.h"
 
 namespace marblebot {
@@ -18,10 +18,10 @@ const cv::Scalar kMarble(60, 170, 40);        // green
 const cv::Scalar kMapped(200, 40, 200);       // magenta
 const cv::Scalar kCollision(0, 0, 230);       // red
 const cv::Scalar kText(30, 30, 30);
-const cv::Scalar kRoom(215, 200, 170);     // light blue-grey outlines
-const cv::Scalar kRoute(150, 150, 150);    // grey
-const cv::Scalar kVisited(40, 120, 40);    // dark green
-const cv::Scalar kSkipped(0, 0, 170);      // dark red
+const cv::Scalar kRoom(215, 200, 170);   // light blue-grey outlines
+const cv::Scalar kRoute(150, 150, 150);  // grey
+const cv::Scalar kVisited(40, 120, 40);  // dark green
+const cv::Scalar kSkipped(0, 0, 170);    // dark red
 
 void drawPath(Canvas& canvas, const std::vector<TrajectorySample>& samples, bool estimate,
               const cv::Scalar& colour) {
@@ -132,7 +132,8 @@ void writeOverviewPng(const OverviewContent& content, int max_px, const std::str
   drawPath(canvas, *content.trajectory, false, kTruePath);
   drawPath(canvas, *content.trajectory, true, kEstimatePath);
   drawMarbles(canvas, *content.marbles, content.marble_radius_m);
-  if (content.false_marbles) drawFalseMarbles(canvas, *content.false_marbles, content.marble_radius_m);
+  if (content.false_marbles)
+    drawFalseMarbles(canvas, *content.false_marbles, content.marble_radius_m);
   drawCollisions(canvas, *content.collisions);
   if (!content.trajectory->empty()) {
     drawRobot(canvas, content.trajectory->front().truth, content.robot_radius_m, kText);

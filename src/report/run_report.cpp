@@ -62,8 +62,8 @@ std::string summaryJson(const RunSummary& s) {
   j["marbles"] = {{"total", s.marbles_total},
                   {"mapped", s.marbles_mapped},
                   {"mapped_within_0_3m", s.marbles_mapped_within_0_3m},
-                  {"false_mapped", s.marbles_false < 0 ? nlohmann::json(nullptr)
-                                                       : nlohmann::json(s.marbles_false)},
+                  {"false_mapped",
+                   s.marbles_false < 0 ? nlohmann::json(nullptr) : nlohmann::json(s.marbles_false)},
                   {"collected", s.marbles_collected},
                   {"position_error_m", s.marble_position_error_m < 0
                                            ? nlohmann::json(nullptr)

@@ -362,12 +362,12 @@ void addLiveFrame(LiveView& view, const RunRequest& request, const Simulator& si
     // Detections drawn where the camera saw them: their centres re-projected through the
     // camera's distortion (the detector works on the undistorted image).
     std::vector<std::array<double, 3>> centres;
-    for (const MarbleDetection& d : mission->lastDetections())
-      centres.push_back(d.position_robot);
+    for (const MarbleDetection& d : mission->lastDetections()) centres.push_back(d.position_robot);
     std::vector<std::array<double, 3>> world;
     const double cs = std::cos(estimate.theta), sn = std::sin(estimate.theta);
     for (const auto& p : centres)
-      world.push_back({estimate.x + cs * p[0] - sn * p[1], estimate.y + sn * p[0] + cs * p[1], p[2]});
+      world.push_back(
+          {estimate.x + cs * p[0] - sn * p[1], estimate.y + sn * p[0] + cs * p[1], p[2]});
     const std::vector<ProjectedPoint> projected =
         projectWorldPoints(request.config.camera, estimate, world);
     for (std::size_t i = 0; i < projected.size(); ++i)
@@ -377,8 +377,8 @@ void addLiveFrame(LiveView& view, const RunRequest& request, const Simulator& si
   }
   c.mapped_marbles = &mapped;
   c.detections = &detections;
-  caption << "  collisions " << sim.collisionCount() << "  collected " << collectedCount(sim)
-          << "/" << sim.marbles().size();
+  caption << "  collisions " << sim.collisionCount() << "  collected " << collectedCount(sim) << "/"
+          << sim.marbles().size();
   c.caption = caption.str();
   if (camera && !camera->last().bgr.empty()) {
     c.camera_bgr = camera->last().bgr.data();
@@ -511,8 +511,8 @@ RunOutcome runMission(const RunRequest& request) {
 
     t0 = Clock::now();
     if (step.scan) {
-      command = mission ? mission->decide(step.time_s, belief, *step.scan)
-                        : wander->decide(*step.scan);
+      command =
+          mission ? mission->decide(step.time_s, belief, *step.scan) : wander->decide(*step.scan);
       last_scan = step.scan;
     }
     profile.behaviour_s += secondsSince(t0);

@@ -1,9 +1,11 @@
-// Camera renderer: see include/marblebot/sim/camera.h. Design for speed (>= 1000 frames/s at
-// 320x240, benchmarks/sim_camera_bench): everything that depends only on the mounting is
-// precomputed once per pixel (the ray in a yaw-free "mount" frame, its azimuth bin, its
-// horizontal length and vertical component); a frame then costs one grid traversal per
-// azimuth bin, a few multiplications per pixel, and exact ray-sphere tests only inside each
-// marble's image bounding box.
+// Camera renderer: see include/marblebot/sim/camera.h. Design for speed (issue #7 acceptance 2,
+// >= 1000 frames/s at 320x240 on one core, benchmarks/vision_bench BM_RenderFrame): everything
+// that depends only on the mounting is precomputed once per pixel (the ray in a yaw-free "mount"
+// frame, its azimuth bin, the horizontal distances over which it is inside the wall band, its
+// floor distance); a frame then costs one branch-free grid traversal per azimuth bin, one table
+// select per pixel for the background (bytes written directly, no float frame), exact
+// ray-sphere tests only inside the bounding boxes of marbles that can be in view, and pixel
+// noise from a Gaussian quantile table (addNoise).
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -58,15 +60,163 @@ constexpr std::array<float, 3> kSky{230.f, 200.f, 160.f};
 constexpr std::array<float, 3> kFloor{118.f, 122.f, 125.f};
 constexpr std::array<float, 3> kWallX{175.f, 178.f, 180.f};  // faces normal to world x
 constexpr std::array<float, 3> kWallY{145.f, 148.f, 150.f};  // faces normal to world y
-constexpr float kBoardWhite = 235.f, kBoardBlack = 25.f;
+constexpr std::uint8_t kBoardWhite = 235, kBoardBlack = 25;
 
-// Per-pixel rays of one mounting, in the mount frame (robot frame axes, yaw removed).
+// Per-pixel rays of one camera orientation, in the mount frame (world axes, yaw removed), and
+// what a frame's background pass needs per pixel.
 struct RayTable {
   std::vector<float> dx, dy, dz;      // unit ray in the mount frame
   std::vector<float> inv_horizontal;  // 1 / sqrt(dx^2 + dy^2) (inf when vertical)
   std::vector<std::uint16_t> bin;     // azimuth bin of the ray
   std::vector<double> bin_azimuth;    // centre azimuth of each bin (rad, mount frame)
+  // The ray is inside the wall band z in [0, wall height] for horizontal distances (m) in
+  // [band_near, band_far]: a wall at horizontal distance d along its bin is seen iff d lies in
+  // that interval (the same test as 0 <= z(d) <= wall height, without a division per pixel).
+  std::vector<float> band_near, band_far;
+  std::vector<std::uint8_t> ground;  // background when no wall is seen: kFloorIndex / kSkyIndex
+  std::vector<float> ground_depth;   // distance along the ray to the floor (m; +inf for sky)
+  double camera_z = 0;               // optical centre height the bands were computed for (m)
 };
+
+// Palette indices of the background pass.
+constexpr std::uint8_t kWallXIndex = 0, kWallYIndex = 1, kFloorIndex = 2, kSkyIndex = 3;
+
+// First non-free cell along a horizontal ray: the Amanatides & Woo traversal of
+// castRayOnGrid (src/map/raster.cpp), inlined with raw cell access and one multiplication per
+// cell line (crossing lengths are recomputed from the start, not accumulated). Returns the ray
+// length (m) where it enters that cell, or +inf beyond max_range_m; `face` is the cell line
+// crossed last (kWallXIndex: a line of constant column, i.e. a face normal to world x).
+float traceWall(const OccupancyGrid& grid, double col0, double row0, CellIndex start, double angle,
+                double max_range_m, std::uint8_t& face) {
+  const int cols = grid.cols(), rows = grid.rows();
+  const CellState* cells = grid.cells().data();
+  if (!grid.isFree(start)) {  // starting in a wall, unknown, or outside the grid
+    // The face whose cell line is nearer to the start (as for a hit point).
+    face = std::abs(col0 - std::round(col0)) < std::abs(row0 - std::round(row0)) ? kWallXIndex
+                                                                                 : kWallYIndex;
+    return 0.f;
+  }
+  face = kWallXIndex;
+  const double rate_col = std::cos(angle) / grid.resolution();   // columns per metre
+  const double rate_row = -std::sin(angle) / grid.resolution();  // rows per metre (y up)
+  const double inf = std::numeric_limits<double>::infinity();
+  const double inv_col = rate_col != 0.0 ? 1.0 / rate_col : inf;
+  const double inv_row = rate_row != 0.0 ? 1.0 / rate_row : inf;
+  const int step_col = rate_col > 0.0 ? 1 : -1, step_row = rate_row > 0.0 ? 1 : -1;
+  int col = start.col, row = start.row;
+  // Next cell line on each axis and the ray length there.
+  int line_col = rate_col > 0.0 ? col + 1 : col, line_row = rate_row > 0.0 ? row + 1 : row;
+  double t_col = rate_col != 0.0 ? (line_col - col0) * inv_col : inf;
+  double t_row = rate_row != 0.0 ? (line_row - row0) * inv_row : inf;
+  // Branch-free steps (selects, not jumps: the axis crossed next alternates unpredictably).
+  while (true) {
+    const bool across_col = t_col <= t_row;
+    const double entry = across_col ? t_col : t_row;
+    col += across_col ? step_col : 0;
+    row += across_col ? 0 : step_row;
+    line_col += across_col ? step_col : 0;
+    line_row += across_col ? 0 : step_row;
+    const double next_col = (line_col - col0) * inv_col, next_row = (line_row - row0) * inv_row;
+    t_col = across_col ? next_col : t_col;
+    t_row = across_col ? t_row : next_row;
+    if (entry > max_range_m) return std::numeric_limits<float>::infinity();
+    if (col < 0 || row < 0 || col >= cols || row >= rows ||
+        cells[static_cast<std::size_t>(row) * cols + col] != CellState::kFree) {
+      face = across_col ? kWallXIndex : kWallYIndex;
+      return static_cast<float>(std::max(entry, 0.0));
+    }
+  }
+}
+
+// Gaussian pixel noise (issue #7, acceptance 2: the per-channel N(0, sigma) draw was the
+// renderer's main cost). Inverse-transform sampling from a table: entry k holds
+// round(sigma * Phi^-1((k + 0.5) / kNoiseLevels)), so a uniform 14-bit index gives a Gaussian
+// quantised to 16384 equiprobable levels (exact quantiles, tails cut at +-3.84 sigma, where a
+// true Gaussian has 1.2e-4 of its mass), already rounded to whole grey levels. Four indices come
+// from each 64-bit draw of a xoshiro256** stream (Blackman & Vigna 2018) seeded from the
+// caller's RandomStream, so frames stay deterministic for a given stream. Background colours
+// are whole grey levels, so round(colour + sigma z) = colour + round(sigma z) exactly there;
+// shaded marble pixels are rounded once before the noise is added (at most 1 grey level off).
+constexpr int kNoiseBits = 14;
+constexpr std::uint32_t kNoiseLevels = 1u << kNoiseBits;
+
+// Standard normal quantile: Newton's method on Phi(x) = erfc(-x / sqrt 2) / 2 from x = 0 (Phi is
+// concave for x > 0, so the iterates increase monotonically to the root), for p in [0.5, 1).
+double normalQuantileUpper(double p) {
+  double x = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    const double cdf = 0.5 * std::erfc(-x / std::sqrt(2.0));
+    const double pdf = std::exp(-0.5 * x * x) / std::sqrt(2.0 * kPi);
+    const double step = (cdf - p) / pdf;
+    x -= step;
+    if (std::abs(step) < 1e-12) break;
+  }
+  return x;
+}
+
+std::vector<std::int16_t> noiseTable(double stddev) {
+  std::vector<std::int16_t> table(kNoiseLevels);
+  for (std::uint32_t k = kNoiseLevels / 2; k < kNoiseLevels; ++k) {
+    const double z = normalQuantileUpper((k + 0.5) / kNoiseLevels);
+    const auto level = static_cast<std::int16_t>(std::lround(stddev * z));
+    table[k] = level;                      // upper half
+    table[kNoiseLevels - 1 - k] = -level;  // mirrored: the table's mean is exactly zero
+  }
+  return table;
+}
+
+// xoshiro256** (Blackman & Vigna 2018), inlined for the noise pass.
+class FastStream {
+ public:
+  explicit FastStream(RandomStream& seed) {
+    for (auto& word : s_) word = seed.nextU64();
+    if ((s_[0] | s_[1] | s_[2] | s_[3]) == 0) s_[0] = 1;  // the all-zero state is a fixed point
+  }
+  std::uint64_t next() {
+    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
+
+ private:
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  std::uint64_t s_[4];
+};
+
+// Adds one table draw to every byte of the frame: levels are looked up 64 at a time into a
+// small buffer, then added with a clamp to [0, 255] in a loop the compiler vectorises.
+void addNoise(const std::vector<std::int16_t>& table, RandomStream& seed, std::uint8_t* bytes,
+              std::size_t count) {
+  FastStream stream(seed);
+  const std::int16_t* level = table.data();
+  constexpr std::uint64_t mask = kNoiseLevels - 1;
+  constexpr std::size_t kBlock = 64;
+  alignas(64) std::int16_t draw[kBlock];
+  for (std::size_t start = 0; start < count; start += kBlock) {
+    for (std::size_t j = 0; j < kBlock; j += 4) {
+      const std::uint64_t r = stream.next();
+      draw[j] = level[r & mask];
+      draw[j + 1] = level[(r >> 16) & mask];
+      draw[j + 2] = level[(r >> 32) & mask];
+      draw[j + 3] = level[(r >> 48) & mask];
+    }
+    std::uint8_t* block = bytes + start;
+    const std::size_t m = std::min(kBlock, count - start);
+    if (m == kBlock) {
+      for (std::size_t j = 0; j < kBlock; ++j)
+        block[j] = static_cast<std::uint8_t>(std::clamp(block[j] + draw[j], 0, 255));
+    } else {
+      for (std::size_t j = 0; j < m; ++j)
+        block[j] = static_cast<std::uint8_t>(std::clamp(block[j] + draw[j], 0, 255));
+    }
+  }
+}
 
 }  // namespace
 
@@ -77,20 +227,24 @@ struct CameraRenderer::Impl {
   double fx = 0, fy = 0;
   camera_geometry::Distortion distortion;
   double monotone_radius = 0;
+  double max_off_axis = 0;  // largest angle between a pixel's ray and the optical axis (rad)
   // Camera-frame unit rays of each pixel centre (through the inverse distortion), row-major.
   std::vector<Vec3> camera_rays;
   RayTable mount_table;  // for the configured mounting (render from a robot pose)
   std::array<double, 9> mount_rotation{};
+  std::vector<std::int16_t> noise_table;  // pixel noise levels (empty when noise_stddev = 0)
 
   Impl(const OccupancyGrid& g, const CameraConfig& c, double radius)
       : grid(g), config(c), marble_radius(radius) {}
 
   void precomputeCameraRays();
-  RayTable buildTable(const std::array<double, 9>& camera_to_mount) const;
+  RayTable buildTable(const std::array<double, 9>& camera_to_mount, double camera_z) const;
   void renderScene(const CameraPose& camera, double yaw, const RayTable& table,
                    const std::vector<Point2>& marbles,
                    const std::optional<CheckerboardTarget>& board, RandomStream* noise,
                    CameraImage& image) const;
+  void traceWalls(const CameraPose& camera, double yaw, const RayTable& t,
+                  std::vector<float>& distance, std::vector<std::uint8_t>& face) const;
   bool projectToPixel(const CameraPose& camera, const Vec3& world, double& u, double& v) const;
 };
 
@@ -121,18 +275,26 @@ void CameraRenderer::Impl::precomputeCameraRays() {
       }
       const double n = std::sqrt(x * x + y * y + 1.0);
       camera_rays[static_cast<std::size_t>(v) * w + u] = {x / n, y / n, 1.0 / n};
+      max_off_axis = std::max(max_off_axis, std::acos(1.0 / n));
     }
   }
 }
 
-RayTable CameraRenderer::Impl::buildTable(const std::array<double, 9>& camera_to_mount) const {
+RayTable CameraRenderer::Impl::buildTable(const std::array<double, 9>& camera_to_mount,
+                                          double camera_z) const {
   RayTable t;
+  t.camera_z = camera_z;
   const std::size_t n = camera_rays.size();
   t.dx.resize(n);
   t.dy.resize(n);
   t.dz.resize(n);
   t.inv_horizontal.resize(n);
   t.bin.resize(n);
+  t.band_near.resize(n);
+  t.band_far.resize(n);
+  t.ground.resize(n);
+  t.ground_depth.resize(n);
+  const double wall_top = config.wall_height_m;
   std::vector<double> azimuth(n);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (std::size_t i = 0; i < n; ++i) {
@@ -144,6 +306,31 @@ RayTable CameraRenderer::Impl::buildTable(const std::array<double, 9>& camera_to
     t.inv_horizontal[i] = horizontal > 1e-9 ? static_cast<float>(1.0 / horizontal)
                                             : std::numeric_limits<float>::infinity();
     azimuth[i] = std::atan2(r[1], r[0]);
+    // z(d) = camera_z + d * slope at horizontal distance d; the band 0 <= z <= wall_top.
+    const double inf = std::numeric_limits<double>::infinity();
+    double near = 0.0, far = inf;
+    if (horizontal <= 1e-9) {
+      far = -1.0;  // vertical ray: never meets a wall face
+    } else {
+      const double slope = r[2] / horizontal;
+      if (slope < 0.0) {
+        near = std::max(0.0, (camera_z - wall_top) / -slope);
+        far = camera_z / -slope;
+      } else if (slope > 0.0) {
+        far = (wall_top - camera_z) / slope;
+      }
+      if (camera_z < 0.0 || camera_z > wall_top) {
+        if (slope == 0.0) far = -1.0;
+        if (slope > 0.0) near = camera_z < 0.0 ? -camera_z / slope : inf;
+        if (slope < 0.0 && camera_z < 0.0) far = -1.0;
+      }
+    }
+    t.band_near[i] = static_cast<float>(near);
+    // Finite, so that "no wall along this bin" (+inf) never counts as seen.
+    t.band_far[i] = static_cast<float>(std::min<double>(far, std::numeric_limits<float>::max()));
+    t.ground[i] = r[2] < 0.0 ? kFloorIndex : kSkyIndex;
+    t.ground_depth[i] =
+        r[2] < 0.0 ? static_cast<float>(-camera_z / r[2]) : std::numeric_limits<float>::infinity();
     lo = std::min(lo, azimuth[i]);
     hi = std::max(hi, azimuth[i]);
   }
@@ -181,6 +368,21 @@ bool CameraRenderer::Impl::projectToPixel(const CameraPose& camera, const Vec3& 
   return true;
 }
 
+void CameraRenderer::Impl::traceWalls(const CameraPose& camera, double yaw, const RayTable& t,
+                                      std::vector<float>& distance,
+                                      std::vector<std::uint8_t>& face) const {
+  const Point2 origin{camera.position[0], camera.position[1]};
+  double col0 = 0, row0 = 0;
+  grid.worldToContinuous(origin, col0, row0);
+  const CellIndex start = grid.worldToCell(origin);
+  const std::size_t bins = t.bin_azimuth.size();
+  distance.resize(bins);
+  face.resize(bins);
+  for (std::size_t b = 0; b < bins; ++b)
+    distance[b] =
+        traceWall(grid, col0, row0, start, yaw + t.bin_azimuth[b], config.max_range_m, face[b]);
+}
+
 void CameraRenderer::Impl::renderScene(const CameraPose& camera, double yaw, const RayTable& t,
                                        const std::vector<Point2>& marbles,
                                        const std::optional<CheckerboardTarget>& board,
@@ -190,65 +392,65 @@ void CameraRenderer::Impl::renderScene(const CameraPose& camera, double yaw, con
   image.width = w;
   image.height = h;
   image.bgr.resize(n * 3);
-  // Scratch buffers kept across frames (per thread): every pixel is written below, so they
-  // need no clearing, and a frame allocates and faults in no new pages.
-  thread_local std::vector<float> colour, depth;
-  colour.resize(n * 3);
-  depth.resize(n);  // distance along the unit ray (m)
+  std::uint8_t* const out = image.bgr.data();
 
   // Walls: horizontal distance to the first non-free cell per azimuth bin, and the face hit.
-  const Point2 origin{camera.position[0], camera.position[1]};
-  const std::size_t bins = t.bin_azimuth.size();
-  std::vector<float> wall_distance(bins);
-  std::vector<std::uint8_t> wall_face(bins);
-  const double res = grid.resolution();
-  for (std::size_t b = 0; b < bins; ++b) {
-    const double angle = yaw + t.bin_azimuth[b];
-    const std::optional<double> d = castRayOnGrid(grid, origin, angle, config.max_range_m);
-    wall_distance[b] = d ? static_cast<float>(*d) : std::numeric_limits<float>::infinity();
-    if (d) {
-      // The face crossed last is the one whose cell line the hit point lies on.
-      const double hx = (origin.x + *d * std::cos(angle) - grid.origin().x) / res;
-      const double hy = (origin.y + *d * std::sin(angle) - grid.origin().y) / res;
-      const double ex = std::abs(hx - std::round(hx)), ey = std::abs(hy - std::round(hy));
-      wall_face[b] = ex < ey ? 0 : 1;
-    }
-  }
+  // Scratch buffers kept across frames (per thread), so a frame allocates nothing but its image.
+  thread_local std::vector<float> wall_distance;
+  thread_local std::vector<std::uint8_t> wall_face;
+  thread_local std::vector<float> depth;  // marble / board hit distance along the unit ray (m)
+  traceWalls(camera, yaw, t, wall_distance, wall_face);
 
-  const float cam_z = static_cast<float>(camera.position[2]);
-  const float wall_top = static_cast<float>(config.wall_height_m);
-  for (std::size_t i = 0; i < n; ++i) {
-    const float dz = t.dz[i];
-    const float t_wall = wall_distance[t.bin[i]] * t.inv_horizontal[i];
-    const float z_at_wall = cam_z + t_wall * dz;
-    const std::array<float, 3>* c = &kSky;
-    float hit = std::numeric_limits<float>::infinity();
-    if (t_wall < hit && z_at_wall >= 0.f && z_at_wall <= wall_top) {
-      hit = t_wall;
-      c = wall_face[t.bin[i]] == 0 ? &kWallX : &kWallY;
-    } else if (dz < 0.f) {
-      hit = -cam_z / dz;
-      c = &kFloor;
-    }
-    depth[i] = hit;
-    colour[3 * i] = (*c)[0];
-    colour[3 * i + 1] = (*c)[1];
-    colour[3 * i + 2] = (*c)[2];
+  // Background: one palette colour per pixel, no division and no branch but the select.
+  std::array<std::array<std::uint8_t, 3>, 4> palette{};
+  for (int c = 0; c < 3; ++c) {
+    palette[kWallXIndex][c] = static_cast<std::uint8_t>(kWallX[c]);
+    palette[kWallYIndex][c] = static_cast<std::uint8_t>(kWallY[c]);
+    palette[kFloorIndex][c] = static_cast<std::uint8_t>(kFloor[c]);
+    palette[kSkyIndex][c] = static_cast<std::uint8_t>(kSky[c]);
   }
+  {
+    const std::uint16_t* bin = t.bin.data();
+    const float* near = t.band_near.data();
+    const float* far = t.band_far.data();
+    const std::uint8_t* ground = t.ground.data();
+    const float* distance = wall_distance.data();
+    const std::uint8_t* face = wall_face.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      const float d = distance[bin[i]];
+      const bool wall = d >= near[i] && d <= far[i];
+      const std::array<std::uint8_t, 3>& c = palette[wall ? face[bin[i]] : ground[i]];
+      out[3 * i] = c[0];
+      out[3 * i + 1] = c[1];
+      out[3 * i + 2] = c[2];
+    }
+  }
+  // Distance along the unit ray of pixel i to the background surface drawn there (m).
+  auto backgroundDepth = [&](std::size_t i) -> double {
+    const float d = wall_distance[t.bin[i]];
+    if (d >= t.band_near[i] && d <= t.band_far[i]) return d * t.inv_horizontal[i];
+    return t.ground_depth[i];
+  };
 
   // World ray of pixel i (the table is in the yaw-free mount frame).
   const double cy = std::cos(yaw), sy = std::sin(yaw);
   auto worldRay = [&](std::size_t i) -> Vec3 {
     return {cy * t.dx[i] - sy * t.dy[i], sy * t.dx[i] + cy * t.dy[i], t.dz[i]};
   };
+  auto toByte = [](double value) {  // nearest grey level, clamped to [0, 255]
+    return static_cast<std::uint8_t>(std::clamp(value + 0.5, 0.0, 255.0));
+  };
 
   // Marbles: exact ray-sphere intersection inside each marble's image bounding box.
-  const Vec3 light = [] {
-    const double l = std::sqrt(0.3 * 0.3 + 0.2 * 0.2 + 1.0);
-    return Vec3{0.3 / l, 0.2 / l, 1.0 / l};
-  }();
+  struct Box {
+    int u0, u1, v0, v1;
+  };
+  std::vector<Box> boxes(marbles.size(), Box{0, -1, 0, -1});  // empty: not drawn
+  depth.resize(n);
+  if (board) std::fill(depth.begin(), depth.end(), std::numeric_limits<float>::infinity());
   const double radius = marble_radius;
-  for (const Point2& m : marbles) {
+  for (std::size_t k = 0; k < marbles.size(); ++k) {
+    const Point2& m = marbles[k];
     if (!std::isfinite(m.x) || !std::isfinite(m.y)) continue;
     const Vec3 centre{m.x, m.y, radius};
     const Vec3 oc{centre[0] - camera.position[0], centre[1] - camera.position[1],
@@ -257,61 +459,95 @@ void CameraRenderer::Impl::renderScene(const CameraPose& camera, double yaw, con
     if (dist2 <= radius * radius * 1.0001) continue;  // camera inside the marble
     // Bounding box from 64 points of the limb circle, 2 px margin; the whole image if any limb
     // point does not project (behind the camera or beyond the distortion's monotone range).
-    int u0 = 0, u1 = w - 1, v0 = 0, v1 = h - 1;
-    {
-      const double dist = std::sqrt(dist2);
-      const Vec3 a{oc[0] / dist, oc[1] / dist, oc[2] / dist};
-      Vec3 e1 = std::abs(a[2]) < 0.9 ? Vec3{-a[1], a[0], 0.0} : Vec3{1.0, 0.0, 0.0};
-      const double ne1 = std::sqrt(dot(e1, e1));
-      e1 = {e1[0] / ne1, e1[1] / ne1, e1[2] / ne1};
-      const Vec3 e2{a[1] * e1[2] - a[2] * e1[1], a[2] * e1[0] - a[0] * e1[2],
-                    a[0] * e1[1] - a[1] * e1[0]};
-      // Limb circle: centre at c - a R^2/d, radius R sqrt(1 - R^2/d^2).
-      const double back = radius * radius / dist;
-      const double limb_r = radius * std::sqrt(1.0 - radius * radius / dist2);
-      double umin = 1e30, umax = -1e30, vmin = 1e30, vmax = -1e30;
-      bool all = true;
-      for (int k = 0; k < 64 && all; ++k) {
-        const double phi = 2.0 * kPi * k / 64.0;
-        const double cp = std::cos(phi) * limb_r, sp = std::sin(phi) * limb_r;
-        const Vec3 p{centre[0] - a[0] * back + cp * e1[0] + sp * e2[0],
-                     centre[1] - a[1] * back + cp * e1[1] + sp * e2[1],
-                     centre[2] - a[2] * back + cp * e1[2] + sp * e2[2]};
-        double u = 0, v = 0;
-        if (!projectToPixel(camera, p, u, v)) {
-          all = false;
-          break;
-        }
-        umin = std::min(umin, u);
-        umax = std::max(umax, u);
-        vmin = std::min(vmin, v);
-        vmax = std::max(vmax, v);
+    // A sphere whose cone of rays (half-angle asin(R / d) about its centre direction) misses
+    // the cone of all pixel rays cannot be seen: skip it (it would otherwise cost a whole-image
+    // box whenever part of its limb is behind the camera). 0.01 rad of margin.
+    const Vec3 axis{camera.rotation[2], camera.rotation[5], camera.rotation[8]};
+    const double off_axis = std::acos(std::clamp(dot(oc, axis) / std::sqrt(dist2), -1.0, 1.0));
+    if (off_axis - std::asin(radius / std::sqrt(dist2)) > max_off_axis + 0.01) continue;
+    Box box{0, w - 1, 0, h - 1};
+    const double dist = std::sqrt(dist2);
+    const Vec3 a{oc[0] / dist, oc[1] / dist, oc[2] / dist};
+    Vec3 e1 = std::abs(a[2]) < 0.9 ? Vec3{-a[1], a[0], 0.0} : Vec3{1.0, 0.0, 0.0};
+    const double ne1 = std::sqrt(dot(e1, e1));
+    e1 = {e1[0] / ne1, e1[1] / ne1, e1[2] / ne1};
+    const Vec3 e2{a[1] * e1[2] - a[2] * e1[1], a[2] * e1[0] - a[0] * e1[2],
+                  a[0] * e1[1] - a[1] * e1[0]};
+    // Limb circle: centre at c - a R^2/d, radius R sqrt(1 - R^2/d^2).
+    const double back = radius * radius / dist;
+    const double limb_r = radius * std::sqrt(1.0 - radius * radius / dist2);
+    double umin = 1e30, umax = -1e30, vmin = 1e30, vmax = -1e30;
+    bool all = true;
+    for (int j = 0; j < 64 && all; ++j) {
+      const double phi = 2.0 * kPi * j / 64.0;
+      const double cp = std::cos(phi) * limb_r, sp = std::sin(phi) * limb_r;
+      const Vec3 p{centre[0] - a[0] * back + cp * e1[0] + sp * e2[0],
+                   centre[1] - a[1] * back + cp * e1[1] + sp * e2[1],
+                   centre[2] - a[2] * back + cp * e1[2] + sp * e2[2]};
+      double u = 0, v = 0;
+      if (!projectToPixel(camera, p, u, v)) {
+        all = false;
+        break;
       }
-      if (all) {
-        if (umax < -2 || vmax < -2 || umin > w + 1 || vmin > h + 1) continue;
-        u0 = std::max(0, static_cast<int>(std::floor(umin)) - 2);
-        u1 = std::min(w - 1, static_cast<int>(std::ceil(umax)) + 2);
-        v0 = std::max(0, static_cast<int>(std::floor(vmin)) - 2);
-        v1 = std::min(h - 1, static_cast<int>(std::ceil(vmax)) + 2);
-      }
+      umin = std::min(umin, u);
+      umax = std::max(umax, u);
+      vmin = std::min(vmin, v);
+      vmax = std::max(vmax, v);
     }
-    const double c_term = dist2 - radius * radius;
-    for (int v = v0; v <= v1; ++v) {
-      for (int u = u0; u <= u1; ++u) {
+    if (all) {
+      if (umax < -2 || vmax < -2 || umin > w + 1 || vmin > h + 1) continue;
+      box.u0 = std::max(0, static_cast<int>(std::floor(umin)) - 2);
+      box.u1 = std::min(w - 1, static_cast<int>(std::ceil(umax)) + 2);
+      box.v0 = std::max(0, static_cast<int>(std::floor(vmin)) - 2);
+      box.v1 = std::min(h - 1, static_cast<int>(std::ceil(vmax)) + 2);
+    }
+    boxes[k] = box;
+    // Marble depths start at +inf inside every box before any marble is drawn (overlaps).
+    if (!board)
+      for (int v = box.v0; v <= box.v1; ++v)
+        std::fill(depth.begin() + static_cast<std::ptrdiff_t>(v) * w + box.u0,
+                  depth.begin() + static_cast<std::ptrdiff_t>(v) * w + box.u1 + 1,
+                  std::numeric_limits<float>::infinity());
+  }
+  // Lambert shading: light direction (world), and everything below in the yaw-free mount frame
+  // (the table's rays as they are; marble offsets and the light rotated by -yaw once), so a
+  // pixel costs one dot product when its ray misses and one square root when it hits.
+  const Vec3 light = [] {
+    const double l = std::sqrt(0.3 * 0.3 + 0.2 * 0.2 + 1.0);
+    return Vec3{0.3 / l, 0.2 / l, 1.0 / l};
+  }();
+  auto toMount = [&](const Vec3& v) -> Vec3 {
+    return {cy * v[0] + sy * v[1], -sy * v[0] + cy * v[1], v[2]};
+  };
+  const Vec3 light_m = toMount(light);
+  const double inv_radius = 1.0 / radius;
+  const float* rdx = t.dx.data();
+  const float* rdy = t.dy.data();
+  const float* rdz = t.dz.data();
+  for (std::size_t k = 0; k < marbles.size(); ++k) {
+    const Box& box = boxes[k];
+    if (box.u1 < box.u0) continue;
+    const Vec3 oc = toMount({marbles[k].x - camera.position[0], marbles[k].y - camera.position[1],
+                             radius - camera.position[2]});
+    const double c_sphere = dot(oc, oc) - radius * radius;
+    const double oc_light = dot(oc, light_m);
+    for (int v = box.v0; v <= box.v1; ++v) {
+      for (int u = box.u0; u <= box.u1; ++u) {
         const std::size_t i = static_cast<std::size_t>(v) * w + u;
-        const Vec3 d = worldRay(i);
-        const double b = dot(d, oc);
-        const double disc = b * b - c_term;
+        const double dx = rdx[i], dy = rdy[i], dz = rdz[i];
+        const double b = dx * oc[0] + dy * oc[1] + dz * oc[2];
+        const double disc = b * b - c_sphere;
         if (disc < 0.0 || b <= 0.0) continue;
         const double hit = b - std::sqrt(disc);
-        if (!(hit > 0.0) || hit >= depth[i]) continue;
+        if (!(hit > 0.0) || hit >= depth[i] || hit >= backgroundDepth(i)) continue;
         depth[i] = static_cast<float>(hit);
-        const Vec3 normal{(d[0] * hit - oc[0]) / radius, (d[1] * hit - oc[1]) / radius,
-                          (d[2] * hit - oc[2]) / radius};
-        const double shade = 0.45 + 0.55 * std::max(0.0, dot(normal, light));
-        colour[3 * i] = static_cast<float>(config.marble_b * shade);
-        colour[3 * i + 1] = static_cast<float>(config.marble_g * shade);
-        colour[3 * i + 2] = static_cast<float>(config.marble_r * shade);
+        // normal = (d hit - oc) / R, so normal . light = (hit d . light - oc . light) / R.
+        const double lambert =
+            (hit * (dx * light_m[0] + dy * light_m[1] + dz * light_m[2]) - oc_light) * inv_radius;
+        const double shade = 0.45 + 0.55 * std::max(0.0, lambert);
+        out[3 * i] = toByte(config.marble_b * shade);
+        out[3 * i + 1] = toByte(config.marble_g * shade);
+        out[3 * i + 2] = toByte(config.marble_r * shade);
       }
     }
   }
@@ -331,7 +567,7 @@ void CameraRenderer::Impl::renderScene(const CameraPose& camera, double yaw, con
       const double denom = dot(d, normal);
       if (std::abs(denom) < 1e-12) continue;
       const double hit = plane / denom;
-      if (!(hit > 0.0) || hit >= depth[i]) continue;
+      if (!(hit > 0.0) || hit >= depth[i] || hit >= backgroundDepth(i)) continue;
       const Vec3 rel{d[0] * hit - to_board[0], d[1] * hit - to_board[1], d[2] * hit - to_board[2]};
       const double bx = dot(rel, ex) / board->square_m, by = dot(rel, ey) / board->square_m;
       // Squares span [-1, inner_cols] x [-1, inner_rows] (inner corners at 0 .. inner_cols - 1),
@@ -344,23 +580,12 @@ void CameraRenderer::Impl::renderScene(const CameraPose& camera, double yaw, con
         const int sx = static_cast<int>(std::floor(bx)), sy2 = static_cast<int>(std::floor(by));
         white = ((sx + sy2) & 1) != 0;
       }
-      const float g = white ? kBoardWhite : kBoardBlack;
-      colour[3 * i] = colour[3 * i + 1] = colour[3 * i + 2] = g;
+      const std::uint8_t g = white ? kBoardWhite : kBoardBlack;
+      out[3 * i] = out[3 * i + 1] = out[3 * i + 2] = g;
     }
   }
 
-  const bool add_noise = noise != nullptr && config.noise_stddev > 0.0;
-  // Round to the nearest grey level and clamp to [0, 255] (value + 0.5 truncated).
-  auto toByte = [](float value) {
-    return static_cast<std::uint8_t>(std::clamp(value + 0.5f, 0.0f, 255.0f));
-  };
-  if (add_noise) {
-    for (std::size_t k = 0; k < n * 3; ++k)
-      image.bgr[k] =
-          toByte(colour[k] + static_cast<float>(noise->gaussian(0.0, config.noise_stddev)));
-  } else {
-    for (std::size_t k = 0; k < n * 3; ++k) image.bgr[k] = toByte(colour[k]);
-  }
+  if (noise != nullptr && !noise_table.empty()) addNoise(noise_table, *noise, out, n * 3);
 }
 
 CameraRenderer::CameraRenderer(const OccupancyGrid& grid, const CameraConfig& config,
@@ -383,7 +608,8 @@ CameraRenderer::CameraRenderer(const OccupancyGrid& grid, const CameraConfig& co
   impl_->monotone_radius = camera_geometry::monotoneRadius(impl_->distortion);
   impl_->precomputeCameraRays();
   impl_->mount_rotation = mountRotation(config.pitch_rad);
-  impl_->mount_table = impl_->buildTable(impl_->mount_rotation);
+  impl_->mount_table = impl_->buildTable(impl_->mount_rotation, config.mount_height_m);
+  if (config.noise_stddev > 0.0) impl_->noise_table = noiseTable(config.noise_stddev);
 }
 
 CameraRenderer::~CameraRenderer() = default;
@@ -421,7 +647,7 @@ CameraImage CameraRenderer::renderFrom(const CameraPose& camera, const std::vect
   const Vec3 axis{camera.rotation[2], camera.rotation[5], camera.rotation[8]};
   const double yaw = std::hypot(axis[0], axis[1]) > 1e-9 ? std::atan2(axis[1], axis[0]) : 0.0;
   const std::array<double, 9> camera_to_mount = multiply(yawRotation(-yaw), camera.rotation);
-  const RayTable table = impl_->buildTable(camera_to_mount);
+  const RayTable table = impl_->buildTable(camera_to_mount, camera.position[2]);
   CameraImage image;
   impl_->renderScene(camera, yaw, table, marbles, board, noise, image);
   return image;

@@ -99,6 +99,63 @@ ConeFit fitCone(const std::vector<std::array<double, 3>>& rays, std::vector<char
   return fit;
 }
 
+// Bounds on the number of pixels cv::Canny(image, low, high) (aperture 3, L1 gradient) marks as
+// edges, from one pass of Canny's own first stage on the same Sobel gradients: non-maximum
+// suppression along the gradient direction with its tests (OpenCV 4.6 imgproc/src/canny.cpp:
+// sectors split at tan 22.5 deg in 15-bit fixed point, magnitude 0 outside the image). A pixel
+// kept by that suppression with magnitude > high is a hysteresis seed, hence an edge; every edge
+// is kept with magnitude > low: strong <= edges <= weak. One pass (branch-free above the low
+// threshold) costs a fraction of Canny's hysteresis on a textured frame, where that blows up
+// (DEPENDENCIES.md).
+struct EdgeBounds {
+  int strong = 0;
+  int weak = 0;
+};
+
+EdgeBounds cannyEdgeBounds(const cv::Mat& dx, const cv::Mat& dy, int low, int high) {
+  const int rows = dx.rows, cols = dx.cols, stride = cols + 2;
+  thread_local std::vector<int> magnitude;  // (rows + 2) x (cols + 2), zero border
+  magnitude.resize(static_cast<std::size_t>(rows + 2) * stride);
+  std::fill_n(magnitude.begin(), stride, 0);
+  std::fill_n(magnitude.end() - stride, stride, 0);
+  for (int y = 1; y <= rows; ++y) {
+    magnitude[static_cast<std::size_t>(y) * stride] = 0;
+    magnitude[static_cast<std::size_t>(y) * stride + cols + 1] = 0;
+  }
+  for (int y = 0; y < rows; ++y) {
+    const std::int16_t* gx = dx.ptr<std::int16_t>(y);
+    const std::int16_t* gy = dy.ptr<std::int16_t>(y);
+    int* m = magnitude.data() + static_cast<std::size_t>(y + 1) * stride + 1;
+    for (int x = 0; x < cols; ++x) m[x] = std::abs(gx[x]) + std::abs(gy[x]);
+  }
+  constexpr int kTg22 = 13573;  // tan(22.5 deg) * 2^15, rounded
+  EdgeBounds bounds;
+  for (int y = 0; y < rows; ++y) {
+    const std::int16_t* gx = dx.ptr<std::int16_t>(y);
+    const std::int16_t* gy = dy.ptr<std::int16_t>(y);
+    const int* m = magnitude.data() + static_cast<std::size_t>(y + 1) * stride + 1;
+    int strong = 0, weak = 0;
+    for (int x = 0; x < cols; ++x) {
+      const int v = m[x];
+      if (v <= low) continue;  // most pixels of a rendered frame: flat background
+      const int xs = gx[x], ys = gy[x];
+      const int ax = std::abs(xs), ay = std::abs(ys) << 15;
+      const int tg22x = ax * kTg22, tg67x = tg22x + (ax << 16);
+      const bool horizontal = ay<tg22x, vertical = ay> tg67x;
+      const bool diagonal = !horizontal && !vertical;
+      // Neighbours along the gradient at x - offset and x + offset; the diagonal tests are
+      // strict on both sides, the others only on the first (Canny's tie rule).
+      const int offset = horizontal ? 1 : vertical ? stride : stride + ((xs ^ ys) < 0 ? -1 : 1);
+      const bool kept = v > m[x - offset] && v >= m[x + offset] + (diagonal ? 1 : 0);
+      weak += kept;
+      strong += kept && v > high;
+    }
+    bounds.strong += strong;
+    bounds.weak += weak;
+  }
+  return bounds;
+}
+
 }  // namespace
 
 const char* toString(DetectionStatus status) {
@@ -122,6 +179,7 @@ struct MarbleDetector::Impl {
   cv::Mat map1, map2;  // undistortion maps (built once)
   cv::Mat valid_mask;  // undistorted pixels that come from inside the frame (eroded)
   std::array<double, 3> chroma_unit{};  // unit marble chroma direction (BGR minus grey)
+  std::array<std::array<std::int32_t, 256>, 3> contrast_lut{};  // 256 level unit gain, rounded
   float contrast_gain = 1.f;
   float marble_level = 0.f;  // contrast of the darkest lit marble pixel (shade 0.45)
   std::array<double, 9> mount{};
@@ -172,23 +230,29 @@ MarbleDetector::MarbleDetector(const CameraConfig& camera, const VisionConfig& v
                      ") is too close to grey to tell from floor and walls");
   m.chroma_unit = {cb / norm, cg / norm, cr / norm};
   m.contrast_gain = static_cast<float>(200.0 / norm);  // full-lit marble -> 200
+  for (int c = 0; c < 3; ++c)
+    for (int level = 0; level < 256; ++level)
+      m.contrast_lut[c][level] = static_cast<std::int32_t>(
+          std::lround(256.0 * level * m.chroma_unit[c] * m.contrast_gain) + (c == 0 ? 128 : 0));
   m.marble_level = 0.45f * 200.f;
 }
 
 MarbleDetector::~MarbleDetector() = default;
 
 cv::Mat MarbleDetector::Impl::contrastImage(const BgrImageView& frame) const {
+  // (p - grey) . u = p . u because the chroma direction u sums to zero, so the contrast is a
+  // sum of three per-channel terms, looked up in 1/256 grey level fixed point (the rounding
+  // offset is in the first table): round(gain p . u), clamped to [0, 255].
   cv::Mat contrast(frame.height, frame.width, CV_8UC1);
-  const float ub = static_cast<float>(chroma_unit[0]), ug = static_cast<float>(chroma_unit[1]),
-              ur = static_cast<float>(chroma_unit[2]);
+  const std::int32_t* lb = contrast_lut[0].data();
+  const std::int32_t* lg = contrast_lut[1].data();
+  const std::int32_t* lr = contrast_lut[2].data();
   for (int y = 0; y < frame.height; ++y) {
     const std::uint8_t* p = frame.data + static_cast<std::size_t>(y) * frame.width * 3;
     std::uint8_t* out = contrast.ptr<std::uint8_t>(y);
     for (int x = 0; x < frame.width; ++x, p += 3) {
-      const float grey = (p[0] + p[1] + p[2]) * (1.f / 3.f);
-      const float value =
-          ((p[0] - grey) * ub + (p[1] - grey) * ug + (p[2] - grey) * ur) * contrast_gain;
-      out[x] = static_cast<std::uint8_t>(std::clamp(value, 0.f, 255.f) + 0.5f);
+      const std::int32_t value = (lb[p[0]] + lg[p[1]] + lr[p[2]]) >> 8;
+      out[x] = static_cast<std::uint8_t>(std::clamp(value, 0, 255));
     }
   }
   return contrast;
@@ -275,14 +339,30 @@ DetectionResult MarbleDetector::detect(const BgrImageView& frame) const {
     cv::GaussianBlur(undistorted, blurred8, cv::Size(0, 0), m.vision.blur_sigma_px);
   else
     blurred8 = undistorted;
-  // Bound Hough's cost: its work grows with the edge pixels (DEPENDENCIES.md).
-  cv::Canny(blurred8, edges, m.vision.canny_threshold / 2.0, m.vision.canny_threshold);
-  result.edge_pixels = cv::countNonZero(edges);
-  if (result.edge_pixels > m.vision.max_edge_pixels) {
+  // Bound Hough's cost: its work grows with the edge pixels (DEPENDENCIES.md). Canny's edge
+  // count is bounded first from the gradients (cannyEdgeBounds); Canny itself only runs when
+  // the bounds straddle the cap (Hough runs its own Canny anyway).
+  const int low = static_cast<int>(std::floor(m.vision.canny_threshold / 2.0));
+  const int high = static_cast<int>(std::floor(m.vision.canny_threshold));
+  cv::Mat dx, dy;
+  cv::spatialGradient(blurred8, dx, dy, 3, cv::BORDER_REPLICATE);
+  const EdgeBounds bounds = cannyEdgeBounds(dx, dy, low, high);
+  if (bounds.strong > m.vision.max_edge_pixels) {
+    result.edge_pixels = bounds.strong;
     result.status = DetectionStatus::kTooTextured;
     return result;
   }
-  if (result.edge_pixels == 0) return result;
+  if (bounds.strong == 0) return result;  // no hysteresis seed: Canny finds no edge at all
+  if (bounds.weak <= m.vision.max_edge_pixels) {
+    result.edge_pixels = bounds.weak;
+  } else {
+    cv::Canny(dx, dy, edges, low, high);
+    result.edge_pixels = cv::countNonZero(edges);
+    if (result.edge_pixels > m.vision.max_edge_pixels) {
+      result.status = DetectionStatus::kTooTextured;
+      return result;
+    }
+  }
   std::vector<cv::Vec3f> circles;
   const int method = m.vision.hough_gradient_alt ? cv::HOUGH_GRADIENT_ALT : cv::HOUGH_GRADIENT;
   cv::HoughCircles(blurred8, circles, method, 1.0, m.vision.min_centre_distance_px,

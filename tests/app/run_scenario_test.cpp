@@ -32,6 +32,7 @@ using namespace std::chrono_literals;
 
 const std::string kSource = MARBLEBOT_SOURCE_DIR;
 const std::string kSmallWorld = kSource + "/maps/smallworld.yaml";
+const std::string kBigWorld = kSource + "/maps/bigworld.yaml";
 const std::string kEmptyBox = kSource + "/maps/fixtures/empty_box.yaml";
 const std::vector<std::string> kRunFiles = {"summary.json", "trajectory.csv",  "marbles.csv",
                                             "overview.png", "groundtruth.tum", "estimate.tum",
@@ -927,7 +928,7 @@ class Interrupt : public Scenario, public ::testing::WithParamInterface<int> {};
 TEST_P(Interrupt, WritesAnIncompleteSummaryAndExitsOne) {
   const fs::path out = tmp_ / "out";
   Child child(
-      {"run", "--map", kSmallWorld, "--duration", "100000", "--out", out.string(), "--quiet"},
+      {"run", "--map", kBigWorld, "--duration", "100000", "--out", out.string(), "--quiet"},
       tmp_);
   ASSERT_TRUE(child.started());
   // The run creates --out after its signal handlers are in place: on a loaded machine, wait for
@@ -935,7 +936,9 @@ TEST_P(Interrupt, WritesAnIncompleteSummaryAndExitsOne) {
   const auto started = std::chrono::steady_clock::now();
   while (!fs::exists(out) && std::chrono::steady_clock::now() - started < 20s)
     std::this_thread::sleep_for(10ms);
-  std::this_thread::sleep_for(2500ms);  // past the mission's setup (rooms, route), into the ticks
+  // Usually past the mission's setup (rooms, route) and into the ticks; a signal during the
+  // setup must give a valid summary too (sim time 0).
+  std::this_thread::sleep_for(3000ms);
   child.signal(GetParam());
   const ProcessResult r = child.wait(30s);
   ASSERT_FALSE(r.timed_out) << "did not stop within 30 s of the signal; killed";
@@ -947,7 +950,7 @@ TEST_P(Interrupt, WritesAnIncompleteSummaryAndExitsOne) {
   EXPECT_EQ(s.value("completed", true), false);
   EXPECT_EQ(s.value("exit_reason", ""), "interrupted");
   const double sim_time = s.value("sim_time_s", -1.0);
-  EXPECT_GT(sim_time, 0.0);
+  EXPECT_GE(sim_time, 0.0);
   EXPECT_LT(sim_time, 100000.0);
   EXPECT_NEAR(s.value("ticks", 0) * 0.01, sim_time, 1e-6);
   const double rate_hz = 10.0;  // output.trajectory_rate_hz default

@@ -156,6 +156,26 @@ TEST(OpenLoop, ShapedCommandsHitTheirTargetsOnGroundTruth) {
   }
 }
 
+// Requests too tight for the smooth profile get hold-and-brake; the wheels must be at rest
+// at the command's end, so the amount at the end equals the settled one (ground truth). With
+// a brake a tick too long the robot turned ~1 deg back after the end.
+TEST(OpenLoop, HoldAndBrakeStopsAtTheCommandsEnd) {
+  const Config config = idealWheels();
+  const OpenLoopPlanner planner(config.robot, config.motor, config.sim.dt_s,
+                                config.control.settle_s);
+  const TimedCommand requests[] = {{TimedCommandKind::kTurn, 80, 1, 0.2},
+                                   {TimedCommandKind::kTurn, 180, 2, 0.2},
+                                   {TimedCommandKind::kTurn, -360, 3.7, 0.2}};
+  for (const TimedCommand& r : requests) {
+    const CommandProfile p = planner.plan(r, ProfileShape::kShaped);
+    ASSERT_TRUE(p.feasible) << r.amount << " in " << r.duration_s << ": " << p.reason;
+    ASSERT_EQ(p.ramp_s, 0.0) << "expected the hold-and-brake profile for " << r.amount;
+    const auto [at_end, settled] = achieved(config, p);
+    EXPECT_NEAR(at_end, settled, 0.2) << r.amount << " in " << r.duration_s;
+    EXPECT_NEAR(at_end, r.amount, 1.0) << r.amount << " in " << r.duration_s;
+  }
+}
+
 // The naive command ends short by about v tau (1 - exp(-T / tau)) at the command's end (the
 // wheel is a first-order lag with time constant tau, by hand), which the shaped one fixes.
 TEST(OpenLoop, NaiveCommandLagsByTheMotorTimeConstant) {

@@ -11,6 +11,7 @@
 
 #include "marblebot/core/config.h"
 #include "marblebot/core/error.h"
+#include "marblebot/core/random.h"
 #include "marblebot/map/occupancy_grid.h"
 #include "marblebot/sim/camera.h"
 
@@ -166,6 +167,47 @@ TEST(CameraRenderer, BadInputIsAnErrorNotACrash) {
   EXPECT_EQ(image.bgr.size(), 320u * 240u * 3u);
   config.mount_height_m = 3.0;
   EXPECT_THROW(CameraRenderer(grid, config), InputError);
+}
+
+// Pixel noise: the difference between a noisy and a noise-free frame of the same scene must be
+// N(0, sigma) rounded to whole grey levels: P(k) = Phi((k + 0.5) / sigma) - Phi((k - 0.5) / sigma)
+// from erfc, independent between channels, and the same for the same seed. No value is clamped
+// here (background colours lie 25+ levels inside [0, 255], sigma 4).
+TEST(CameraRenderer, PixelNoiseIsRoundedGaussianAndSeeded) {
+  const OccupancyGrid grid(400, 400, 0.05, {-10.0, -10.0});
+  CameraConfig config;
+  config.noise_stddev = 4.0;
+  const CameraRenderer renderer(grid, config);
+  const Pose2 robot{0.0, 0.0, 0.3};
+  const CameraImage clean = renderer.render(robot, std::vector<Point2>{});
+  RandomStream stream_a(11), stream_b(11), stream_c(12);
+  const CameraImage noisy = renderer.render(robot, std::vector<Point2>{}, &stream_a);
+  const CameraImage same = renderer.render(robot, std::vector<Point2>{}, &stream_b);
+  const CameraImage other = renderer.render(robot, std::vector<Point2>{}, &stream_c);
+  EXPECT_EQ(noisy.bgr, same.bgr);
+  EXPECT_NE(noisy.bgr, other.bgr);
+  ASSERT_EQ(noisy.bgr.size(), clean.bgr.size());
+  const std::size_t n = noisy.bgr.size();
+  std::vector<double> count(41, 0.0);
+  double sum = 0, sum2 = 0, cross = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const int d = noisy.bgr[k] - clean.bgr[k];
+    sum += d;
+    sum2 += static_cast<double>(d) * d;
+    if (d >= -20 && d <= 20) count[d + 20] += 1;
+    if (k % 3 == 0) cross += static_cast<double>(d) * (noisy.bgr[k + 1] - clean.bgr[k + 1]);
+  }
+  const double mean = sum / n, variance = sum2 / n - mean * mean;
+  EXPECT_NEAR(mean, 0.0, 0.05);
+  // Rounding adds about 1/12 to the variance of sigma Z (Sheppard's correction).
+  EXPECT_NEAR(std::sqrt(variance), std::sqrt(16.0 + 1.0 / 12.0), 0.04);
+  EXPECT_NEAR(cross / (n / 3.0) / variance, 0.0, 0.02);  // B-G correlation
+  auto phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+  for (int k = -12; k <= 12; ++k) {
+    const double expected = phi((k + 0.5) / 4.0) - phi((k - 0.5) / 4.0);
+    const double observed = count[k + 20] / n;
+    EXPECT_NEAR(observed, expected, 4.0 * std::sqrt(expected / n) + 2e-4) << "level " << k;
+  }
 }
 
 }  // namespace

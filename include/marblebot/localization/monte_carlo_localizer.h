@@ -11,6 +11,9 @@
 // on one beam, half discarded each step) is what this replaces.
 //
 // Departures from the textbook, each for a measured reason:
+//  - The likelihood field scores endpoints inside walls by their depth and is interpolated
+//    bilinearly from cell corners (src/localization/likelihood_field.h): tracking RMSE on
+//    bigworld 0.064 -> 0.006 m.
 //  - Each beam's log-likelihood is scaled by beam_exponent (< 1): neighbouring beams are far
 //    from independent, and the plain product makes the posterior overconfident.
 //  - While localizing globally or recovering, particles are weighed on a wider likelihood

@@ -79,7 +79,7 @@ struct MissionCounters {
   int straight_fallbacks = 0;
   int skipped_nodes = 0;
   int skipped_marbles = 0;
-  int fetched_marbles = 0;    ///< reached a mapped marble
+  int fetched_marbles = 0;     ///< reached a mapped marble
   int collector_triggers = 0;  ///< marbles the collector reported
   int stuck_backoffs = 0;
   int relocalizations = 0;

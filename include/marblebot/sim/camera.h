@@ -76,7 +76,8 @@ class CameraRenderer {
   CameraRenderer& operator=(const CameraRenderer&) = delete;
 
   /// One frame seen from a robot at `robot` (world pose) with marbles centred above the given
-  /// floor points. `noise` (optional) adds Gaussian pixel noise of config.noise_stddev.
+  /// floor points. `noise` (optional) adds Gaussian pixel noise of config.noise_stddev per
+  /// channel (drawn from a quantile table seeded by `noise`, rounded to whole grey levels).
   /// A non-finite pose throws InputError; non-finite marble positions are skipped.
   CameraImage render(const Pose2& robot, const std::vector<Point2>& marbles,
                      RandomStream* noise = nullptr) const;

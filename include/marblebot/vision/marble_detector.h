@@ -53,6 +53,10 @@ struct DetectionResult {
   DetectionStatus status = DetectionStatus::kOk;
   std::vector<MarbleDetection> marbles;
   int hough_candidates = 0;
+  /// Canny edge pixels of the blurred contrast image, or the bound that decided the frame
+  /// without running Canny: the count of hysteresis seeds (a lower bound) when rejected as too
+  /// textured, the count of suppression survivors above the low threshold (an upper bound) when
+  /// accepted.
   int edge_pixels = 0;
 };
 
