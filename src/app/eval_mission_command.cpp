@@ -283,10 +283,14 @@ Subcommand addEvalMissionCommand(CLI::App& eval) {
   auto options = std::make_shared<EvalMissionOptions>();
   EvalMissionOptions& o = *options;
   cmd->add_option("--runs", o.runs, "Seeds per map and variant")->capture_default_str();
-  cmd->add_option("--maps", o.maps, "Maps (YAML or PNG)")->capture_default_str();
+  cmd->add_option("--maps", o.maps, "Maps (YAML or PNG), comma separated or repeated")
+      ->delimiter(',')
+      ->capture_default_str();
   std::string names;
   for (const Variant& v : knownVariants()) names += (names.empty() ? "" : ", ") + v.name;
-  cmd->add_option("--variants", o.variants, "all, or any of: " + names)->capture_default_str();
+  cmd->add_option("--variants", o.variants, "all, or any of (comma separated): " + names)
+      ->delimiter(',')
+      ->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of the first run (then +1 per run)")
       ->capture_default_str();
   cmd->add_option("--config", o.config_path, "YAML config over the built-in defaults");

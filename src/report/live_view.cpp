@@ -12,7 +12,8 @@
 namespace marblebot {
 namespace {
 
-constexpr int kViewHeight = 480;  // px, both halves
+constexpr int kViewHeight = 480;        // px, both halves
+constexpr double kPixelsPerCell = 2.0;  // map view scale
 const char* kWindowName = "marblebot";
 
 const cv::Scalar kParticle(0, 170, 255);
@@ -27,52 +28,58 @@ const cv::Scalar kText(30, 30, 30);
 }  // namespace
 
 struct LiveView::Impl {
+  // The map is drawn once at kPixelsPerCell; each frame shows the kViewHeight * 4 / 3 by
+  // kViewHeight window of it centred on the robot (16 x 12 m at 0.05 m cells).
   Impl(const OccupancyGrid& grid, double marble_r, double robot_r)
-      : canvas(grid, 4 * kViewHeight, 8.0), marble_radius_m(marble_r), robot_radius_m(robot_r) {
-    base = canvas.image().clone();
-  }
-  void drawMap(const LiveViewContent& c) {
-    base.copyTo(canvas.image());
-    cv::Mat& image = canvas.image();
+      : canvas(grid, kPixelsPerCell * std::max(grid.cols(), grid.rows()), kPixelsPerCell),
+        marble_radius_m(marble_r),
+        robot_radius_m(robot_r) {}
+
+  cv::Point px(Point2 p) const { return canvas.toPixel(p) - offset; }
+
+  cv::Mat drawMap(const LiveViewContent& c) {
+    const cv::Size size(kViewHeight * 4 / 3, kViewHeight);
+    offset = canvas.toPixel({c.truth.x, c.truth.y}) - cv::Point(size.width / 2, size.height / 2);
+    cv::Mat image(size, CV_8UC3, cv::Scalar(170, 170, 170));
+    const cv::Rect window(offset, size);
+    const cv::Rect inside = window & cv::Rect(0, 0, canvas.image().cols, canvas.image().rows);
+    if (inside.area() > 0) canvas.image()(inside).copyTo(image(inside - offset));
     if (c.path && c.path->size() >= 2) {
       std::vector<cv::Point> points;
-      for (const Point2& p : *c.path) points.push_back(canvas.toPixel(p));
+      for (const Point2& p : *c.path) points.push_back(px(p));
       cv::polylines(image, points, false, kPath, 2, cv::LINE_AA);
     }
     const int marble_px = canvas.metresToPixels(marble_radius_m);
     if (c.true_marbles)
       for (const Point2& p : *c.true_marbles)
-        cv::circle(image, canvas.toPixel(p), marble_px, kMarble, 2, cv::LINE_AA);
+        cv::circle(image, px(p), marble_px, kMarble, 2, cv::LINE_AA);
     if (c.mapped_marbles)
       for (const Point2& p : *c.mapped_marbles)
-        cv::drawMarker(image, canvas.toPixel(p), kMapped, cv::MARKER_CROSS, 2 * marble_px + 4, 2);
+        cv::drawMarker(image, px(p), kMapped, cv::MARKER_CROSS, 2 * marble_px + 4, 2);
     if (c.particles)
       for (const Pose2& p : *c.particles) {
-        const cv::Point q = canvas.toPixel({p.x, p.y});
+        const cv::Point q = px({p.x, p.y});
         if (q.x >= 0 && q.y >= 0 && q.x < image.cols && q.y < image.rows)
-          image.at<cv::Vec3b>(q) = {0, 170, 255};
+          image.at<cv::Vec3b>(q) = {static_cast<uchar>(kParticle[0]),
+                                    static_cast<uchar>(kParticle[1]),
+                                    static_cast<uchar>(kParticle[2])};
       }
     if (c.lidar_points)
-      for (const Point2& p : *c.lidar_points)
-        cv::circle(image, canvas.toPixel(p), 1, kLidar, cv::FILLED);
-    drawRobot(c.truth, kTrue);
-    drawRobot(c.estimate, kEstimate);
+      for (const Point2& p : *c.lidar_points) cv::circle(image, px(p), 2, kLidar, cv::FILLED);
+    drawRobot(image, c.truth, kTrue);
+    drawRobot(image, c.estimate, kEstimate);
+    return image;
   }
-  void drawRobot(const Pose2& pose, const cv::Scalar& colour) {
-    const cv::Point centre = canvas.toPixel({pose.x, pose.y});
+  void drawRobot(cv::Mat& image, const Pose2& pose, const cv::Scalar& colour) const {
+    const cv::Point centre = px({pose.x, pose.y});
     const int radius = canvas.metresToPixels(robot_radius_m);
-    cv::circle(canvas.image(), centre, radius, colour, 2, cv::LINE_AA);
-    const cv::Point nose = canvas.toPixel({pose.x + 2 * robot_radius_m * std::cos(pose.theta),
-                                           pose.y + 2 * robot_radius_m * std::sin(pose.theta)});
-    cv::line(canvas.image(), centre, nose, colour, 2, cv::LINE_AA);
+    cv::circle(image, centre, radius, colour, 2, cv::LINE_AA);
+    const cv::Point nose = px({pose.x + 2 * robot_radius_m * std::cos(pose.theta),
+                               pose.y + 2 * robot_radius_m * std::sin(pose.theta)});
+    cv::line(image, centre, nose, colour, 2, cv::LINE_AA);
   }
   cv::Mat compose(const LiveViewContent& c) {
-    drawMap(c);
-    cv::Mat map_view;
-    const double s = static_cast<double>(kViewHeight) / canvas.image().rows;
-    cv::resize(canvas.image(), map_view,
-               {std::max(1, static_cast<int>(std::lround(canvas.image().cols * s))), kViewHeight},
-               0, 0, cv::INTER_AREA);
+    const cv::Mat map_view = drawMap(c);
     const int camera_width = kViewHeight * 4 / 3;
     cv::Mat camera_view(kViewHeight, camera_width, CV_8UC3, cv::Scalar(60, 60, 60));
     if (c.camera_bgr && c.camera_width > 0 && c.camera_height > 0) {
@@ -89,15 +96,14 @@ struct LiveView::Impl {
     }
     cv::Mat out;
     cv::hconcat(map_view, camera_view, out);
-    // Even sizes: some MP4 encoders need them.
-    if (out.cols % 2) cv::copyMakeBorder(out, out, 0, 0, 0, 1, cv::BORDER_REPLICATE);
+    cv::line(out, {map_view.cols, 0}, {map_view.cols, out.rows}, {255, 255, 255}, 2);
     cv::rectangle(out, {0, 0}, {out.cols, 22}, {255, 255, 255}, cv::FILLED);
     cv::putText(out, c.caption, {6, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.5, kText, 1, cv::LINE_AA);
     return out;
   }
 
   report_detail::Canvas canvas;
-  cv::Mat base;
+  cv::Point offset;
   double marble_radius_m, robot_radius_m;
   cv::VideoWriter writer;
   std::string video_path;

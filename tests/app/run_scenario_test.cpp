@@ -902,7 +902,7 @@ TEST_F(Scenario, VideoHasOneFramePerInterval) {
   EXPECT_EQ(frames, 20);  // t = 0.01 s, 0.51 s, ... 9.51 s
   ASSERT_FALSE(first.empty());
   EXPECT_EQ(first.rows, 480);
-  EXPECT_GT(first.cols, 640);  // the map view beside the 640 x 480 camera view
+  EXPECT_EQ(first.cols, 1280);  // the 640 x 480 map view beside the 640 x 480 camera view
   EXPECT_FALSE(fs::exists(out / ".video.partial.mp4"));
 }
 
