@@ -39,9 +39,7 @@ int runCamera(const CameraOptions& o) {
     const Pose2 p = parsePose(text, "--marble");
     marbles.push_back({p.x, p.y});
   }
-  const LoadedMap map =
-      loadMap(resolveDataPath(o.map_path), {config.map.resolution_m, config.map.negate,
-                                            config.map.occupied_thresh, config.map.free_thresh});
+  const LoadedMap map = loadMapForConfig(o.map_path, config);
   const CameraRenderer renderer(map.grid, config.camera, config.marbles.radius_m);
   RandomStream noise(o.seed, "camera");
   const CameraImage image = renderer.render(pose, marbles, &noise);

@@ -23,6 +23,11 @@ std::string resolveDataPath(const std::string& path) {
   return fs::exists(in_data) ? in_data.string() : path;
 }
 
+LoadedMap loadMapForConfig(const std::string& path, const Config& config) {
+  return loadMap(resolveDataPath(path), {config.map.resolution_m, config.map.negate,
+                                         config.map.occupied_thresh, config.map.free_thresh});
+}
+
 Pose2 parsePose(const std::string& text, const std::string& flag) {
   std::vector<double> values;
   std::stringstream in(text);

@@ -3,7 +3,9 @@
 #include <optional>
 #include <string>
 
+#include "marblebot/core/config.h"
 #include "marblebot/core/pose.h"
+#include "marblebot/map/occupancy_grid.h"
 
 namespace marblebot::app {
 
@@ -12,6 +14,10 @@ namespace marblebot::app {
 std::string dataDirectory();
 /// `path` if it exists as given, else the same path under dataDirectory(), else `path`.
 std::string resolveDataPath(const std::string& path);
+
+/// Loads a map (YAML or bare image) found as resolveDataPath(path), a bare image taking the
+/// config's map section (resolution, negate, thresholds). Throws InputError naming the file.
+LoadedMap loadMapForConfig(const std::string& path, const Config& config);
 
 /// Parses "x,y" or "x,y,theta" (m, m, rad); throws InputError naming the flag.
 Pose2 parsePose(const std::string& text, const std::string& flag);

@@ -70,8 +70,7 @@ struct Arena {
 Arena loadArena(const std::string& path, const Config& config) {
   Arena a;
   a.name = path;
-  a.map = loadMap(resolveDataPath(path), {config.map.resolution_m, config.map.negate,
-                                          config.map.occupied_thresh, config.map.free_thresh});
+  a.map = loadMapForConfig(path, config);
   a.field = DistanceField(a.map.grid);
   checkMapFitsRobot(a.map, a.field, config.robot.radius_m);
   a.regions = findFreeRegions(a.map.grid, a.field, config.robot.radius_m);

@@ -338,9 +338,7 @@ int runEvalLocalization(const EvalLocalizationOptions& o) {
     if (c != "tracking" && c != "global" && c != "kidnapped" && c != "soak")
       throw InputError("--cases " + c + ": expected tracking, global, kidnapped or soak");
   const Config config = loadConfig(resolveDataPath(o.config_path), o.overrides);
-  const LoadedMap map =
-      loadMap(resolveDataPath(o.map_path), {config.map.resolution_m, config.map.negate,
-                                            config.map.occupied_thresh, config.map.free_thresh});
+  const LoadedMap map = loadMapForConfig(o.map_path, config);
   const DistanceField field(map.grid);
   checkMapFitsRobot(map, field, config.robot.radius_m);
 

@@ -229,9 +229,7 @@ int runEvalMission(const EvalMissionOptions& o) {
   std::vector<std::unique_ptr<MapEntry>> maps;
   for (const std::string& path : o.maps) {
     auto entry = std::make_unique<MapEntry>();
-    entry->map =
-        loadMap(resolveDataPath(path), {config.map.resolution_m, config.map.negate,
-                                        config.map.occupied_thresh, config.map.free_thresh});
+    entry->map = loadMapForConfig(path, config);
     const DistanceField field(entry->map.grid);
     checkMapFitsRobot(entry->map, field, config.robot.radius_m);
     entry->start = chooseStartPose(std::nullopt, entry->map, field, config.robot.radius_m);

@@ -79,9 +79,7 @@ int evalStrategyCommand(const EvalStrategyOptions& o) {
   const RouteOptions route_options = routeOptionsFromConfig(config);
   std::vector<Row> rows;
   for (const std::string& map_path : o.maps) {
-    const LoadedMap map =
-        loadMap(resolveDataPath(map_path), {config.map.resolution_m, config.map.negate,
-                                            config.map.occupied_thresh, config.map.free_thresh});
+    const LoadedMap map = loadMapForConfig(map_path, config);
     const DistanceField field(map.grid);
     checkMapFitsRobot(map, field, rooms_options.clearance());
     const Pose2 start_pose = chooseStartPose(std::nullopt, map, field, rooms_options.clearance());

@@ -58,9 +58,7 @@ int runOpenloop(const OpenloopOptions& o) {
   if (o.seed) overrides.push_back("sim.seed=" + std::to_string(*o.seed));
   const Config config = loadConfig(resolveDataPath(o.config_path), overrides);
   const std::vector<TimedCommand> commands = loadOpenLoopScript(resolveDataPath(o.script));
-  const LoadedMap map =
-      loadMap(resolveDataPath(o.map_path), {config.map.resolution_m, config.map.negate,
-                                            config.map.occupied_thresh, config.map.free_thresh});
+  const LoadedMap map = loadMapForConfig(o.map_path, config);
   const DistanceField field(map.grid);
   checkMapFitsRobot(map, field, config.robot.radius_m);
   std::optional<Pose2> requested;

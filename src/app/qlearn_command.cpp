@@ -53,9 +53,7 @@ std::string curveCsv(const std::vector<learning::LearningCurvePoint>& curve) {
 // --map: the road map `run --route qlearn` learns on (groups of rooms, room_road_map.h).
 learning::RoadMap roadMapOfRooms(const std::string& map_path) {
   const Config config = loadConfig("");
-  const LoadedMap map =
-      loadMap(resolveDataPath(map_path), {config.map.resolution_m, config.map.negate,
-                                          config.map.occupied_thresh, config.map.free_thresh});
+  const LoadedMap map = loadMapForConfig(map_path, config);
   const DistanceField field(map.grid);
   const RoomsOptions rooms_options = roomsOptionsFromConfig(config);
   checkMapFitsRobot(map, field, rooms_options.clearance());

@@ -117,9 +117,7 @@ int roomsCommand(const RoomsCommandOptions& o) {
   const RouteStrategy strategy = parseRouteStrategy(o.route);
   const PlannerKind planner_kind = parsePlannerKind(o.planner);
   const Config config = loadConfig(resolveDataPath(o.config_path), o.overrides);
-  const LoadedMap map =
-      loadMap(resolveDataPath(o.map_path), {config.map.resolution_m, config.map.negate,
-                                            config.map.occupied_thresh, config.map.free_thresh});
+  const LoadedMap map = loadMapForConfig(o.map_path, config);
   const DistanceField field(map.grid);
   const RoomsOptions rooms_options = roomsOptionsFromConfig(config);
   checkMapFitsRobot(map, field, rooms_options.clearance());

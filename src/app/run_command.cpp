@@ -51,11 +51,6 @@ std::vector<std::string> configOverrides(const RunOptions& o) {
   return overrides;
 }
 
-MapLoadOptions mapOptions(const Config& config) {
-  return {config.map.resolution_m, config.map.negate, config.map.occupied_thresh,
-          config.map.free_thresh};
-}
-
 }  // namespace
 
 int runCommand(const RunOptions& o) {
@@ -67,7 +62,7 @@ int runCommand(const RunOptions& o) {
     std::cout << configToYaml(request.config);
     return 0;
   }
-  const LoadedMap map = loadMap(resolveDataPath(o.map_path), mapOptions(request.config));
+  const LoadedMap map = loadMapForConfig(o.map_path, request.config);
   const DistanceField field(map.grid);
   checkMapFitsRobot(map, field, request.config.robot.radius_m);
   std::optional<Pose2> requested_start;

@@ -97,9 +97,7 @@ int runWander(const WanderOptions& o) {
   Config config = loadConfig(resolveDataPath(o.config_path), overrides);
   config.avoidance.rules_file =
       resolveDataPath(o.rules.empty() ? config.avoidance.rules_file : o.rules);
-  const LoadedMap map =
-      loadMap(resolveDataPath(o.map_path), {config.map.resolution_m, config.map.negate,
-                                            config.map.occupied_thresh, config.map.free_thresh});
+  const LoadedMap map = loadMapForConfig(o.map_path, config);
   const DistanceField field(map.grid);
   checkMapFitsRobot(map, field, config.robot.radius_m);
   std::optional<Pose2> requested;
