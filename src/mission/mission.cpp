@@ -96,10 +96,14 @@ struct Mission::Impl {
   void makePlanners() {
     const PlannerKind kind = options.ompl ? PlannerKind::kOmpl : PlannerKind::kStraight;
     PlannerOptions narrow_options = plannerOptionsFromConfig(config, kind);
-    PlannerOptions wide_options = narrow_options;
-    wide_options.clearance_m = config.robot.radius_m + config.mission.wide_clearance_margin_m;
-    if (wide_options.clearance_m > narrow_options.clearance_m)
-      wide = std::make_unique<PathPlanner>(grid, field, wide_options);
+    // Wider clearances first: the estimate's error and unmapped clutter eat into the margin.
+    for (double margin :
+         {config.mission.wide_clearance_margin_m, 0.4 * config.mission.wide_clearance_margin_m}) {
+      PlannerOptions options = narrow_options;
+      options.clearance_m = config.robot.radius_m + margin;
+      if (options.clearance_m > narrow_options.clearance_m + 1e-9)
+        wider.push_back(std::make_unique<PathPlanner>(grid, field, options));
+    }
     narrow = std::make_unique<PathPlanner>(grid, field, narrow_options);
     if (options.ompl) {
       PlannerOptions straight_options = plannerOptionsFromConfig(config, PlannerKind::kStraight);
@@ -171,6 +175,14 @@ struct Mission::Impl {
 
   // ---- planning ----
 
+  // Where to look around for a node: the node itself when it keeps a comfortable clearance,
+  // else the nearest place within 0.75 m that does (nodes may sit at the bare minimum, and the
+  // distance field counts to cell centres, half a cell short of the obstacle's edge).
+  Point2 lookoutPoint(Point2 node) const {
+    const double comfortable = config.robot.radius_m + 0.4 * config.mission.wide_clearance_margin_m;
+    return nearestValid(node, comfortable).value_or(node);
+  }
+
   // The nearest place within 0.75 m where the robot fits with the planner's clearance.
   std::optional<Point2> nearestValid(Point2 p, double clearance) const {
     if (field.atWorld(p) >= clearance) return p;
@@ -187,16 +199,19 @@ struct Mission::Impl {
     return best;
   }
 
-  // Wide clearance first (keeps away from walls where there is room), then the planner's
+  // Wider clearances first (keep away from walls where there is room), then the planner's
   // own; a start or goal just inside the clearance moves to the nearest valid place; an OMPL
   // failure falls back to the straight segment when that keeps the clearance.
   std::optional<std::vector<Point2>> planPath(double t, Point2 from, Point2 to) {
     const auto t0 = Clock::now();
     ++counters.plans;
     std::optional<std::vector<Point2>> path;
-    if (wide) {
-      const PlanResult r = wide->plan(from, to);
-      if (r.ok()) path = r.waypoints;
+    for (const auto& planner : wider) {
+      const PlanResult r = planner->plan(from, to);
+      if (r.ok()) {
+        path = r.waypoints;
+        break;
+      }
     }
     if (!path) {
       const double clearance = narrow->options().clearance_m;
@@ -292,7 +307,7 @@ struct Mission::Impl {
     }
     if (!route_done) {
       const int id = route[route_index];
-      startGoal(t, belief, GoalKind::kNode, id, nodes[id].position);
+      startGoal(t, belief, GoalKind::kNode, id, lookoutPoint(nodes[id].position));
       return;
     }
     if (phase != MissionPhase::kDone) {
@@ -477,9 +492,10 @@ struct Mission::Impl {
     return bearing;
   }
 
-  // Fuzzy avoidance takes over when something is close ahead that the map does not explain
-  // (or anything is very close): the planned path already keeps the clearance from mapped
-  // walls, so walls the path passes do not make the robot swerve. Returns from mapped marbles
+  // Fuzzy avoidance takes over when something is close ahead that the map does not explain:
+  // the planned path already keeps the clearance from mapped walls, so walls and clutter the
+  // path passes do not make the robot swerve (measured: swerving near mapped clutter caused
+  // more contacts than it avoided). Returns from mapped marbles
   // are masked: they are targets, and touching one collects it.
   VelocityCommand shapeWithAvoidance(const VelocityCommand& follow, const PoseBelief& belief,
                                      const LaserScan& scan) {
@@ -487,10 +503,6 @@ struct Mission::Impl {
     maskMappedMarbles(masked, belief.pose);
     const double half_centre = 0.5 * config.avoidance.centre_fraction *
                                (scan.angle_increment_rad * (scan.ranges.size() - 1));
-    // Very close returns engage whatever the map says (the estimate may be off): ahead within
-    // 10 cm of the body, beside (up to 90 degrees) within 3 cm. Paths keep >= 5 cm.
-    const double emergency = config.robot.radius_m + 0.10;
-    const double side_emergency = config.robot.radius_m + 0.03;
     // Something beyond the end of the path is not in the way.
     const double goal_range = follower.remainingDistance() + config.robot.radius_m;
     bool engage = false;
@@ -498,15 +510,8 @@ struct Mission::Impl {
     for (std::size_t i = 0; i < masked.ranges.size() && !engage; ++i) {
       const double angle = std::abs(normalizeAngle(scan.beamAngle(i) + scan.mount.theta));
       const double r = masked.ranges[i];
-      if (angle > half_centre) {
-        engage = angle < 0.5 * kPi && r < side_emergency;
+      if (angle > half_centre || !(r < config.mission.avoidance_engage_m) || r > goal_range)
         continue;
-      }
-      if (!(r < config.mission.avoidance_engage_m) || r > goal_range) continue;
-      if (r < emergency) {
-        engage = true;
-        break;
-      }
       const std::optional<double> expected = castRayOnGrid(
           grid, {scanner.x, scanner.y}, scanner.theta + scan.beamAngle(i), scan.range_max_m);
       engage = !expected || r < *expected - 0.3;
@@ -636,7 +641,8 @@ struct Mission::Impl {
   std::vector<std::vector<Point2>> outlines;
   std::vector<std::vector<Point2>> paths_driven;
 
-  std::unique_ptr<PathPlanner> wide, narrow, straight;
+  std::vector<std::unique_ptr<PathPlanner>> wider;  // larger clearances, tried first
+  std::unique_ptr<PathPlanner> narrow, straight;
   PathFollower follower;
   std::unique_ptr<FuzzyAvoidance> avoidance;
   LaserScan masked;

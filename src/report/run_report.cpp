@@ -77,6 +77,10 @@ std::string summaryJson(const RunSummary& s) {
   if (!s.localization_status.empty()) j["localization"]["status"] = s.localization_status;
   for (const auto& [name, value] : s.localization_filter)
     j["localization"]["filter"][name] = numberOrNull(value);
+  nlohmann::ordered_json collisions = nlohmann::ordered_json::array();
+  for (const auto& [t, p] : s.collision_log)
+    collisions.push_back({{"t_s", t}, {"x", p.x}, {"y", p.y}});
+  j["collision_log"] = collisions;
   nlohmann::ordered_json world = nlohmann::ordered_json::object();
   for (const auto& [name, value] : s.world) world[name] = value;
   j["world"] = world;

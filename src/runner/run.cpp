@@ -476,6 +476,7 @@ RunOutcome runMission(const RunRequest& request) {
   double distance_m = 0.0;
   std::string exit_reason = "time_limit";
   std::optional<LaserScan> last_scan;
+  std::vector<std::pair<double, Point2>> collision_log;
   auto record = [&](double t) {
     const VelocityCommand v = sim.trueVelocity();
     trajectory.push_back(
@@ -490,6 +491,10 @@ RunOutcome runMission(const RunRequest& request) {
       break;
     }
     const StepResult step = sim.step(command);
+    if (step.new_collisions > 0) {
+      const Pose2 at = sim.truePose();
+      collision_log.emplace_back(step.time_s, Point2{at.x, at.y});
+    }
 
     auto t0 = Clock::now();
     odometry_world = request.start.compose(step.odometry.pose);
@@ -559,6 +564,7 @@ RunOutcome runMission(const RunRequest& request) {
   s.real_time_factor = s.wall_time_s > 0 ? s.sim_time_s / s.wall_time_s : 0.0;
   s.ticks = sim.ticks();
   s.collisions = sim.collisionCount();
+  s.collision_log = std::move(collision_log);
   s.distance_m = distance_m;
   s.completed = outcome.completed;
   s.exit_reason = exit_reason;

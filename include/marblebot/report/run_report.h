@@ -86,6 +86,8 @@ struct RunSummary {
   std::string mission_phase;                            ///< phase at the end
   std::vector<std::pair<std::string, double>> mission;  ///< mission counters
   std::vector<std::pair<double, std::string>> events;   ///< (sim s, what the mission decided)
+  std::vector<std::pair<double, Point2>>
+      collision_log;  ///< (sim s, true robot centre) per collision
 };
 
 /// Matches mapped marbles to true ones: repeatedly the closest remaining (mapped, true) pair
