@@ -541,6 +541,30 @@ struct Mission::Impl {
 
   // ---- sensors ----
 
+  // A detection is kept only if the map allows it: its centre in free space at least most of
+  // a radius from walls, and both limbs and the centre in line of sight. A marble partly hidden
+  // behind a wall edge looks smaller, so it ranges long; these are dropped, not mapped.
+  void dropImplausibleDetections(std::vector<MarbleDetection>& detections, const Pose2& pose) {
+    const double r = config.vision.marble_radius_m;
+    const Pose2 camera = pose.compose({config.camera.mount_x_m, 0.0, 0.0});
+    auto implausible = [&](const MarbleDetection& d) {
+      const Point2 centre = MarbleDetector::worldPosition(d, pose);
+      if (!std::isfinite(centre.x) || field.atWorld(centre) < 0.8 * r) return true;
+      const double reach = distance(centre, Point2{camera.x, camera.y});
+      for (double side : {-1.0, 0.0, 1.0}) {
+        const double bearing = camera.theta + d.bearing_rad + side * d.half_angle_rad;
+        const std::optional<double> wall =
+            castRayOnGrid(grid, {camera.x, camera.y}, bearing, reach + r);
+        if (wall && *wall < reach - (side == 0.0 ? r : 0.0)) return true;
+      }
+      return false;
+    };
+    const std::size_t before = detections.size();
+    detections.erase(std::remove_if(detections.begin(), detections.end(), implausible),
+                     detections.end());
+    counters.dropped_detections += static_cast<int>(before - detections.size());
+  }
+
   void markDone(int marble) {
     marble_tasks[marble] = MarbleTask::kDone;
     done_observations[marble] = marble_map->marbles()[marble].observations;
@@ -616,7 +640,8 @@ struct Mission::Impl {
     ++counters.frames;
     last_detections.clear();
     if (!isLost(belief)) {
-      const DetectionResult result = detector->detect(frame);
+      DetectionResult result = detector->detect(frame);
+      dropImplausibleDetections(result.marbles, belief.pose);
       counters.detections += static_cast<int>(result.marbles.size());
       last_detections = result.marbles;
       if (!result.marbles.empty())

@@ -256,7 +256,8 @@ void summariseMission(const Mission& mission, const MissionOutputs& o,
                {"decisions", c.decisions},
                {"avoidance_decisions", c.avoidance_ticks},
                {"camera_frames", c.frames},
-               {"detections", c.detections}};
+               {"detections", c.detections},
+               {"detections_dropped", c.dropped_detections}};
   for (const MissionEvent& e : mission.events()) s.events.emplace_back(e.t_s, e.text);
 }
 

@@ -86,7 +86,8 @@ struct MissionCounters {
   int avoidance_ticks = 0;  ///< decisions where fuzzy avoidance shaped the command
   int decisions = 0;
   int frames = 0;
-  int detections = 0;
+  int detections = 0;          ///< kept and added to the marble map
+  int dropped_detections = 0;  ///< ruled out by the map (inside walls, partly hidden)
 };
 
 class Mission {
