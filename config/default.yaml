@@ -128,6 +128,11 @@ localization:
   free_space_clearance_m: 0.25  # random poses keep this clearance from walls (m)
   initial_stddev_m: 0.1  # spread of a start from a known pose, x and y (m)
   initial_stddev_deg: 5.0  # spread of a start from a known pose, heading (deg)
+  relocalize_inlier_m: 0.15  # relocalization: a beam fits when its endpoint lies this near a wall (m)
+  relocalize_fraction: 0.5  # relocalization: the fit is poor when fewer beams than this share fit (0 disables)
+  relocalize_updates: 10  # relocalization: consecutive poor-fit updates that start a global search
+  global_confirm_updates: 30  # global localization ends after this many consecutive converged updates
+  global_min_particles: 1000  # KLD-sampling lower bound on particles while localizing globally or relocalizing
 rooms:
   node_merge_distance_m: 1.25  # nodes closer than this merge (m)
   coverage_range_m: 8.0  # camera's useful detection range for coverage (m)
@@ -150,7 +155,7 @@ control:
   decel_m_s2: 0.6  # path follower: deceleration before corners and the goal (m/s^2)
   corner_speed_m_s: 0.15  # path follower: speed at a corner of 90 deg or more (m/s)
   goal_tolerance_m: 0.1  # path follower: arrival distance (m)
-  turn_in_place_rad: 1.0  # path follower: heading error that turns on the spot (rad)
+  turn_in_place_rad: 0.5  # path follower: heading error that turns on the spot (rad)
   heading_gain: 2.5  # path follower: turn rate per rad of heading error on the spot (1/s)
 avoidance:
   rules_file: config/avoidance.fll  # fuzzylite FLL rule base (relative: against the data directory)

@@ -191,6 +191,11 @@ struct LocalizationConfig {
   double free_space_clearance_m = 0.25;  ///< random poses keep this clearance from walls
   double initial_stddev_m = 0.1;         ///< initialiseAt default spread (runner), x and y
   double initial_stddev_deg = 5.0;       ///< same, heading
+  double relocalize_inlier_m = 0.15;     ///< a beam fits when its endpoint is this near a wall
+  double relocalize_fraction = 0.5;      ///< poor fit: fewer beams than this share fit
+  int relocalize_updates = 10;           ///< consecutive poor-fit updates that start a global search
+  int global_confirm_updates = 30;       ///< global mode ends after this many converged updates
+  int global_min_particles = 1000;       ///< KLD lower bound while localizing globally
 };
 
 /// Rooms (issue #3): decomposition, viewpoint nodes, coverage, route ordering.
@@ -222,7 +227,7 @@ struct ControlConfig {
   double decel_m_s2 = 0.6;          ///< speed limit before corners and the goal
   double corner_speed_m_s = 0.15;   ///< speed at a sharp corner (>= 90 deg turn)
   double goal_tolerance_m = 0.1;    ///< arrived when this close to the last point
-  double turn_in_place_rad = 1.0;   ///< heading error above which it turns on the spot
+  double turn_in_place_rad = 0.5;   ///< heading error above which it turns on the spot
   double heading_gain = 2.5;        ///< turn rate per rad of heading error when turning in place
 };
 
