@@ -82,6 +82,8 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "forward offset of the scanner from the robot centre (m)");
   v.field("box2d_ray_cast", c.lidar.box2d_ray_cast, anyValue(),
           "cast beams with Box2D (faster) instead of the equal grid traversal");
+  v.field("box2d_max_wall_boxes", c.lidar.box2d_max_wall_boxes, between(0, 100000000),
+          "more wall boxes than this: the grid traversal casts the beams (faster there)");
 
   v.section("marbles");
   v.field("count", c.marbles.count, between(0, 10000), "marbles spawned");
@@ -238,6 +240,16 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "spread of a start from a known pose, x and y (m)");
   v.field("initial_stddev_deg", c.localization.initial_stddev_deg, between(0.0, 360.0),
           "spread of a start from a known pose, heading (deg)");
+  v.field("relocalize_inlier_m", c.localization.relocalize_inlier_m, aboveUpTo(0.0, 10.0),
+          "relocalization: a beam fits when its endpoint lies this near a wall (m)");
+  v.field("relocalize_fraction", c.localization.relocalize_fraction, between(0.0, 1.0),
+          "relocalization: the fit is poor when fewer beams than this share fit (0 disables)");
+  v.field("relocalize_updates", c.localization.relocalize_updates, between(1, 100000),
+          "relocalization: consecutive poor-fit updates that start a global search");
+  v.field("global_confirm_updates", c.localization.global_confirm_updates, between(1, 100000),
+          "global localization ends after this many consecutive converged updates");
+  v.field("global_min_particles", c.localization.global_min_particles, between(1, 1000000),
+          "KLD-sampling lower bound on particles while localizing globally or relocalizing");
   v.section("rooms");
   v.field("node_merge_distance_m", c.rooms.node_merge_distance_m, between(0.0, 100.0),
           "nodes closer than this merge (m)");

@@ -125,6 +125,8 @@ struct Simulator::Impl {
     world.SetContactListener(&contacts);
     drawRobotErrors();
     buildWalls(grid);
+    use_box2d_ray_cast =
+        config.lidar.box2d_ray_cast && info.wall_boxes <= config.lidar.box2d_max_wall_boxes;
     buildRobot(start);
     RandomStream marble_random(config.sim.seed, "marbles");
     const DistanceField field(grid);
@@ -305,7 +307,7 @@ struct Simulator::Impl {
     for (int i = 0; i < l.beams; ++i) {
       const double angle = scanner.theta + s.beamAngle(i);
       const double hit =
-          l.box2d_ray_cast ? box2dRange(scanner, angle) : gridRange(scanner, angle, nearby);
+          use_box2d_ray_cast ? box2dRange(scanner, angle) : gridRange(scanner, angle, nearby);
       double range = std::numeric_limits<double>::infinity();
       if (std::isfinite(hit)) {
         range = hit + lidar_random.gaussian(0.0, l.noise_stddev_m);
@@ -435,6 +437,7 @@ struct Simulator::Impl {
   int collision_count = 0;
   std::vector<Point2> collision_points;
   WorldInfo info;
+  bool use_box2d_ray_cast = true;  // lidar.box2d_ray_cast, unless the walls are too many boxes
   SimulatorProfile profile;
 };
 

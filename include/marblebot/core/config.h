@@ -60,10 +60,13 @@ struct LidarConfig {
   double noise_stddev_m = 0.01;
   double rate_hz = 10.0;
   double mount_x_m = 0.1;  ///< forward offset of the scanner from the robot centre
-  /// Cast beams with Box2D's world ray cast (its tree of wall boxes: about 5x faster on
-  /// bigworld, sim_bench pattern 0 vs 2); false casts them on the grid (exact traversal plus
-  /// ray-sphere tests for marbles). tests/sim/lidar_test checks that the two agree.
+  /// Cast beams with Box2D's world ray cast (its tree of wall boxes: about 2x faster on
+  /// bigworld's 255 boxes); false casts them on the grid (exact traversal plus ray-sphere tests
+  /// for marbles). tests/sim/lidar_test checks that the two agree.
   bool box2d_ray_cast = true;
+  /// Above this many wall boxes (cluttered or scanned maps: 12000 on a speckled bigworld) the
+  /// grid traversal is used even when box2d_ray_cast is true: there it is about 3x faster.
+  int box2d_max_wall_boxes = 3000;
 };
 
 /// Marbles: spheres resting on the floor, spawned at random reachable free places.
@@ -165,7 +168,7 @@ struct VisionConfig {
 struct LocalizationConfig {
   int min_particles = 500;             ///< KLD lower bound
   int max_particles = 20000;           ///< KLD upper bound (also the size of a global start)
-  int global_candidates = 600000;      ///< uniform poses scored against the first scan (global)
+  int global_candidates = 2000000;     ///< uniform poses scored against the first scan (global)
   double global_sigma_hit_m = 0.3;     ///< wider likelihood field to score global / random poses
   double alpha1 = 0.005;               ///< rotation noise from rotation (sd form, -)
   double alpha2 = 0.01;                ///< rotation noise from translation (rad^2/m^2)
