@@ -68,6 +68,7 @@ void PathFollower::setPath(std::vector<Point2> path) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y))
       throw InputError("path follower: path point not finite");
   path_ = std::move(path);
+  turning_in_place_ = true;
   arc_.assign(path_.size(), 0.0);
   for (std::size_t i = 1; i < path_.size(); ++i)
     arc_[i] = arc_[i - 1] + distance(path_[i - 1], path_[i]);
@@ -149,7 +150,13 @@ VelocityCommand PathFollower::command(const Pose2& estimate) {
   const double alpha = angleDifference(std::atan2(dy, dx), estimate.theta);
   lookahead_bearing_rad_ = alpha;
   const double max_turn = robot_.max_turn_rate_rad_s;
-  if (std::abs(alpha) > control_.turn_in_place_rad) {
+  // Turn on the spot when the look-ahead point lies far off the heading, until it is nearly
+  // ahead (hysteresis: a pure-pursuit arc started at a large heading error swings wide of the
+  // path). A new path starts with this alignment.
+  if (std::abs(alpha) > control_.turn_in_place_rad) turning_in_place_ = true;
+  if (turning_in_place_ && std::abs(alpha) < kAlignedFraction * control_.turn_in_place_rad)
+    turning_in_place_ = false;
+  if (turning_in_place_) {
     last_speed_ = 0.0;
     return {0.0, std::clamp(control_.heading_gain * alpha, -max_turn, max_turn)};
   }

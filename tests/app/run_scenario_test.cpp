@@ -18,7 +18,9 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -337,8 +339,8 @@ TEST_F(Scenario, SummaryHasTheContractKeys) {
   EXPECT_FALSE(modules.empty());
   // The defaults of `run`: every module on (issue #8).
   const std::map<std::string, std::string> defaults{
-      {"localization", "pf"}, {"route", "tsp"},   {"planner", "ompl"},  {"avoidance", "fuzzy"},
-      {"vision", "on"},       {"collect", "on"},  {"behaviour", "mission"}};
+      {"localization", "pf"}, {"route", "tsp"},  {"planner", "ompl"},     {"avoidance", "fuzzy"},
+      {"vision", "on"},       {"collect", "on"}, {"behaviour", "mission"}};
   for (const auto& [module, mode] : defaults) EXPECT_EQ(modules.value(module, ""), mode) << module;
   const json rooms = object("rooms");
   EXPECT_GE(integer(rooms, "total"), 0);
@@ -801,8 +803,8 @@ TEST_F(Scenario, MissionMapsAndCollectsEveryMarbleOnSmallworld) {
     ASSERT_GE(row.size(), 9u);
     EXPECT_EQ(row[3], "1") << "marble " << row[0] << " not collected";
     ASSERT_EQ(row[5], "1") << "marble " << row[0] << " not mapped";
-    const double error = std::hypot(std::stod(row[6]) - std::stod(row[1]),
-                                    std::stod(row[7]) - std::stod(row[2]));
+    const double error =
+        std::hypot(std::stod(row[6]) - std::stod(row[1]), std::stod(row[7]) - std::stod(row[2]));
     EXPECT_LT(error, 0.3) << "marble " << row[0];
   }
   const json loc = s.value("localization", json::object());
@@ -886,6 +888,46 @@ TEST_P(FixtureMission, CompletesWithoutCollision) {
 INSTANTIATE_TEST_SUITE_P(Mission, FixtureMission,
                          ::testing::Values("corridor", "l_room", "maze", "dead_end"));
 
+// A scan-like map (what a real SLAM map looks like next to a drawn one): smallworld with ragged
+// walls, holes in them, clutter specks in free space, grey levels, unknown all around and a
+// non-zero origin. The mission must still finish without touching anything.
+void writeScanLikeMap(const fs::path& png, const fs::path& yaml, unsigned seed) {
+  const cv::Mat clean = cv::imread(kSource + "/maps/smallworld.png", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(clean.empty());
+  std::mt19937 rng(seed);
+  auto chance = [&](double p) { return std::uniform_real_distribution<double>(0, 1)(rng) < p; };
+  cv::Mat wall = clean < 128, grown;
+  cv::dilate(wall, grown, cv::Mat::ones(3, 3, CV_8U));
+  cv::Mat out(clean.size(), CV_8U);
+  for (int r = 0; r < clean.rows; ++r)
+    for (int c = 0; c < clean.cols; ++c) {
+      bool is_wall = wall.at<uchar>(r, c) != 0;
+      if (!is_wall && grown.at<uchar>(r, c) && chance(0.35)) is_wall = true;  // ragged
+      if (is_wall && chance(0.01)) is_wall = false;                           // holes
+      out.at<uchar>(r, c) = is_wall ? (chance(0.8) ? 0 : 100) : 254 - static_cast<int>(rng() % 20);
+    }
+  for (int k = 0; k < clean.rows * clean.cols / 4000; ++k)  // clutter specks, 1 or 3x3 cells
+    cv::circle(out, {static_cast<int>(rng() % clean.cols), static_cast<int>(rng() % clean.rows)},
+               static_cast<int>(rng() % 2), cv::Scalar(0), cv::FILLED);
+  cv::copyMakeBorder(out, out, 40, 40, 60, 60, cv::BORDER_CONSTANT, cv::Scalar(205));
+  ASSERT_TRUE(cv::imwrite(png.string(), out));
+  writeFile(yaml, "image: " + png.filename().string() +
+                      "\nresolution: 0.05\norigin: [-12.3, -7.8, 0.0]\nnegate: 0\n"
+                      "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+}
+
+TEST_F(Scenario, MissionCompletesOnAScanLikeMap) {
+  const fs::path yaml = tmp_ / "scanlike.yaml";
+  writeScanLikeMap(tmp_ / "scanlike.png", yaml, 11);
+  runOk(yaml.string(), tmp_ / "out", {"--seed", "3", "--duration", "900", "--marbles", "6"});
+  const json s = readJson(tmp_ / "out" / "summary.json");
+  EXPECT_EQ(s.value("exit_reason", ""), "mission_complete");
+  EXPECT_EQ(s.value("collisions", -1), 0) << s["collision_log"].dump();
+  EXPECT_GE(s["marbles"].value("collected", 0), 5);
+  EXPECT_GE(s["marbles"].value("mapped_within_0_3m", 0), 5);
+  EXPECT_LT(s["localization"].value("rmse_m", 1e9), 0.05);
+}
+
 // --video writes an MP4 that OpenCV reads back, one frame per video_frame_interval_s.
 TEST_F(Scenario, VideoHasOneFramePerInterval) {
   const fs::path out = tmp_ / "out";
@@ -911,8 +953,8 @@ TEST_F(Scenario, GuiWithoutADisplayIsBadInput) {
   unsetenv("DISPLAY");
   unsetenv("WAYLAND_DISPLAY");
   const fs::path out = tmp_ / "out";
-  const ProcessResult r = marblebot(
-      {"run", "--map", kSmallWorld, "--out", out.string(), "--gui", "--duration", "5"});
+  const ProcessResult r =
+      marblebot({"run", "--map", kSmallWorld, "--out", out.string(), "--gui", "--duration", "5"});
   EXPECT_EQ(r.exit_code, 2) << describe(r);
   EXPECT_EQ(r.signal, 0);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -927,9 +969,8 @@ class Interrupt : public Scenario, public ::testing::WithParamInterface<int> {};
 
 TEST_P(Interrupt, WritesAnIncompleteSummaryAndExitsOne) {
   const fs::path out = tmp_ / "out";
-  Child child(
-      {"run", "--map", kBigWorld, "--duration", "100000", "--out", out.string(), "--quiet"},
-      tmp_);
+  Child child({"run", "--map", kBigWorld, "--duration", "100000", "--out", out.string(), "--quiet"},
+              tmp_);
   ASSERT_TRUE(child.started());
   // The run creates --out after its signal handlers are in place: on a loaded machine, wait for
   // that rather than signal a process that is still loading the map. Then let it drive a while.

@@ -53,6 +53,8 @@ class PathFollower {
   double last_speed_ = 0.0;
   double lookahead_bearing_rad_ = 0.0;
   FollowerStatus status_ = FollowerStatus::kIdle;
+  bool turning_in_place_ = false;  ///< aligning with the look-ahead point before driving on
+  static constexpr double kAlignedFraction = 0.3;  ///< of turn_in_place_rad: aligned again
 };
 
 }  // namespace marblebot
