@@ -40,6 +40,10 @@ void BM_FilterUpdate(benchmark::State& state) {
   options.resample_ess_fraction = 1.0;
   options.update_min_distance_m = 0.0;
   options.update_min_angle_deg = 0.0;
+  // The tracking update alone: thousands of updates on one scan at the mouth of a long corridor
+  // let the cloud random-walk along it until the fit check would start a (2M-candidate, seconds
+  // long) global search.
+  options.relocalize_fraction = 0.0;
   MonteCarloLocalizer filter(map.grid, options, 1);
   const Pose2 start = *map.start_pose;
   filter.initialiseAt(start, diagonalCovariance(0.2, 0.2, 0.1));
@@ -47,13 +51,16 @@ void BM_FilterUpdate(benchmark::State& state) {
   OdometryReading odom;
   double x = 0.0;
   for (auto _ : state) {
-    x += 0.001;  // a small move, so every scan is an update
+    // A small move, so every scan is an update; back and forth, so that the particles stay where
+    // the scan was cast (a drift of metres would make the fit poor and start relocalizations).
+    x = x > 0.0 ? 0.0 : 0.001;
     odom.pose = {x, 0.0, 0.0};
     filter.addOdometry(odom);
     benchmark::DoNotOptimize(filter.addScan(scan));
   }
   state.counters["particles"] = static_cast<double>(filter.particleCount());
   state.counters["updates"] = static_cast<double>(filter.summary().updates);
+  state.counters["relocalizations"] = static_cast<double>(filter.summary().relocalizations);
   state.SetItemsProcessed(state.iterations() * state.range(0) * 60);
 }
 BENCHMARK(BM_FilterUpdate)

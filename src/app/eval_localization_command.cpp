@@ -56,6 +56,7 @@ struct EvalLocalizationOptions {
 struct ErrorSample {
   double t_s = 0.0;
   double pf_m = 0.0, pf_heading_deg = 0.0, odom_m = 0.0;
+  double pf_inlier_fraction = 0.0;  ///< the filter's fit measure at its last update
 };
 
 struct RunResult {
@@ -183,7 +184,7 @@ RunResult runOne(const std::string& case_name, std::uint64_t seed, const Config&
     const Pose2 odometry = start.compose(step.odometry.pose);
     samples.push_back({step.time_s, distance(truth, estimate),
                        std::abs(radToDeg(angleDifference(estimate.theta, truth.theta))),
-                       distance(truth, odometry)});
+                       distance(truth, odometry), filter.lastEstimate().beam_inlier_fraction});
   }
   result.sim_s = sim.time();
   result.rss_end_mb = residentMegabytes();
@@ -220,7 +221,7 @@ std::string fixed(double value, int decimals) {
 std::string runsCsv(const std::vector<RunResult>& results) {
   std::ostringstream out;
   out << "case,seed,sim_s,pf_rmse_m,pf_p95_m,pf_max_m,pf_heading_rmse_deg,odom_rmse_m,"
-         "odom_final_m,converged_s,updates,resamples,recoveries,injected,collapses,"
+         "odom_final_m,converged_s,updates,resamples,recoveries,injected,relocalizations,collapses,"
          "particles_min,particles_mean,particles_max,update_mean_us_wall,rss_start_mb,"
          "rss_end_mb\n";
   for (const RunResult& r : results) {
@@ -229,21 +230,23 @@ std::string runsCsv(const std::vector<RunResult>& results) {
         << fixed(r.pf_heading_rmse_deg, 3) << ',' << fixed(r.odom_rmse_m, 3) << ','
         << fixed(r.odom_final_m, 3) << ',' << fixed(r.converged_s, 1) << ',' << r.filter.updates
         << ',' << r.filter.resamples << ',' << r.filter.recoveries << ','
-        << r.filter.injected_particles << ',' << r.filter.weight_collapses << ','
-        << r.filter.particles_min << ',' << fixed(r.filter.particles_mean, 1) << ','
-        << r.filter.particles_max << ',' << fixed(r.filter.update_time_mean_s * 1e6, 1) << ','
-        << fixed(r.rss_start_mb, 1) << ',' << fixed(r.rss_end_mb, 1) << '\n';
+        << r.filter.injected_particles << ',' << r.filter.relocalizations << ','
+        << r.filter.weight_collapses << ',' << r.filter.particles_min << ','
+        << fixed(r.filter.particles_mean, 1) << ',' << r.filter.particles_max << ','
+        << fixed(r.filter.update_time_mean_s * 1e6, 1) << ',' << fixed(r.rss_start_mb, 1) << ','
+        << fixed(r.rss_end_mb, 1) << '\n';
   }
   return out.str();
 }
 
 std::string errorCsv(const std::vector<RunResult>& results) {
   std::ostringstream out;
-  out << "case,seed,t_s,pf_error_m,pf_heading_error_deg,odom_error_m\n";
+  out << "case,seed,t_s,pf_error_m,pf_heading_error_deg,odom_error_m,pf_inlier_fraction\n";
   for (const RunResult& r : results)
     for (const ErrorSample& e : r.series)
       out << r.case_name << ',' << r.seed << ',' << fixed(e.t_s, 1) << ',' << fixed(e.pf_m, 4)
-          << ',' << fixed(e.pf_heading_deg, 3) << ',' << fixed(e.odom_m, 3) << '\n';
+          << ',' << fixed(e.pf_heading_deg, 3) << ',' << fixed(e.odom_m, 3) << ','
+          << fixed(e.pf_inlier_fraction, 3) << '\n';
   return out.str();
 }
 
@@ -294,6 +297,8 @@ std::string caseSummary(const std::string& name, const std::vector<RunResult>& r
       << worst([](auto& r) { return static_cast<double>(r.filter.particles_max); })
       << ", updates mean " << fixed(mean([](auto& r) { return double(r.filter.updates); }), 0)
       << ", recoveries mean " << fixed(mean([](auto& r) { return double(r.filter.recoveries); }), 1)
+      << ", relocalizations mean "
+      << fixed(mean([](auto& r) { return double(r.filter.relocalizations); }), 1)
       << ", wall time per update mean "
       << fixed(mean([](auto& r) { return r.filter.update_time_mean_s * 1e6; }), 0) << " us\n";
   if (name == "soak")

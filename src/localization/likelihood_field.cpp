@@ -13,14 +13,6 @@ namespace {
 // the outside as wall too.
 constexpr int kDepthPadCells = 16;
 
-// log(z_hit * exp(-d^2 / (2 sigma^2)) + z_rand), in the log domain when z_rand is 0 so that a
-// far endpoint stays finite instead of underflowing to log(0).
-double logLikelihood(double d, double sigma, double z_hit, double z_rand) {
-  const double a = d * d / (2.0 * sigma * sigma);
-  if (z_rand == 0.0) return std::log(z_hit) - a;
-  return std::log(z_hit * std::exp(-a) + z_rand);
-}
-
 // Signed distance (m) at each cell centre, rows from the bottom: > 0 free, < 0 inside walls
 // (see the header).
 std::vector<double> signedCentreDistances(const OccupancyGrid& grid) {
@@ -48,6 +40,12 @@ std::vector<double> signedCentreDistances(const OccupancyGrid& grid) {
 }
 
 }  // namespace
+
+double beamLogLikelihood(double d, double sigma, double z_hit, double z_rand) {
+  const double a = d * d / (2.0 * sigma * sigma);
+  if (z_rand == 0.0) return std::log(z_hit) - a;
+  return std::log(z_hit * std::exp(-a) + z_rand);
+}
 
 LikelihoodField::LikelihoodField(const OccupancyGrid& grid, double sigma_hit_m, double z_hit,
                                  double z_rand)
@@ -82,7 +80,7 @@ LikelihoodField::LikelihoodField(const OccupancyGrid& grid, double sigma_hit_m, 
       const double d =
           0.25 * (at(col - 1, row - 1) + at(col, row - 1) + at(col - 1, row) + at(col, row));
       corner_log_likelihood_[static_cast<std::size_t>(row) * stride + col] =
-          static_cast<float>(logLikelihood(std::abs(d), sigma_hit_m, z_hit, z_rand));
+          static_cast<float>(beamLogLikelihood(std::abs(d), sigma_hit_m, z_hit, z_rand));
     }
 }
 

@@ -31,6 +31,10 @@
 
 namespace marblebot::localization_detail {
 
+/// log(z_hit * exp(-d^2 / (2 sigma^2)) + z_rand) for an endpoint d (m) from a wall surface (in
+/// the log domain when z_rand is 0, so that a far endpoint stays finite).
+double beamLogLikelihood(double d, double sigma, double z_hit, double z_rand);
+
 class LikelihoodField {
  public:
   LikelihoodField(const OccupancyGrid& grid, double sigma_hit_m, double z_hit, double z_rand);
@@ -56,6 +60,23 @@ class LikelihoodField {
       sum += lookup(fx, fy);
     }
     return static_cast<double>(sum);
+  }
+
+  /// Beams (as in scoreScan) whose endpoint scores above `min_log_likelihood`, i.e. lies closer
+  /// to a wall surface than the distance that threshold stands for.
+  int countAbove(const float* ex, const float* ey, int count, double x, double y, double theta,
+                 float min_log_likelihood) const {
+    if (!isFreeWorld(x, y)) return 0;
+    const float c = static_cast<float>(std::cos(theta)), s = static_cast<float>(std::sin(theta));
+    const float px = static_cast<float>((x - origin_x_) * inverse_resolution_) + kPad;
+    const float py = static_cast<float>((y - origin_y_) * inverse_resolution_) + kPad;
+    const float k = static_cast<float>(inverse_resolution_);
+    const Lookup lookup = makeLookup();
+    int above = 0;
+    for (int b = 0; b < count; ++b)
+      above += lookup(px + k * (c * ex[b] - s * ey[b]), py + k * (s * ex[b] + c * ey[b])) >
+               min_log_likelihood;
+    return above;
   }
 
   /// Log-likelihood of one endpoint at a world point (m).

@@ -8,7 +8,6 @@
 #include <numeric>
 #include <sstream>
 #include <unordered_map>
-#include <unordered_set>
 
 #include "likelihood_field.h"
 #include "marblebot/core/error.h"
@@ -57,6 +56,39 @@ double kldParticleBound(std::size_t bins, double epsilon, double z) {
   return k / (2.0 * epsilon) * b * b * b;
 }
 
+// The occupied KLD bins of one resampling: an open-addressing hash set of bin keys that keeps
+// its table between updates (std::unordered_set allocated a node per bin: 15% of an update).
+class BinSet {
+ public:
+  void reset(std::size_t max_keys) {
+    std::size_t capacity = 64;
+    while (capacity < 2 * max_keys) capacity *= 2;
+    if (slots_.size() != capacity) {
+      slots_.assign(capacity, kEmpty);
+    } else {
+      for (std::size_t i : used_) slots_[i] = kEmpty;
+    }
+    used_.clear();
+  }
+  void insert(std::uint64_t key) {
+    if (key == kEmpty) key = kEmpty - 1;  // the one key that cannot be stored: merge (harmless)
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t i = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
+    while (slots_[i] != kEmpty) {
+      if (slots_[i] == key) return;
+      i = (i + 1) & mask;
+    }
+    slots_[i] = key;
+    used_.push_back(i);
+  }
+  std::size_t size() const { return used_.size(); }
+
+ private:
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  std::vector<std::uint64_t> slots_;
+  std::vector<std::size_t> used_;
+};
+
 // Mean and covariance of a weighted set of poses; the heading by its circular mean.
 struct WeightedMoments {
   double w = 0.0, x = 0.0, y = 0.0, s = 0.0, c = 0.0;
@@ -101,6 +133,11 @@ void validateLocalizationOptions(const LocalizationOptions& o) {
   requireRange("free_space_clearance_m", o.free_space_clearance_m, 0.0, 100.0);
   requireRange("initial_stddev_m", o.initial_stddev_m, 0.0, 100.0);
   requireRange("initial_stddev_deg", o.initial_stddev_deg, 0.0, 360.0);
+  requirePositive("relocalize_inlier_m", o.relocalize_inlier_m, 10.0);
+  requireRange("relocalize_fraction", o.relocalize_fraction, 0.0, 1.0);
+  requireRange("relocalize_updates", o.relocalize_updates, 1, 100000);
+  requireRange("global_confirm_updates", o.global_confirm_updates, 1, 100000);
+  requireRange("global_min_particles", o.global_min_particles, 1, 1000000);
 }
 
 PoseCovariance diagonalCovariance(double sx, double sy, double st) {
@@ -130,7 +167,9 @@ struct MonteCarloLocalizer::Impl {
         wide_field(grid, o.global_sigma_hit_m, o.z_hit, o.z_rand),
         random(seed, "localization"),
         resolution(grid.resolution()),
-        noise{o.alpha1, o.alpha2, o.alpha3, o.alpha4} {
+        noise{o.alpha1, o.alpha2, o.alpha3, o.alpha4},
+        inlier_log_likelihood(static_cast<float>(localization_detail::beamLogLikelihood(
+            o.relocalize_inlier_m, o.sigma_hit_m, o.z_hit, o.z_rand))) {
     collectFreeCells(grid);
   }
 
@@ -141,11 +180,14 @@ struct MonteCarloLocalizer::Impl {
   RandomStream random;
   double resolution;
   MotionNoise noise;
+  float inlier_log_likelihood;  ///< narrow-field score of an endpoint relocalize_inlier_m off
   std::vector<Pose2> free_cell_centres;  ///< cells with the required clearance (sampling)
 
   std::vector<Pose2> poses, scratch_poses;
   std::vector<double> weights, log_weights, scores, cumulative;
-  std::vector<float> beam_x, beam_y;  ///< selected beam endpoints, robot frame (m)
+  std::vector<float> beam_x, beam_y;      ///< selected beam endpoints, robot frame (m)
+  std::vector<float> coarse_x, coarse_y;  ///< every 4th of them (global search)
+  BinSet bins;                            ///< KLD bins of the resampling (kept for its table)
 
   bool initialised = false;
   bool pending_global = false;  ///< score global candidates on the next usable scan
@@ -153,8 +195,11 @@ struct MonteCarloLocalizer::Impl {
   bool force_update = false;    ///< first scan after initialisation updates regardless of motion
   bool have_odometry = false;
   bool lost = false;
-  Pose2 odometry_now;        ///< latest finite odometry pose (odom frame)
-  Pose2 odometry_at_update;  ///< odometry pose the particles correspond to
+  bool relocalizing = false;  ///< the pending global search keeps the current particles
+  int poor_fit_streak = 0;    ///< consecutive updates with a poor beam_inlier_fraction
+  int converged_streak = 0;   ///< consecutive converged updates in global mode
+  Pose2 odometry_now;         ///< latest finite odometry pose (odom frame)
+  Pose2 odometry_at_update;   ///< odometry pose the particles correspond to
   double w_slow = 0.0, w_fast = 0.0;
   std::uint64_t average_steps = 0;  ///< for the bias correction of w_slow / w_fast
   double recovery_probability = 0.0;
@@ -190,6 +235,8 @@ struct MonteCarloLocalizer::Impl {
     w_slow = w_fast = 0.0;
     average_steps = 0;
     recovery_probability = 0.0;
+    relocalizing = false;
+    poor_fit_streak = converged_streak = 0;
   }
 
   void setUniformWeights() {
@@ -247,21 +294,43 @@ struct MonteCarloLocalizer::Impl {
   // few hundred thousand candidates cover a whole floor.
   void scoreGlobalCandidates() {
     const std::size_t keep = static_cast<std::size_t>(options.max_particles);
+    // Coarse to fine: every candidate is scored on every kCoarseStride-th beam, the best
+    // kShortlist * keep of them again on all beams (the coarse score ranks well enough to
+    // shortlist, at a quarter of the cost: so 4x the candidates in the same time).
+    constexpr int kCoarseStride = 4;
+    constexpr std::size_t kShortlist = 4;
+    coarse_x.clear();
+    coarse_y.clear();
+    for (std::size_t b = 0; b < beam_x.size(); b += kCoarseStride) {
+      coarse_x.push_back(beam_x[b]);
+      coarse_y.push_back(beam_y[b]);
+    }
+    auto coarseScore = [&](const Pose2& p) {
+      return wide_field.scoreScan(coarse_x.data(), coarse_y.data(),
+                                  static_cast<int>(coarse_x.size()), p.x, p.y, p.theta);
+    };
+    const std::size_t shortlist = kShortlist * keep;
     std::vector<std::pair<double, Pose2>> best;
-    best.reserve(2 * keep + 1);
+    best.reserve(2 * shortlist + poses.size() + 1);
     auto by_score = [](const auto& a, const auto& b) { return a.first > b.first; };
+    auto trim = [&](std::size_t n) {
+      if (best.size() <= n) return;
+      std::nth_element(best.begin(), best.begin() + static_cast<std::ptrdiff_t>(n), best.end(),
+                       by_score);
+      best.resize(n);
+    };
+    // A relocalization keeps the current particles among the candidates: if the fit was poor
+    // for a reason other than a wrong pose (a crowd of unmapped obstacles), they win again.
+    if (relocalizing)
+      for (const Pose2& p : poses) best.emplace_back(coarseScore(p), p);
     for (int i = 0; i < options.global_candidates; ++i) {
       const Pose2 p = randomFreePose();
-      best.emplace_back(wideScore(p), p);
-      if (best.size() >= 2 * keep) {
-        std::nth_element(best.begin(), best.begin() + keep, best.end(), by_score);
-        best.resize(keep);
-      }
+      best.emplace_back(coarseScore(p), p);
+      if (best.size() >= 2 * shortlist) trim(shortlist);
     }
-    if (best.size() > keep) {
-      std::nth_element(best.begin(), best.begin() + keep, best.end(), by_score);
-      best.resize(keep);
-    }
+    trim(shortlist);
+    for (auto& candidate : best) candidate.first = wideScore(candidate.second);
+    trim(keep);
     poses.clear();
     scores.clear();
     for (const auto& candidate : best) {
@@ -342,10 +411,15 @@ struct MonteCarloLocalizer::Impl {
     cumulative.resize(n_old);
     std::partial_sum(weights.begin(), weights.end(), cumulative.begin());
     const double total = cumulative.back();
-    const std::size_t min_n = static_cast<std::size_t>(options.min_particles);
+    // Global mode keeps at least global_min_particles: KLD-sampling would shrink the set to the
+    // few bins of the leading hypotheses, and the lighter look-alikes (often the true one) die
+    // out by resampling drift before the robot has seen what tells them apart.
     const std::size_t max_n = static_cast<std::size_t>(options.max_particles);
-    std::unordered_set<std::uint64_t> bins;
-    bins.reserve(2 * max_n);
+    const std::size_t min_n = std::min(
+        max_n, static_cast<std::size_t>(
+                   global_mode ? std::max(options.min_particles, options.global_min_particles)
+                               : options.min_particles));
+    bins.reset(max_n);
     std::size_t count = 0, random_count = 0, random_bins = 0;
     while (count < max_n) {
       if (recovery_probability > 0.0 && random.uniform01() < recovery_probability) {
@@ -485,6 +559,31 @@ struct MonteCarloLocalizer::Impl {
     return LocalizerStatus::kConverging;
   }
 
+  // Relocalization: the share of beams the estimate explains (within relocalize_inlier_m of a
+  // wall) is independent of the beam count and of the weights' scale, unlike w_fast / w_slow,
+  // which a converged but wrong hypothesis in a look-alike room keeps steady. When it stays
+  // below relocalize_fraction for relocalize_updates updates in a row (about a metre of
+  // driving: single bad scans, a marble crowd in view, do not trigger it), the next scan starts
+  // a global search that also keeps the current particles as candidates.
+  void watchFit(int beam_count) {
+    const Pose2& p = estimate.pose;
+    estimate.beam_inlier_fraction =
+        static_cast<double>(field.countAbove(beam_x.data(), beam_y.data(), beam_count, p.x, p.y,
+                                             p.theta, inlier_log_likelihood)) /
+        beam_count;
+    const bool watching =
+        options.relocalize_fraction > 0.0 && options.z_hit > 0.0 && !free_cell_centres.empty();
+    if (!watching) return;
+    poor_fit_streak =
+        estimate.beam_inlier_fraction < options.relocalize_fraction ? poor_fit_streak + 1 : 0;
+    if (poor_fit_streak < options.relocalize_updates) return;
+    poor_fit_streak = 0;
+    pending_global = relocalizing = global_mode = true;
+    w_slow = w_fast = 0.0;
+    average_steps = 0;
+    ++summary.relocalizations;
+  }
+
   void recordUpdate(Clock::time_point start) {
     const double dt = std::chrono::duration<double>(Clock::now() - start).count();
     ++summary.updates;
@@ -515,8 +614,10 @@ struct MonteCarloLocalizer::Impl {
     }
     const Clock::time_point start = Clock::now();
     if (pending_global) {
+      if (relocalizing) applyMotion();
       scoreGlobalCandidates();
       pending_global = false;
+      relocalizing = false;
     } else {
       applyMotion();
       scores.resize(poses.size());
@@ -542,12 +643,17 @@ struct MonteCarloLocalizer::Impl {
         effectiveSampleSize() < options.resample_ess_fraction * static_cast<double>(poses.size()))
       resample();
     computeEstimate();
+    watchFit(beam_count);
     // Tempered weighting (global_beam_exponent) keeps look-alike hypotheses alive while the
-    // robot drives and sees more; it ends once one tight cluster holds nearly all the weight.
-    if (global_mode && recovery_probability == 0.0 && estimate.cluster_weight > 0.95 &&
-        estimate.covariance[0] + estimate.covariance[4] < 0.2 * 0.2 &&
-        estimate.covariance[8] < degToRad(5.0) * degToRad(5.0))
-      global_mode = false;
+    // robot drives and sees more; it ends once one tight cluster has held nearly all the weight,
+    // and fitted the scan, for global_confirm_updates updates in a row (one update's winner is
+    // often a look-alike place).
+    const bool converged = recovery_probability == 0.0 && estimate.cluster_weight > 0.95 &&
+                           estimate.covariance[0] + estimate.covariance[4] < 0.2 * 0.2 &&
+                           estimate.covariance[8] < degToRad(5.0) * degToRad(5.0) &&
+                           poor_fit_streak == 0 && !pending_global;
+    converged_streak = global_mode && converged ? converged_streak + 1 : 0;
+    if (global_mode && converged_streak >= options.global_confirm_updates) global_mode = false;
     recordUpdate(start);
     return true;
   }

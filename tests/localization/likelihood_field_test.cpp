@@ -78,6 +78,22 @@ TEST(LikelihoodField, EndpointsInsideAThickWallScoreByTheirDepth) {
   EXPECT_LT(field.logLikelihoodAt(3.2, 1.0), field.logLikelihoodAt(3.0, 1.0) - 0.5);
 }
 
+// The relocalization's fit measure: endpoints within a distance of a wall surface, counted by
+// the threshold log-likelihood of that distance (hand geometry on the thin wall at x = 3.0).
+TEST(LikelihoodField, CountsEndpointsNearAWall) {
+  const double sigma = 0.2, z_hit = 0.8, z_rand = 0.2;
+  const LikelihoodField field(wallGrid(), sigma, z_hit, z_rand);
+  const float threshold = static_cast<float>(beamLogLikelihood(0.15, sigma, z_hit, z_rand));
+  // Robot at (2.0, 1.0) facing +x: endpoints at x = 3.0 (on the surface), 2.9 (0.1 m off),
+  // 2.8 (0.2 m), 2.5 (0.5 m) and one beyond the grid.
+  const float ex[] = {1.0F, 0.9F, 0.8F, 0.5F, 50.0F}, ey[] = {0.0F, 0.0F, 0.0F, 0.0F, 0.0F};
+  EXPECT_EQ(field.countAbove(ex, ey, 5, 2.0, 1.0, 0.0, threshold), 2);
+  // The same scan seen from 0.3 m further back: every endpoint is 0.3 m or more off the wall.
+  EXPECT_EQ(field.countAbove(ex, ey, 5, 1.7, 1.0, 0.0, threshold), 0);
+  // From inside the wall nothing fits.
+  EXPECT_EQ(field.countAbove(ex, ey, 5, 3.05, 1.0, 0.0, threshold), 0);
+}
+
 TEST(LikelihoodField, EmptyGridScoresEverythingAsRandom) {
   const LikelihoodField field(OccupancyGrid(), 0.1, 0.9, 0.1);
   const float ex[] = {1.0F}, ey[] = {0.0F};

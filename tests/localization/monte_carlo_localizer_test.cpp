@@ -95,8 +95,8 @@ TEST(MonteCarloLocalizer, LocalizesGloballyFromAUniformStart) {
   EXPECT_GE(converged, 2);
 }
 
-// Disabled: fails since global mode (wide field, tempering) was added; issue #5 acceptance 3
-// falls short (see the closing note). Enable once kidnapped recovery is fixed.
+// Disabled: failed since global mode (wide field, tempering) was added. Passes (seed 5) since
+// relocalization on a poor fit; stays disabled until checked over more seeds (issue #5).
 TEST(MonteCarloLocalizer, DISABLED_RecoversAfterKidnapping) {
   const LoadedMap map = maze();
   Config config = testConfig(5);

@@ -27,6 +27,13 @@
 //    and particles are injected only when w_fast < recovery_threshold * w_slow (the textbook's
 //    threshold is 1, which injects on every dip of the fit and makes the estimate jump between
 //    look-alike corridors); the averages are bias-corrected for their start at 0.
+//  - Relocalization: when fewer than relocalize_fraction of the beams end within
+//    relocalize_inlier_m of a wall, seen from the estimate, for relocalize_updates updates in a
+//    row, the next scan runs the global search again (the current particles among the
+//    candidates). w_fast / w_slow alone missed kidnappings into look-alike rooms (issue #5:
+//    kidnapped 4/10 -> 9/10, no relocalization in 100 sim-minutes of tracking). The global search
+//    is coarse to fine (every 4th beam, then all beams on the best 4 x max_particles), and global
+//    mode ends after global_confirm_updates converged updates in a row.
 //
 // Frames: the map (world) frame for particles and estimates; the odometry frame of
 // OdometryReading::pose for motion increments; the scanner's mount pose from LaserScan.
@@ -69,6 +76,10 @@ struct LocalizationEstimate {
   PoseCovariance covariance{};  ///< of the dominant cluster
   double cluster_weight = 0.0;  ///< share of the total weight in the dominant cluster, [0, 1]
   int clusters = 0;             ///< number of clusters found
+  /// Share of the update's beams whose endpoint, seen from `pose`, lies within
+  /// relocalize_inlier_m of a wall, [0, 1]: a fit measure independent of the beam count and of
+  /// the weights' scale (relocalization watches it).
+  double beam_inlier_fraction = 0.0;
   LocalizerStatus status = LocalizerStatus::kNotInitialised;
 };
 
@@ -80,6 +91,7 @@ struct LocalizationSummary {
   std::uint64_t resamples = 0;
   std::uint64_t recoveries = 0;  ///< resamples that injected random particles
   std::uint64_t injected_particles = 0;
+  std::uint64_t relocalizations = 0;    ///< global searches started on a persistently poor fit
   std::uint64_t weight_collapses = 0;   ///< updates where no particle had a non-zero weight
   std::uint64_t rejected_readings = 0;  ///< non-finite odometry or scans with no usable beam
   std::size_t particles_min = 0;
