@@ -339,8 +339,8 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "when stuck, turn on the spot towards open space this long at most, then replan (s)");
   v.field("lost_position_sd_m", c.mission.lost_position_sd_m, aboveUpTo(0.0, 1e3),
           "position spread of the estimate above which the robot stops to relocalize (m)");
-  v.field("relocalize_turn_rate_rad_s", c.mission.relocalize_turn_rate_rad_s,
-          between(0.0, 10.0), "turn rate while relocalizing (rad/s)");
+  v.field("relocalize_turn_rate_rad_s", c.mission.relocalize_turn_rate_rad_s, between(0.0, 10.0),
+          "turn rate while relocalizing (rad/s)");
   v.field("relocalize_timeout_s", c.mission.relocalize_timeout_s, aboveUpTo(0.0, 1e5),
           "give up relocalizing and carry on after this (sim s)");
   v.field("qlearn_clusters", c.mission.qlearn_clusters, between(2, 20),

@@ -256,26 +256,21 @@ struct Mission::Impl {
     goal_kind = kind;
     goal_id = id;
     goal_point = point;
-    for (;;) {
-      ++goal_attempts;
-      if (goal_attempts > config.mission.max_attempts) {
-        giveUpGoal(t, "after " + std::to_string(config.mission.max_attempts) + " attempts");
-        advance(t, belief);
-        return;
-      }
-      const std::optional<std::vector<Point2>> path =
-          planPath(t, {belief.pose.x, belief.pose.y}, point);
-      if (!path) {
-        giveUpGoal(t, "no path");
-        advance(t, belief);
-        return;
-      }
-      follower.setPath(*path);
-      paths_driven.push_back(*path);
-      setPhase(t,
-               kind == GoalKind::kNode ? MissionPhase::kDriveToNode : MissionPhase::kFetchMarble);
+    if (++goal_attempts > config.mission.max_attempts) {
+      giveUpGoal(t, "after " + std::to_string(config.mission.max_attempts) + " attempts");
+      advance(t, belief);
       return;
     }
+    const std::optional<std::vector<Point2>> path =
+        planPath(t, {belief.pose.x, belief.pose.y}, point);
+    if (!path) {
+      giveUpGoal(t, "no path");
+      advance(t, belief);
+      return;
+    }
+    follower.setPath(*path);
+    paths_driven.push_back(*path);
+    setPhase(t, kind == GoalKind::kNode ? MissionPhase::kDriveToNode : MissionPhase::kFetchMarble);
   }
 
   void giveUpGoal(double t, const std::string& why) {

@@ -362,13 +362,13 @@ void addLiveFrame(LiveView& view, const RunRequest& request, const Simulator& si
     caption << "  " << missionPhaseName(mission->phase()) << "  mapped " << mapped.size();
     // Detections drawn where the camera saw them: their centres re-projected through the
     // camera's distortion (the detector works on the undistorted image).
-    std::vector<std::array<double, 3>> centres;
-    for (const MarbleDetection& d : mission->lastDetections()) centres.push_back(d.position_robot);
-    std::vector<std::array<double, 3>> world;
+    std::vector<std::array<double, 3>> world;  // detected centres, robot frame -> world
     const double cs = std::cos(estimate.theta), sn = std::sin(estimate.theta);
-    for (const auto& p : centres)
+    for (const MarbleDetection& d : mission->lastDetections()) {
+      const auto& p = d.position_robot;
       world.push_back(
           {estimate.x + cs * p[0] - sn * p[1], estimate.y + sn * p[0] + cs * p[1], p[2]});
+    }
     const std::vector<ProjectedPoint> projected =
         projectWorldPoints(request.config.camera, estimate, world);
     for (std::size_t i = 0; i < projected.size(); ++i)

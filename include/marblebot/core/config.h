@@ -196,9 +196,9 @@ struct LocalizationConfig {
   double initial_stddev_deg = 5.0;       ///< same, heading
   double relocalize_inlier_m = 0.15;     ///< a beam fits when its endpoint is this near a wall
   double relocalize_fraction = 0.5;      ///< poor fit: fewer beams than this share fit
-  int relocalize_updates = 10;           ///< consecutive poor-fit updates that start a global search
-  int global_confirm_updates = 30;       ///< global mode ends after this many converged updates
-  int global_min_particles = 1000;       ///< KLD lower bound while localizing globally
+  int relocalize_updates = 10;      ///< consecutive poor-fit updates that start a global search
+  int global_confirm_updates = 30;  ///< global mode ends after this many converged updates
+  int global_min_particles = 1000;  ///< KLD lower bound while localizing globally
 };
 
 /// Rooms (issue #3): decomposition, viewpoint nodes, coverage, route ordering.
@@ -246,27 +246,29 @@ struct AvoidanceConfig {
 /// The mission (issue #8): how the robot stack strings the modules together. Units: m, s, rad
 /// unless named otherwise.
 struct MissionConfig {
-  double look_turn_deg = 320.0;          ///< turn on the spot at each node (360 - camera FOV + overlap)
-  double look_turn_rate_rad_s = 0.8;     ///< turn rate while looking around
-  double frame_rate_turning_hz = 4.0;    ///< camera frames while looking around a node
-  double frame_rate_approach_hz = 2.0;   ///< while driving to a marble
-  double frame_rate_driving_hz = 1.0;    ///< while driving between nodes
-  int fetch_min_observations = 2;        ///< a mapped marble seen this often is worth fetching
-  double fetch_radius_m = 15.0;          ///< after a look-around, fetch mapped marbles this close
-  double fetch_reach_m = 0.45;           ///< fetched when the estimate is this close to the marble
-  int max_attempts = 3;                  ///< plans per goal (node or marble) before skipping it
+  double look_turn_deg = 320.0;  ///< turn on the spot at each node (360 - camera FOV + overlap)
+  double look_turn_rate_rad_s = 0.8;      ///< turn rate while looking around
+  double frame_rate_turning_hz = 4.0;     ///< camera frames while looking around a node
+  double frame_rate_approach_hz = 2.0;    ///< while driving to a marble
+  double frame_rate_driving_hz = 1.0;     ///< while driving between nodes
+  int fetch_min_observations = 2;         ///< a mapped marble seen this often is worth fetching
+  double fetch_radius_m = 15.0;           ///< after a look-around, fetch mapped marbles this close
+  double fetch_reach_m = 0.45;            ///< fetched when the estimate is this close to the marble
+  int max_attempts = 3;                   ///< plans per goal (node or marble) before skipping it
   double wide_clearance_margin_m = 0.25;  ///< paths first try radius + this from walls
-  double avoidance_engage_m = 0.45;      ///< front range under which fuzzy avoidance takes over
-  double marble_mask_margin_m = 0.2;     ///< lidar returns this close to a mapped marble are not obstacles
-  double stuck_window_s = 10.0;          ///< moved less than stuck_distance_m in this: stuck
+  double avoidance_engage_m = 0.45;       ///< front range under which fuzzy avoidance takes over
+  double marble_mask_margin_m =
+      0.2;                       ///< lidar returns this close to a mapped marble are not obstacles
+  double stuck_window_s = 10.0;  ///< moved less than stuck_distance_m in this: stuck
   double stuck_distance_m = 0.2;
-  double backoff_s = 3.0;                ///< when stuck, turn towards open space this long at most
-  double lost_position_sd_m = 0.35;      ///< estimate spread above which the robot stops and relocalizes
+  double backoff_s = 3.0;  ///< when stuck, turn towards open space this long at most
+  double lost_position_sd_m =
+      0.35;  ///< estimate spread above which the robot stops and relocalizes
   double relocalize_turn_rate_rad_s = 0.5;
-  double relocalize_timeout_s = 60.0;    ///< give up relocalizing and carry on after this
-  int qlearn_clusters = 16;              ///< --route qlearn: rooms grouped into at most this many
-  int qlearn_episodes = 200000;          ///< --route qlearn: training episodes
-  double video_frame_interval_s = 0.5;   ///< --video / --gui: sim seconds between frames
+  double relocalize_timeout_s = 60.0;   ///< give up relocalizing and carry on after this
+  int qlearn_clusters = 16;             ///< --route qlearn: rooms grouped into at most this many
+  int qlearn_episodes = 200000;         ///< --route qlearn: training episodes
+  double video_frame_interval_s = 0.5;  ///< --video / --gui: sim seconds between frames
 };
 
 // ---- module config structs: each module adds its struct above this line ----
