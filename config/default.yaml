@@ -104,7 +104,7 @@ localization:
   min_particles: 500  # KLD-sampling lower bound on particles
   max_particles: 20000  # KLD-sampling upper bound on particles (and the size of a global start)
   global_candidates: 2000000  # uniform poses scored against the first scan for a global start
-  global_sigma_hit_m: 0.3  # likelihood-field width used to score global and recovery candidates (m)
+  global_sigma_hit_m: 0.3  # wide likelihood field that finds global and recovery candidates and starts their climb (m)
   alpha1: 0.005  # odometry model: rotation noise from rotation
   alpha2: 0.01  # odometry model: rotation noise from translation (rad^2/m^2)
   alpha3: 0.002  # odometry model: translation noise from translation

@@ -192,8 +192,9 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "KLD-sampling upper bound on particles (and the size of a global start)");
   v.field("global_candidates", c.localization.global_candidates, between(1, 100000000),
           "uniform poses scored against the first scan for a global start");
-  v.field("global_sigma_hit_m", c.localization.global_sigma_hit_m, aboveUpTo(0.0, 10.0),
-          "likelihood-field width used to score global and recovery candidates (m)");
+  v.field(
+      "global_sigma_hit_m", c.localization.global_sigma_hit_m, aboveUpTo(0.0, 10.0),
+      "wide likelihood field that finds global and recovery candidates and starts their climb (m)");
   v.field("alpha1", c.localization.alpha1, between(0.0, 10.0),
           "odometry model: rotation noise from rotation");
   v.field("alpha2", c.localization.alpha2, between(0.0, 10.0),

@@ -289,9 +289,9 @@ struct MonteCarloLocalizer::Impl {
   }
 
   // Global start (see the header): scores global_candidates uniform free poses on the wide
-  // field and keeps the best max_particles; their scores are this update's measurement. The wide
-  // field is what makes a candidate 0.3 m / 10 deg off the truth rank above look-alike places, so a
-  // few hundred thousand candidates cover a whole floor.
+  // field, keeps the best max_particles and climbs each to its best fit; their narrow-field
+  // scores are this update's measurement. The wide field is what makes a candidate 0.3 m /
+  // 10 deg off the truth rank above look-alike places, so a few million candidates cover a floor.
   void scoreGlobalCandidates() {
     const std::size_t keep = static_cast<std::size_t>(options.max_particles);
     // Coarse to fine: every candidate is scored on every kCoarseStride-th beam, the best
@@ -331,6 +331,14 @@ struct MonteCarloLocalizer::Impl {
     trim(shortlist);
     for (auto& candidate : best) candidate.first = wideScore(candidate.second);
     trim(keep);
+    // Each survivor climbs to the best fit nearby, so that every place is judged by how well it
+    // can explain the scan, not by how near its luckiest random candidate happened to land
+    // (with 2M candidates over bigworld the nearest is often 0.2 m / 5 deg off, and the true
+    // room lost to a look-alike whose candidate landed closer: issue #5, seeds 29 and 30).
+    for (auto& candidate : best) {
+      candidate.second = climb(candidate.second);
+      candidate.first = score(candidate.second);
+    }
     poses.clear();
     scores.clear();
     for (const auto& candidate : best) {
@@ -338,6 +346,36 @@ struct MonteCarloLocalizer::Impl {
       scores.push_back(candidate.first);
     }
     setUniformWeights();
+  }
+
+  // Coordinate ascent on the scan's fit: steps of 0.2 .. 0.025 m in x and y and of 4 .. 0.5 deg
+  // in heading, on the wide field for the coarse steps (its basin reaches 0.3 m) and on the
+  // narrow field for the fine ones.
+  Pose2 climb(Pose2 p) const {
+    constexpr double kSteps[] = {0.2, 0.1, 0.05, 0.025};  // m
+    constexpr double kRadPerM = 0.35;                     // heading step per metre of step
+    constexpr int kMaxMovesPerStep = 4;
+    for (double step : kSteps) {
+      const bool fine = step < 0.075;
+      auto fit = [&](const Pose2& q) { return fine ? score(q) : wideScore(q); };
+      double best = fit(p);
+      const double turn = step * kRadPerM;
+      for (int k = 0; k < kMaxMovesPerStep; ++k) {
+        bool moved = false;
+        const Pose2 moves[] = {{p.x + step, p.y, p.theta},
+                               {p.x - step, p.y, p.theta},
+                               {p.x, p.y + step, p.theta},
+                               {p.x, p.y - step, p.theta},
+                               {p.x, p.y, normalizeAngle(p.theta + turn)},
+                               {p.x, p.y, normalizeAngle(p.theta - turn)}};
+        for (const Pose2& q : moves) {
+          const double f = fit(q);
+          if (f > best) best = f, p = q, moved = true;
+        }
+        if (!moved) break;
+      }
+    }
+    return p;
   }
 
   // Importance weights from the scores; returns false when every weight is zero (collapse).
@@ -434,6 +472,10 @@ struct MonteCarloLocalizer::Impl {
       if (count >= min_n && static_cast<double>(count) >= bound) break;
     }
     const std::size_t posterior_count = count - random_count;
+    if (global_mode) {
+      resampleKeepingHypotheses(posterior_count, random_count, max_n);
+      return;
+    }
     scratch_poses.clear();
     if (posterior_count > 0) {
       const double step = total / static_cast<double>(posterior_count);
@@ -455,6 +497,82 @@ struct MonteCarloLocalizer::Impl {
     }
   }
 
+  // Global mode resamples each cluster (a hypothesis) on its own and keeps its share of the
+  // weight in the particles' weights, with at least kHypothesisParticles particles per cluster
+  // holding kMinHypothesisShare of the weight or more. Plain resampling gave a look-alike room
+  // holding 2% of the weight some 20 particles, which resampling drift wiped out within seconds
+  // (often the true room: issue #5, seed 29), before the robot had seen what tells the rooms
+  // apart. The weights stay a faithful posterior; only the particle counts are evened out
+  // (the mixture particle filter of Vermaak, Doucet, Perez, ICCV 2003, in its simplest form).
+  void resampleKeepingHypotheses(std::size_t posterior_count, std::size_t random_count,
+                                 std::size_t max_n) {
+    constexpr std::size_t kHypothesisParticles = 50;
+    constexpr double kMinHypothesisShare = 1e-4;
+    clusterParticles();
+    const std::size_t clusters = cluster_weight.size();
+    double kept_weight = 0.0;
+    std::size_t kept = 0;
+    for (double w : cluster_weight)
+      if (w >= kMinHypothesisShare) kept_weight += w, ++kept;
+    // Particles of each cluster, grouped by label (counting sort, stable).
+    std::vector<std::size_t> start(clusters + 1, 0), order(poses.size());
+    for (int c : particle_cluster) ++start[static_cast<std::size_t>(c) + 1];
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < poses.size(); ++i)
+      order[fill[static_cast<std::size_t>(particle_cluster[i])]++] = i;
+    const std::size_t floor_n = std::max<std::size_t>(
+        1, std::min(kHypothesisParticles, max_n / (2 * std::max<std::size_t>(kept, 1))));
+    std::vector<std::size_t> share_n(clusters, 0);
+    std::size_t planned = 0;
+    for (std::size_t c = 0; c < clusters; ++c) {
+      if (cluster_weight[c] < kMinHypothesisShare) continue;
+      const double share = cluster_weight[c] / kept_weight;
+      share_n[c] = std::max(
+          floor_n,
+          static_cast<std::size_t>(std::llround(share * static_cast<double>(posterior_count))));
+      planned += share_n[c];
+    }
+    const double shrink =
+        planned + random_count > max_n
+            ? static_cast<double>(max_n - random_count) / static_cast<double>(planned)
+            : 1.0;
+    const double random_share =
+        static_cast<double>(random_count) / static_cast<double>(posterior_count + random_count);
+    scratch_poses.clear();
+    std::vector<double> new_weights;
+    for (std::size_t c = 0; c < clusters; ++c) {
+      if (share_n[c] == 0) continue;
+      const std::size_t m = std::max<std::size_t>(
+          1, static_cast<std::size_t>(std::floor(shrink * static_cast<double>(share_n[c]))));
+      const double w_each =
+          (1.0 - random_share) * cluster_weight[c] / kept_weight / static_cast<double>(m);
+      // Low-variance sampler over this cluster's particles.
+      const double step = cluster_weight[c] / static_cast<double>(m);
+      double u = random.uniform01() * step, cum = weights[order[start[c]]];
+      std::size_t k = start[c];
+      for (std::size_t j = 0; j < m; ++j) {
+        while (k + 1 < start[c + 1] && u > cum) cum += weights[order[++k]];
+        scratch_poses.push_back(poses[order[k]]);
+        new_weights.push_back(w_each);
+        u += step;
+      }
+    }
+    for (std::size_t j = 0; j < random_count; ++j) {
+      scratch_poses.push_back(bestOfRandomPoses());
+      new_weights.push_back(random_share / static_cast<double>(random_count));
+    }
+    poses.swap(scratch_poses);
+    weights.swap(new_weights);
+    const double total = std::accumulate(weights.begin(), weights.end(), 0.0);
+    for (double& w : weights) w /= total;
+    ++summary.resamples;
+    if (random_count > 0) {
+      ++summary.recoveries;
+      summary.injected_particles += random_count;
+    }
+  }
+
   Pose2 bestOfRandomPoses() {
     Pose2 best = randomFreePose();
     double best_score = wideScore(best);
@@ -466,15 +584,16 @@ struct MonteCarloLocalizer::Impl {
         best_score = s;
       }
     }
-    return best;
+    return climb(best);  // weighed on the narrow field next: it must sit on its local best fit
   }
 
-  // ---- the estimate: the dominant cluster ----
-  // Clusters are 8-connected groups of occupied x-y bins (kld_bin_m); the one holding the most
-  // weight gives the mean (circular for the heading) and covariance.
-  void computeEstimate() {
+  // ---- clusters ----
+  // Clusters are 8-connected groups of occupied x-y bins (kld_bin_m). Fills particle_cluster
+  // (one label per particle) and cluster_weight (total weight per label).
+  std::vector<int> particle_cluster;
+  std::vector<double> cluster_weight;
+  void clusterParticles() {
     const std::size_t n = poses.size();
-    if (n == 0) return;
     const double bin = options.kld_bin_m;
     auto key = [](std::int64_t ix, std::int64_t iy) {
       return (static_cast<std::uint64_t>(ix & 0xFFFFFFFF) << 32) |
@@ -496,7 +615,7 @@ struct MonteCarloLocalizer::Impl {
       particle_bin[i] = it->second;
     }
     std::vector<int> label(bin_cells.size(), -1);
-    std::vector<double> cluster_weight;
+    cluster_weight.clear();
     std::vector<int> stack;
     for (std::size_t b = 0; b < bin_cells.size(); ++b) {
       if (label[b] >= 0) continue;
@@ -519,11 +638,21 @@ struct MonteCarloLocalizer::Impl {
           }
       }
     }
+    particle_cluster.resize(n);
+    for (std::size_t i = 0; i < n; ++i) particle_cluster[i] = label[particle_bin[i]];
+  }
+
+  // ---- the estimate: the dominant cluster ----
+  // The cluster holding the most weight gives the mean (circular for the heading) and covariance.
+  void computeEstimate() {
+    const std::size_t n = poses.size();
+    if (n == 0) return;
+    clusterParticles();
     const int best = static_cast<int>(
         std::max_element(cluster_weight.begin(), cluster_weight.end()) - cluster_weight.begin());
     WeightedMoments m;
     for (std::size_t i = 0; i < n; ++i) {
-      if (label[particle_bin[i]] != best) continue;
+      if (particle_cluster[i] != best) continue;
       const double w = weights[i];
       m.w += w;
       m.x += w * poses[i].x;
@@ -535,7 +664,7 @@ struct MonteCarloLocalizer::Impl {
     const Pose2 mean{m.x / m.w, m.y / m.w, std::atan2(m.s, m.c)};
     PoseCovariance cov{};
     for (std::size_t i = 0; i < n; ++i) {
-      if (label[particle_bin[i]] != best) continue;
+      if (particle_cluster[i] != best) continue;
       const double w = weights[i] / m.w;
       const double d[3] = {poses[i].x - mean.x, poses[i].y - mean.y,
                            angleDifference(poses[i].theta, mean.theta)};
@@ -621,9 +750,7 @@ struct MonteCarloLocalizer::Impl {
     } else {
       applyMotion();
       scores.resize(poses.size());
-      // Global mode weighs on the wide field: a hypothesis 0.2 m off is still the right one.
-      for (std::size_t i = 0; i < poses.size(); ++i)
-        scores[i] = global_mode ? wideScore(poses[i]) : score(poses[i]);
+      for (std::size_t i = 0; i < poses.size(); ++i) scores[i] = score(poses[i]);
     }
     odometry_at_update = odometry_now;
     force_update = false;

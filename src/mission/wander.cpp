@@ -117,6 +117,43 @@ int ReactiveWander::tieBreak(const ScanClearance& c) {
   return c.left_m > c.right_m ? +1 : -1;
 }
 
+double ReactiveWander::bestEscapeBearing(const LaserScan& scan, double half_width_m,
+                                         double wanted_m, const ScanClearance& c) {
+  // Endpoints in the robot frame; the free length along bearing b is the nearest endpoint
+  // ahead of the robot along b within half_width_m of that line.
+  std::vector<Point2> ends;
+  ends.reserve(scan.ranges.size());
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double r = scan.ranges[i];
+    if (!std::isfinite(r)) continue;
+    const double a = scan.beamAngle(i);
+    ends.push_back(scan.mount.transform({r * std::cos(a), r * std::sin(a)}));
+  }
+  auto free_length = [&](double b) {
+    const double ux = std::cos(b), uy = std::sin(b);
+    double free = std::numeric_limits<double>::infinity();
+    for (const Point2& p : ends) {
+      const double along = p.x * ux + p.y * uy;
+      if (along > 0.0 && std::abs(p.y * ux - p.x * uy) < half_width_m) free = std::min(free, along);
+    }
+    return std::min(free, scan.range_max_m);
+  };
+  // Candidate bearings every kBearingStepRad over the scan's field of view, first the side
+  // the seed's tie-break prefers so that equal lengths go that way.
+  const int side = tieBreak(c);
+  const double fov_half = 0.5 * std::abs(scan.angle_increment_rad) *
+                          static_cast<double>(scan.ranges.size() > 0 ? scan.ranges.size() - 1 : 0);
+  double best = side * fov_half, best_free = -1.0;
+  for (double step = kBearingStepRad; step <= fov_half + 1e-9; step += kBearingStepRad)
+    for (int s : {side, -side}) {
+      const double b = s * step;
+      const double free = free_length(b);
+      if (free > best_free + 0.05) best = b, best_free = free;
+    }
+  if (best_free < wanted_m) return side * fov_half;  // nothing clear in view: look behind
+  return best;
+}
+
 bool ReactiveWander::pickSideOpening(const LaserScan& scan, bool may_pick_random,
                                      double& bearing_rad) {
   // Runs of consecutive open beams (range >= gap_range_m, or no return). A run's usable part
@@ -196,16 +233,17 @@ VelocityCommand ReactiveWander::choose(const LaserScan& scan, double now) {
   // Blocked ahead: turn on the spot; keep the chosen direction until the way is clear with
   // some margin (hysteresis), so the robot does not dither in corners.
   const double clear_again = wander_.stop_distance_m * 1.5;
-  if (c.ahead_m < wander_.stop_distance_m || (mode_ == Mode::kEscape && c.ahead_m < clear_again)) {
-    if (mode_ != Mode::kEscape) {
-      mode_ = Mode::kEscape;
-      turn_direction_ = tieBreak(c);
-      extra_turn_scans_ = static_cast<int>(random_.uniformIndex(15));  // up to 1.5 s more
-    }
+  if (mode_ == Mode::kEscape && now < turn_until_s_)
     return {0.0, turn_direction_ * wander_.turn_rate_rad_s};
-  }
-  if (mode_ == Mode::kEscape && extra_turn_scans_ > 0) {
-    --extra_turn_scans_;
+  if (c.ahead_m < wander_.stop_distance_m || (mode_ == Mode::kEscape && c.ahead_m < clear_again)) {
+    // Turn on the spot to the bearing with the longest free corridor; when no bearing in view
+    // is clear for clear_again, turn to look behind (the scan's blind sector). Turning until
+    // the way ahead was merely clear left the robot dithering in corners for tens of seconds.
+    mode_ = Mode::kEscape;
+    const double half_width_m = robot_.radius_m + 0.15;
+    double bearing = bestEscapeBearing(scan, half_width_m, clear_again, c);
+    turn_direction_ = bearing > 0.0 ? +1 : -1;
+    turn_until_s_ = now + std::abs(bearing) / wander_.turn_rate_rad_s;
     return {0.0, turn_direction_ * wander_.turn_rate_rad_s};
   }
   if (mode_ == Mode::kTurnToGap && now < turn_until_s_)

@@ -92,37 +92,41 @@ TEST(MonteCarloLocalizer, LocalizesGloballyFromAUniformStart) {
     EXPECT_TRUE(r.all_finite);
     if (r.final_error < 0.25 && r.final_heading_error < degToRad(10.0)) ++converged;
   }
-  EXPECT_GE(converged, 2);
+  EXPECT_EQ(converged, 3);
 }
 
-// Disabled: failed since global mode (wide field, tempering) was added. Passes (seed 5) since
-// relocalization on a poor fit; stays disabled until checked over more seeds (issue #5).
-TEST(MonteCarloLocalizer, DISABLED_RecoversAfterKidnapping) {
+// Kidnapped: teleported to the free place farthest away, the filter must notice the poor fit,
+// search globally and be back within 0.25 m of the truth after 60 s of driving.
+TEST(MonteCarloLocalizer, RecoversAfterKidnapping) {
   const LoadedMap map = maze();
-  Config config = testConfig(5);
-  config.localization.max_particles = 5000;
-  Simulator sim(map.grid, config, *map.start_pose);
-  MonteCarloLocalizer filter(map.grid, config.localization, 5);
-  filter.initialiseAt(*map.start_pose, diagonalCovariance(0.1, 0.1, 0.05));
-  drive(sim, filter, config, 30.0, 30.0);
-  // Teleport to the free cell farthest from the current pose with room for the robot.
-  const DistanceField field(map.grid);
-  Pose2 target = sim.truePose();
-  double farthest = 0.0;
-  for (int row = 0; row < map.grid.rows(); row += 4)
-    for (int col = 0; col < map.grid.cols(); col += 4) {
-      const Point2 c = map.grid.cellCentre({col, row});
-      const double d = std::hypot(c.x - sim.truePose().x, c.y - sim.truePose().y);
-      if (field.at({col, row}) >= 0.5 && d > farthest) {
-        farthest = d;
-        target = {c.x, c.y, 1.0};
+  int recovered = 0;
+  for (std::uint64_t seed : {5, 6, 7, 8}) {
+    Config config = testConfig(seed);
+    config.localization.max_particles = 5000;
+    Simulator sim(map.grid, config, *map.start_pose);
+    MonteCarloLocalizer filter(map.grid, config.localization, seed);
+    filter.initialiseAt(*map.start_pose, diagonalCovariance(0.1, 0.1, 0.05));
+    drive(sim, filter, config, 30.0, 30.0);
+    // Teleport to the free cell farthest from the current pose with room for the robot.
+    const DistanceField field(map.grid);
+    Pose2 target = sim.truePose();
+    double farthest = 0.0;
+    for (int row = 0; row < map.grid.rows(); row += 4)
+      for (int col = 0; col < map.grid.cols(); col += 4) {
+        const Point2 c = map.grid.cellCentre({col, row});
+        const double d = std::hypot(c.x - sim.truePose().x, c.y - sim.truePose().y);
+        if (field.at({col, row}) >= 0.5 && d > farthest) {
+          farthest = d;
+          target = {c.x, c.y, 1.0};
+        }
       }
-    }
-  sim.teleport(target);
-  const DriveResult r = drive(sim, filter, config, 60.0, 60.0);
-  EXPECT_TRUE(r.all_finite);
-  EXPECT_LT(r.final_error, 0.25);
-  EXPECT_GT(filter.summary().recoveries, 0u);
+    sim.teleport(target);
+    const DriveResult r = drive(sim, filter, config, 60.0, 60.0);
+    EXPECT_TRUE(r.all_finite);
+    EXPECT_GT(filter.summary().relocalizations + filter.summary().recoveries, 0u) << seed;
+    if (r.final_error < 0.25) ++recovered;
+  }
+  EXPECT_EQ(recovered, 4);
 }
 
 // A scan cast on the grid from `truth` (independent of the filter: the map module's caster).

@@ -169,7 +169,7 @@ struct LocalizationConfig {
   int min_particles = 500;             ///< KLD lower bound
   int max_particles = 20000;           ///< KLD upper bound (also the size of a global start)
   int global_candidates = 2000000;     ///< uniform poses scored against the first scan (global)
-  double global_sigma_hit_m = 0.3;     ///< wider likelihood field to score global / random poses
+  double global_sigma_hit_m = 0.3;     ///< wide likelihood field to find global / random poses
   double alpha1 = 0.005;               ///< rotation noise from rotation (sd form, -)
   double alpha2 = 0.01;                ///< rotation noise from translation (rad^2/m^2)
   double alpha3 = 0.002;               ///< translation noise from translation (-)

@@ -16,14 +16,19 @@
 //    bigworld 0.064 -> 0.006 m.
 //  - Each beam's log-likelihood is scaled by beam_exponent (< 1): neighbouring beams are far
 //    from independent, and the plain product makes the posterior overconfident.
-//  - While localizing globally or recovering, particles are weighed on a wider likelihood
-//    field (global_sigma_hit_m) with beams scaled by global_beam_exponent (tempering), so
-//    look-alike rooms keep their particles until the robot has seen enough to tell them apart; it
-//    ends when one tight cluster holds > 95%.
-//  - A global start scores `global_candidates` uniform poses against the first scan and keeps
-//    the best `max_particles` (an approximation of sampling from the measurement model), so a
-//    large map needs no million-particle filter.
+//  - While localizing globally or recovering, beams are scaled by global_beam_exponent
+//    (tempering) and each cluster of particles (a hypothesis: a room, a corridor) is resampled
+//    on its own, keeping its share of the weight and at least 50 particles, so look-alike rooms
+//    keep their particles until the robot has seen enough to tell them apart; global mode ends
+//    when one tight cluster has held > 95% of the weight for global_confirm_updates updates.
+//  - A global start scores `global_candidates` uniform poses against the first scan on a wide
+//    likelihood field (global_sigma_hit_m: a basin a candidate 0.3 m off still falls into),
+//    keeps the best `max_particles` and lets each climb to its best fit nearby (coordinate
+//    ascent), an approximation of sampling from the measurement model, so a large map needs no
+//    million-particle filter. Without the climb the true room often lost to a look-alike whose
+//    nearest random candidate had landed closer (issue #5: global 7/10 -> 10/10).
 //  - An injected (recovery) particle is the best-fitting of `recovery_candidates` uniform poses,
+//    climbed to its best fit nearby,
 //    and particles are injected only when w_fast < recovery_threshold * w_slow (the textbook's
 //    threshold is 1, which injects on every dip of the fit and makes the estimate jump between
 //    look-alike corridors); the averages are bias-corrected for their start at 0.

@@ -49,6 +49,11 @@ class ReactiveWander {
   void trackHeading(double now_s);
   VelocityCommand choose(const LaserScan& scan, double now_s);
   int tieBreak(const ScanClearance& c);
+  /// Escape from a blocked way ahead: the bearing (rad, robot frame, non-zero) whose straight
+  /// corridor of half width `half_width_m` is free the longest, or, when none is free for
+  /// `wanted_m`, the edge of the field of view on the tie-break's side.
+  double bestEscapeBearing(const LaserScan& scan, double half_width_m, double wanted_m,
+                           const ScanClearance& c);
   void scheduleExploration(double now_s);
 
   WanderConfig wander_;
@@ -56,8 +61,7 @@ class ReactiveWander {
   RandomStream random_;
   Mode mode_ = Mode::kDrive;
   int turn_direction_ = 0;               ///< +1 left, -1 right while turning; 0 when driving
-  int extra_turn_scans_ = 0;             ///< scans still to turn after the way is clear
-  double turn_until_s_ = 0.0;            ///< kTurnToGap: end of the turn (scan stamp, s)
+  double turn_until_s_ = 0.0;            ///< kTurnToGap / kEscape: end of the turn (stamp, s)
   double next_explore_s_ = -1.0;         ///< next look for a side opening (s); < 0: not yet set
   double heading_rad_ = 0.0;             ///< dead-reckoned from the turn commands (start frame)
   double preferred_rad_ = 0.0;           ///< preferred direction (start frame)
