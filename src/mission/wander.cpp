@@ -235,27 +235,29 @@ VelocityCommand ReactiveWander::choose(const LaserScan& scan, double now) {
   const double clear_again = wander_.stop_distance_m * 1.5;
   if (mode_ == Mode::kEscape && now < turn_until_s_)
     return {0.0, turn_direction_ * wander_.turn_rate_rad_s};
-  if (c.ahead_m < wander_.stop_distance_m || (mode_ == Mode::kEscape && c.ahead_m < clear_again)) {
+  if (mode_ != Mode::kEscape && c.ahead_m < wander_.stop_distance_m) {
     // Turn on the spot to the bearing with the longest free corridor; when no bearing in view
     // is clear for clear_again, turn to look behind (the scan's blind sector). Turning until
     // the way ahead was merely clear left the robot dithering in corners for tens of seconds.
     mode_ = Mode::kEscape;
-    const double half_width_m = robot_.radius_m + 0.15;
-    double bearing = bestEscapeBearing(scan, half_width_m, clear_again, c);
+    const double bearing = bestEscapeBearing(scan, half_width, clear_again, c);
     turn_direction_ = bearing > 0.0 ? +1 : -1;
     turn_until_s_ = now + std::abs(bearing) / wander_.turn_rate_rad_s;
     return {0.0, turn_direction_ * wander_.turn_rate_rad_s};
   }
+  // The planned turn is done but the way is not clear (the turn's lag, a narrow corridor):
+  // keep turning the same way until it is, never back (re-planning made it swing to and fro).
+  if (mode_ == Mode::kEscape && c.ahead_m < clear_again)
+    return {0.0, turn_direction_ * wander_.turn_rate_rad_s};
   if (mode_ == Mode::kTurnToGap && now < turn_until_s_)
     return {0.0, turn_direction_ * wander_.turn_rate_rad_s};
   if (mode_ != Mode::kDrive) {
-    // After an escape, look for a less visited opening at once (a guided look, not a random
-    // one); after turning into an opening, drive into it for a while first.
-    const bool escaped = mode_ == Mode::kEscape;
+    // After an escape (already towards the longest free corridor) or a turn into an opening,
+    // drive on for a while first: looking for an opening at once after an escape turned the
+    // robot back at the marble it had just turned from, to and fro for minutes.
     mode_ = Mode::kDrive;
     turn_direction_ = 0;
     scheduleExploration(now);
-    if (escaped) next_explore_s_ = now, scheduled_look_ = false;
   }
   if (now >= next_explore_s_) {
     double bearing = 0.0;
