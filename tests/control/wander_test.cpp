@@ -110,5 +110,53 @@ TEST(ReactiveWander, ExploreTimesOutOfOrderAreAnInputError) {
   EXPECT_THROW(ReactiveWander(config, RobotConfig{}, RandomStream(1, "behaviour")), InputError);
 }
 
+// A marble (disc of radius 0.1 m) 0.6 m straight ahead in open space; the robot only turns
+// here (the test integrates the commanded turn rate). The wander must turn one way only, then
+// drive, with the disc out of the corridor its body sweeps. An earlier version turned to and
+// fro in front of a marble for minutes (issue #5 soak, seed 5).
+TEST(ReactiveWander, TurnsAwayFromAMarbleAheadThenDrives) {
+  constexpr double kDiscX = 0.6, kDiscR = 0.1;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    ReactiveWander w(WanderConfig{}, RobotConfig{}, RandomStream(seed, "behaviour"));
+    double heading = 0.0;
+    int turn_sign = 0;
+    bool drove = false;
+    for (int k = 0; k < 50 && !drove; ++k) {  // 5 s of scans at 10 Hz
+      LaserScan s;
+      s.stamp_s = 0.1 * k;
+      s.angle_min_rad = degToRad(-135.0);
+      s.angle_increment_rad = degToRad(270.0) / 199.0;
+      s.range_min_m = 0.08;
+      s.range_max_m = 10.0;
+      for (int i = 0; i < 200; ++i) {
+        // Ray from the origin at world angle a against the disc centred at (kDiscX, 0).
+        const double a = heading + s.beamAngle(i);
+        const double along = kDiscX * std::cos(a), off = kDiscX * std::sin(a);
+        const double r = std::abs(off) < kDiscR && along > 0
+                             ? along - std::sqrt(kDiscR * kDiscR - off * off)
+                             : kInf;
+        s.ranges.push_back(r);
+      }
+      const VelocityCommand c = w.decide(s);
+      if (c.speed_m_s > 0.0) {
+        drove = true;
+        // The disc in the robot frame must lie outside the swept corridor (half width
+        // radius + 0.15 m = 0.4 m by default) or behind.
+        const double lateral = std::abs(kDiscX * std::sin(-heading));
+        const double ahead = kDiscX * std::cos(-heading);
+        EXPECT_TRUE(lateral > 0.4 - kDiscR || ahead < 0.0) << "seed " << seed;
+        break;
+      }
+      const int sign = c.turn_rate_rad_s > 0 ? 1 : (c.turn_rate_rad_s < 0 ? -1 : 0);
+      if (turn_sign != 0 && sign != 0) {
+        EXPECT_EQ(sign, turn_sign) << "seed " << seed << " at " << k;
+      }
+      if (sign != 0) turn_sign = sign;
+      heading += c.turn_rate_rad_s * 0.1;
+    }
+    EXPECT_TRUE(drove) << "seed " << seed;
+  }
+}
+
 }  // namespace
 }  // namespace marblebot
