@@ -124,7 +124,7 @@ localization:
   kld_bin_deg: 10.0  # KLD-sampling bin size, heading (deg)
   alpha_slow: 0.001  # augmented MCL: long-term likelihood average rate
   alpha_fast: 0.1  # augmented MCL: short-term likelihood average rate
-  recovery_threshold: 0.5  # augmented MCL: inject random particles when w_fast / w_slow falls below this
+  recovery_threshold: 0.2  # augmented MCL: inject random particles when w_fast / w_slow falls below this
   recovery_candidates: 20  # an injected particle is the best-fitting of this many random poses
   free_space_clearance_m: 0.25  # random poses keep this clearance from walls (m)
   initial_stddev_m: 0.1  # spread of a start from a known pose, x and y (m)

@@ -67,6 +67,7 @@ struct RunResult {
   double odom_rmse_m = 0.0, odom_final_m = 0.0;
   double converged_s = -1.0;  ///< global: time to converge; kidnapped: time to recover; -1 never
   double rss_start_mb = 0.0, rss_end_mb = 0.0;
+  std::vector<double> rss_hourly_mb;  ///< resident memory at each full sim hour
   LocalizationSummary filter;
   std::vector<ErrorSample> series;  ///< 1 Hz
 };
@@ -161,12 +162,17 @@ RunResult runOne(const std::string& case_name, std::uint64_t seed, const Config&
   }
   result.rss_start_mb = residentMegabytes();
 
-  std::vector<ErrorSample> samples;  // 10 Hz
+  // Error samples at 10 Hz; at 1 Hz in the soak, whose 24 h at 10 Hz held 35 MB of samples
+  // and made the process grow by that much (the filter's own memory is what the soak measures).
+  std::vector<ErrorSample> samples;
   VelocityCommand command{};
   bool kidnapped = false;
   const auto ticks = static_cast<std::uint64_t>(std::llround(duration_s / config.sim.dt_s));
-  const std::uint64_t sample_every =
-      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(0.1 / config.sim.dt_s)));
+  const double sample_interval_s = case_name == "soak" ? 1.0 : 0.1;
+  const std::uint64_t sample_every = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(std::llround(sample_interval_s / config.sim.dt_s)));
+  const std::uint64_t hour_every = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(std::llround(3600.0 / config.sim.dt_s)));
   for (std::uint64_t tick = 1; tick <= ticks; ++tick) {
     const StepResult step = sim.step(command);
     filter.addOdometry(step.odometry);
@@ -178,6 +184,7 @@ RunResult runOne(const std::string& case_name, std::uint64_t seed, const Config&
       sim.teleport(randomPlace(map.grid, field, sim.truePose(), 10.0, kidnap_random));
       kidnapped = true;
     }
+    if (tick % hour_every == 0) result.rss_hourly_mb.push_back(residentMegabytes());
     if (tick % sample_every != 0) continue;
     const Pose2 truth = sim.truePose();
     const Pose2 estimate = filter.estimate();
@@ -208,7 +215,8 @@ RunResult runOne(const std::string& case_name, std::uint64_t seed, const Config&
   result.pf_heading_rmse_deg = rms(heading);
   result.odom_rmse_m = rms(odom);
   result.odom_final_m = samples.empty() ? 0.0 : samples.back().odom_m;
-  for (std::size_t i = 0; i < samples.size(); i += 10) result.series.push_back(samples[i]);
+  const std::size_t per_second = case_name == "soak" ? 1 : 10;
+  for (std::size_t i = 0; i < samples.size(); i += per_second) result.series.push_back(samples[i]);
   return result;
 }
 
@@ -302,9 +310,12 @@ std::string caseSummary(const std::string& name, const std::vector<RunResult>& r
       << ", wall time per update mean "
       << fixed(mean([](auto& r) { return r.filter.update_time_mean_s * 1e6; }), 0) << " us\n";
   if (name == "soak")
-    for (const RunResult& r : runs)
+    for (const RunResult& r : runs) {
       out << "  resident memory: start " << fixed(r.rss_start_mb, 1) << " MB, end "
-          << fixed(r.rss_end_mb, 1) << " MB\n";
+          << fixed(r.rss_end_mb, 1) << " MB\n  resident memory at each sim hour (MB):";
+      for (double mb : r.rss_hourly_mb) out << ' ' << fixed(mb, 1);
+      out << '\n';
+    }
   return out.str();
 }
 

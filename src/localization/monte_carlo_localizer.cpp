@@ -190,9 +190,10 @@ struct MonteCarloLocalizer::Impl {
   BinSet bins;                            ///< KLD bins of the resampling (kept for its table)
 
   bool initialised = false;
-  bool pending_global = false;  ///< score global candidates on the next usable scan
-  bool global_mode = false;     ///< global start or recovery: tempered weights until converged
-  bool force_update = false;    ///< first scan after initialisation updates regardless of motion
+  bool pending_global = false;   ///< score global candidates on the next usable scan
+  bool global_mode = false;      ///< global start or recovery: tempered weights until converged
+  bool keep_hypotheses = false;  ///< after a global search until converged: per-cluster resampling
+  bool force_update = false;     ///< first scan after initialisation updates regardless of motion
   bool have_odometry = false;
   bool lost = false;
   bool relocalizing = false;  ///< the pending global search keeps the current particles
@@ -235,7 +236,7 @@ struct MonteCarloLocalizer::Impl {
     w_slow = w_fast = 0.0;
     average_steps = 0;
     recovery_probability = 0.0;
-    relocalizing = false;
+    relocalizing = keep_hypotheses = false;
     poor_fit_streak = converged_streak = 0;
   }
 
@@ -293,7 +294,15 @@ struct MonteCarloLocalizer::Impl {
   // scores are this update's measurement. The wide field is what makes a candidate 0.3 m /
   // 10 deg off the truth rank above look-alike places, so a few million candidates cover a floor.
   void scoreGlobalCandidates() {
-    const std::size_t keep = static_cast<std::size_t>(options.max_particles);
+    // A relocalization keeps the current particles beside the candidates, with half the prior
+    // weight: a poor fit is as likely to come from the world differing from the map (a crowd of
+    // unmapped marbles around the robot) as from a wrong pose. Ranked among the candidates,
+    // the current pose, its fit spoilt by the marbles, lost its place to look-alikes that
+    // explained more beams, and the robot drove on a pose metres off (issue #5, --vision off).
+    std::vector<Pose2> current;
+    if (relocalizing) current = poses;
+    const std::size_t max_n = static_cast<std::size_t>(options.max_particles);
+    const std::size_t keep = max_n > current.size() ? max_n - current.size() : 1;
     // Coarse to fine: every candidate is scored on every kCoarseStride-th beam, the best
     // kShortlist * keep of them again on all beams (the coarse score ranks well enough to
     // shortlist, at a quarter of the cost: so 4x the candidates in the same time).
@@ -319,10 +328,6 @@ struct MonteCarloLocalizer::Impl {
                        by_score);
       best.resize(n);
     };
-    // A relocalization keeps the current particles among the candidates: if the fit was poor
-    // for a reason other than a wrong pose (a crowd of unmapped obstacles), they win again.
-    if (relocalizing)
-      for (const Pose2& p : poses) best.emplace_back(coarseScore(p), p);
     for (int i = 0; i < options.global_candidates; ++i) {
       const Pose2 p = randomFreePose();
       best.emplace_back(coarseScore(p), p);
@@ -345,7 +350,13 @@ struct MonteCarloLocalizer::Impl {
       poses.push_back(candidate.second);
       scores.push_back(candidate.first);
     }
-    setUniformWeights();
+    const double candidate_share = current.empty() ? 1.0 : 0.5;
+    weights.assign(poses.size(), candidate_share / static_cast<double>(poses.size()));
+    for (const Pose2& p : current) {
+      poses.push_back(p);
+      scores.push_back(score(p));
+      weights.push_back((1.0 - candidate_share) / static_cast<double>(current.size()));
+    }
   }
 
   // Coordinate ascent on the scan's fit: steps of 0.2 .. 0.025 m in x and y and of 4 .. 0.5 deg
@@ -472,7 +483,7 @@ struct MonteCarloLocalizer::Impl {
       if (count >= min_n && static_cast<double>(count) >= bound) break;
     }
     const std::size_t posterior_count = count - random_count;
-    if (global_mode) {
+    if (keep_hypotheses) {
       resampleKeepingHypotheses(posterior_count, random_count, max_n);
       return;
     }
@@ -497,13 +508,17 @@ struct MonteCarloLocalizer::Impl {
     }
   }
 
-  // Global mode resamples each cluster (a hypothesis) on its own and keeps its share of the
+  // After a global search (a global start or a relocalization) and until global mode ends,
+  // resampling treats each cluster (a hypothesis) on its own and keeps its share of the
   // weight in the particles' weights, with at least kHypothesisParticles particles per cluster
   // holding kMinHypothesisShare of the weight or more. Plain resampling gave a look-alike room
   // holding 2% of the weight some 20 particles, which resampling drift wiped out within seconds
   // (often the true room: issue #5, seed 29), before the robot had seen what tells the rooms
   // apart. The weights stay a faithful posterior; only the particle counts are evened out
   // (the mixture particle filter of Vermaak, Doucet, Perez, ICCV 2003, in its simplest form).
+  // Not after augmented-MCL injections while tracking: there every injected particle would
+  // become a hypothesis of its own, and unmapped marbles near the robot (which dip the fit)
+  // spread the estimate over metres.
   void resampleKeepingHypotheses(std::size_t posterior_count, std::size_t random_count,
                                  std::size_t max_n) {
     constexpr std::size_t kHypothesisParticles = 50;
@@ -745,6 +760,7 @@ struct MonteCarloLocalizer::Impl {
     if (pending_global) {
       if (relocalizing) applyMotion();
       scoreGlobalCandidates();
+      keep_hypotheses = true;
       pending_global = false;
       relocalizing = false;
     } else {
@@ -780,7 +796,8 @@ struct MonteCarloLocalizer::Impl {
                            estimate.covariance[8] < degToRad(5.0) * degToRad(5.0) &&
                            poor_fit_streak == 0 && !pending_global;
     converged_streak = global_mode && converged ? converged_streak + 1 : 0;
-    if (global_mode && converged_streak >= options.global_confirm_updates) global_mode = false;
+    if (global_mode && converged_streak >= options.global_confirm_updates)
+      global_mode = keep_hypotheses = false;
     recordUpdate(start);
     return true;
   }

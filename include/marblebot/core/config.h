@@ -189,7 +189,7 @@ struct LocalizationConfig {
   double kld_bin_deg = 10.0;           ///< KLD histogram bin, heading
   double alpha_slow = 0.001;           ///< long-term likelihood average rate
   double alpha_fast = 0.1;             ///< short-term likelihood average rate
-  double recovery_threshold = 0.5;     ///< inject when w_fast / w_slow falls below this (Thrun: 1)
+  double recovery_threshold = 0.2;     ///< inject when w_fast / w_slow falls below this (Thrun: 1)
   int recovery_candidates = 20;        ///< an injected particle is the best of this many poses
   double free_space_clearance_m = 0.25;  ///< random poses keep this clearance from walls
   double initial_stddev_m = 0.1;         ///< initialiseAt default spread (runner), x and y

@@ -17,9 +17,10 @@
 //  - Each beam's log-likelihood is scaled by beam_exponent (< 1): neighbouring beams are far
 //    from independent, and the plain product makes the posterior overconfident.
 //  - While localizing globally or recovering, beams are scaled by global_beam_exponent
-//    (tempering) and each cluster of particles (a hypothesis: a room, a corridor) is resampled
-//    on its own, keeping its share of the weight and at least 50 particles, so look-alike rooms
-//    keep their particles until the robot has seen enough to tell them apart; global mode ends
+//    (tempering), and after a global search each cluster of particles (a hypothesis: a room, a
+//    corridor) is resampled on its own, keeping its share of the weight and at least 50
+//    particles, so look-alike rooms keep their particles until the robot has seen enough to
+//    tell them apart (the mixture filter of Vermaak et al., ICCV 2003); global mode ends
 //    when one tight cluster has held > 95% of the weight for global_confirm_updates updates.
 //  - A global start scores `global_candidates` uniform poses against the first scan on a wide
 //    likelihood field (global_sigma_hit_m: a basin a candidate 0.3 m off still falls into),
