@@ -161,6 +161,66 @@ void feed(MonteCarloLocalizer& filter, const LaserScan& scan, int scans) {
   }
 }
 
+// Two closed rooms 6 x 4 m, 8 m apart, alike but for a box in room A by its west wall; a pillar
+// in each breaks each room's own symmetry. Built cell by cell here, so the geometry is known.
+OccupancyGrid twinRooms() {
+  const double res = 0.05;
+  OccupancyGrid grid(320, 120, res, {0.0, 0.0}, CellState::kOccupied);
+  auto fill = [&](double x0, double y0, double x1, double y1, CellState state) {
+    for (int row = static_cast<int>(y0 / res); row < static_cast<int>(y1 / res); ++row)
+      for (int col = static_cast<int>(x0 / res); col < static_cast<int>(x1 / res); ++col)
+        grid.set({col, row}, state);
+  };
+  for (double x0 : {1.0, 9.0}) {
+    fill(x0, 1.0, x0 + 6.0, 5.0, CellState::kFree);
+    fill(x0 + 4.0, 3.8, x0 + 4.4, 4.2, CellState::kOccupied);  // the pillar
+  }
+  fill(1.3, 2.8, 1.7, 3.2, CellState::kOccupied);  // only room A has the box
+  return grid;
+}
+
+// Share of the particle weight within 0.5 m and 15 deg of `pose`.
+double weightNear(const MonteCarloLocalizer& filter, const Pose2& pose) {
+  double w = 0.0;
+  for (const Particle& p : filter.particles())
+    if (distance(p.pose, pose) < 0.5 && std::abs(angleDifference(p.pose.theta, pose.theta)) < 0.26)
+      w += p.weight;
+  return w;
+}
+
+// Global localization in room A at (3, 3) facing east: the box lies in the scanner's blind
+// sector, so the twin pose (11, 3) in room B explains every scan as well as the truth, and
+// both must keep their weight; once the robot turns west and the box's returns come into view
+// (which the twin's map cannot explain), the twin must lose.
+TEST(MonteCarloLocalizer, TwinRoomsKeepBothHypothesesUntilTheyDiffer) {
+  const OccupancyGrid grid = twinRooms();
+  Config config = testConfig(11);
+  config.localization.global_candidates = 400000;
+  config.localization.max_particles = 5000;
+  MonteCarloLocalizer filter(grid, config.localization, 11);
+  filter.initialiseGlobal();
+  auto look = [&](double heading) {
+    OdometryReading odom;
+    odom.pose = {0.0, 0.0, heading};
+    filter.addOdometry(odom);
+    filter.addScan(castScan(grid, {3.0, 3.0, heading}, 100));
+  };
+  // Sway by 8 deg (updates need 6 deg of turning): the box stays within 180 +- 16 deg.
+  for (int k = 0; k < 40; ++k) look(k % 2 ? degToRad(8.0) : 0.0);
+  const double truth_share = weightNear(filter, {3.0, 3.0, 0.0});
+  const double twin_share = weightNear(filter, {11.0, 3.0, 0.0});
+  EXPECT_GT(truth_share, 0.2);
+  EXPECT_GT(twin_share, 0.2);
+  EXPECT_GT(truth_share + twin_share, 0.9);
+  // Turn to face west in 8-degree steps, then sway there.
+  double heading = 0.0;
+  for (int k = 0; k < 23; ++k) look(heading += degToRad(8.0));
+  for (int k = 0; k < 20; ++k) look(heading + (k % 2 ? degToRad(8.0) : 0.0));
+  const Pose2 west{3.0, 3.0, normalizeAngle(heading)};
+  EXPECT_GT(weightNear(filter, west), 0.95);
+  EXPECT_LT(distance(filter.estimate(), west), 0.1);
+}
+
 TEST(MonteCarloLocalizer, AllBeamsAtMaxRangeOrNaNNeverGiveNaN) {
   const LoadedMap map = maze();
   MonteCarloLocalizer filter(map.grid, LocalizationOptions{}, 1);
