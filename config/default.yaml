@@ -132,6 +132,7 @@ localization:
   relocalize_inlier_m: 0.15  # relocalization: a beam fits when its endpoint lies this near a wall (m)
   relocalize_fraction: 0.5  # relocalization: the fit is poor when fewer beams than this share fit (0 disables)
   relocalize_updates: 10  # relocalization: consecutive poor-fit updates that start a global search
+  relocalize_travel_m: 0.5  # relocalization: ... while driving this far (m; or 4x the updates turning on the spot)
   global_confirm_updates: 30  # global localization ends after this many consecutive converged updates
   global_min_particles: 1000  # KLD-sampling lower bound on particles while localizing globally or relocalizing
 rooms:

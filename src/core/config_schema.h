@@ -247,6 +247,8 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "relocalization: the fit is poor when fewer beams than this share fit (0 disables)");
   v.field("relocalize_updates", c.localization.relocalize_updates, between(1, 100000),
           "relocalization: consecutive poor-fit updates that start a global search");
+  v.field("relocalize_travel_m", c.localization.relocalize_travel_m, between(0.0, 1000.0),
+          "relocalization: ... while driving this far (m; or 4x the updates turning on the spot)");
   v.field("global_confirm_updates", c.localization.global_confirm_updates, between(1, 100000),
           "global localization ends after this many consecutive converged updates");
   v.field("global_min_particles", c.localization.global_min_particles, between(1, 1000000),

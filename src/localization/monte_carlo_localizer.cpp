@@ -136,6 +136,7 @@ void validateLocalizationOptions(const LocalizationOptions& o) {
   requirePositive("relocalize_inlier_m", o.relocalize_inlier_m, 10.0);
   requireRange("relocalize_fraction", o.relocalize_fraction, 0.0, 1.0);
   requireRange("relocalize_updates", o.relocalize_updates, 1, 100000);
+  requireRange("relocalize_travel_m", o.relocalize_travel_m, 0.0, 1000.0);
   requireRange("global_confirm_updates", o.global_confirm_updates, 1, 100000);
   requireRange("global_min_particles", o.global_min_particles, 1, 1000000);
 }
@@ -196,11 +197,12 @@ struct MonteCarloLocalizer::Impl {
   bool force_update = false;     ///< first scan after initialisation updates regardless of motion
   bool have_odometry = false;
   bool lost = false;
-  bool relocalizing = false;  ///< the pending global search keeps the current particles
-  int poor_fit_streak = 0;    ///< consecutive updates with a poor beam_inlier_fraction
-  int converged_streak = 0;   ///< consecutive converged updates in global mode
-  Pose2 odometry_now;         ///< latest finite odometry pose (odom frame)
-  Pose2 odometry_at_update;   ///< odometry pose the particles correspond to
+  bool relocalizing = false;       ///< the pending global search keeps the current particles
+  int poor_fit_streak = 0;         ///< consecutive updates with a poor beam_inlier_fraction
+  double poor_fit_travel_m = 0.0;  ///< odometry travel over that streak (m)
+  int converged_streak = 0;        ///< consecutive converged updates in global mode
+  Pose2 odometry_now;              ///< latest finite odometry pose (odom frame)
+  Pose2 odometry_at_update;        ///< odometry pose the particles correspond to
   double w_slow = 0.0, w_fast = 0.0;
   std::uint64_t average_steps = 0;  ///< for the bias correction of w_slow / w_fast
   double recovery_probability = 0.0;
@@ -238,6 +240,7 @@ struct MonteCarloLocalizer::Impl {
     recovery_probability = 0.0;
     relocalizing = keep_hypotheses = false;
     poor_fit_streak = converged_streak = 0;
+    poor_fit_travel_m = 0.0;
   }
 
   void setUniformWeights() {
@@ -706,10 +709,13 @@ struct MonteCarloLocalizer::Impl {
   // Relocalization: the share of beams the estimate explains (within relocalize_inlier_m of a
   // wall) is independent of the beam count and of the weights' scale, unlike w_fast / w_slow,
   // which a converged but wrong hypothesis in a look-alike room keeps steady. When it stays
-  // below relocalize_fraction for relocalize_updates updates in a row (about a metre of
-  // driving: single bad scans, a marble crowd in view, do not trigger it), the next scan starts
-  // a global search that also keeps the current particles as candidates.
-  void watchFit(int beam_count) {
+  // below relocalize_fraction for relocalize_updates updates in a row while the robot drives
+  // relocalize_travel_m (or for 4x the updates: a robot turning on the spot), the next scan
+  // starts a global search that also keeps the current particles. The travel is what tells a
+  // wrong pose from a crowd of unmapped marbles: the robot that meets one usually stops and
+  // turns in front of it, and every false relocalization in 10 --vision off missions came
+  // from such a stop (issue #5); a kidnapped robot drives on under a poor fit.
+  void watchFit(int beam_count, double travelled_m) {
     const Pose2& p = estimate.pose;
     estimate.beam_inlier_fraction =
         static_cast<double>(field.countAbove(beam_x.data(), beam_y.data(), beam_count, p.x, p.y,
@@ -718,10 +724,18 @@ struct MonteCarloLocalizer::Impl {
     const bool watching =
         options.relocalize_fraction > 0.0 && options.z_hit > 0.0 && !free_cell_centres.empty();
     if (!watching) return;
-    poor_fit_streak =
-        estimate.beam_inlier_fraction < options.relocalize_fraction ? poor_fit_streak + 1 : 0;
-    if (poor_fit_streak < options.relocalize_updates) return;
+    if (estimate.beam_inlier_fraction < options.relocalize_fraction) {
+      ++poor_fit_streak;
+      poor_fit_travel_m += travelled_m;
+    } else {
+      poor_fit_streak = 0;
+      poor_fit_travel_m = 0.0;
+    }
+    const bool driven = poor_fit_streak >= options.relocalize_updates &&
+                        poor_fit_travel_m >= options.relocalize_travel_m;
+    if (!driven && poor_fit_streak < 4 * options.relocalize_updates) return;
     poor_fit_streak = 0;
+    poor_fit_travel_m = 0.0;
     pending_global = relocalizing = global_mode = true;
     w_slow = w_fast = 0.0;
     average_steps = 0;
@@ -786,7 +800,7 @@ struct MonteCarloLocalizer::Impl {
         effectiveSampleSize() < options.resample_ess_fraction * static_cast<double>(poses.size()))
       resample();
     computeEstimate();
-    watchFit(beam_count);
+    watchFit(beam_count, std::abs(moved.trans));
     // Tempered weighting (global_beam_exponent) keeps look-alike hypotheses alive while the
     // robot drives and sees more; it ends once one tight cluster has held nearly all the weight,
     // and fitted the scan, for global_confirm_updates updates in a row (one update's winner is

@@ -221,6 +221,44 @@ TEST(MonteCarloLocalizer, TwinRoomsKeepBothHypothesesUntilTheyDiffer) {
   EXPECT_LT(distance(filter.estimate(), west), 0.1);
 }
 
+// A crowd of unmapped obstacles 0.3 m away hides 60% of the beams while the robot turns on the
+// spot at its true pose: the poor fit must not start a global search until 4 x
+// relocalize_updates updates have passed (a stop in front of marbles); the same poor fit while
+// driving relocalize_travel_m does start one after relocalize_updates updates.
+TEST(MonteCarloLocalizer, PoorFitWhileTurningOnTheSpotWaitsLonger) {
+  const LoadedMap map = maze();
+  const Pose2 start = *map.start_pose;
+  const Config config = testConfig(12);
+  const int n = config.localization.relocalize_updates;
+  auto crowded = [&](const Pose2& truth) {
+    LaserScan scan = castScan(map.grid, truth, 100);
+    for (std::size_t i = 0; i < scan.ranges.size(); ++i)
+      if (i % 5 < 3) scan.ranges[i] = 0.3;
+    return scan;
+  };
+  MonteCarloLocalizer turning(map.grid, config.localization, 12);
+  turning.initialiseAt(start, diagonalCovariance(0.02, 0.02, 0.01));
+  for (int k = 0; k <= 4 * n - 2; ++k) {
+    OdometryReading odom;
+    odom.pose = {0.0, 0.0, degToRad(7.0) * k};
+    turning.addOdometry(odom);
+    turning.addScan(crowded({start.x, start.y, normalizeAngle(start.theta + degToRad(7.0) * k)}));
+  }
+  EXPECT_EQ(turning.summary().relocalizations, 0u);
+  EXPECT_GE(turning.summary().updates, static_cast<std::size_t>(2 * n));
+  // Driving: the odometry says 0.15 m forward, then back, scan after scan (travel accumulates,
+  // the pose stays at the start, where the scans are cast).
+  MonteCarloLocalizer driving(map.grid, config.localization, 12);
+  driving.initialiseAt(start, diagonalCovariance(0.02, 0.02, 0.01));
+  for (int k = 0; k <= n + 1; ++k) {
+    OdometryReading odom;
+    odom.pose = {0.15 * (k % 2), 0.0, 0.0};
+    driving.addOdometry(odom);
+    driving.addScan(crowded(start));
+  }
+  EXPECT_EQ(driving.summary().relocalizations, 1u);
+}
+
 TEST(MonteCarloLocalizer, AllBeamsAtMaxRangeOrNaNNeverGiveNaN) {
   const LoadedMap map = maze();
   MonteCarloLocalizer filter(map.grid, LocalizationOptions{}, 1);

@@ -196,9 +196,10 @@ struct LocalizationConfig {
   double initial_stddev_deg = 5.0;       ///< same, heading
   double relocalize_inlier_m = 0.15;     ///< a beam fits when its endpoint is this near a wall
   double relocalize_fraction = 0.5;      ///< poor fit: fewer beams than this share fit
-  int relocalize_updates = 10;      ///< consecutive poor-fit updates that start a global search
-  int global_confirm_updates = 30;  ///< global mode ends after this many converged updates
-  int global_min_particles = 1000;  ///< KLD lower bound while localizing globally
+  int relocalize_updates = 10;       ///< consecutive poor-fit updates that start a global search
+  double relocalize_travel_m = 0.5;  ///< ... while driving this far (or 4x the updates turning)
+  int global_confirm_updates = 30;   ///< global mode ends after this many converged updates
+  int global_min_particles = 1000;   ///< KLD lower bound while localizing globally
 };
 
 /// Rooms (issue #3): decomposition, viewpoint nodes, coverage, route ordering.
