@@ -27,7 +27,7 @@
 //    keeps the best `max_particles` and lets each climb to its best fit nearby (coordinate
 //    ascent), an approximation of sampling from the measurement model, so a large map needs no
 //    million-particle filter. Without the climb the true room often lost to a look-alike whose
-//    nearest random candidate had landed closer (issue #5: global 7/10 -> 10/10).
+//    nearest random candidate had landed closer (issue #5: global 24/30 -> 29/30 seeds).
 //  - An injected (recovery) particle is the best-fitting of `recovery_candidates` uniform poses,
 //    climbed to its best fit nearby,
 //    and particles are injected only when w_fast < recovery_threshold * w_slow (the textbook's
