@@ -215,7 +215,7 @@ RunResult runOne(const std::string& case_name, std::uint64_t seed, const Config&
   result.pf_heading_rmse_deg = rms(heading);
   result.odom_rmse_m = rms(odom);
   result.odom_final_m = samples.empty() ? 0.0 : samples.back().odom_m;
-  const std::size_t per_second = case_name == "soak" ? 1 : 10;
+  const auto per_second = static_cast<std::size_t>(std::lround(1.0 / sample_interval_s));
   for (std::size_t i = 0; i < samples.size(); i += per_second) result.series.push_back(samples[i]);
   return result;
 }

@@ -269,8 +269,7 @@ struct MonteCarloLocalizer::Impl {
     const std::size_t wanted = std::min<std::size_t>(usable.size(), options.max_beams);
     for (std::size_t k = 0; k < wanted; ++k) {
       const std::size_t i = usable[k * usable.size() / wanted];
-      const double a = scan.beamAngle(i), r = scan.ranges[i];
-      const Point2 p = scan.mount.transform({r * std::cos(a), r * std::sin(a)});
+      const Point2 p = scan.endpointInRobotFrame(i);
       beam_x.push_back(static_cast<float>(p.x));
       beam_y.push_back(static_cast<float>(p.y));
     }
@@ -370,7 +369,7 @@ struct MonteCarloLocalizer::Impl {
     constexpr double kRadPerM = 0.35;                     // heading step per metre of step
     constexpr int kMaxMovesPerStep = 4;
     for (double step : kSteps) {
-      const bool fine = step < 0.075;
+      const bool fine = step <= 0.05;
       auto fit = [&](const Pose2& q) { return fine ? score(q) : wideScore(q); };
       double best = fit(p);
       const double turn = step * kRadPerM;
@@ -491,19 +490,29 @@ struct MonteCarloLocalizer::Impl {
       return;
     }
     scratch_poses.clear();
-    if (posterior_count > 0) {
-      const double step = total / static_cast<double>(posterior_count);
-      double u = random.uniform01() * step;
-      std::size_t i = 0;
-      for (std::size_t m = 0; m < posterior_count; ++m) {
-        while (i + 1 < n_old && u > cumulative[i]) ++i;
-        scratch_poses.push_back(poses[i]);
-        u += step;
-      }
-    }
+    if (posterior_count > 0)
+      drawLowVariance([](std::size_t k) { return k; }, n_old, total, posterior_count);
     for (std::size_t m = 0; m < random_count; ++m) scratch_poses.push_back(bestOfRandomPoses());
     poses.swap(scratch_poses);
     setUniformWeights();
+    countResampling(random_count);
+  }
+
+  // Low-variance sampler (Thrun et al. table 4.4): appends `m` draws to scratch_poses from the
+  // particles index_at(0) .. index_at(count - 1), whose weights sum to `total`.
+  template <class IndexAt>
+  void drawLowVariance(IndexAt index_at, std::size_t count, double total, std::size_t m) {
+    const double step = total / static_cast<double>(m);
+    double u = random.uniform01() * step, cum = weights[index_at(0)];
+    std::size_t k = 0;
+    for (std::size_t j = 0; j < m; ++j) {
+      while (k + 1 < count && u > cum) cum += weights[index_at(++k)];
+      scratch_poses.push_back(poses[index_at(k)]);
+      u += step;
+    }
+  }
+
+  void countResampling(std::size_t random_count) {
     ++summary.resamples;
     if (random_count > 0) {
       ++summary.recoveries;
@@ -565,16 +574,10 @@ struct MonteCarloLocalizer::Impl {
           1, static_cast<std::size_t>(std::floor(shrink * static_cast<double>(share_n[c]))));
       const double w_each =
           (1.0 - random_share) * cluster_weight[c] / kept_weight / static_cast<double>(m);
-      // Low-variance sampler over this cluster's particles.
-      const double step = cluster_weight[c] / static_cast<double>(m);
-      double u = random.uniform01() * step, cum = weights[order[start[c]]];
-      std::size_t k = start[c];
-      for (std::size_t j = 0; j < m; ++j) {
-        while (k + 1 < start[c + 1] && u > cum) cum += weights[order[++k]];
-        scratch_poses.push_back(poses[order[k]]);
-        new_weights.push_back(w_each);
-        u += step;
-      }
+      const std::size_t first = start[c];
+      drawLowVariance([&](std::size_t k) { return order[first + k]; }, start[c + 1] - first,
+                      cluster_weight[c], m);
+      new_weights.resize(scratch_poses.size(), w_each);
     }
     for (std::size_t j = 0; j < random_count; ++j) {
       scratch_poses.push_back(bestOfRandomPoses());
@@ -584,11 +587,7 @@ struct MonteCarloLocalizer::Impl {
     weights.swap(new_weights);
     const double total = std::accumulate(weights.begin(), weights.end(), 0.0);
     for (double& w : weights) w /= total;
-    ++summary.resamples;
-    if (random_count > 0) {
-      ++summary.recoveries;
-      summary.injected_particles += random_count;
-    }
+    countResampling(random_count);
   }
 
   Pose2 bestOfRandomPoses() {

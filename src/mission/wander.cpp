@@ -15,10 +15,8 @@ ScanClearance measureClearance(const LaserScan& scan, double half_width_m) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   ScanClearance c{kInf, kInf, kInf};
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
-    const double r = scan.ranges[i];
-    if (!std::isfinite(r)) continue;
-    const double a = scan.beamAngle(i);
-    const Point2 p = scan.mount.transform({r * std::cos(a), r * std::sin(a)});
+    if (!std::isfinite(scan.ranges[i])) continue;
+    const Point2 p = scan.endpointInRobotFrame(i);
     if (p.x > 0.0 && std::abs(p.y) < half_width_m) c.ahead_m = std::min(c.ahead_m, p.x);
     const double d = std::hypot(p.x, p.y);
     if (p.y >= 0.0)
@@ -123,12 +121,8 @@ double ReactiveWander::bestEscapeBearing(const LaserScan& scan, double half_widt
   // ahead of the robot along b within half_width_m of that line.
   std::vector<Point2> ends;
   ends.reserve(scan.ranges.size());
-  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
-    const double r = scan.ranges[i];
-    if (!std::isfinite(r)) continue;
-    const double a = scan.beamAngle(i);
-    ends.push_back(scan.mount.transform({r * std::cos(a), r * std::sin(a)}));
-  }
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i)
+    if (std::isfinite(scan.ranges[i])) ends.push_back(scan.endpointInRobotFrame(i));
   auto free_length = [&](double b) {
     const double ux = std::cos(b), uy = std::sin(b);
     double free = std::numeric_limits<double>::infinity();

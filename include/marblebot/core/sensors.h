@@ -20,6 +20,11 @@ struct LaserScan {
   std::vector<double> ranges;
 
   double beamAngle(std::size_t i) const { return angle_min_rad + angle_increment_rad * i; }
+  /// Beam i's endpoint in the robot frame (m), through the mount pose.
+  Point2 endpointInRobotFrame(std::size_t i) const {
+    const double a = beamAngle(i), r = ranges[i];
+    return mount.transform({r * std::cos(a), r * std::sin(a)});
+  }
 };
 
 /// Wheel odometry: the pose integrated from the wheel encoders with the robot's nominal
