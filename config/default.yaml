@@ -100,6 +100,7 @@ vision:
   bearing_sigma_rad: 0.003  # bearing noise for the marble map (rad)
   range_sigma_rel: 0.01  # relative range noise for the marble map
   robust_loss_scale: 2.0  # Huber loss scale (sigmas)
+  min_centre_clearance_fraction: 0.8  # a detection whose centre is closer to a wall than this share of the radius is dropped
 localization:
   min_particles: 500  # KLD-sampling lower bound on particles
   max_particles: 20000  # KLD-sampling upper bound on particles (and the size of a global start)

@@ -101,9 +101,9 @@ def main():
     with open(os.path.join(folder, "openloop.yaml"), "w") as f:
         f.write("commands:\n"
                 "  - {turn_deg: 80, duration_s: 4, start_s: 1}\n"
-                "  - {move_m: 6, duration_s: 5}\n"
-                "  - {change_direction: [-80, 4, 5]}\n"
-                "  - {move_m: 2, duration_s: 3}\n")
+                "  - {move_m: 5, duration_s: 6, start_s: 6}\n"
+                "  - {change_direction: [-80, 4, 13]}\n"
+                "  - {move_m: 2, duration_s: 3, start_s: 18}\n")
 
 
 if __name__ == "__main__":

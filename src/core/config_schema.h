@@ -185,6 +185,9 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "relative range noise for the marble map");
   v.field("robust_loss_scale", c.vision.robust_loss_scale, aboveUpTo(0.0, 100.0),
           "Huber loss scale (sigmas)");
+  v.field("min_centre_clearance_fraction", c.vision.min_centre_clearance_fraction,
+          between(0.0, 1.0),
+          "a detection whose centre is closer to a wall than this share of the radius is dropped");
   v.section("localization");
   v.field("min_particles", c.localization.min_particles, between(1, 1000000),
           "KLD-sampling lower bound on particles");

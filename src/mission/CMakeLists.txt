@@ -1,6 +1,7 @@
 # The robot's behaviour: the mission, tying the robot-stack modules together, and the wander
 # placeholder. Robot stack: never links sim (only its plain sensor headers).
 marblebot_module(mission
-  SOURCES wander.cpp mission.cpp mission_route.cpp
+  SOURCES wander.cpp behaviours.cpp mission.cpp mission_route.cpp
   PUBLIC_DEPS marblebot::core marblebot::map marblebot::rooms marblebot::learning
-  PRIVATE_DEPS marblebot::planning marblebot::control marblebot::avoidance marblebot::vision)
+              marblebot::control marblebot::avoidance
+  PRIVATE_DEPS marblebot::planning marblebot::vision)

@@ -14,7 +14,6 @@
 #include "marblebot/map/raster.h"
 #include "marblebot/planning/path_planner.h"
 #include "marblebot/rooms/decomposition.h"
-#include "marblebot/vision/marble_detector.h"
 #include "marblebot/vision/marble_map.h"
 #include "mission_route.h"
 
@@ -87,10 +86,6 @@ struct Mission::Impl {
     if (!options.ompl) buildNodeVisibility();
     if (options.avoidance)
       avoidance = std::make_unique<FuzzyAvoidance>(config.avoidance, config.robot);
-    if (options.vision) {
-      detector = std::make_unique<MarbleDetector>(config.camera, config.vision);
-      marble_map = std::make_unique<MarbleMap>(config.camera, config.vision);
-    }
   }
 
   void makePlanners() {
@@ -536,30 +531,6 @@ struct Mission::Impl {
 
   // ---- sensors ----
 
-  // A detection is kept only if the map allows it: its centre in free space at least most of
-  // a radius from walls, and both limbs and the centre in line of sight. A marble partly hidden
-  // behind a wall edge looks smaller, so it ranges long; these are dropped, not mapped.
-  void dropImplausibleDetections(std::vector<MarbleDetection>& detections, const Pose2& pose) {
-    const double r = config.vision.marble_radius_m;
-    const Pose2 camera = pose.compose({config.camera.mount_x_m, 0.0, 0.0});
-    auto implausible = [&](const MarbleDetection& d) {
-      const Point2 centre = MarbleDetector::worldPosition(d, pose);
-      if (!std::isfinite(centre.x) || field.atWorld(centre) < 0.8 * r) return true;
-      const double reach = distance(centre, Point2{camera.x, camera.y});
-      for (double side : {-1.0, 0.0, 1.0}) {
-        const double bearing = camera.theta + d.bearing_rad + side * d.half_angle_rad;
-        const std::optional<double> wall =
-            castRayOnGrid(grid, {camera.x, camera.y}, bearing, reach + r);
-        if (wall && *wall < reach - (side == 0.0 ? r : 0.0)) return true;
-      }
-      return false;
-    };
-    const std::size_t before = detections.size();
-    detections.erase(std::remove_if(detections.begin(), detections.end(), implausible),
-                     detections.end());
-    counters.dropped_detections += static_cast<int>(before - detections.size());
-  }
-
   void markDone(int marble) {
     marble_tasks[marble] = MarbleTask::kDone;
     done_observations[marble] = marble_map->marbles()[marble].observations;
@@ -579,7 +550,7 @@ struct Mission::Impl {
       }
   }
 
-  void collectorTriggered(double t, const PoseBelief& belief) {
+  void collectorTriggered(const PoseBelief& belief) {
     ++counters.collector_triggers;
     if (!marble_map) return;
     const std::vector<MappedMarble>& mapped = marble_map->marbles();
@@ -600,7 +571,6 @@ struct Mission::Impl {
       ++counters.fetched_marbles;
       goal_kind = GoalKind::kNone;  // drive() moves on at the next decision
     }
-    (void)t;
   }
 
   double frameRate() const {
@@ -622,31 +592,19 @@ struct Mission::Impl {
   }
 
   bool wantsFrame(double t) const {
-    if (!detector) return false;
+    if (!options.vision) return false;
     const double rate = frameRate();
     return rate > 0.0 && t + 1e-9 >= next_frame_t;
   }
 
-  void addFrame(double t, const BgrImageView& frame, const PoseBelief& belief) {
-    if (!detector) return;
-    const auto t0 = Clock::now();
+  void frameTaken(double t, const std::vector<MarbleDetection>& kept) {
     const double rate = frameRate();
     next_frame_t = t + (rate > 0 ? 1.0 / rate : 1.0);
     ++counters.frames;
-    last_detections.clear();
-    if (!isLost(belief)) {
-      DetectionResult result = detector->detect(frame);
-      dropImplausibleDetections(result.marbles, belief.pose);
-      counters.detections += static_cast<int>(result.marbles.size());
-      last_detections = result.marbles;
-      if (!result.marbles.empty())
-        marble_map->addObservations(result.marbles, belief.pose,
-                                    {belief.position_sd_m, belief.heading_sd_rad});
-      marble_tasks.resize(marble_map->marbles().size(), MarbleTask::kPending);
-      done_observations.resize(marble_map->marbles().size(), 0);
-      if (!result.marbles.empty()) reopenMarblesSeenAgain(t);
-    }
-    vision_s += secondsSince(t0);
+    if (!marble_map) return;
+    marble_tasks.resize(marble_map->marbles().size(), MarbleTask::kPending);
+    done_observations.resize(marble_map->marbles().size(), 0);
+    if (!kept.empty()) reopenMarblesSeenAgain(t);
   }
 
   const OccupancyGrid& grid;
@@ -666,11 +624,9 @@ struct Mission::Impl {
   PathFollower follower;
   std::unique_ptr<FuzzyAvoidance> avoidance;
   LaserScan masked;
-  std::unique_ptr<MarbleDetector> detector;
-  std::unique_ptr<MarbleMap> marble_map;
+  const MarbleMap* marble_map = nullptr;  // the robot's marble map (from each Perception)
   std::vector<MarbleTask> marble_tasks;
   std::vector<int> done_observations;  // per mapped marble: its observations when counted done
-  std::vector<MarbleDetection> last_detections;
 
   bool started = false;
   MissionPhase phase = MissionPhase::kDriveToNode;
@@ -690,7 +646,7 @@ struct Mission::Impl {
 
   std::vector<MissionEvent> events;
   MissionCounters counters;
-  double vision_s = 0.0, planning_s = 0.0;
+  double planning_s = 0.0;
 };
 
 Mission::Mission(const OccupancyGrid& grid, const Config& config, const MissionOptions& options,
@@ -698,17 +654,24 @@ Mission::Mission(const OccupancyGrid& grid, const Config& config, const MissionO
     : impl_(std::make_unique<Impl>(grid, config, options, start_estimate)) {}
 Mission::~Mission() = default;
 
-VelocityCommand Mission::decide(double t_s, const PoseBelief& belief, const LaserScan& scan) {
-  return impl_->decide(t_s, belief, scan);
+std::optional<VelocityCommand> Mission::decide(const Perception& now) {
+  impl_->marble_map = now.marbles;
+  if (!now.scan) return std::nullopt;
+  return impl_->decide(now.t_s, now.belief, *now.scan);
 }
-void Mission::collectorTriggered(double t_s, const PoseBelief& belief) {
-  impl_->collectorTriggered(t_s, belief);
+void Mission::collectorTriggered(const Perception& now) {
+  impl_->marble_map = now.marbles;
+  impl_->collectorTriggered(now.belief);
 }
 bool Mission::wantsFrame(double t_s) const {
   return impl_->wantsFrame(t_s);
 }
-void Mission::addFrame(double t_s, const BgrImageView& frame, const PoseBelief& belief) {
-  impl_->addFrame(t_s, frame, belief);
+bool Mission::trustsPose(const PoseBelief& belief) const {
+  return !impl_->isLost(belief);
+}
+void Mission::frameTaken(const Perception& now, const std::vector<MarbleDetection>& kept) {
+  impl_->marble_map = now.marbles;
+  impl_->frameTaken(now.t_s, kept);
 }
 bool Mission::finished() const {
   return impl_->phase == MissionPhase::kDone;
@@ -737,26 +700,10 @@ const std::vector<std::vector<Point2>>& Mission::roomOutlines() const {
 const std::vector<std::vector<Point2>>& Mission::pathsDriven() const {
   return impl_->paths_driven;
 }
-const std::vector<Point2>& Mission::currentPath() const {
-  static const std::vector<Point2> kNone;
+const std::vector<Point2>* Mission::currentPath() const {
   const MissionPhase p = impl_->phase;
-  return p == MissionPhase::kDriveToNode || p == MissionPhase::kFetchMarble ? impl_->follower.path()
-                                                                            : kNone;
-}
-const std::vector<MappedMarble>& Mission::mappedMarbles() const {
-  static const std::vector<MappedMarble> kNone;
-  return impl_->marble_map ? impl_->marble_map->marbles() : kNone;
-}
-std::vector<bool> Mission::marblesDone() const {
-  std::vector<bool> done;
-  for (MarbleTask t : impl_->marble_tasks) done.push_back(t == MarbleTask::kDone);
-  return done;
-}
-const std::vector<MarbleDetection>& Mission::lastDetections() const {
-  return impl_->last_detections;
-}
-double Mission::visionSeconds() const {
-  return impl_->vision_s;
+  const bool following = p == MissionPhase::kDriveToNode || p == MissionPhase::kFetchMarble;
+  return following ? &impl_->follower.path() : nullptr;
 }
 double Mission::planningSeconds() const {
   return impl_->planning_s;

@@ -1,6 +1,7 @@
-# The tick loop: the one place that holds the simulator and the robot stack together.
+# The episode (the tick loop, the one place that holds the simulator and the robot stack
+# together), its shared observers, and `run`'s outputs.
 marblebot_module(runner
-  SOURCES run.cpp
-  PUBLIC_DEPS marblebot::core marblebot::map marblebot::report marblebot::mission
-  PRIVATE_DEPS marblebot::sim marblebot::localization marblebot::vision)
+  SOURCES episode.cpp observers.cpp run.cpp
+  PUBLIC_DEPS marblebot::core marblebot::map marblebot::report marblebot::mission marblebot::sim
+  PRIVATE_DEPS marblebot::localization marblebot::vision)
 target_compile_definitions(marblebot_runner PRIVATE MARBLEBOT_VERSION="${PROJECT_VERSION}")

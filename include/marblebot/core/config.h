@@ -161,6 +161,9 @@ struct VisionConfig {
   double bearing_sigma_rad = 0.003;  ///< bearing measurement noise for the map
   double range_sigma_rel = 0.01;     ///< relative range noise for the map
   double robust_loss_scale = 2.0;    ///< Huber loss scale (in sigmas)
+  /// A detection whose centre is closer to a wall than this share of the marble radius is
+  /// dropped (the map rules it out: vision/marble_vision.h).
+  double min_centre_clearance_fraction = 0.8;
 };
 
 /// Monte Carlo localization (issue #5; include/marblebot/localization/monte_carlo_localizer.h

@@ -18,16 +18,14 @@
 #include <string>
 #include <vector>
 
+#include "marblebot/core/belief.h"
 #include "marblebot/core/config.h"
 #include "marblebot/core/pose.h"
 #include "marblebot/core/sensors.h"
 #include "marblebot/map/occupancy_grid.h"
+#include "marblebot/mission/behaviour.h"
 
 namespace marblebot {
-
-struct BgrImageView;
-struct MappedMarble;
-struct MarbleDetection;
 
 enum class RouteMode { kTsp, kGreedy, kQLearn };
 /// "tsp" | "greedy" | "qlearn"; throws InputError naming the flag otherwise.
@@ -39,14 +37,6 @@ struct MissionOptions {
   bool avoidance = true;  ///< fuzzy avoidance (--avoidance fuzzy)
   bool vision = true;     ///< camera frames -> marble map (--vision on)
   bool collect = true;    ///< drive to mapped marbles (--collect on)
-};
-
-/// What the robot believes about its pose (from its localization).
-struct PoseBelief {
-  Pose2 pose;
-  double position_sd_m = 0.0;  ///< spread of the estimate (sqrt of the larger variance)
-  double heading_sd_rad = 0.0;
-  bool lost = false;  ///< the localizer says it is lost
 };
 
 enum class MissionPhase {
@@ -85,31 +75,35 @@ struct MissionCounters {
   int relocalizations = 0;
   int avoidance_ticks = 0;  ///< decisions where fuzzy avoidance shaped the command
   int decisions = 0;
-  int frames = 0;
-  int detections = 0;          ///< kept and added to the marble map
-  int dropped_detections = 0;  ///< ruled out by the map (inside walls, partly hidden)
+  int frames = 0;  ///< camera frames taken (vision counts the detections)
 };
 
-class Mission {
+/// The mission as the episode's behaviour. Marbles come from the robot's own marble map
+/// (Perception::marbles), fed by vision with the frames the mission asks for.
+class Mission final : public Behaviour {
  public:
   /// Builds the plan: rooms, route, planners, follower, avoidance (loads its rules file as given:
-  /// the caller resolves it), vision. Throws InputError on bad options.
+  /// the caller resolves it). Throws InputError on bad options.
   Mission(const OccupancyGrid& grid, const Config& config, const MissionOptions& options,
           const Pose2& start_estimate);
-  ~Mission();
+  ~Mission() override;
   Mission(const Mission&) = delete;
   Mission& operator=(const Mission&) = delete;
 
   /// The next command, decided on each scan (the command rate is the lidar rate).
-  VelocityCommand decide(double t_s, const PoseBelief& belief, const LaserScan& scan);
+  std::optional<VelocityCommand> decide(const Perception& now) override;
   /// The collector reported a marble picked up (a sensor of the robot: no identity given).
-  void collectorTriggered(double t_s, const PoseBelief& belief);
+  void collectorTriggered(const Perception& now) override;
   /// Whether a camera frame is due at t_s (the rate depends on the phase).
-  bool wantsFrame(double t_s) const;
-  /// A camera frame taken at t_s from the pose believed then.
-  void addFrame(double t_s, const BgrImageView& frame, const PoseBelief& belief);
+  bool wantsFrame(double t_s) const override;
+  /// Frames from a lost or spread estimate (> mission.lost_position_sd_m) are not mapped.
+  bool trustsPose(const PoseBelief& belief) const override;
+  void frameTaken(const Perception& now, const std::vector<MarbleDetection>& kept) override;
+  bool finished() const override;
+  std::string finishReason() const override { return "mission_complete"; }
+  const std::vector<Point2>* currentPath() const override;
+  std::string statusText() const override { return missionPhaseName(phase()); }
 
-  bool finished() const;
   MissionPhase phase() const;
   const std::vector<MissionEvent>& events() const;
   const MissionCounters& counters() const;
@@ -121,15 +115,7 @@ class Mission {
   const std::vector<std::vector<Point2>>& roomOutlines() const;
   /// Every path the mission planned and followed, in order (world m).
   const std::vector<std::vector<Point2>>& pathsDriven() const;
-  /// The path being followed now (empty when none).
-  const std::vector<Point2>& currentPath() const;
-  const std::vector<MappedMarble>& mappedMarbles() const;
-  /// Indices into mappedMarbles() of those fetched or reported collected.
-  std::vector<bool> marblesDone() const;
-  /// The detections of the last camera frame (for the live view).
-  const std::vector<MarbleDetection>& lastDetections() const;
-  /// Wall seconds spent in the vision pipeline and in planning (profile).
-  double visionSeconds() const;
+  /// Wall seconds spent planning (profile).
   double planningSeconds() const;
 
  private:

@@ -1,8 +1,7 @@
 #pragma once
-// The tick loop of `marblebot run` (DESIGN.md, "One tick"): the simulator steps, the robot
-// stack consumes the readings and decides the next command, the report records truth against
-// estimate. The runner is the one place that holds both the simulator and the robot stack;
-// it hands the stack sensor readings only.
+// `marblebot run`: the mission (or the reactive wander) driven by an episode
+// (runner/episode.h), with the trajectory, the run's metrics, the CARMEN log, the live view and
+// the progress line watching it, and every output file of DESIGN.md written at the end.
 #include <atomic>
 #include <optional>
 #include <string>
@@ -14,12 +13,9 @@
 #include "marblebot/map/occupancy_grid.h"
 #include "marblebot/mission/mission.h"
 #include "marblebot/report/run_report.h"
+#include "marblebot/runner/episode.h"
 
 namespace marblebot {
-
-/// The robot's pose estimate: particle filter (the robot stack's own), wheel odometry from the
-/// known start, or ground truth (a comparison that reads the simulator; said in summary.json).
-enum class LocalizationMode { kParticleFilter, kOdometry, kTruth };
 
 /// What drives the robot: the mission (issue #8) or the reactive wander (no route).
 struct BehaviourRequest {

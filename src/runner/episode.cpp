@@ -1,0 +1,278 @@
+#include "marblebot/runner/episode.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "marblebot/core/error.h"
+#include "marblebot/core/random.h"
+#include "marblebot/localization/monte_carlo_localizer.h"
+#include "marblebot/sim/camera.h"
+#include "marblebot/vision/marble_vision.h"
+
+namespace marblebot {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Odometry and truth have no spread of their own: odometry cannot know its drift (a fixed small
+// spread), truth is exact.
+constexpr double kOdometryPositionSdM = 0.05;
+constexpr double kOdometryHeadingSdRad = 0.01;
+
+// The robot's pose estimate. `pf` is the robot stack's particle filter, fed odometry every tick
+// and each scan; `odom` composes wheel odometry onto the known start; `truth` is the comparison
+// that reads ground truth (and says so in summary.json).
+class PoseEstimator {
+ public:
+  PoseEstimator(const EpisodeSpec& spec) : mode_(spec.localization), start_(spec.start) {
+    if (mode_ != LocalizationMode::kParticleFilter) return;
+    const LocalizationConfig& options = spec.config.localization;
+    filter_ = std::make_unique<MonteCarloLocalizer>(
+        *spec.grid, options, deriveSeed(spec.config.sim.seed, "localization"));
+    if (spec.global_localization) {
+      filter_->initialiseGlobal();
+      return;
+    }
+    const double s = options.initial_stddev_m;
+    filter_->initialiseAt(start_, diagonalCovariance(s, s, degToRad(options.initial_stddev_deg)));
+  }
+
+  Pose2 update(const StepResult& step, const Simulator& sim) {
+    switch (mode_) {
+      case LocalizationMode::kTruth:
+        return sim.truePose();
+      case LocalizationMode::kOdometry:
+        return start_.compose(step.odometry.pose);
+      case LocalizationMode::kParticleFilter:
+        filter_->addOdometry(step.odometry);
+        if (step.scan) filter_->addScan(*step.scan);
+        return filter_->estimate();
+    }
+    return start_;
+  }
+
+  /// The estimate with its spread: the filter's is that of its dominant cluster at the last
+  /// update.
+  PoseBelief belief(const Pose2& estimate) const {
+    PoseBelief b;
+    b.pose = estimate;
+    if (!filter_) {
+      const bool exact = mode_ == LocalizationMode::kTruth;
+      b.position_sd_m = exact ? 0.0 : kOdometryPositionSdM;
+      b.heading_sd_rad = exact ? 0.0 : kOdometryHeadingSdRad;
+      return b;
+    }
+    const LocalizationEstimate& e = filter_->lastEstimate();
+    b.position_sd_m = std::sqrt(std::max({e.covariance[0], e.covariance[4], 0.0}));
+    b.heading_sd_rad = std::sqrt(std::max(e.covariance[8], 0.0));
+    b.lost = filter_->status() == LocalizerStatus::kLost;
+    return b;
+  }
+
+  const MonteCarloLocalizer* filter() const { return filter_.get(); }
+
+ private:
+  LocalizationMode mode_;
+  Pose2 start_;
+  std::unique_ptr<MonteCarloLocalizer> filter_;
+};
+
+}  // namespace
+
+const char* localizationModeName(LocalizationMode mode) {
+  switch (mode) {
+    case LocalizationMode::kParticleFilter:
+      return "pf";
+    case LocalizationMode::kTruth:
+      return "truth";
+    case LocalizationMode::kOdometry:
+      return "odom";
+  }
+  return "odom";
+}
+
+std::uint64_t ticksIn(double duration_s, double dt_s) {
+  return static_cast<std::uint64_t>(std::llround(duration_s / dt_s));
+}
+
+// Camera frames for the robot stack, rendered from the true pose (the simulator's side).
+struct Episode::CameraFeed {
+  CameraFeed(const EpisodeSpec& spec)
+      : renderer(*spec.grid, spec.config.camera, spec.config.marbles.radius_m),
+        noise(spec.config.sim.seed, "camera"),
+        noisy(spec.config.camera.noise_stddev > 0) {}
+  const CameraImage& render(const Simulator& sim) {
+    last = renderer.render(sim.truePose(), sim.marbles(), noisy ? &noise : nullptr);
+    return last;
+  }
+  CameraRenderer renderer;
+  RandomStream noise;
+  bool noisy;
+  CameraImage last;
+};
+
+// What the robot has: its localization and, with a camera, its vision (which keeps the map's
+// distance field for its veto on detections).
+struct Episode::RobotStack {
+  explicit RobotStack(const EpisodeSpec& spec) : localization(spec) {
+    if (!spec.vision) return;
+    field = DistanceField(*spec.grid);
+    vision =
+        std::make_unique<MarbleVision>(*spec.grid, field, spec.config.camera, spec.config.vision);
+  }
+  PoseEstimator localization;
+  DistanceField field;
+  std::unique_ptr<MarbleVision> vision;
+};
+
+Episode::Episode(const EpisodeSpec& spec, std::unique_ptr<Behaviour> behaviour)
+    : Episode(spec, [&behaviour] { return std::move(behaviour); }) {}
+
+Episode::Episode(const EpisodeSpec& spec, const BehaviourFactory& make_behaviour) : spec_(spec) {
+  MB_ASSERT(spec_.grid != nullptr, "episode without a map");
+  max_ticks_ = spec_.max_ticks > 0 ? spec_.max_ticks
+                                   : ticksIn(spec_.config.sim.duration_s, spec_.config.sim.dt_s);
+  sim_ = std::make_unique<Simulator>(*spec_.grid, spec_.config, spec_.start);
+  stack_ = std::make_unique<RobotStack>(spec_);
+  const auto t0 = Clock::now();
+  behaviour_ = make_behaviour();
+  profile_.behaviour_setup_s = secondsSince(t0);
+  MB_ASSERT(behaviour_ != nullptr, "episode without a behaviour");
+  if (spec_.vision) camera_ = std::make_unique<CameraFeed>(spec_);
+  record_.estimate = spec_.start;
+  record_.odometry_world = spec_.start;
+  record_.belief = stack_->localization.belief(spec_.start);
+  command_ = behaviour_->initialCommand();
+  record_.command = command_;
+}
+
+Episode::~Episode() = default;
+
+void Episode::addObserver(TickObserver& observer) {
+  observers_.push_back(&observer);
+  profile_.observers_s.emplace_back(observer.name(), 0.0);
+}
+
+std::string Episode::run(const std::atomic<bool>* stop_requested) {
+  for (TickObserver* o : observers_) o->onStart(*this);
+  std::string exit_reason = "time_limit";
+  while (ticks() < max_ticks_) {
+    if (stop_requested && stop_requested->load()) {
+      exit_reason = "interrupted";
+      break;
+    }
+    step();
+    if (behaviour_->finished()) {
+      exit_reason = behaviour_->finishReason();
+      break;
+    }
+  }
+  for (TickObserver* o : observers_) o->onFinish(*this);
+  return exit_reason;
+}
+
+const TickRecord& Episode::step() {
+  simulate();
+  localize();
+  see();
+  decide();
+  record();
+  return record_;
+}
+
+bool Episode::finished() const {
+  return ticks() >= max_ticks_ || behaviour_->finished();
+}
+
+std::uint64_t Episode::ticks() const {
+  return sim_->ticks();
+}
+
+void Episode::simulate() {
+  step_ = sim_->step(command_);
+  record_.tick = sim_->ticks();
+  record_.t_s = step_.time_s;
+  record_.step = &step_;
+}
+
+void Episode::localize() {
+  const auto t0 = Clock::now();
+  record_.odometry_world = spec_.start.compose(step_.odometry.pose);
+  record_.estimate = stack_->localization.update(step_, *sim_);
+  record_.belief = stack_->localization.belief(record_.estimate);
+  profile_.localize_s += secondsSince(t0);
+}
+
+Perception Episode::perception() const {
+  Perception now;
+  now.tick = record_.tick;
+  now.t_s = record_.t_s;
+  now.belief = record_.belief;
+  now.odometry = &step_.odometry;
+  now.scan = step_.scan ? &*step_.scan : nullptr;
+  now.marbles = stack_->vision ? &stack_->vision->map() : nullptr;
+  return now;
+}
+
+void Episode::see() {
+  const Perception now = perception();
+  for (std::size_t i = 0; i < step_.collected_marbles.size(); ++i)
+    behaviour_->collectorTriggered(now);
+  if (!camera_ || !behaviour_->wantsFrame(now.t_s)) return;
+  auto t0 = Clock::now();
+  const CameraImage& frame = camera_->render(*sim_);
+  profile_.camera_render_s += secondsSince(t0);
+  t0 = Clock::now();
+  MarbleVision& vision = *stack_->vision;
+  if (behaviour_->trustsPose(now.belief))
+    vision.process({frame.bgr.data(), frame.width, frame.height}, now.belief);
+  else
+    vision.skipFrame();
+  behaviour_->frameTaken(now, vision.lastDetections());
+  profile_.vision_s += secondsSince(t0);
+}
+
+void Episode::decide() {
+  const auto t0 = Clock::now();
+  if (const std::optional<VelocityCommand> next = behaviour_->decide(perception()))
+    command_ = *next;
+  record_.command = command_;
+  profile_.decide_s += secondsSince(t0);
+}
+
+void Episode::record() {
+  for (std::size_t i = 0; i < observers_.size(); ++i) {
+    const auto t0 = Clock::now();
+    observers_[i]->onTick(*this, record_);
+    profile_.observers_s[i].second += secondsSince(t0);
+  }
+}
+
+const MonteCarloLocalizer* Episode::filter() const {
+  return stack_->localization.filter();
+}
+
+std::vector<Pose2> Episode::particles() const {
+  std::vector<Pose2> poses;
+  if (const MonteCarloLocalizer* f = filter())
+    for (const Particle& p : f->particles()) poses.push_back(p.pose);
+  return poses;
+}
+
+const MarbleVision* Episode::vision() const {
+  return stack_->vision.get();
+}
+
+const CameraImage* Episode::lastFrame() const {
+  return camera_ && !camera_->last.bgr.empty() ? &camera_->last : nullptr;
+}
+
+void Episode::teleportRobot(const Pose2& pose) {
+  sim_->teleport(pose);
+}
+
+}  // namespace marblebot
