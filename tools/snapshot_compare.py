@@ -7,6 +7,7 @@ the wall-clock fields (they differ between identical runs):
   - eval mission's stdout table: its last column (rtf);
   - config.yaml may gain keys (a new named config value): every line of BEFORE must appear in
     AFTER, in order, and the added lines are listed.
+With --subset, only AFTER's files are compared (a partial snapshot).
 Exit 0 when everything else is identical, 1 otherwise (each difference on a line)."""
 import csv
 import io
@@ -77,7 +78,9 @@ def main():
     before, after = sys.argv[1], sys.argv[2]
     skip = re.compile(r"(\.stderr$)")  # progress lines and wall-clock figures
     a, b = files_under(before), files_under(after)
-    problems = [f"only in {before}: {f}" for f in sorted(a - b) if not skip.search(f)]
+    subset = "--subset" in sys.argv[3:]
+    problems = [] if subset else [
+        f"only in {before}: {f}" for f in sorted(a - b) if not skip.search(f)]
     problems += [f"only in {after}: {f}" for f in sorted(b - a) if not skip.search(f)]
     same = 0
     added_keys = set()
