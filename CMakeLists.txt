@@ -31,20 +31,20 @@ include(cmake/MarblebotModule.cmake)
 # Where the committed maps and config live; tests and the app find them through these.
 set(MARBLEBOT_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
+# One library per module (DESIGN.md). The simulator's side: sim (with the motor model).
 add_subdirectory(src/core)
 add_subdirectory(src/map)
 add_subdirectory(src/motor)
 add_subdirectory(src/sim)
-# Robot-stack modules: each folder that has a CMakeLists.txt builds marblebot_<module>.
-set(MARBLEBOT_OPTIONAL_MODULES control avoidance localization rooms planning learning vision)
-foreach(module IN LISTS MARBLEBOT_OPTIONAL_MODULES)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
-    add_subdirectory(src/${module})
-  endif()
+# The robot stack: never includes a sim header nor links sim (cmake/RobotStackRule.cmake).
+set(MARBLEBOT_ROBOT_STACK control avoidance localization rooms planning learning vision mission)
+foreach(module IN LISTS MARBLEBOT_ROBOT_STACK)
+  add_subdirectory(src/${module})
 endforeach()
-add_subdirectory(src/mission)
+# Reports, the episode, the experiments and the command line.
 add_subdirectory(src/report)
 add_subdirectory(src/runner)
+add_subdirectory(src/eval)
 add_subdirectory(src/app)
 add_subdirectory(tools/mapgen)
 

@@ -1,0 +1,91 @@
+#pragma once
+// `marblebot eval mission` (issue #8): the whole mission over seeds and maps, with all modules
+// on and with each module off or swapped: marbles mapped (within 0.3 m) and collected, their
+// position error, collisions, distance, sim time, real-time factor. Each run keeps its own
+// outputs under runs/ of the output folder.
+//
+// Runs share one process, so OMPL's process-wide random stream (seeded once) continues from
+// run to run: a run here may take other (equally valid) paths than the same seed run alone.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "marblebot/core/config.h"
+#include "marblebot/map/occupancy_grid.h"
+#include "marblebot/report/output_directory.h"
+#include "marblebot/report/run_report.h"
+#include "marblebot/runner/run.h"
+
+namespace marblebot::eval {
+
+/// One module setting away from the defaults ("all-on": none).
+struct MissionVariant {
+  std::string name;
+  std::string module;  ///< "" for all-on
+  std::string mode;
+};
+const std::vector<MissionVariant>& knownMissionVariants();
+/// "all", or names of known variants; throws InputError naming the unknown one.
+std::vector<MissionVariant> chooseMissionVariants(const std::vector<std::string>& names);
+
+struct MissionExperimentOptions {
+  int runs = 10;           ///< seeds per map and variant
+  std::uint64_t seed = 1;  ///< seed of the first run (then +1 per run)
+  void validate() const;
+};
+
+/// A map of the experiment with its start pose.
+struct MissionMap {
+  std::string name;  ///< the file stem
+  LoadedMap map;
+  Pose2 start;
+};
+
+/// The run request of one map, variant and seed (rules file resolved by `resolve`).
+RunRequest missionRunRequest(const Config& base, const MissionMap& map,
+                             const MissionVariant& variant, std::uint64_t seed,
+                             const std::string& out_dir,
+                             const std::function<std::string(const std::string&)>& resolve);
+
+struct MissionRunRow {
+  std::string map, variant;
+  std::uint64_t seed = 0;
+  RunSummary summary;
+};
+
+struct MissionAggregate {
+  std::string map, variant;
+  int runs = 0, completed = 0, mission_complete = 0, collisions = 0, runs_with_collision = 0;
+  double marbles = 0, mapped_03 = 0, collected = 0, error_sum = 0;
+  int error_runs = 0;
+  double distance = 0, sim_time = 0, wall_time = 0, max_sim_time = 0;
+  void add(const RunSummary& s);
+};
+
+struct MissionResults {
+  std::vector<MissionRunRow> runs;
+  std::vector<MissionAggregate> table;  ///< per map and variant
+};
+
+/// Every map x variant x seed; each run writes its outputs to `run_dir(map, variant, seed)`;
+/// `progress` after each run.
+MissionResults runMissionExperiment(
+    const Config& config, const std::vector<std::unique_ptr<MissionMap>>& maps,
+    const std::vector<MissionVariant>& variants, const MissionExperimentOptions& options,
+    const std::function<std::string(const std::string&)>& resolve,
+    const std::function<std::string(const std::string& run_name)>& run_dir,
+    const std::function<void(const MissionRunRow&)>& progress = {});
+
+std::string missionRunsCsv(const std::vector<MissionRunRow>& runs);
+std::string missionSummaryCsv(const std::vector<MissionAggregate>& table);
+std::string missionTableText(const std::vector<MissionAggregate>& table);
+/// One line on a run, for progress.
+std::string missionRunLine(const MissionRunRow& row);
+std::vector<std::string> missionOutputFiles();
+/// mission_runs.csv, mission_summary.csv, mission.png.
+void writeMissionOutputs(const MissionResults& results, const MissionExperimentOptions& options,
+                         const OutputDirectory& out);
+
+}  // namespace marblebot::eval

@@ -1,0 +1,230 @@
+#include "marblebot/eval/mission_experiment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "marblebot/control/chart.h"
+#include "marblebot/core/error.h"
+#include "marblebot/mission/mission.h"
+
+namespace marblebot::eval {
+namespace {
+
+std::string fmt(double value, int digits = 3) {
+  if (!std::isfinite(value)) return "";
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(digits);
+  out << value;
+  return out.str();
+}
+
+LocalizationMode localizationModeOf(const std::string& mode) {
+  return mode == "pf"      ? LocalizationMode::kParticleFilter
+         : mode == "truth" ? LocalizationMode::kTruth
+                           : LocalizationMode::kOdometry;
+}
+
+}  // namespace
+
+const std::vector<MissionVariant>& knownMissionVariants() {
+  static const std::vector<MissionVariant> kVariants = {
+      {"all-on", "", ""},
+      {"localization-odom", "localization", "odom"},
+      {"localization-truth", "localization", "truth"},
+      {"route-greedy", "route", "greedy"},
+      {"route-qlearn", "route", "qlearn"},
+      {"planner-straight", "planner", "straight"},
+      {"avoidance-off", "avoidance", "off"},
+      {"vision-off", "vision", "off"},
+      {"collect-off", "collect", "off"},
+  };
+  return kVariants;
+}
+
+std::vector<MissionVariant> chooseMissionVariants(const std::vector<std::string>& names) {
+  if (names.size() == 1 && names[0] == "all") return knownMissionVariants();
+  std::vector<MissionVariant> chosen;
+  for (const std::string& name : names) {
+    bool found = false;
+    for (const MissionVariant& v : knownMissionVariants())
+      if (v.name == name) chosen.push_back(v), found = true;
+    if (!found) {
+      std::string known;
+      for (const MissionVariant& v : knownMissionVariants())
+        known += (known.empty() ? "" : ", ") + v.name;
+      throw InputError("--variants '" + name + "': expected all or any of " + known);
+    }
+  }
+  return chosen;
+}
+
+void MissionExperimentOptions::validate() const {
+  if (runs < 1 || runs > 1000)
+    throw InputError("--runs " + std::to_string(runs) + ": expected 1 to 1000");
+}
+
+RunRequest missionRunRequest(const Config& base, const MissionMap& map, const MissionVariant& v,
+                             std::uint64_t seed, const std::string& out_dir,
+                             const std::function<std::string(const std::string&)>& resolve) {
+  RunRequest r;
+  r.config = base;
+  r.config.sim.seed = seed;
+  r.config.avoidance.rules_file = resolve(r.config.avoidance.rules_file);
+  r.map = &map.map;
+  r.start = map.start;
+  r.out_dir = out_dir;
+  std::map<std::string, std::string> modes{{"localization", "pf"}, {"route", "tsp"},
+                                           {"planner", "ompl"},    {"avoidance", "fuzzy"},
+                                           {"vision", "on"},       {"collect", "on"}};
+  if (!v.module.empty()) modes[v.module] = v.mode;
+  r.localization = localizationModeOf(modes["localization"]);
+  r.behaviour.options.route = parseRouteMode(modes["route"]);
+  r.behaviour.options.ompl = modes["planner"] == "ompl";
+  r.behaviour.options.avoidance = modes["avoidance"] == "fuzzy";
+  r.behaviour.options.vision = modes["vision"] == "on";
+  r.behaviour.options.collect = modes["collect"] == "on";
+  for (const auto& [module, mode] : modes) r.modules.emplace_back(module, mode);
+  r.modules.emplace_back("behaviour", "mission");
+  return r;
+}
+
+void MissionAggregate::add(const RunSummary& s) {
+  ++runs;
+  completed += s.completed;
+  mission_complete += s.exit_reason == "mission_complete";
+  collisions += s.collisions;
+  runs_with_collision += s.collisions > 0;
+  marbles += s.marbles_total;
+  mapped_03 += s.marbles_mapped_within_0_3m;
+  collected += s.marbles_collected;
+  if (s.marble_position_error_m >= 0) error_sum += s.marble_position_error_m, ++error_runs;
+  distance += s.distance_m;
+  sim_time += s.sim_time_s;
+  wall_time += s.wall_time_s;
+  max_sim_time = std::max(max_sim_time, s.sim_time_s);
+}
+
+MissionResults runMissionExperiment(
+    const Config& config, const std::vector<std::unique_ptr<MissionMap>>& maps,
+    const std::vector<MissionVariant>& variants, const MissionExperimentOptions& o,
+    const std::function<std::string(const std::string&)>& resolve,
+    const std::function<std::string(const std::string& run_name)>& run_dir,
+    const std::function<void(const MissionRunRow&)>& progress) {
+  MissionResults results;
+  for (const auto& map : maps) {
+    for (const MissionVariant& v : variants) {
+      MissionAggregate g;
+      g.map = map->name;
+      g.variant = v.name;
+      for (int i = 0; i < o.runs; ++i) {
+        const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(i);
+        const std::string dir = run_dir(map->name + "_" + v.name + "_" + std::to_string(seed));
+        const RunOutcome outcome =
+            runMission(missionRunRequest(config, *map, v, seed, dir, resolve));
+        results.runs.push_back({map->name, v.name, seed, outcome.summary});
+        g.add(outcome.summary);
+        if (progress) progress(results.runs.back());
+      }
+      results.table.push_back(g);
+    }
+  }
+  return results;
+}
+
+std::string missionRunsCsv(const std::vector<MissionRunRow>& runs) {
+  std::ostringstream out;
+  out << "map,variant,seed,completed,exit_reason,sim_time_s,wall_time_s,real_time_factor,"
+         "collisions,distance_m,rooms_total,rooms_visited,marbles_total,marbles_mapped,"
+         "marbles_mapped_within_0_3m,marbles_false,marbles_collected,position_error_m,"
+         "localization_rmse_m\n";
+  for (const MissionRunRow& r : runs) {
+    const RunSummary& s = r.summary;
+    out << r.map << ',' << r.variant << ',' << r.seed << ',' << (s.completed ? 1 : 0) << ','
+        << s.exit_reason << ',' << fmt(s.sim_time_s, 2) << ',' << fmt(s.wall_time_s, 3) << ','
+        << fmt(s.real_time_factor, 1) << ',' << s.collisions << ',' << fmt(s.distance_m, 2) << ','
+        << s.rooms_total << ',' << s.rooms_visited << ',' << s.marbles_total << ','
+        << s.marbles_mapped << ',' << s.marbles_mapped_within_0_3m << ','
+        << (s.marbles_false < 0 ? "" : std::to_string(s.marbles_false)) << ','
+        << s.marbles_collected << ','
+        << (s.marble_position_error_m < 0 ? "" : fmt(s.marble_position_error_m, 4)) << ','
+        << fmt(s.localization.rmse_m, 4) << '\n';
+  }
+  return out.str();
+}
+
+std::string missionTableText(const std::vector<MissionAggregate>& table) {
+  std::string text =
+      "map        variant              runs  done  mapped<=0.3m  collected  err_m  "
+      "collisions  distance_m  sim_s(max)      rtf\n";
+  for (const MissionAggregate& g : table) {
+    char line[320];
+    std::snprintf(
+        line, sizeof line,
+        "%-10s %-20s %4d  %4d  %11.1f%%  %8.1f%%  %5s  %10d  %10.0f  %5.0f(%4.0f)  %7.0f\n",
+        g.map.c_str(), g.variant.c_str(), g.runs, g.mission_complete,
+        100 * g.mapped_03 / std::max(1.0, g.marbles), 100 * g.collected / std::max(1.0, g.marbles),
+        g.error_runs ? fmt(g.error_sum / g.error_runs, 3).c_str() : "-", g.collisions,
+        g.distance / g.runs, g.sim_time / g.runs, g.max_sim_time,
+        g.wall_time > 0 ? g.sim_time / g.wall_time : 0.0);
+    text += line;
+  }
+  return text;
+}
+
+std::string missionSummaryCsv(const std::vector<MissionAggregate>& table) {
+  std::ostringstream out;
+  out << "map,variant,runs,completed,mission_complete,marbles,mapped_within_0_3m_share,"
+         "collected_share,position_error_m,collisions,runs_with_collision,distance_m_mean,"
+         "sim_time_s_mean,sim_time_s_max,real_time_factor\n";
+  for (const MissionAggregate& g : table)
+    out << g.map << ',' << g.variant << ',' << g.runs << ',' << g.completed << ','
+        << g.mission_complete << ',' << g.marbles << ',' << fmt(g.mapped_03 / g.marbles, 4) << ','
+        << fmt(g.collected / g.marbles, 4) << ','
+        << (g.error_runs ? fmt(g.error_sum / g.error_runs, 4) : "") << ',' << g.collisions << ','
+        << g.runs_with_collision << ',' << fmt(g.distance / g.runs, 2) << ','
+        << fmt(g.sim_time / g.runs, 2) << ',' << fmt(g.max_sim_time, 2) << ','
+        << fmt(g.wall_time > 0 ? g.sim_time / g.wall_time : 0.0, 1) << '\n';
+  return out.str();
+}
+
+std::string missionRunLine(const MissionRunRow& r) {
+  const RunSummary& s = r.summary;
+  std::ostringstream line;
+  line << "eval mission: " << r.map << " " << r.variant << " seed " << r.seed << ": "
+       << s.marbles_mapped_within_0_3m << "/" << s.marbles_total << " mapped, "
+       << s.marbles_collected << " collected, " << s.collisions << " collisions, "
+       << fmt(s.sim_time_s, 0) << " sim s, " << fmt(s.real_time_factor, 0) << "x\n";
+  return line.str();
+}
+
+std::vector<std::string> missionOutputFiles() {
+  return {"mission_runs.csv", "mission_summary.csv", "mission.png"};
+}
+
+void writeMissionOutputs(const MissionResults& results, const MissionExperimentOptions& o,
+                         const OutputDirectory& out) {
+  out.writeText("mission_runs.csv", missionRunsCsv(results.runs));
+  out.writeText("mission_summary.csv", missionSummaryCsv(results.table));
+  BarChart chart;
+  chart.title = "eval mission: " + std::to_string(o.runs) + " seeds per map and variant";
+  chart.y_label = "share of the marbles / of the runs";
+  ChartSeries mapped{"mapped within 0.3 m", {}}, collected{"collected", {}},
+      complete{"missions complete", {}}, collided{"runs with collision", {}};
+  for (const MissionAggregate& g : results.table) {
+    chart.categories.push_back(g.map + " " + g.variant);
+    mapped.values.push_back(g.mapped_03 / g.marbles);
+    collected.values.push_back(g.collected / g.marbles);
+    complete.values.push_back(static_cast<double>(g.mission_complete) / g.runs);
+    collided.values.push_back(static_cast<double>(g.runs_with_collision) / g.runs);
+  }
+  chart.series = {mapped, collected, complete, collided};
+  chart.reference_line = 0.9;
+  writeBarChartPng(chart, out.temporaryPath("mission.png"));
+  out.commit("mission.png");
+}
+
+}  // namespace marblebot::eval
