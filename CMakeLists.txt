@@ -27,6 +27,7 @@ endif()
 
 include(cmake/Dependencies.cmake)
 include(cmake/MarblebotModule.cmake)
+include(cmake/RobotStackRule.cmake)
 
 # Where the committed maps and config live; tests and the app find them through these.
 set(MARBLEBOT_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
@@ -46,6 +47,7 @@ add_subdirectory(src/report)
 add_subdirectory(src/runner)
 add_subdirectory(src/eval)
 add_subdirectory(src/app)
+marblebot_enforce_robot_stack_rule(${MARBLEBOT_ROBOT_STACK})
 add_subdirectory(tools/mapgen)
 
 if(MARBLEBOT_BUILD_TESTS)

@@ -2,3 +2,7 @@
 marblebot_test(mapgen_test SOURCES mapgen_test.cpp LIBS marblebot_opencv)
 add_dependencies(mapgen_test marblebot-mapgen)
 target_compile_definitions(mapgen_test PRIVATE MAPGEN_BINARY="$<TARGET_FILE:marblebot-mapgen>")
+# The one rule on the sources (the build enforces it too: cmake/RobotStackRule.cmake).
+add_test(NAME robot_stack_rule
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 "-DMODULES=${MARBLEBOT_ROBOT_STACK}" -P ${CMAKE_CURRENT_SOURCE_DIR}/robot_stack_rule.cmake)

@@ -18,6 +18,7 @@
 #include <memory>
 #include <optional>
 #include <vector>
+#include "marblebot/sim/simulator_side.h"
 
 #include "marblebot/core/config.h"
 #include "marblebot/core/pose.h"

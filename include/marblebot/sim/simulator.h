@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <vector>
+#include "marblebot/sim/simulator_side.h"
 
 #include "marblebot/core/config.h"
 #include "marblebot/core/pose.h"

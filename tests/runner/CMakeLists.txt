@@ -1,0 +1,5 @@
+# The episode: a golden run whose outputs' hash is checked in (Box2D's determinism test in
+# the manner of), and the episode's own contract.
+marblebot_test(golden_run_test SOURCES golden_run_test.cpp
+  LIBS marblebot::runner marblebot::mission marblebot::map marblebot::core
+       nlohmann_json::nlohmann_json)
