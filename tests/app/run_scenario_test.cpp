@@ -328,7 +328,9 @@ TEST_F(Scenario, SummaryHasTheContractKeys) {
   EXPECT_GE(number(s, "wall_time_s"), 0.0);
   EXPECT_GT(number(s, "real_time_factor"), 0.0);
   EXPECT_EQ(integer(s, "ticks"), 3000);  // 30 s at the default dt 0.01 s
-  EXPECT_GE(integer(s, "collisions"), 0);
+  // Each collision is listed with where it began.
+  ASSERT_TRUE(s.contains("collision_log") && s["collision_log"].is_array());
+  EXPECT_EQ(integer(s, "collisions"), static_cast<long long>(s["collision_log"].size()));
   EXPECT_GT(number(s, "distance_m"), 0.5);
   EXPECT_TRUE(s.contains("completed") && s["completed"].is_boolean() && s["completed"].get<bool>());
   EXPECT_TRUE(s.contains("exit_reason") && s["exit_reason"].is_string() &&
@@ -343,14 +345,22 @@ TEST_F(Scenario, SummaryHasTheContractKeys) {
       {"vision", "on"},       {"collect", "on"}, {"behaviour", "mission"}};
   for (const auto& [module, mode] : defaults) EXPECT_EQ(modules.value(module, ""), mode) << module;
   const json rooms = object("rooms");
-  EXPECT_GE(integer(rooms, "total"), 0);
-  EXPECT_GE(integer(rooms, "visited"), 0);
+  EXPECT_GE(integer(rooms, "total"), 3);  // smallworld has 5 rooms and a corridor
   EXPECT_LE(integer(rooms, "visited"), integer(rooms, "total"));
   const json marbles = object("marbles");
   EXPECT_EQ(integer(marbles, "total"), 5);
-  EXPECT_GE(integer(marbles, "mapped"), 0);
-  EXPECT_GE(integer(marbles, "collected"), 0);
-  EXPECT_LE(integer(marbles, "collected"), 5);
+  // marbles.csv lists each marble with ground truth: the summary's counts must agree with it.
+  const Csv marble_rows = readCsv(tmp_ / "out" / "marbles.csv");
+  long long collected_rows = 0, mapped_rows = 0, within_rows = 0;
+  for (const auto& row : marble_rows.rows) {
+    ASSERT_EQ(row.size(), 9u);
+    collected_rows += row[3] == "1";
+    mapped_rows += row[5] == "1";
+    within_rows += row[5] == "1" && std::stod(row[8]) <= 0.3;
+  }
+  EXPECT_EQ(integer(marbles, "collected"), collected_rows);
+  EXPECT_EQ(integer(marbles, "mapped"), mapped_rows);
+  EXPECT_EQ(integer(marbles, "mapped_within_0_3m"), within_rows);
   ASSERT_TRUE(marbles.contains("position_error_m"));
   EXPECT_TRUE(marbles["position_error_m"].is_null() || marbles["position_error_m"].is_number());
   const json loc = object("localization");
@@ -359,10 +369,12 @@ TEST_F(Scenario, SummaryHasTheContractKeys) {
   EXPECT_GE(rmse, 0.0);
   EXPECT_GE(max_error, rmse);
   EXPECT_GE(number(loc, "heading_rmse_deg"), 0.0);
-  EXPECT_GT(integer(marbles, "mapped_within_0_3m"), -1);
   const json mission = object("mission");
-  for (const char* key : {"nodes_skipped", "marbles_fetched", "plans", "camera_frames"})
-    EXPECT_GE(number(mission, key), 0.0) << key;
+  // 30 s of mission: the first leg is planned, and the camera takes a frame a second at least.
+  EXPECT_GE(number(mission, "plans"), 1.0);
+  EXPECT_GE(number(mission, "camera_frames"), 30.0);
+  EXPECT_LE(number(mission, "nodes_skipped"), number(rooms, "total"));
+  EXPECT_LE(number(mission, "marbles_fetched"), 5.0);
   EXPECT_TRUE(mission.contains("events") && mission["events"].is_array());
   EXPECT_TRUE(mission.contains("route") && mission["route"].is_string());
   const json profile = object("profile");
