@@ -2,3 +2,5 @@ marblebot_test(wall_builder_test SOURCES wall_builder_test.cpp LIBS marblebot::s
 target_include_directories(wall_builder_test PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)
 marblebot_test(simulator_test SOURCES simulator_test.cpp LIBS marblebot::sim marblebot::map Eigen3::Eigen)
 marblebot_test(lidar_test SOURCES lidar_test.cpp LIBS marblebot::sim marblebot::map)
+marblebot_test(camera_renderer_test SOURCES camera_renderer_test.cpp
+  LIBS marblebot::sim marblebot::map marblebot_opencv)

@@ -1,5 +1,3 @@
-marblebot_test(camera_renderer_test SOURCES camera_renderer_test.cpp
-  LIBS marblebot::sim marblebot::map marblebot_opencv)
 marblebot_test(marble_detector_test SOURCES marble_detector_test.cpp
   LIBS marblebot::vision marblebot::sim marblebot::map)
 marblebot_test(marble_map_test SOURCES marble_map_test.cpp
