@@ -218,6 +218,11 @@ void addNoise(const std::vector<std::int16_t>& table, RandomStream& seed, std::u
   }
 }
 
+// Marbles are drawn inside their image bounding box only (empty when u1 < u0: not drawn).
+struct PixelBox {
+  int u0 = 0, u1 = -1, v0 = 0, v1 = -1;
+};
+
 }  // namespace
 
 struct CameraRenderer::Impl {
@@ -243,6 +248,24 @@ struct CameraRenderer::Impl {
                    const std::vector<Point2>& marbles,
                    const std::optional<CheckerboardTarget>& board, RandomStream* noise,
                    CameraImage& image) const;
+  // The steps of renderScene.
+  /// Distance along the unit ray of pixel i to the background surface drawn there (m).
+  static double backgroundDepth(const RayTable& t, const std::vector<float>& wall_distance,
+                                std::size_t i) {
+    const float d = wall_distance[t.bin[i]];
+    if (d >= t.band_near[i] && d <= t.band_far[i]) return d * t.inv_horizontal[i];
+    return t.ground_depth[i];
+  }
+  void drawBackground(const RayTable& t, const std::vector<float>& wall_distance,
+                      const std::vector<std::uint8_t>& wall_face, std::uint8_t* out) const;
+  std::optional<PixelBox> marbleBox(const CameraPose& camera, const Point2& m) const;
+  void shadeMarbles(const CameraPose& camera, double yaw, const RayTable& t,
+                    const std::vector<Point2>& marbles, const std::vector<PixelBox>& boxes,
+                    const std::vector<float>& wall_distance, std::vector<float>& depth,
+                    std::uint8_t* out) const;
+  void drawCheckerboard(const CameraPose& camera, double yaw, const RayTable& t,
+                        const CheckerboardTarget& board, const std::vector<float>& wall_distance,
+                        std::vector<float>& depth, std::uint8_t* out) const;
   void traceWalls(const CameraPose& camera, double yaw, const RayTable& t,
                   std::vector<float>& distance, std::vector<std::uint8_t>& face) const;
   bool projectToPixel(const CameraPose& camera, const Vec3& world, double& u, double& v) const;
@@ -383,6 +406,194 @@ void CameraRenderer::Impl::traceWalls(const CameraPose& camera, double yaw, cons
         traceWall(grid, col0, row0, start, yaw + t.bin_azimuth[b], config.max_range_m, face[b]);
 }
 
+namespace {
+
+std::array<std::array<std::uint8_t, 3>, 4> backgroundPalette() {
+  std::array<std::array<std::uint8_t, 3>, 4> palette{};
+  for (int c = 0; c < 3; ++c) {
+    palette[kWallXIndex][c] = static_cast<std::uint8_t>(kWallX[c]);
+    palette[kWallYIndex][c] = static_cast<std::uint8_t>(kWallY[c]);
+    palette[kFloorIndex][c] = static_cast<std::uint8_t>(kFloor[c]);
+    palette[kSkyIndex][c] = static_cast<std::uint8_t>(kSky[c]);
+  }
+  return palette;
+}
+
+// Nearest grey level, clamped to [0, 255].
+std::uint8_t toByte(double value) {
+  return static_cast<std::uint8_t>(std::clamp(value + 0.5, 0.0, 255.0));
+}
+
+}  // namespace
+
+// Background: one palette colour per pixel, no division and no branch but the select.
+void CameraRenderer::Impl::drawBackground(const RayTable& t, const std::vector<float>& wall_distance,
+                                          const std::vector<std::uint8_t>& wall_face,
+                                          std::uint8_t* out) const {
+  const std::size_t n = static_cast<std::size_t>(config.width_px) * config.height_px;
+  const std::array<std::array<std::uint8_t, 3>, 4> palette = backgroundPalette();
+  const std::uint16_t* bin = t.bin.data();
+  const float* near = t.band_near.data();
+  const float* far = t.band_far.data();
+  const std::uint8_t* ground = t.ground.data();
+  const float* distance = wall_distance.data();
+  const std::uint8_t* face = wall_face.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const float d = distance[bin[i]];
+    const bool wall = d >= near[i] && d <= far[i];
+    const std::array<std::uint8_t, 3>& c = palette[wall ? face[bin[i]] : ground[i]];
+    out[3 * i] = c[0];
+    out[3 * i + 1] = c[1];
+    out[3 * i + 2] = c[2];
+  }
+}
+
+// The image box of a marble centred above `m`: from 64 points of its limb circle with a 2 px
+// margin; the whole image if any limb point does not project (behind the camera or beyond the
+// distortion's monotone range); nullopt when it cannot be seen. A sphere whose cone of rays
+// (half-angle asin(R / d) about its centre direction) misses the cone of all pixel rays cannot
+// be seen (it would otherwise cost a whole-image box whenever part of its limb is behind the
+// camera). 0.01 rad of margin.
+std::optional<PixelBox> CameraRenderer::Impl::marbleBox(const CameraPose& camera,
+                                                        const Point2& m) const {
+  const int w = config.width_px, h = config.height_px;
+  const double radius = marble_radius;
+  if (!std::isfinite(m.x) || !std::isfinite(m.y)) return std::nullopt;
+  const Vec3 centre{m.x, m.y, radius};
+  const Vec3 oc{centre[0] - camera.position[0], centre[1] - camera.position[1],
+                centre[2] - camera.position[2]};
+  const double dist2 = dot(oc, oc);
+  if (dist2 <= radius * radius * 1.0001) return std::nullopt;  // camera inside the marble
+  const Vec3 axis{camera.rotation[2], camera.rotation[5], camera.rotation[8]};
+  const double off_axis = std::acos(std::clamp(dot(oc, axis) / std::sqrt(dist2), -1.0, 1.0));
+  if (off_axis - std::asin(radius / std::sqrt(dist2)) > max_off_axis + 0.01) return std::nullopt;
+  PixelBox box{0, w - 1, 0, h - 1};
+  const double dist = std::sqrt(dist2);
+  const Vec3 a{oc[0] / dist, oc[1] / dist, oc[2] / dist};
+  Vec3 e1 = std::abs(a[2]) < 0.9 ? Vec3{-a[1], a[0], 0.0} : Vec3{1.0, 0.0, 0.0};
+  const double ne1 = std::sqrt(dot(e1, e1));
+  e1 = {e1[0] / ne1, e1[1] / ne1, e1[2] / ne1};
+  const Vec3 e2{a[1] * e1[2] - a[2] * e1[1], a[2] * e1[0] - a[0] * e1[2],
+                a[0] * e1[1] - a[1] * e1[0]};
+  // Limb circle: centre at c - a R^2/d, radius R sqrt(1 - R^2/d^2).
+  const double back = radius * radius / dist;
+  const double limb_r = radius * std::sqrt(1.0 - radius * radius / dist2);
+  double umin = 1e30, umax = -1e30, vmin = 1e30, vmax = -1e30;
+  for (int j = 0; j < 64; ++j) {
+    const double phi = 2.0 * kPi * j / 64.0;
+    const double cp = std::cos(phi) * limb_r, sp = std::sin(phi) * limb_r;
+    const Vec3 p{centre[0] - a[0] * back + cp * e1[0] + sp * e2[0],
+                 centre[1] - a[1] * back + cp * e1[1] + sp * e2[1],
+                 centre[2] - a[2] * back + cp * e1[2] + sp * e2[2]};
+    double u = 0, v = 0;
+    if (!projectToPixel(camera, p, u, v)) return box;
+    umin = std::min(umin, u);
+    umax = std::max(umax, u);
+    vmin = std::min(vmin, v);
+    vmax = std::max(vmax, v);
+  }
+  if (umax < -2 || vmax < -2 || umin > w + 1 || vmin > h + 1) return std::nullopt;
+  box.u0 = std::max(0, static_cast<int>(std::floor(umin)) - 2);
+  box.u1 = std::min(w - 1, static_cast<int>(std::ceil(umax)) + 2);
+  box.v0 = std::max(0, static_cast<int>(std::floor(vmin)) - 2);
+  box.v1 = std::min(h - 1, static_cast<int>(std::ceil(vmax)) + 2);
+  return box;
+}
+
+// Lambert-shaded spheres, exact ray-sphere intersection inside each marble's box. Everything
+// is in the yaw-free mount frame (the table's rays as they are; marble offsets and the light
+// rotated by -yaw once), so a pixel costs one dot product when its ray misses and one square
+// root when it hits.
+void CameraRenderer::Impl::shadeMarbles(const CameraPose& camera, double yaw, const RayTable& t,
+                                        const std::vector<Point2>& marbles,
+                                        const std::vector<PixelBox>& boxes,
+                                        const std::vector<float>& wall_distance,
+                                        std::vector<float>& depth, std::uint8_t* out) const {
+  const int w = config.width_px;
+  const double radius = marble_radius;
+  const double cy = std::cos(yaw), sy = std::sin(yaw);
+  const Vec3 light = [] {
+    const double l = std::sqrt(0.3 * 0.3 + 0.2 * 0.2 + 1.0);
+    return Vec3{0.3 / l, 0.2 / l, 1.0 / l};
+  }();
+  auto toMount = [&](const Vec3& v) -> Vec3 {
+    return {cy * v[0] + sy * v[1], -sy * v[0] + cy * v[1], v[2]};
+  };
+  const Vec3 light_m = toMount(light);
+  const double inv_radius = 1.0 / radius;
+  const float* rdx = t.dx.data();
+  const float* rdy = t.dy.data();
+  const float* rdz = t.dz.data();
+  for (std::size_t k = 0; k < marbles.size(); ++k) {
+    const PixelBox& box = boxes[k];
+    if (box.u1 < box.u0) continue;
+    const Vec3 oc = toMount({marbles[k].x - camera.position[0], marbles[k].y - camera.position[1],
+                             radius - camera.position[2]});
+    const double c_sphere = dot(oc, oc) - radius * radius;
+    const double oc_light = dot(oc, light_m);
+    for (int v = box.v0; v <= box.v1; ++v) {
+      for (int u = box.u0; u <= box.u1; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * w + u;
+        const double dx = rdx[i], dy = rdy[i], dz = rdz[i];
+        const double b = dx * oc[0] + dy * oc[1] + dz * oc[2];
+        const double disc = b * b - c_sphere;
+        if (disc < 0.0 || b <= 0.0) continue;
+        const double hit = b - std::sqrt(disc);
+        if (!(hit > 0.0) || hit >= depth[i] || hit >= backgroundDepth(t, wall_distance, i)) continue;
+        depth[i] = static_cast<float>(hit);
+        // normal = (d hit - oc) / R, so normal . light = (hit d . light - oc . light) / R.
+        const double lambert =
+            (hit * (dx * light_m[0] + dy * light_m[1] + dz * light_m[2]) - oc_light) * inv_radius;
+        const double shade = 0.45 + 0.55 * std::max(0.0, lambert);
+        out[3 * i] = toByte(config.marble_b * shade);
+        out[3 * i + 1] = toByte(config.marble_g * shade);
+        out[3 * i + 2] = toByte(config.marble_r * shade);
+      }
+    }
+  }
+}
+
+// Checkerboard: ray-plane intersection, squares by the board coordinates of the hit point.
+void CameraRenderer::Impl::drawCheckerboard(const CameraPose& camera, double yaw,
+                                            const RayTable& t, const CheckerboardTarget& board,
+                                            const std::vector<float>& wall_distance,
+                                            std::vector<float>& depth, std::uint8_t* out) const {
+  const std::size_t n = static_cast<std::size_t>(config.width_px) * config.height_px;
+  const double cy = std::cos(yaw), sy = std::sin(yaw);
+  auto worldRay = [&](std::size_t i) -> Vec3 {  // the table is in the yaw-free mount frame
+    return {cy * t.dx[i] - sy * t.dy[i], sy * t.dx[i] + cy * t.dy[i], t.dz[i]};
+  };
+  const Vec3& o = board.origin;
+  const Vec3& ex = board.x_axis;
+  const Vec3& ey = board.y_axis;
+  const Vec3 normal{ex[1] * ey[2] - ex[2] * ey[1], ex[2] * ey[0] - ex[0] * ey[2],
+                    ex[0] * ey[1] - ex[1] * ey[0]};
+  const Vec3 to_board{o[0] - camera.position[0], o[1] - camera.position[1],
+                      o[2] - camera.position[2]};
+  const double plane = dot(to_board, normal);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 d = worldRay(i);
+    const double denom = dot(d, normal);
+    if (std::abs(denom) < 1e-12) continue;
+    const double hit = plane / denom;
+    if (!(hit > 0.0) || hit >= depth[i] || hit >= backgroundDepth(t, wall_distance, i)) continue;
+    const Vec3 rel{d[0] * hit - to_board[0], d[1] * hit - to_board[1], d[2] * hit - to_board[2]};
+    const double bx = dot(rel, ex) / board.square_m, by = dot(rel, ey) / board.square_m;
+    // Squares span [-1, inner_cols] x [-1, inner_rows] (inner corners at 0 .. inner_cols - 1),
+    // plus a one-square white border.
+    if (bx < -2.0 || by < -2.0 || bx > board.inner_cols + 1.0 || by > board.inner_rows + 1.0)
+      continue;
+    depth[i] = static_cast<float>(hit);
+    bool white = true;
+    if (bx >= -1.0 && by >= -1.0 && bx < board.inner_cols && by < board.inner_rows) {
+      const int sx = static_cast<int>(std::floor(bx)), sy2 = static_cast<int>(std::floor(by));
+      white = ((sx + sy2) & 1) != 0;
+    }
+    const std::uint8_t g = white ? kBoardWhite : kBoardBlack;
+    out[3 * i] = out[3 * i + 1] = out[3 * i + 2] = g;
+  }
+}
+
 void CameraRenderer::Impl::renderScene(const CameraPose& camera, double yaw, const RayTable& t,
                                        const std::vector<Point2>& marbles,
                                        const std::optional<CheckerboardTarget>& board,
@@ -400,191 +611,24 @@ void CameraRenderer::Impl::renderScene(const CameraPose& camera, double yaw, con
   thread_local std::vector<std::uint8_t> wall_face;
   thread_local std::vector<float> depth;  // marble / board hit distance along the unit ray (m)
   traceWalls(camera, yaw, t, wall_distance, wall_face);
+  drawBackground(t, wall_distance, wall_face, out);
 
-  // Background: one palette colour per pixel, no division and no branch but the select.
-  std::array<std::array<std::uint8_t, 3>, 4> palette{};
-  for (int c = 0; c < 3; ++c) {
-    palette[kWallXIndex][c] = static_cast<std::uint8_t>(kWallX[c]);
-    palette[kWallYIndex][c] = static_cast<std::uint8_t>(kWallY[c]);
-    palette[kFloorIndex][c] = static_cast<std::uint8_t>(kFloor[c]);
-    palette[kSkyIndex][c] = static_cast<std::uint8_t>(kSky[c]);
-  }
-  {
-    const std::uint16_t* bin = t.bin.data();
-    const float* near = t.band_near.data();
-    const float* far = t.band_far.data();
-    const std::uint8_t* ground = t.ground.data();
-    const float* distance = wall_distance.data();
-    const std::uint8_t* face = wall_face.data();
-    for (std::size_t i = 0; i < n; ++i) {
-      const float d = distance[bin[i]];
-      const bool wall = d >= near[i] && d <= far[i];
-      const std::array<std::uint8_t, 3>& c = palette[wall ? face[bin[i]] : ground[i]];
-      out[3 * i] = c[0];
-      out[3 * i + 1] = c[1];
-      out[3 * i + 2] = c[2];
-    }
-  }
-  // Distance along the unit ray of pixel i to the background surface drawn there (m).
-  auto backgroundDepth = [&](std::size_t i) -> double {
-    const float d = wall_distance[t.bin[i]];
-    if (d >= t.band_near[i] && d <= t.band_far[i]) return d * t.inv_horizontal[i];
-    return t.ground_depth[i];
-  };
-
-  // World ray of pixel i (the table is in the yaw-free mount frame).
-  const double cy = std::cos(yaw), sy = std::sin(yaw);
-  auto worldRay = [&](std::size_t i) -> Vec3 {
-    return {cy * t.dx[i] - sy * t.dy[i], sy * t.dx[i] + cy * t.dy[i], t.dz[i]};
-  };
-  auto toByte = [](double value) {  // nearest grey level, clamped to [0, 255]
-    return static_cast<std::uint8_t>(std::clamp(value + 0.5, 0.0, 255.0));
-  };
-
-  // Marbles: exact ray-sphere intersection inside each marble's image bounding box.
-  struct Box {
-    int u0, u1, v0, v1;
-  };
-  std::vector<Box> boxes(marbles.size(), Box{0, -1, 0, -1});  // empty: not drawn
+  // Marble depths start at +inf inside every box before any marble is drawn (overlaps).
+  std::vector<PixelBox> boxes(marbles.size());  // empty: not drawn
   depth.resize(n);
   if (board) std::fill(depth.begin(), depth.end(), std::numeric_limits<float>::infinity());
-  const double radius = marble_radius;
   for (std::size_t k = 0; k < marbles.size(); ++k) {
-    const Point2& m = marbles[k];
-    if (!std::isfinite(m.x) || !std::isfinite(m.y)) continue;
-    const Vec3 centre{m.x, m.y, radius};
-    const Vec3 oc{centre[0] - camera.position[0], centre[1] - camera.position[1],
-                  centre[2] - camera.position[2]};
-    const double dist2 = dot(oc, oc);
-    if (dist2 <= radius * radius * 1.0001) continue;  // camera inside the marble
-    // Bounding box from 64 points of the limb circle, 2 px margin; the whole image if any limb
-    // point does not project (behind the camera or beyond the distortion's monotone range).
-    // A sphere whose cone of rays (half-angle asin(R / d) about its centre direction) misses
-    // the cone of all pixel rays cannot be seen: skip it (it would otherwise cost a whole-image
-    // box whenever part of its limb is behind the camera). 0.01 rad of margin.
-    const Vec3 axis{camera.rotation[2], camera.rotation[5], camera.rotation[8]};
-    const double off_axis = std::acos(std::clamp(dot(oc, axis) / std::sqrt(dist2), -1.0, 1.0));
-    if (off_axis - std::asin(radius / std::sqrt(dist2)) > max_off_axis + 0.01) continue;
-    Box box{0, w - 1, 0, h - 1};
-    const double dist = std::sqrt(dist2);
-    const Vec3 a{oc[0] / dist, oc[1] / dist, oc[2] / dist};
-    Vec3 e1 = std::abs(a[2]) < 0.9 ? Vec3{-a[1], a[0], 0.0} : Vec3{1.0, 0.0, 0.0};
-    const double ne1 = std::sqrt(dot(e1, e1));
-    e1 = {e1[0] / ne1, e1[1] / ne1, e1[2] / ne1};
-    const Vec3 e2{a[1] * e1[2] - a[2] * e1[1], a[2] * e1[0] - a[0] * e1[2],
-                  a[0] * e1[1] - a[1] * e1[0]};
-    // Limb circle: centre at c - a R^2/d, radius R sqrt(1 - R^2/d^2).
-    const double back = radius * radius / dist;
-    const double limb_r = radius * std::sqrt(1.0 - radius * radius / dist2);
-    double umin = 1e30, umax = -1e30, vmin = 1e30, vmax = -1e30;
-    bool all = true;
-    for (int j = 0; j < 64 && all; ++j) {
-      const double phi = 2.0 * kPi * j / 64.0;
-      const double cp = std::cos(phi) * limb_r, sp = std::sin(phi) * limb_r;
-      const Vec3 p{centre[0] - a[0] * back + cp * e1[0] + sp * e2[0],
-                   centre[1] - a[1] * back + cp * e1[1] + sp * e2[1],
-                   centre[2] - a[2] * back + cp * e1[2] + sp * e2[2]};
-      double u = 0, v = 0;
-      if (!projectToPixel(camera, p, u, v)) {
-        all = false;
-        break;
-      }
-      umin = std::min(umin, u);
-      umax = std::max(umax, u);
-      vmin = std::min(vmin, v);
-      vmax = std::max(vmax, v);
-    }
-    if (all) {
-      if (umax < -2 || vmax < -2 || umin > w + 1 || vmin > h + 1) continue;
-      box.u0 = std::max(0, static_cast<int>(std::floor(umin)) - 2);
-      box.u1 = std::min(w - 1, static_cast<int>(std::ceil(umax)) + 2);
-      box.v0 = std::max(0, static_cast<int>(std::floor(vmin)) - 2);
-      box.v1 = std::min(h - 1, static_cast<int>(std::ceil(vmax)) + 2);
-    }
-    boxes[k] = box;
-    // Marble depths start at +inf inside every box before any marble is drawn (overlaps).
+    const std::optional<PixelBox> box = marbleBox(camera, marbles[k]);
+    if (!box) continue;
+    boxes[k] = *box;
     if (!board)
-      for (int v = box.v0; v <= box.v1; ++v)
-        std::fill(depth.begin() + static_cast<std::ptrdiff_t>(v) * w + box.u0,
-                  depth.begin() + static_cast<std::ptrdiff_t>(v) * w + box.u1 + 1,
+      for (int v = box->v0; v <= box->v1; ++v)
+        std::fill(depth.begin() + static_cast<std::ptrdiff_t>(v) * w + box->u0,
+                  depth.begin() + static_cast<std::ptrdiff_t>(v) * w + box->u1 + 1,
                   std::numeric_limits<float>::infinity());
   }
-  // Lambert shading: light direction (world), and everything below in the yaw-free mount frame
-  // (the table's rays as they are; marble offsets and the light rotated by -yaw once), so a
-  // pixel costs one dot product when its ray misses and one square root when it hits.
-  const Vec3 light = [] {
-    const double l = std::sqrt(0.3 * 0.3 + 0.2 * 0.2 + 1.0);
-    return Vec3{0.3 / l, 0.2 / l, 1.0 / l};
-  }();
-  auto toMount = [&](const Vec3& v) -> Vec3 {
-    return {cy * v[0] + sy * v[1], -sy * v[0] + cy * v[1], v[2]};
-  };
-  const Vec3 light_m = toMount(light);
-  const double inv_radius = 1.0 / radius;
-  const float* rdx = t.dx.data();
-  const float* rdy = t.dy.data();
-  const float* rdz = t.dz.data();
-  for (std::size_t k = 0; k < marbles.size(); ++k) {
-    const Box& box = boxes[k];
-    if (box.u1 < box.u0) continue;
-    const Vec3 oc = toMount({marbles[k].x - camera.position[0], marbles[k].y - camera.position[1],
-                             radius - camera.position[2]});
-    const double c_sphere = dot(oc, oc) - radius * radius;
-    const double oc_light = dot(oc, light_m);
-    for (int v = box.v0; v <= box.v1; ++v) {
-      for (int u = box.u0; u <= box.u1; ++u) {
-        const std::size_t i = static_cast<std::size_t>(v) * w + u;
-        const double dx = rdx[i], dy = rdy[i], dz = rdz[i];
-        const double b = dx * oc[0] + dy * oc[1] + dz * oc[2];
-        const double disc = b * b - c_sphere;
-        if (disc < 0.0 || b <= 0.0) continue;
-        const double hit = b - std::sqrt(disc);
-        if (!(hit > 0.0) || hit >= depth[i] || hit >= backgroundDepth(i)) continue;
-        depth[i] = static_cast<float>(hit);
-        // normal = (d hit - oc) / R, so normal . light = (hit d . light - oc . light) / R.
-        const double lambert =
-            (hit * (dx * light_m[0] + dy * light_m[1] + dz * light_m[2]) - oc_light) * inv_radius;
-        const double shade = 0.45 + 0.55 * std::max(0.0, lambert);
-        out[3 * i] = toByte(config.marble_b * shade);
-        out[3 * i + 1] = toByte(config.marble_g * shade);
-        out[3 * i + 2] = toByte(config.marble_r * shade);
-      }
-    }
-  }
-
-  // Checkerboard: ray-plane intersection, squares by the board coordinates of the hit point.
-  if (board) {
-    const Vec3& o = board->origin;
-    const Vec3& ex = board->x_axis;
-    const Vec3& ey = board->y_axis;
-    const Vec3 normal{ex[1] * ey[2] - ex[2] * ey[1], ex[2] * ey[0] - ex[0] * ey[2],
-                      ex[0] * ey[1] - ex[1] * ey[0]};
-    const Vec3 to_board{o[0] - camera.position[0], o[1] - camera.position[1],
-                        o[2] - camera.position[2]};
-    const double plane = dot(to_board, normal);
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3 d = worldRay(i);
-      const double denom = dot(d, normal);
-      if (std::abs(denom) < 1e-12) continue;
-      const double hit = plane / denom;
-      if (!(hit > 0.0) || hit >= depth[i] || hit >= backgroundDepth(i)) continue;
-      const Vec3 rel{d[0] * hit - to_board[0], d[1] * hit - to_board[1], d[2] * hit - to_board[2]};
-      const double bx = dot(rel, ex) / board->square_m, by = dot(rel, ey) / board->square_m;
-      // Squares span [-1, inner_cols] x [-1, inner_rows] (inner corners at 0 .. inner_cols - 1),
-      // plus a one-square white border.
-      if (bx < -2.0 || by < -2.0 || bx > board->inner_cols + 1.0 || by > board->inner_rows + 1.0)
-        continue;
-      depth[i] = static_cast<float>(hit);
-      bool white = true;
-      if (bx >= -1.0 && by >= -1.0 && bx < board->inner_cols && by < board->inner_rows) {
-        const int sx = static_cast<int>(std::floor(bx)), sy2 = static_cast<int>(std::floor(by));
-        white = ((sx + sy2) & 1) != 0;
-      }
-      const std::uint8_t g = white ? kBoardWhite : kBoardBlack;
-      out[3 * i] = out[3 * i + 1] = out[3 * i + 2] = g;
-    }
-  }
-
+  shadeMarbles(camera, yaw, t, marbles, boxes, wall_distance, depth, out);
+  if (board) drawCheckerboard(camera, yaw, t, *board, wall_distance, depth, out);
   if (noise != nullptr && !noise_table.empty()) addNoise(noise_table, *noise, out, n * 3);
 }
 
