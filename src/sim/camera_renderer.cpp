@@ -427,7 +427,8 @@ std::uint8_t toByte(double value) {
 }  // namespace
 
 // Background: one palette colour per pixel, no division and no branch but the select.
-void CameraRenderer::Impl::drawBackground(const RayTable& t, const std::vector<float>& wall_distance,
+void CameraRenderer::Impl::drawBackground(const RayTable& t,
+                                          const std::vector<float>& wall_distance,
                                           const std::vector<std::uint8_t>& wall_face,
                                           std::uint8_t* out) const {
   const std::size_t n = static_cast<std::size_t>(config.width_px) * config.height_px;
@@ -539,7 +540,8 @@ void CameraRenderer::Impl::shadeMarbles(const CameraPose& camera, double yaw, co
         const double disc = b * b - c_sphere;
         if (disc < 0.0 || b <= 0.0) continue;
         const double hit = b - std::sqrt(disc);
-        if (!(hit > 0.0) || hit >= depth[i] || hit >= backgroundDepth(t, wall_distance, i)) continue;
+        if (!(hit > 0.0) || hit >= depth[i] || hit >= backgroundDepth(t, wall_distance, i))
+          continue;
         depth[i] = static_cast<float>(hit);
         // normal = (d hit - oc) / R, so normal . light = (hit d . light - oc . light) / R.
         const double lambert =
@@ -554,8 +556,8 @@ void CameraRenderer::Impl::shadeMarbles(const CameraPose& camera, double yaw, co
 }
 
 // Checkerboard: ray-plane intersection, squares by the board coordinates of the hit point.
-void CameraRenderer::Impl::drawCheckerboard(const CameraPose& camera, double yaw,
-                                            const RayTable& t, const CheckerboardTarget& board,
+void CameraRenderer::Impl::drawCheckerboard(const CameraPose& camera, double yaw, const RayTable& t,
+                                            const CheckerboardTarget& board,
                                             const std::vector<float>& wall_distance,
                                             std::vector<float>& depth, std::uint8_t* out) const {
   const std::size_t n = static_cast<std::size_t>(config.width_px) * config.height_px;

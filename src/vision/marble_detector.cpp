@@ -191,6 +191,10 @@ struct MarbleDetector::Impl {
     return n;
   }
   cv::Mat contrastImage(const BgrImageView& frame) const;
+  cv::Mat preprocess(const BgrImageView& frame) const;
+  bool edgesWithinBound(const cv::Mat& blurred8, DetectionResult& result) const;
+  double colourFraction(const cv::Mat& blurred, const cv::Vec3f& circle) const;
+  void addOrMerge(const MarbleDetection& d, std::vector<MarbleDetection>& found) const;
   bool refine(const cv::Mat& contrast, const cv::Vec3f& circle, MarbleDetection& out) const;
 };
 
@@ -321,6 +325,88 @@ bool MarbleDetector::Impl::refine(const cv::Mat& contrast, const cv::Vec3f& circ
   return true;
 }
 
+// The blurred, undistorted marble-colour contrast image Hough works on.
+cv::Mat MarbleDetector::Impl::preprocess(const BgrImageView& frame) const {
+  const cv::Mat contrast = contrastImage(frame);
+  cv::Mat undistorted, blurred8;
+  cv::remap(contrast, undistorted, map1, map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+  if (vision.blur_sigma_px > 0.0)
+    cv::GaussianBlur(undistorted, blurred8, cv::Size(0, 0), vision.blur_sigma_px);
+  else
+    blurred8 = undistorted;
+  return blurred8;
+}
+
+// Bound Hough's cost: its work grows with the edge pixels (DEPENDENCIES.md). Canny's edge count
+// is bounded first from the gradients (cannyEdgeBounds); Canny itself only runs when the
+// bounds straddle the cap (Hough runs its own Canny anyway). Returns false when Hough need not
+// run: the frame is too textured (status set) or has no edge at all.
+bool MarbleDetector::Impl::edgesWithinBound(const cv::Mat& blurred8,
+                                            DetectionResult& result) const {
+  const int low = static_cast<int>(std::floor(vision.canny_threshold / 2.0));
+  const int high = static_cast<int>(std::floor(vision.canny_threshold));
+  cv::Mat dx, dy, edges;
+  cv::spatialGradient(blurred8, dx, dy, 3, cv::BORDER_REPLICATE);
+  const EdgeBounds bounds = cannyEdgeBounds(dx, dy, low, high);
+  if (bounds.strong > vision.max_edge_pixels) {
+    result.edge_pixels = bounds.strong;
+    result.status = DetectionStatus::kTooTextured;
+    return false;
+  }
+  if (bounds.strong == 0) return false;  // no hysteresis seed: Canny finds no edge at all
+  if (bounds.weak <= vision.max_edge_pixels) {
+    result.edge_pixels = bounds.weak;
+    return true;
+  }
+  cv::Canny(dx, dy, edges, low, high);
+  result.edge_pixels = cv::countNonZero(edges);
+  if (result.edge_pixels <= vision.max_edge_pixels) return true;
+  result.status = DetectionStatus::kTooTextured;
+  return false;
+}
+
+// Share of the pixels within 0.7 r of a candidate's centre that have the marble colour (-1
+// when none of them is a valid pixel).
+double MarbleDetector::Impl::colourFraction(const cv::Mat& blurred, const cv::Vec3f& c) const {
+  const double r = c[2];
+  int inside = 0, coloured = 0;
+  const double probe = 0.7 * r;
+  const int step = std::max(1, static_cast<int>(probe / 6.0));
+  for (int dv = -static_cast<int>(probe); dv <= probe; dv += step) {
+    for (int du = -static_cast<int>(probe); du <= probe; du += step) {
+      if (du * du + dv * dv > probe * probe) continue;
+      const int u = static_cast<int>(std::lround(c[0])) + du;
+      const int v = static_cast<int>(std::lround(c[1])) + dv;
+      if (u < 0 || v < 0 || u >= blurred.cols || v >= blurred.rows) continue;
+      if (!valid_mask.at<std::uint8_t>(v, u)) continue;
+      ++inside;
+      if (blurred.at<float>(v, u) >= 0.5f * marble_level) ++coloured;
+    }
+  }
+  return inside == 0 ? -1.0 : static_cast<double>(coloured) / inside;
+}
+
+// The same marble found twice (concentric candidates): keeps the better-supported one.
+// Centres closer than the larger half-angle are one marble (a real pair would have to
+// interpenetrate, or one be hidden mostly behind the other).
+void MarbleDetector::Impl::addOrMerge(const MarbleDetection& d,
+                                      std::vector<MarbleDetection>& found) const {
+  std::array<double, 3> axis{};
+  rayFromPixel(d.centre_u_px, d.centre_v_px, axis);
+  for (MarbleDetection& other : found) {
+    std::array<double, 3> other_axis{};
+    rayFromPixel(other.centre_u_px, other.centre_v_px, other_axis);
+    const double cosine =
+        axis[0] * other_axis[0] + axis[1] * other_axis[1] + axis[2] * other_axis[2];
+    if (std::acos(std::clamp(cosine, -1.0, 1.0)) <
+        std::max(other.half_angle_rad, d.half_angle_rad)) {
+      if (d.limb_points > other.limb_points) other = d;
+      return;
+    }
+  }
+  found.push_back(d);
+}
+
 DetectionResult MarbleDetector::detect(const BgrImageView& frame) const {
   const Impl& m = *impl_;
   DetectionResult result;
@@ -332,37 +418,8 @@ DetectionResult MarbleDetector::detect(const BgrImageView& frame) const {
     result.status = DetectionStatus::kWrongSize;
     return result;
   }
-  const cv::Mat contrast = m.contrastImage(frame);
-  cv::Mat undistorted, blurred8, blurred, edges;
-  cv::remap(contrast, undistorted, m.map1, m.map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
-  if (m.vision.blur_sigma_px > 0.0)
-    cv::GaussianBlur(undistorted, blurred8, cv::Size(0, 0), m.vision.blur_sigma_px);
-  else
-    blurred8 = undistorted;
-  // Bound Hough's cost: its work grows with the edge pixels (DEPENDENCIES.md). Canny's edge
-  // count is bounded first from the gradients (cannyEdgeBounds); Canny itself only runs when
-  // the bounds straddle the cap (Hough runs its own Canny anyway).
-  const int low = static_cast<int>(std::floor(m.vision.canny_threshold / 2.0));
-  const int high = static_cast<int>(std::floor(m.vision.canny_threshold));
-  cv::Mat dx, dy;
-  cv::spatialGradient(blurred8, dx, dy, 3, cv::BORDER_REPLICATE);
-  const EdgeBounds bounds = cannyEdgeBounds(dx, dy, low, high);
-  if (bounds.strong > m.vision.max_edge_pixels) {
-    result.edge_pixels = bounds.strong;
-    result.status = DetectionStatus::kTooTextured;
-    return result;
-  }
-  if (bounds.strong == 0) return result;  // no hysteresis seed: Canny finds no edge at all
-  if (bounds.weak <= m.vision.max_edge_pixels) {
-    result.edge_pixels = bounds.weak;
-  } else {
-    cv::Canny(dx, dy, edges, low, high);
-    result.edge_pixels = cv::countNonZero(edges);
-    if (result.edge_pixels > m.vision.max_edge_pixels) {
-      result.status = DetectionStatus::kTooTextured;
-      return result;
-    }
-  }
+  const cv::Mat blurred8 = m.preprocess(frame);
+  if (!m.edgesWithinBound(blurred8, result)) return result;
   std::vector<cv::Vec3f> circles;
   const int method = m.vision.hough_gradient_alt ? cv::HOUGH_GRADIENT_ALT : cv::HOUGH_GRADIENT;
   cv::HoughCircles(blurred8, circles, method, 1.0, m.vision.min_centre_distance_px,
@@ -370,6 +427,7 @@ DetectionResult MarbleDetector::detect(const BgrImageView& frame) const {
                    static_cast<int>(m.vision.min_radius_px),
                    static_cast<int>(m.vision.max_radius_px));
   result.hough_candidates = static_cast<int>(circles.size());
+  cv::Mat blurred;
   if (!circles.empty()) blurred8.convertTo(blurred, CV_32F);
   if (circles.size() > static_cast<std::size_t>(m.vision.max_circles))
     circles.resize(m.vision.max_circles);
@@ -380,48 +438,13 @@ DetectionResult MarbleDetector::detect(const BgrImageView& frame) const {
     for (const MarbleDetection& d : result.marbles)
       known = known || std::hypot(c[0] - d.centre_u_px, c[1] - d.centre_v_px) < d.radius_px;
     if (known) continue;
-    // Colour check: most pixels within 0.7 r must have the marble colour.
-    const double r = c[2];
-    int inside = 0, coloured = 0;
-    const double probe = 0.7 * r;
-    const int step = std::max(1, static_cast<int>(probe / 6.0));
-    for (int dv = -static_cast<int>(probe); dv <= probe; dv += step) {
-      for (int du = -static_cast<int>(probe); du <= probe; du += step) {
-        if (du * du + dv * dv > probe * probe) continue;
-        const int u = static_cast<int>(std::lround(c[0])) + du;
-        const int v = static_cast<int>(std::lround(c[1])) + dv;
-        if (u < 0 || v < 0 || u >= blurred.cols || v >= blurred.rows) continue;
-        if (!m.valid_mask.at<std::uint8_t>(v, u)) continue;
-        ++inside;
-        if (blurred.at<float>(v, u) >= 0.5f * m.marble_level) ++coloured;
-      }
-    }
-    if (inside == 0) continue;
-    const double fraction = static_cast<double>(coloured) / inside;
-    if (fraction < m.vision.min_colour_fraction) continue;
+    const double fraction = m.colourFraction(blurred, c);
+    if (fraction < 0.0 || fraction < m.vision.min_colour_fraction) continue;
     MarbleDetection d;
     d.colour_fraction = fraction;
     if (!m.refine(blurred, c, d)) continue;
     if (!(d.range_m <= m.vision.max_range_m)) continue;
-    // The same marble found twice (concentric candidates): keep the better-supported one.
-    bool merged = false;
-    std::array<double, 3> axis{};
-    m.rayFromPixel(d.centre_u_px, d.centre_v_px, axis);
-    for (MarbleDetection& other : result.marbles) {
-      std::array<double, 3> other_axis{};
-      m.rayFromPixel(other.centre_u_px, other.centre_v_px, other_axis);
-      const double cosine =
-          axis[0] * other_axis[0] + axis[1] * other_axis[1] + axis[2] * other_axis[2];
-      // Centres closer than the larger half-angle: one marble (a real pair would have to
-      // interpenetrate, or one be hidden mostly behind the other).
-      if (std::acos(std::clamp(cosine, -1.0, 1.0)) <
-          std::max(other.half_angle_rad, d.half_angle_rad)) {
-        if (d.limb_points > other.limb_points) other = d;
-        merged = true;
-        break;
-      }
-    }
-    if (!merged) result.marbles.push_back(d);
+    m.addOrMerge(d, result.marbles);
   }
   return result;
 }

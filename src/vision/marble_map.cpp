@@ -68,56 +68,50 @@ MarbleMap::MarbleMap(const CameraConfig& camera, const VisionConfig& vision)
   requirePositive("vision.marble_radius_m", vision.marble_radius_m, 10.0);
 }
 
-MapUpdate MarbleMap::addObservations(const std::vector<MarbleDetection>& detections,
-                                     const Pose2& robot, const PoseUncertainty& uncertainty) {
-  MapUpdate update;
-  if (!robot.isFinite() || !std::isfinite(uncertainty.position_m) ||
-      !std::isfinite(uncertainty.heading_rad) || uncertainty.position_m < 0 ||
-      uncertainty.heading_rad < 0) {
-    update.rejected = static_cast<int>(detections.size());
-    return update;
-  }
-  // Each candidate: its observation, world position and covariance.
-  struct Candidate {
-    Observation obs;
-    Point2 world;
-    std::array<double, 4> cov{};
-  };
-  std::vector<Candidate> candidates;
-  for (const MarbleDetection& d : detections) {
-    const double horizontal =
-        std::hypot(d.position_robot[0] - camera_.mount_x_m, d.position_robot[1]);
-    if (!std::isfinite(d.range_m) || !std::isfinite(d.bearing_rad) || !(d.range_m > 0) ||
-        !(horizontal > 1e-6)) {
-      ++update.rejected;
-      continue;
-    }
-    Candidate c;
-    c.obs.robot = robot;
-    c.obs.bearing_rad = d.bearing_rad;
-    c.obs.range_m = d.range_m;
-    const double p2 = uncertainty.position_m * uncertainty.position_m;
-    c.obs.bearing_sigma_rad = std::sqrt(vision_.bearing_sigma_rad * vision_.bearing_sigma_rad +
-                                        uncertainty.heading_rad * uncertainty.heading_rad +
-                                        p2 / (horizontal * horizontal));
-    const double range_sigma = vision_.range_sigma_rel * d.range_m;
-    c.obs.range_sigma_m = std::sqrt(range_sigma * range_sigma + p2);
-    c.world = MarbleDetector::worldPosition(d, robot);
-    // Covariance: along the ray (horizontal part of the range error), across it (bearing).
-    const double along = c.obs.range_sigma_m * d.range_m / horizontal;
-    const double across = horizontal * c.obs.bearing_sigma_rad;
-    const double phi = robot.theta + d.bearing_rad;
-    const double cp = std::cos(phi), sp = std::sin(phi);
-    const double a2 = along * along, c2 = across * across;
-    c.cov = {a2 * cp * cp + c2 * sp * sp, (a2 - c2) * cp * sp, (a2 - c2) * cp * sp,
-             a2 * sp * sp + c2 * cp * cp};
-    candidates.push_back(c);
-  }
-  // Gated pairs (candidate, marble, score), nearest first; greedy one-to-one.
-  struct Pair {
-    double score;
-    std::size_t candidate, marble;
-  };
+// A detection ready for association: its observation, world position and covariance.
+struct MarbleMap::Candidate {
+  Observation obs;
+  Point2 world;
+  std::array<double, 4> cov{};
+};
+
+// A gated (candidate, marble) pair and its association score.
+struct MarbleMap::Pair {
+  double score;
+  std::size_t candidate, marble;
+};
+
+std::optional<MarbleMap::Candidate> MarbleMap::candidateOf(
+    const MarbleDetection& d, const Pose2& robot, const PoseUncertainty& uncertainty) const {
+  const double horizontal =
+      std::hypot(d.position_robot[0] - camera_.mount_x_m, d.position_robot[1]);
+  if (!std::isfinite(d.range_m) || !std::isfinite(d.bearing_rad) || !(d.range_m > 0) ||
+      !(horizontal > 1e-6))
+    return std::nullopt;
+  Candidate c;
+  c.obs.robot = robot;
+  c.obs.bearing_rad = d.bearing_rad;
+  c.obs.range_m = d.range_m;
+  const double p2 = uncertainty.position_m * uncertainty.position_m;
+  c.obs.bearing_sigma_rad =
+      std::sqrt(vision_.bearing_sigma_rad * vision_.bearing_sigma_rad +
+                uncertainty.heading_rad * uncertainty.heading_rad + p2 / (horizontal * horizontal));
+  const double range_sigma = vision_.range_sigma_rel * d.range_m;
+  c.obs.range_sigma_m = std::sqrt(range_sigma * range_sigma + p2);
+  c.world = MarbleDetector::worldPosition(d, robot);
+  // Covariance: along the ray (horizontal part of the range error), across it (bearing).
+  const double along = c.obs.range_sigma_m * d.range_m / horizontal;
+  const double across = horizontal * c.obs.bearing_sigma_rad;
+  const double phi = robot.theta + d.bearing_rad;
+  const double cp = std::cos(phi), sp = std::sin(phi);
+  const double a2 = along * along, c2 = across * across;
+  c.cov = {a2 * cp * cp + c2 * sp * sp, (a2 - c2) * cp * sp, (a2 - c2) * cp * sp,
+           a2 * sp * sp + c2 * cp * cp};
+  return c;
+}
+
+// Gated pairs (candidate, marble, score), nearest first.
+std::vector<MarbleMap::Pair> MarbleMap::gatedPairs(const std::vector<Candidate>& candidates) const {
   std::vector<Pair> pairs;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     for (std::size_t k = 0; k < marbles_.size(); ++k) {
@@ -136,9 +130,29 @@ MapUpdate MarbleMap::addObservations(const std::vector<MarbleDetection>& detecti
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
     return a.score < b.score || (a.score == b.score && a.candidate < b.candidate);
   });
+  return pairs;
+}
+
+MapUpdate MarbleMap::addObservations(const std::vector<MarbleDetection>& detections,
+                                     const Pose2& robot, const PoseUncertainty& uncertainty) {
+  MapUpdate update;
+  if (!robot.isFinite() || !std::isfinite(uncertainty.position_m) ||
+      !std::isfinite(uncertainty.heading_rad) || uncertainty.position_m < 0 ||
+      uncertainty.heading_rad < 0) {
+    update.rejected = static_cast<int>(detections.size());
+    return update;
+  }
+  std::vector<Candidate> candidates;
+  for (const MarbleDetection& d : detections) {
+    if (std::optional<Candidate> c = candidateOf(d, robot, uncertainty))
+      candidates.push_back(*c);
+    else
+      ++update.rejected;
+  }
+  // Greedy one-to-one association, nearest first.
   std::vector<char> candidate_used(candidates.size(), 0), marble_used(marbles_.size(), 0);
   std::vector<char> in_gate_of_taken(candidates.size(), 0);
-  for (const Pair& p : pairs) {
+  for (const Pair& p : gatedPairs(candidates)) {
     if (candidate_used[p.candidate]) continue;
     if (marble_used[p.marble]) {
       in_gate_of_taken[p.candidate] = 1;

@@ -17,6 +17,7 @@
 // Uncertainty: the inverse of the Gauss-Newton normal matrix J^T J of the whitened residuals at
 // the solution (Huber's weights included), in m^2.
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "marblebot/core/config.h"
@@ -62,6 +63,11 @@ class MarbleMap {
     Pose2 robot;
     double bearing_rad = 0, range_m = 0, bearing_sigma_rad = 0, range_sigma_m = 0;
   };
+  struct Candidate;
+  struct Pair;
+  std::optional<Candidate> candidateOf(const MarbleDetection& d, const Pose2& robot,
+                                       const PoseUncertainty& uncertainty) const;
+  std::vector<Pair> gatedPairs(const std::vector<Candidate>& candidates) const;
   void refine(std::size_t index);
 
   CameraConfig camera_;
