@@ -514,26 +514,30 @@ bool segmentKeepsClearance(const DistanceField& field, Point2 a, Point2 b, doubl
   return true;
 }
 
-RoomDecomposition decomposeRooms(const OccupancyGrid& grid, const DistanceField& field,
-                                 const RoomsOptions& options, std::optional<Point2> start) {
-  options.validate();
+namespace {
+
+// Throws InputError when the map has no place where the robot fits.
+void requireRoomForTheRobot(const OccupancyGrid& grid, const DistanceField& field,
+                            double clearance) {
   if (grid.freeCellCount() == 0)
     throw InputError("rooms: the map has no free space (every cell is a wall or unknown)");
-  const double clearance = options.clearance();
   if (field.maxDistance() < clearance) {
     std::ostringstream s;
     s << "rooms: no free place where the robot fits (largest clearance " << field.maxDistance()
       << " m; robot radius + margin is " << clearance << " m)";
     throw InputError(s.str());
   }
-  const int cols = grid.cols(), rows = grid.rows();
-  const std::size_t size = static_cast<std::size_t>(cols) * rows;
-  const double res = grid.resolution();
+}
 
-  // The robot's reachable region: where its centre may be, connected to the start.
+// The robot's reachable region: where its centre may be, connected to the start (or the
+// largest such region); sets result.region_seed.
+std::vector<std::uint8_t> reachableRegion(const OccupancyGrid& grid, const DistanceField& field,
+                                          double clearance, std::optional<Point2> start,
+                                          RoomDecomposition& result) {
+  const int cols = grid.cols();
+  const std::size_t size = static_cast<std::size_t>(cols) * grid.rows();
   const FreeRegions regions = findFreeRegions(grid, field, clearance);
   int region = regions.largest;
-  RoomDecomposition result;
   if (start) {
     const CellIndex c = grid.worldToCell(*start);
     if (!grid.contains(c))
@@ -557,22 +561,33 @@ RoomDecomposition decomposeRooms(const OccupancyGrid& grid, const DistanceField&
             grid.cellCentre({static_cast<int>(i % cols), static_cast<int>(i / cols)});
         break;
       }
+  return reachable;
+}
 
-  // Target free space: the cleaned free components the reachable region lies in.
-  const cv::Mat clean = cleanedFreeMask(grid, options.speck_max_cells);
+// The cleaned free components the reachable region lies in (255 inside): what is swept.
+cv::Mat sweptRegion(const OccupancyGrid& grid, const std::vector<std::uint8_t>& reachable,
+                    int speck_max_cells) {
+  const std::size_t size = reachable.size();
+  const cv::Mat clean = cleanedFreeMask(grid, speck_max_cells);
   cv::Mat components;
   const int component_count = cv::connectedComponents(clean, components, 4, CV_32S);
   std::vector<std::uint8_t> component_used(component_count, 0);
   for (std::size_t i = 0; i < size; ++i)
     if (reachable[i]) component_used[reinterpret_cast<const int*>(components.data)[i]] = 1;
   component_used[0] = 0;
-  cv::Mat region_mask(rows, cols, CV_8U, cv::Scalar(0));
+  cv::Mat region_mask(grid.rows(), grid.cols(), CV_8U, cv::Scalar(0));
   for (std::size_t i = 0; i < size; ++i)
     if (component_used[reinterpret_cast<const int*>(components.data)[i]]) region_mask.data[i] = 255;
+  return region_mask;
+}
 
-  // Raw free cells: targets are those in (or touching) the used components; the rest are
-  // islands the robot cannot reach.
-  cv::Mat raw_free(rows, cols, CV_8U);
+// Raw free cells to cover: those in (or touching) the used components; the rest are islands
+// the robot cannot reach (counted in result.coverage).
+std::vector<std::uint8_t> targetCells(const OccupancyGrid& grid,
+                                      const std::vector<std::uint8_t>& reachable,
+                                      const cv::Mat& region_mask, RoomDecomposition& result) {
+  const std::size_t size = reachable.size();
+  cv::Mat raw_free(grid.rows(), grid.cols(), CV_8U);
   for (std::size_t i = 0; i < size; ++i)
     raw_free.data[i] = grid.cells()[i] == CellState::kFree ? 255 : 0;
   cv::Mat raw_components;
@@ -594,14 +609,17 @@ RoomDecomposition decomposeRooms(const OccupancyGrid& grid, const DistanceField&
       if (!island_seen[l]) island_seen[l] = 1, ++result.coverage.islands;
     }
   }
+  return target;
+}
 
-  // Sweep, slivers, cells.
-  std::vector<SweepCell> sweep_cells = sweep(region_mask, options.max_boundary_step_cells);
-  mergeSlivers(sweep_cells,
-               std::max(1, static_cast<int>(std::lround(options.sliver_width_m / res))));
+// The sweep's cells that were not merged away become the room cells (result.cells,
+// result.cell_label); returns each sweep cell's room index (-1 when merged away).
+std::vector<int> roomCells(const OccupancyGrid& grid, const std::vector<SweepCell>& sweep_cells,
+                           RoomDecomposition& result) {
+  const int cols = grid.cols();
   std::vector<int> cell_index(sweep_cells.size(), -1);
   const GridGeometry geometry{&grid};
-  result.cell_label.assign(size, -1);
+  result.cell_label.assign(static_cast<std::size_t>(cols) * grid.rows(), -1);
   for (std::size_t s = 0; s < sweep_cells.size(); ++s) {
     if (sweep_cells[s].merged_away) continue;
     cell_index[s] = static_cast<int>(result.cells.size());
@@ -611,24 +629,32 @@ RoomDecomposition decomposeRooms(const OccupancyGrid& grid, const DistanceField&
       for (int r = sc.runs[i].top; r <= sc.runs[i].bottom; ++r)
         result.cell_label[static_cast<std::size_t>(r) * cols + sc.first_col + i] = cell_index[s];
   }
+  return cell_index;
+}
 
-  // Nodes: parts of cells, merged, then viewpoints until everything visible is covered.
-  const double range_cells = options.coverage_range_m / res - 1.0;
+// Nodes: parts of cells, merged, then viewpoints until everything visible is covered, then
+// (optionally) the redundant ones pruned. Fills result.nodes; `seen` gets every view.
+void placeNodes(const OccupancyGrid& grid, const RoomsOptions& options,
+                const std::vector<SweepCell>& sweep_cells, const std::vector<int>& cell_index,
+                const std::vector<std::uint8_t>& reachable, const std::vector<std::uint8_t>& target,
+                VisibilityMap& seen, RoomDecomposition& result) {
+  const int cols = grid.cols();
+  const double range_cells = options.coverage_range_m / grid.resolution() - 1.0;
   std::vector<NodeCandidate> candidates;
   for (std::size_t s = 0; s < sweep_cells.size(); ++s)
     if (!sweep_cells[s].merged_away)
       cellNodes(sweep_cells[s], cell_index[s], reachable, cols, range_cells, candidates);
-  std::vector<NodeCandidate> nodes = mergeNodes(candidates, options.node_merge_distance_m / res);
+  std::vector<NodeCandidate> nodes =
+      mergeNodes(candidates, options.node_merge_distance_m / grid.resolution());
   if (nodes.empty()) {
     // Every cell's reachable part was empty (e.g. a region thinner than any cell): one node.
-    for (std::size_t i = 0; i < size; ++i)
+    for (std::size_t i = 0; i < reachable.size(); ++i)
       if (reachable[i]) {
         const CellIndex c{static_cast<int>(i % cols), static_cast<int>(i / cols)};
         nodes.push_back({c, labelAt(result.cell_label, cols, c), 1});
         break;
       }
   }
-  VisibilityMap seen(grid, options.coverage_range_m);
   for (const NodeCandidate& n : nodes) seen.addViewpoint(grid.cellCentre(n.at));
   const std::size_t centre_nodes = nodes.size();
   addViewpoints(grid, reachable, target, seen, options.coverage_range_m, labelAt, result.cell_label,
@@ -640,11 +666,14 @@ RoomDecomposition decomposeRooms(const OccupancyGrid& grid, const DistanceField&
       result.nodes.push_back({static_cast<int>(result.nodes.size()), grid.cellCentre(nodes[i].at),
                               nodes[i].cell,
                               i < centre_nodes ? NodeKind::kCellCentre : NodeKind::kViewpoint});
+}
 
-  // Coverage report.
-  result.coverage.range_m = options.coverage_range_m;
-  result.coverage_mask.assign(size, 0);
-  for (std::size_t i = 0; i < size; ++i) {
+// Coverage report: target cells seen by some node (mask 1) or not (2).
+void reportCoverage(const std::vector<std::uint8_t>& target, const VisibilityMap& seen,
+                    double range_m, RoomDecomposition& result) {
+  result.coverage.range_m = range_m;
+  result.coverage_mask.assign(target.size(), 0);
+  for (std::size_t i = 0; i < target.size(); ++i) {
     if (!target[i]) continue;
     ++result.coverage.target_cells;
     if (seen.seen(i)) {
@@ -655,9 +684,10 @@ RoomDecomposition decomposeRooms(const OccupancyGrid& grid, const DistanceField&
     }
   }
   result.coverage.uncovered_cells = result.coverage.target_cells - result.coverage.covered_cells;
+}
 
-  buildEdges(sweep_cells, cell_index, result.nodes, field, clearance, res / 4, result.edges);
-
+// What the decomposition could not cover, as one line (status kPartial when anything).
+void describeGaps(RoomDecomposition& result) {
   std::ostringstream why;
   if (result.coverage.islands > 0)
     why << result.coverage.islands << " free island(s) (" << result.coverage.unreachable_free_cells
@@ -670,6 +700,32 @@ RoomDecomposition decomposeRooms(const OccupancyGrid& grid, const DistanceField&
     result.message.resize(result.message.size() - 2);
     result.status = RoomsStatus::kPartial;
   }
+}
+
+}  // namespace
+
+RoomDecomposition decomposeRooms(const OccupancyGrid& grid, const DistanceField& field,
+                                 const RoomsOptions& options, std::optional<Point2> start) {
+  options.validate();
+  const double clearance = options.clearance();
+  requireRoomForTheRobot(grid, field, clearance);
+  RoomDecomposition result;
+  const std::vector<std::uint8_t> reachable =
+      reachableRegion(grid, field, clearance, start, result);
+  const cv::Mat region_mask = sweptRegion(grid, reachable, options.speck_max_cells);
+  const std::vector<std::uint8_t> target = targetCells(grid, reachable, region_mask, result);
+  // Sweep, slivers, cells.
+  std::vector<SweepCell> sweep_cells = sweep(region_mask, options.max_boundary_step_cells);
+  mergeSlivers(
+      sweep_cells,
+      std::max(1, static_cast<int>(std::lround(options.sliver_width_m / grid.resolution()))));
+  const std::vector<int> cell_index = roomCells(grid, sweep_cells, result);
+  VisibilityMap seen(grid, options.coverage_range_m);
+  placeNodes(grid, options, sweep_cells, cell_index, reachable, target, seen, result);
+  reportCoverage(target, seen, options.coverage_range_m, result);
+  buildEdges(sweep_cells, cell_index, result.nodes, field, clearance, grid.resolution() / 4,
+             result.edges);
+  describeGaps(result);
   return result;
 }
 
