@@ -105,6 +105,13 @@ localization:
   max_particles: 20000  # KLD-sampling upper bound on particles (and the size of a global start)
   global_candidates: 2000000  # uniform poses scored against the first scan for a global start
   global_sigma_hit_m: 0.3  # wide likelihood field that finds global and recovery candidates and starts their climb (m)
+  global_coarse_stride: 4  # global search: every candidate is first scored on every this-many-th beam
+  global_shortlist_factor: 4  # global search: the best (this x max_particles) candidates are scored again on all beams
+  climb_step_m: 0.2  # coordinate ascent to the best fit nearby: first x-y step, halved at each level (m)
+  climb_levels: 4  # coordinate ascent: number of step sizes (0 disables the climb)
+  climb_fine_step_m: 0.05  # coordinate ascent: steps up to this climb on the narrow field, longer on the wide (m)
+  climb_turn_rad_per_m: 0.35  # coordinate ascent: heading step per metre of x-y step (rad/m)
+  climb_max_moves: 4  # coordinate ascent: moves at most per step size
   alpha1: 0.005  # odometry model: rotation noise from rotation
   alpha2: 0.01  # odometry model: rotation noise from translation (rad^2/m^2)
   alpha3: 0.002  # odometry model: translation noise from translation
@@ -126,15 +133,28 @@ localization:
   alpha_fast: 0.1  # augmented MCL: short-term likelihood average rate
   recovery_threshold: 0.2  # augmented MCL: inject random particles when w_fast / w_slow falls below this
   recovery_candidates: 20  # an injected particle is the best-fitting of this many random poses
+  collapse_recovery_probability: 0.5  # augmented MCL: injection probability at least this after a weight collapse
   free_space_clearance_m: 0.25  # random poses keep this clearance from walls (m)
   initial_stddev_m: 0.1  # spread of a start from a known pose, x and y (m)
   initial_stddev_deg: 5.0  # spread of a start from a known pose, heading (deg)
+  initial_particles: 1000  # particles of a start from a known pose (then kept within min_particles..max_particles)
+  tracking_cluster_weight: 0.9  # status tracking: the dominant cluster holds more than this share of the weight
+  tracking_spread_m: 0.5  # status tracking: ... its position spread sqrt(var x + var y) is below this (m)
+  tracking_heading_spread_rad: 0.2  # status tracking: ... its heading standard deviation is below this (rad)
   relocalize_inlier_m: 0.15  # relocalization: a beam fits when its endpoint lies this near a wall (m)
   relocalize_fraction: 0.5  # relocalization: the fit is poor when fewer beams than this share fit (0 disables)
   relocalize_updates: 10  # relocalization: consecutive poor-fit updates that start a global search
   relocalize_travel_m: 0.5  # relocalization: ... while driving this far (m; or 4x the updates turning on the spot)
+  relocalize_turning_factor: 4  # relocalization: the 4x above: poor-fit updates, in relocalize_updates, that start a global search without the travel
+  relocalize_candidate_share: 0.5  # relocalization: the global candidates' share of the weight (the current particles keep the rest)
   global_confirm_updates: 30  # global localization ends after this many consecutive converged updates
+  global_confirm_weight: 0.95  # converged update: the dominant cluster holds more than this share of the weight
+  global_confirm_spread_m: 0.2  # converged update: ... its position spread sqrt(var x + var y) is below this (m)
+  global_confirm_heading_deg: 5.0  # converged update: ... its heading standard deviation is below this (deg)
   global_min_particles: 1000  # KLD-sampling lower bound on particles while localizing globally or relocalizing
+  hypothesis_min_particles: 50  # after a global search: particles each hypothesis (cluster) keeps at least
+  hypothesis_min_weight: 1e-04  # after a global search: a cluster with this share of the weight or more is a hypothesis
+  hypothesis_floor_share: 0.5  # after a global search: the hypotheses' particle floors take at most this share of max_particles
 rooms:
   node_merge_distance_m: 1.25  # nodes closer than this merge (m)
   coverage_range_m: 8.0  # camera's useful detection range for coverage (m)

@@ -195,6 +195,21 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.field(
       "global_sigma_hit_m", c.localization.global_sigma_hit_m, aboveUpTo(0.0, 10.0),
       "wide likelihood field that finds global and recovery candidates and starts their climb (m)");
+  v.field("global_coarse_stride", c.localization.global_coarse_stride, between(1, 10000),
+          "global search: every candidate is first scored on every this-many-th beam");
+  v.field(
+      "global_shortlist_factor", c.localization.global_shortlist_factor, between(1, 1000),
+      "global search: the best (this x max_particles) candidates are scored again on all beams");
+  v.field("climb_step_m", c.localization.climb_step_m, aboveUpTo(0.0, 10.0),
+          "coordinate ascent to the best fit nearby: first x-y step, halved at each level (m)");
+  v.field("climb_levels", c.localization.climb_levels, between(0, 30),
+          "coordinate ascent: number of step sizes (0 disables the climb)");
+  v.field("climb_fine_step_m", c.localization.climb_fine_step_m, between(0.0, 10.0),
+          "coordinate ascent: steps up to this climb on the narrow field, longer on the wide (m)");
+  v.field("climb_turn_rad_per_m", c.localization.climb_turn_rad_per_m, between(0.0, 100.0),
+          "coordinate ascent: heading step per metre of x-y step (rad/m)");
+  v.field("climb_max_moves", c.localization.climb_max_moves, between(0, 1000),
+          "coordinate ascent: moves at most per step size");
   v.field("alpha1", c.localization.alpha1, between(0.0, 10.0),
           "odometry model: rotation noise from rotation");
   v.field("alpha2", c.localization.alpha2, between(0.0, 10.0),
@@ -235,12 +250,24 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "augmented MCL: inject random particles when w_fast / w_slow falls below this");
   v.field("recovery_candidates", c.localization.recovery_candidates, between(1, 10000),
           "an injected particle is the best-fitting of this many random poses");
+  v.field("collapse_recovery_probability", c.localization.collapse_recovery_probability,
+          between(0.0, 1.0),
+          "augmented MCL: injection probability at least this after a weight collapse");
   v.field("free_space_clearance_m", c.localization.free_space_clearance_m, between(0.0, 100.0),
           "random poses keep this clearance from walls (m)");
   v.field("initial_stddev_m", c.localization.initial_stddev_m, between(0.0, 100.0),
           "spread of a start from a known pose, x and y (m)");
   v.field("initial_stddev_deg", c.localization.initial_stddev_deg, between(0.0, 360.0),
           "spread of a start from a known pose, heading (deg)");
+  v.field("initial_particles", c.localization.initial_particles, between(1, 1000000),
+          "particles of a start from a known pose (then kept within min_particles..max_particles)");
+  v.field("tracking_cluster_weight", c.localization.tracking_cluster_weight, between(0.0, 1.0),
+          "status tracking: the dominant cluster holds more than this share of the weight");
+  v.field("tracking_spread_m", c.localization.tracking_spread_m, aboveUpTo(0.0, 100.0),
+          "status tracking: ... its position spread sqrt(var x + var y) is below this (m)");
+  v.field("tracking_heading_spread_rad", c.localization.tracking_heading_spread_rad,
+          aboveUpTo(0.0, 10.0),
+          "status tracking: ... its heading standard deviation is below this (rad)");
   v.field("relocalize_inlier_m", c.localization.relocalize_inlier_m, aboveUpTo(0.0, 10.0),
           "relocalization: a beam fits when its endpoint lies this near a wall (m)");
   v.field("relocalize_fraction", c.localization.relocalize_fraction, between(0.0, 1.0),
@@ -249,10 +276,31 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "relocalization: consecutive poor-fit updates that start a global search");
   v.field("relocalize_travel_m", c.localization.relocalize_travel_m, between(0.0, 1000.0),
           "relocalization: ... while driving this far (m; or 4x the updates turning on the spot)");
+  v.field("relocalize_turning_factor", c.localization.relocalize_turning_factor, between(1, 1000),
+          "relocalization: the 4x above: poor-fit updates, in relocalize_updates, that start a "
+          "global search without the travel");
+  v.field("relocalize_candidate_share", c.localization.relocalize_candidate_share,
+          aboveUpTo(0.0, 1.0),
+          "relocalization: the global candidates' share of the weight (the current particles "
+          "keep the rest)");
   v.field("global_confirm_updates", c.localization.global_confirm_updates, between(1, 100000),
           "global localization ends after this many consecutive converged updates");
+  v.field("global_confirm_weight", c.localization.global_confirm_weight, between(0.0, 1.0),
+          "converged update: the dominant cluster holds more than this share of the weight");
+  v.field("global_confirm_spread_m", c.localization.global_confirm_spread_m, aboveUpTo(0.0, 100.0),
+          "converged update: ... its position spread sqrt(var x + var y) is below this (m)");
+  v.field("global_confirm_heading_deg", c.localization.global_confirm_heading_deg,
+          aboveUpTo(0.0, 360.0),
+          "converged update: ... its heading standard deviation is below this (deg)");
   v.field("global_min_particles", c.localization.global_min_particles, between(1, 1000000),
           "KLD-sampling lower bound on particles while localizing globally or relocalizing");
+  v.field("hypothesis_min_particles", c.localization.hypothesis_min_particles, between(1, 1000000),
+          "after a global search: particles each hypothesis (cluster) keeps at least");
+  v.field("hypothesis_min_weight", c.localization.hypothesis_min_weight, between(0.0, 0.1),
+          "after a global search: a cluster with this share of the weight or more is a hypothesis");
+  v.field("hypothesis_floor_share", c.localization.hypothesis_floor_share, aboveUpTo(0.0, 1.0),
+          "after a global search: the hypotheses' particle floors take at most this share of "
+          "max_particles");
   v.section("rooms");
   v.field("node_merge_distance_m", c.rooms.node_merge_distance_m, between(0.0, 100.0),
           "nodes closer than this merge (m)");

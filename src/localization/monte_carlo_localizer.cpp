@@ -305,14 +305,13 @@ struct MonteCarloLocalizer::Impl {
     if (relocalizing) current = poses;
     const std::size_t max_n = static_cast<std::size_t>(options.max_particles);
     const std::size_t keep = max_n > current.size() ? max_n - current.size() : 1;
-    // Coarse to fine: every candidate is scored on every kCoarseStride-th beam, the best
-    // kShortlist * keep of them again on all beams (the coarse score ranks well enough to
-    // shortlist, at a quarter of the cost: so 4x the candidates in the same time).
-    constexpr int kCoarseStride = 4;
-    constexpr std::size_t kShortlist = 4;
+    // Coarse to fine: every candidate is scored on every global_coarse_stride-th beam, the best
+    // global_shortlist_factor * keep of them again on all beams (the coarse score ranks well
+    // enough to shortlist, at a quarter of the cost: so 4x the candidates in the same time).
+    const auto stride = static_cast<std::size_t>(options.global_coarse_stride);
     coarse_x.clear();
     coarse_y.clear();
-    for (std::size_t b = 0; b < beam_x.size(); b += kCoarseStride) {
+    for (std::size_t b = 0; b < beam_x.size(); b += stride) {
       coarse_x.push_back(beam_x[b]);
       coarse_y.push_back(beam_y[b]);
     }
@@ -320,7 +319,7 @@ struct MonteCarloLocalizer::Impl {
       return wide_field.scoreScan(coarse_x.data(), coarse_y.data(),
                                   static_cast<int>(coarse_x.size()), p.x, p.y, p.theta);
     };
-    const std::size_t shortlist = kShortlist * keep;
+    const std::size_t shortlist = static_cast<std::size_t>(options.global_shortlist_factor) * keep;
     std::vector<std::pair<double, Pose2>> best;
     best.reserve(2 * shortlist + poses.size() + 1);
     auto by_score = [](const auto& a, const auto& b) { return a.first > b.first; };
@@ -352,7 +351,7 @@ struct MonteCarloLocalizer::Impl {
       poses.push_back(candidate.second);
       scores.push_back(candidate.first);
     }
-    const double candidate_share = current.empty() ? 1.0 : 0.5;
+    const double candidate_share = current.empty() ? 1.0 : options.relocalize_candidate_share;
     weights.assign(poses.size(), candidate_share / static_cast<double>(poses.size()));
     for (const Pose2& p : current) {
       poses.push_back(p);
@@ -361,19 +360,18 @@ struct MonteCarloLocalizer::Impl {
     }
   }
 
-  // Coordinate ascent on the scan's fit: steps of 0.2 .. 0.025 m in x and y and of 4 .. 0.5 deg
-  // in heading, on the wide field for the coarse steps (its basin reaches 0.3 m) and on the
-  // narrow field for the fine ones.
+  // Coordinate ascent on the scan's fit: climb_levels steps from climb_step_m, each half the
+  // one before (defaults: 0.2 .. 0.025 m in x and y and 4 .. 0.5 deg in heading), on the wide
+  // field for the coarse steps (its basin reaches 0.3 m) and on the narrow field for the fine
+  // ones (up to climb_fine_step_m). Halving is exact in binary floating point.
   Pose2 climb(Pose2 p) const {
-    constexpr double kSteps[] = {0.2, 0.1, 0.05, 0.025};  // m
-    constexpr double kRadPerM = 0.35;                     // heading step per metre of step
-    constexpr int kMaxMovesPerStep = 4;
-    for (double step : kSteps) {
-      const bool fine = step <= 0.05;
+    double step = options.climb_step_m;
+    for (int level = 0; level < options.climb_levels; ++level, step *= 0.5) {
+      const bool fine = step <= options.climb_fine_step_m;
       auto fit = [&](const Pose2& q) { return fine ? score(q) : wideScore(q); };
       double best = fit(p);
-      const double turn = step * kRadPerM;
-      for (int k = 0; k < kMaxMovesPerStep; ++k) {
+      const double turn = step * options.climb_turn_rad_per_m;
+      for (int k = 0; k < options.climb_max_moves; ++k) {
         bool moved = false;
         const Pose2 moves[] = {{p.x + step, p.y, p.theta},
                                {p.x - step, p.y, p.theta},
@@ -522,8 +520,9 @@ struct MonteCarloLocalizer::Impl {
 
   // After a global search (a global start or a relocalization) and until global mode ends,
   // resampling treats each cluster (a hypothesis) on its own and keeps its share of the
-  // weight in the particles' weights, with at least kHypothesisParticles particles per cluster
-  // holding kMinHypothesisShare of the weight or more. Plain resampling gave a look-alike room
+  // weight in the particles' weights, with at least hypothesis_min_particles particles per
+  // cluster holding hypothesis_min_weight of the weight or more (and their floors together at
+  // most hypothesis_floor_share of max_particles). Plain resampling gave a look-alike room
   // holding 2% of the weight some 20 particles, which resampling drift wiped out within seconds
   // (often the true room: issue #5, seed 29), before the robot had seen what tells the rooms
   // apart. The weights stay a faithful posterior; only the particle counts are evened out
@@ -533,14 +532,14 @@ struct MonteCarloLocalizer::Impl {
   // spread the estimate over metres.
   void resampleKeepingHypotheses(std::size_t posterior_count, std::size_t random_count,
                                  std::size_t max_n) {
-    constexpr std::size_t kHypothesisParticles = 50;
-    constexpr double kMinHypothesisShare = 1e-4;
+    const auto min_particles = static_cast<std::size_t>(options.hypothesis_min_particles);
+    const double min_weight = options.hypothesis_min_weight;
     clusterParticles();
     const std::size_t clusters = cluster_weight.size();
     double kept_weight = 0.0;
     std::size_t kept = 0;
     for (double w : cluster_weight)
-      if (w >= kMinHypothesisShare) kept_weight += w, ++kept;
+      if (w >= min_weight) kept_weight += w, ++kept;
     // Particles of each cluster, grouped by label (counting sort, stable).
     std::vector<std::size_t> start(clusters + 1, 0), order(poses.size());
     for (int c : particle_cluster) ++start[static_cast<std::size_t>(c) + 1];
@@ -548,12 +547,15 @@ struct MonteCarloLocalizer::Impl {
     std::vector<std::size_t> fill(start.begin(), start.end() - 1);
     for (std::size_t i = 0; i < poses.size(); ++i)
       order[fill[static_cast<std::size_t>(particle_cluster[i])]++] = i;
-    const std::size_t floor_n = std::max<std::size_t>(
-        1, std::min(kHypothesisParticles, max_n / (2 * std::max<std::size_t>(kept, 1))));
+    // share * max_n / kept, truncated: with the default share 0.5 exactly max_n / (2 kept).
+    const auto floor_cap =
+        static_cast<std::size_t>(options.hypothesis_floor_share * static_cast<double>(max_n) /
+                                 static_cast<double>(std::max<std::size_t>(kept, 1)));
+    const std::size_t floor_n = std::max<std::size_t>(1, std::min(min_particles, floor_cap));
     std::vector<std::size_t> share_n(clusters, 0);
     std::size_t planned = 0;
     for (std::size_t c = 0; c < clusters; ++c) {
-      if (cluster_weight[c] < kMinHypothesisShare) continue;
+      if (cluster_weight[c] < min_weight) continue;
       const double share = cluster_weight[c] / kept_weight;
       share_n[c] = std::max(
           floor_n,
@@ -699,8 +701,9 @@ struct MonteCarloLocalizer::Impl {
     if (lost || poses.empty()) return LocalizerStatus::kLost;
     const double spread = std::sqrt(estimate.covariance[0] + estimate.covariance[4]);
     const double heading_spread = std::sqrt(estimate.covariance[8]);
-    if (!pending_global && !global_mode && estimate.cluster_weight > 0.9 && spread < 0.5 &&
-        heading_spread < 0.2)
+    if (!pending_global && !global_mode &&
+        estimate.cluster_weight > options.tracking_cluster_weight &&
+        spread < options.tracking_spread_m && heading_spread < options.tracking_heading_spread_rad)
       return LocalizerStatus::kTracking;
     return LocalizerStatus::kConverging;
   }
@@ -709,7 +712,8 @@ struct MonteCarloLocalizer::Impl {
   // wall) is independent of the beam count and of the weights' scale, unlike w_fast / w_slow,
   // which a converged but wrong hypothesis in a look-alike room keeps steady. When it stays
   // below relocalize_fraction for relocalize_updates updates in a row while the robot drives
-  // relocalize_travel_m (or for 4x the updates: a robot turning on the spot), the next scan
+  // relocalize_travel_m (or for relocalize_turning_factor x the updates: a robot turning on the
+  // spot), the next scan
   // starts a global search that also keeps the current particles. The travel is what tells a
   // wrong pose from a crowd of unmapped marbles: the robot that meets one usually stops and
   // turns in front of it, and every false relocalization in 10 --vision off missions came
@@ -732,7 +736,8 @@ struct MonteCarloLocalizer::Impl {
     }
     const bool driven = poor_fit_streak >= options.relocalize_updates &&
                         poor_fit_travel_m >= options.relocalize_travel_m;
-    if (!driven && poor_fit_streak < 4 * options.relocalize_updates) return;
+    if (!driven && poor_fit_streak < options.relocalize_turning_factor * options.relocalize_updates)
+      return;
     poor_fit_streak = 0;
     poor_fit_travel_m = 0.0;
     pending_global = relocalizing = global_mode = true;
@@ -789,7 +794,9 @@ struct MonteCarloLocalizer::Impl {
       ++summary.weight_collapses;
       lost = true;
       setUniformWeights();
-      if (!free_cell_centres.empty()) recovery_probability = std::max(recovery_probability, 0.5);
+      if (!free_cell_centres.empty())
+        recovery_probability =
+            std::max(recovery_probability, options.collapse_recovery_probability);
     } else {
       lost = false;
     }
@@ -804,10 +811,12 @@ struct MonteCarloLocalizer::Impl {
     // robot drives and sees more; it ends once one tight cluster has held nearly all the weight,
     // and fitted the scan, for global_confirm_updates updates in a row (one update's winner is
     // often a look-alike place).
-    const bool converged = recovery_probability == 0.0 && estimate.cluster_weight > 0.95 &&
-                           estimate.covariance[0] + estimate.covariance[4] < 0.2 * 0.2 &&
-                           estimate.covariance[8] < degToRad(5.0) * degToRad(5.0) &&
-                           poor_fit_streak == 0 && !pending_global;
+    const double spread = options.global_confirm_spread_m;
+    const double heading = degToRad(options.global_confirm_heading_deg);
+    const bool converged =
+        recovery_probability == 0.0 && estimate.cluster_weight > options.global_confirm_weight &&
+        estimate.covariance[0] + estimate.covariance[4] < spread * spread &&
+        estimate.covariance[8] < heading * heading && poor_fit_streak == 0 && !pending_global;
     converged_streak = global_mode && converged ? converged_streak + 1 : 0;
     if (global_mode && converged_streak >= options.global_confirm_updates)
       global_mode = keep_hypotheses = false;
@@ -842,8 +851,8 @@ void MonteCarloLocalizer::initialiseAt(const Pose2& pose, const PoseCovariance& 
     }
   }
   Impl& m = *impl_;
-  const std::size_t n = static_cast<std::size_t>(
-      std::min(m.options.max_particles, std::max(m.options.min_particles, 1000)));
+  const std::size_t n = static_cast<std::size_t>(std::min(
+      m.options.max_particles, std::max(m.options.min_particles, m.options.initial_particles)));
   m.poses.resize(n);
   for (Pose2& p : m.poses) {
     const double g[3] = {m.random.gaussian(0, 1), m.random.gaussian(0, 1), m.random.gaussian(0, 1)};

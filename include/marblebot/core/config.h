@@ -170,6 +170,13 @@ struct LocalizationConfig {
   int max_particles = 20000;           ///< KLD upper bound (also the size of a global start)
   int global_candidates = 2000000;     ///< uniform poses scored against the first scan (global)
   double global_sigma_hit_m = 0.3;     ///< wide likelihood field to find global / random poses
+  int global_coarse_stride = 4;        ///< global search: candidates first scored on every Nth beam
+  int global_shortlist_factor = 4;     ///< ... the best (this x max_particles) again on all beams
+  double climb_step_m = 0.2;           ///< coordinate ascent: first x-y step (m), halved per level
+  int climb_levels = 4;                ///< ... number of step sizes (0.2, 0.1, 0.05, 0.025 m)
+  double climb_fine_step_m = 0.05;     ///< ... steps up to this climb on the narrow field (m)
+  double climb_turn_rad_per_m = 0.35;  ///< ... heading step per metre of x-y step (rad/m)
+  int climb_max_moves = 4;             ///< ... moves per step size at most
   double alpha1 = 0.005;               ///< rotation noise from rotation (sd form, -)
   double alpha2 = 0.01;                ///< rotation noise from translation (rad^2/m^2)
   double alpha3 = 0.002;               ///< translation noise from translation (-)
@@ -191,15 +198,28 @@ struct LocalizationConfig {
   double alpha_fast = 0.1;             ///< short-term likelihood average rate
   double recovery_threshold = 0.2;     ///< inject when w_fast / w_slow falls below this (Thrun: 1)
   int recovery_candidates = 20;        ///< an injected particle is the best of this many poses
-  double free_space_clearance_m = 0.25;  ///< random poses keep this clearance from walls
-  double initial_stddev_m = 0.1;         ///< initialiseAt default spread (runner), x and y
-  double initial_stddev_deg = 5.0;       ///< same, heading
-  double relocalize_inlier_m = 0.15;     ///< a beam fits when its endpoint is this near a wall
-  double relocalize_fraction = 0.5;      ///< poor fit: fewer beams than this share fit
-  int relocalize_updates = 10;       ///< consecutive poor-fit updates that start a global search
-  double relocalize_travel_m = 0.5;  ///< ... while driving this far (or 4x the updates turning)
-  int global_confirm_updates = 30;   ///< global mode ends after this many converged updates
-  int global_min_particles = 1000;   ///< KLD lower bound while localizing globally
+  double collapse_recovery_probability = 0.5;  ///< injection probability after a weight collapse
+  double free_space_clearance_m = 0.25;        ///< random poses keep this clearance from walls
+  double initial_stddev_m = 0.1;               ///< initialiseAt default spread (runner), x and y
+  double initial_stddev_deg = 5.0;             ///< same, heading
+  int initial_particles = 1000;  ///< particles of a start from a known pose (within min..max)
+  double tracking_cluster_weight = 0.9;      ///< status tracking: dominant cluster's share above
+  double tracking_spread_m = 0.5;            ///< ... its sqrt(var x + var y) below this (m)
+  double tracking_heading_spread_rad = 0.2;  ///< ... its heading standard deviation below (rad)
+  double relocalize_inlier_m = 0.15;         ///< a beam fits when its endpoint is this near a wall
+  double relocalize_fraction = 0.5;          ///< poor fit: fewer beams than this share fit
+  int relocalize_updates = 10;        ///< consecutive poor-fit updates that start a global search
+  double relocalize_travel_m = 0.5;   ///< ... while driving this far (or 4x the updates turning)
+  int relocalize_turning_factor = 4;  ///< that 4x: relocalize_updates x this without the travel
+  double relocalize_candidate_share = 0.5;  ///< candidates' weight share (current keep the rest)
+  int global_confirm_updates = 30;          ///< global mode ends after this many converged updates
+  double global_confirm_weight = 0.95;      ///< converged: dominant cluster's share above this
+  double global_confirm_spread_m = 0.2;     ///< ... its sqrt(var x + var y) below this (m)
+  double global_confirm_heading_deg = 5.0;  ///< ... its heading standard deviation below (deg)
+  int global_min_particles = 1000;          ///< KLD lower bound while localizing globally
+  int hypothesis_min_particles = 50;        ///< after a global search: particles per hypothesis
+  double hypothesis_min_weight = 1e-4;      ///< ... a cluster with this weight share or more is one
+  double hypothesis_floor_share = 0.5;      ///< ... their floors take at most this of max_particles
 };
 
 /// Rooms (issue #3): decomposition, viewpoint nodes, coverage, route ordering.
