@@ -86,6 +86,42 @@ class RangeChecker {
   std::string section_;
 };
 
+// A RangeChecker for the fields of one section only.
+class SectionRangeChecker {
+ public:
+  SectionRangeChecker(std::string source, std::string section)
+      : checker_(std::move(source)), wanted_(std::move(section)) {}
+  void section(const char* name) {
+    active_ = wanted_ == name;
+    if (active_) {
+      checker_.section(name);
+      found_ = true;
+    }
+  }
+  template <class T>
+  void field(const char* key, const T& value, const Range& range, const char* description) {
+    if (active_) checker_.field(key, value, range, description);
+  }
+  bool found() const { return found_; }
+
+ private:
+  RangeChecker checker_;
+  std::string wanted_;
+  bool active_ = false;
+  bool found_ = false;
+};
+
+// Checks the section `name` of the schema, holding `values`, against its ranges.
+template <class Section>
+void validateSectionOf(Section Config::*member, const char* name, const Section& values,
+                       const std::string& source) {
+  Config config;
+  config.*member = values;
+  SectionRangeChecker checker(source, name);
+  config_schema::visitConfig(static_cast<const Config&>(config), checker);
+  MB_ASSERT(checker.found(), std::string("config schema has no section ") + name);
+}
+
 // Reads values from a YAML tree into the config, rejecting unknown keys and wrong types.
 class YamlReader {
  public:
@@ -263,6 +299,10 @@ void validateConfig(const Config& config) {
   RangeChecker checker("config");
   config_schema::visitConfig(config, checker);
   checkCrossFieldRules(config, "config");
+}
+
+void validateConfigSection(const LocalizationConfig& localization, const std::string& source) {
+  validateSectionOf(&Config::localization, "localization", localization, source);
 }
 
 std::string configToYaml(const Config& config) {

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <sstream>
 #include <unordered_map>
 
 #include "likelihood_field.h"
@@ -22,28 +21,6 @@ using localization_detail::MotionNoise;
 using localization_detail::OdometryIncrement;
 
 namespace {
-
-template <class T>
-void requireRange(const char* key, T value, double min, double max) {
-  const double v = static_cast<double>(value);
-  if (!(std::isfinite(v) && v >= min && v <= max)) {
-    std::ostringstream message;
-    message << "localization." << key << " = " << value << " is out of range; expected [" << min
-            << ", " << max << "]";
-    throw InputError(message.str());
-  }
-}
-
-template <class T>
-void requirePositive(const char* key, T value, double max) {
-  const double v = static_cast<double>(value);
-  if (!(std::isfinite(v) && v > 0.0 && v <= max)) {
-    std::ostringstream message;
-    message << "localization." << key << " = " << value << " is out of range; expected (0, " << max
-            << "]";
-    throw InputError(message.str());
-  }
-}
 
 // Fox (2003), eq. 12: particles needed so that, with probability 1 - delta (z its standard
 // normal quantile), the KL divergence between the sample-based and the true posterior over
@@ -97,48 +74,17 @@ struct WeightedMoments {
 }  // namespace
 
 void validateLocalizationOptions(const LocalizationOptions& o) {
-  requireRange("min_particles", o.min_particles, 1, 1000000);
-  requireRange("max_particles", o.max_particles, 1, 1000000);
+  // Each key's range is declared once, in src/core/config_schema.h; only the rules that tie
+  // two keys together are checked here.
+  validateConfigSection(o, "localization options");
   if (o.min_particles > o.max_particles) {
     throw InputError("localization.min_particles = " + std::to_string(o.min_particles) +
                      " is above localization.max_particles = " + std::to_string(o.max_particles) +
                      "; expected min <= max");
   }
-  requireRange("global_candidates", o.global_candidates, 1, 100000000);
-  requirePositive("global_sigma_hit_m", o.global_sigma_hit_m, 10.0);
-  requireRange("alpha1", o.alpha1, 0.0, 10.0);
-  requireRange("alpha2", o.alpha2, 0.0, 10.0);
-  requireRange("alpha3", o.alpha3, 0.0, 10.0);
-  requireRange("alpha4", o.alpha4, 0.0, 10.0);
-  requireRange("max_beams", o.max_beams, 1, 10000);
-  requirePositive("sigma_hit_m", o.sigma_hit_m, 10.0);
-  requireRange("z_hit", o.z_hit, 0.0, 1.0);
-  requireRange("z_rand", o.z_rand, 0.0, 1.0);
   if (!(o.z_hit + o.z_rand > 0.0)) {
     throw InputError("localization.z_hit + localization.z_rand = 0; expected a positive sum");
   }
-  requirePositive("beam_exponent", o.beam_exponent, 1.0);
-  requirePositive("global_beam_exponent", o.global_beam_exponent, 1.0);
-  requireRange("update_min_distance_m", o.update_min_distance_m, 0.0, 100.0);
-  requireRange("update_min_angle_deg", o.update_min_angle_deg, 0.0, 360.0);
-  requireRange("resample_ess_fraction", o.resample_ess_fraction, 0.0, 1.0);
-  requirePositive("kld_epsilon", o.kld_epsilon, 1.0);
-  requirePositive("kld_z", o.kld_z, 10.0);
-  requirePositive("kld_bin_m", o.kld_bin_m, 100.0);
-  requirePositive("kld_bin_deg", o.kld_bin_deg, 360.0);
-  requireRange("alpha_slow", o.alpha_slow, 0.0, 1.0);
-  requireRange("alpha_fast", o.alpha_fast, 0.0, 1.0);
-  requirePositive("recovery_threshold", o.recovery_threshold, 1.0);
-  requireRange("recovery_candidates", o.recovery_candidates, 1, 10000);
-  requireRange("free_space_clearance_m", o.free_space_clearance_m, 0.0, 100.0);
-  requireRange("initial_stddev_m", o.initial_stddev_m, 0.0, 100.0);
-  requireRange("initial_stddev_deg", o.initial_stddev_deg, 0.0, 360.0);
-  requirePositive("relocalize_inlier_m", o.relocalize_inlier_m, 10.0);
-  requireRange("relocalize_fraction", o.relocalize_fraction, 0.0, 1.0);
-  requireRange("relocalize_updates", o.relocalize_updates, 1, 100000);
-  requireRange("relocalize_travel_m", o.relocalize_travel_m, 0.0, 1000.0);
-  requireRange("global_confirm_updates", o.global_confirm_updates, 1, 100000);
-  requireRange("global_min_particles", o.global_min_particles, 1, 1000000);
 }
 
 PoseCovariance diagonalCovariance(double sx, double sy, double st) {

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "marblebot/core/error.h"
 #include "marblebot/map/distance_field.h"
@@ -353,9 +354,41 @@ TEST(MonteCarloLocalizer, OptionsAreValidated) {
   o.sigma_hit_m = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(MonteCarloLocalizer(grid, o, 1), InputError);
   MonteCarloLocalizer ok(grid, LocalizationOptions{}, 1);
+  EXPECT_NO_THROW(validateLocalizationOptions(LocalizationOptions{}));
   EXPECT_THROW(ok.initialiseAt({0.5, 0.5, 0.0}, {-1, 0, 0, 0, 1, 0, 0, 0, 1}), InputError);
   EXPECT_THROW(ok.initialiseAt({std::nan(""), 0.5, 0.0}, diagonalCovariance(0.1, 0.1, 0.1)),
                InputError);
+}
+
+// The ranges are the schema's (config_schema.h), and the message is worded as loadConfig's.
+TEST(MonteCarloLocalizer, RangeErrorsNameKeyValueAndTheSchemasRange) {
+  auto message = [](const LocalizationOptions& o) {
+    try {
+      validateLocalizationOptions(o);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  LocalizationOptions o;
+  o.max_particles = 0;
+  EXPECT_EQ(message(o),
+            "localization options: localization.max_particles = 0 is out of range; expected [1, "
+            "1e+06]");
+  o = {};
+  o.beam_exponent = 0.0;
+  EXPECT_EQ(
+      message(o),
+      "localization options: localization.beam_exponent = 0 is out of range; expected (0, 1]");
+  o = {};
+  o.hypothesis_min_particles = 0;
+  EXPECT_NE(message(o).find("localization.hypothesis_min_particles = 0"), std::string::npos);
+  o = {};
+  o.min_particles = 600;
+  o.max_particles = 500;
+  EXPECT_EQ(message(o),
+            "localization.min_particles = 600 is above localization.max_particles = 500; expected "
+            "min <= max");
 }
 
 }  // namespace

@@ -323,6 +323,13 @@ Config loadConfig(const std::string& path, const std::vector<std::string>& overr
 /// Checks every value of a config; throws InputError on the first out of range.
 void validateConfig(const Config& config);
 
+/// Checks every value of one section's struct against the ranges src/core/config_schema.h
+/// declares for it (the one place they are declared), for structs filled in code rather than
+/// read by loadConfig. Throws InputError on the first out of range, worded as loadConfig's:
+/// "<source>: localization.<key> = <value> is out of range; expected <range>". Cross-field rules
+/// are the caller's.
+void validateConfigSection(const LocalizationConfig& localization, const std::string& source);
+
 /// The config as YAML (every key, with the values in force), e.g. for the run's output folder.
 std::string configToYaml(const Config& config);
 

@@ -61,8 +61,10 @@ namespace marblebot {
 /// include/marblebot/core/config.h). Validated by validateLocalizationOptions.
 using LocalizationOptions = LocalizationConfig;
 
-/// Throws InputError naming the key, the value and the expected range (cross-field checks
-/// included: min_particles <= max_particles, z_hit + z_rand > 0).
+/// Throws InputError naming the key, the value and the expected range: each key's range as
+/// src/core/config_schema.h declares it (validateConfigSection, worded as loadConfig's errors,
+/// source "localization options"), then the cross-field checks min_particles <= max_particles
+/// and z_hit + z_rand > 0.
 void validateLocalizationOptions(const LocalizationOptions& options);
 
 /// 3x3 covariance of (x m, y m, theta rad), row-major.
