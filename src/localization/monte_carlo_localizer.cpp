@@ -25,6 +25,48 @@ using localization_detail::OdometryIncrement;
 using localization_detail::ParticleSet;
 using localization_detail::ScanFit;
 
+namespace {
+
+// What the filter is doing: one value at a time (this replaces eight booleans). "Global mode"
+// (tempered weights with global_beam_exponent, at least global_min_particles, until
+// global_confirm_updates converged updates in a row) is kRecovering, kKeepingHypotheses and the
+// two searches that are due. Two facts stay outside the mode, because they are orthogonal to it:
+//  - have_odometry: whether an odometry reading has anchored the motion increments. Odometry
+//    arrives before, during and after every mode, and no initialisation resets it.
+//  - weights_collapsed: the last update's outcome, every weight 0 (status kLost until an update
+//    fits again). A collapse happens in tracking, recovering or hypothesis mode alike and leaves
+//    that mode running (the recovery injecting particles), so it is not a mode of its own.
+enum class FilterMode {
+  /// No initialiseAt / initialiseGlobal yet: scans are counted, nothing else.
+  kUninitialised,
+  /// initialiseAt: particles around the given pose; the first usable scan updates the filter
+  /// whatever the motion since, then kTracking.
+  kAwaitingFirstScan,
+  /// One hypothesis: beam_exponent, KLD-sampling from min_particles, plain resampling; updates
+  /// gated on travel. Augmented MCL injecting particles -> kRecovering; a persistently poor fit
+  /// -> kRelocalizationDue.
+  kTracking,
+  /// Augmented MCL injected random particles while tracking: global mode with plain resampling
+  /// (each injected particle would otherwise become a hypothesis of its own). Confirmed ->
+  /// kTracking.
+  kRecovering,
+  /// initialiseGlobal: uniform particles; the next usable scan runs the global search, then
+  /// kKeepingHypotheses.
+  kGlobalSearchDue,
+  /// A persistently poor fit (relocalize_*): the next usable scan applies the motion, then runs
+  /// the global search with the current particles kept among the candidates, then
+  /// kKeepingHypotheses.
+  kRelocalizationDue,
+  /// After a global search: global mode, each cluster resampled on its own keeping its weight
+  /// (hypothesis_*). Confirmed -> kTracking.
+  kKeepingHypotheses,
+  /// initialiseGlobal on a map without free space of the required clearance: no particles,
+  /// status kLost, scans ignored until the next initialisation.
+  kNoFreeSpace,
+};
+
+}  // namespace
+
 void validateLocalizationOptions(const LocalizationOptions& o) {
   // Each key's range is declared once, in src/core/config_schema.h; only the rules that tie
   // two keys together are checked here.
@@ -76,14 +118,9 @@ struct MonteCarloLocalizer::Impl {
   MotionNoise noise;
   ParticleSet particles;
 
-  bool initialised = false;
-  bool pending_global = false;   ///< score global candidates on the next usable scan
-  bool global_mode = false;      ///< global start or recovery: tempered weights until converged
-  bool keep_hypotheses = false;  ///< after a global search until converged: per-cluster resampling
-  bool force_update = false;     ///< first scan after initialisation updates regardless of motion
-  bool have_odometry = false;
-  bool lost = false;
-  bool relocalizing = false;       ///< the pending global search keeps the current particles
+  FilterMode mode = FilterMode::kUninitialised;
+  bool have_odometry = false;      ///< orthogonal to the mode (see FilterMode)
+  bool weights_collapsed = false;  ///< orthogonal to the mode (see FilterMode)
   int poor_fit_streak = 0;         ///< consecutive updates with a poor beam_inlier_fraction
   double poor_fit_travel_m = 0.0;  ///< odometry travel over that streak (m)
   int converged_streak = 0;        ///< consecutive converged updates in global mode
@@ -97,27 +134,32 @@ struct MonteCarloLocalizer::Impl {
   double update_time_total_s = 0.0;
   double particles_total = 0.0;
 
-  // ---- set-up ----
-  void resetFilterState() {
-    initialised = true;
-    lost = false;
-    force_update = true;
+  // ---- modes ----
+  bool globalSearchDue() const {
+    return mode == FilterMode::kGlobalSearchDue || mode == FilterMode::kRelocalizationDue;
+  }
+  bool inGlobalMode() const {
+    return mode == FilterMode::kRecovering || mode == FilterMode::kKeepingHypotheses ||
+           globalSearchDue();
+  }
+
+  void resetFilterState(FilterMode new_mode) {
+    mode = new_mode;
+    weights_collapsed = false;
     odometry_at_update = odometry_now;
     w_slow = w_fast = 0.0;
     average_steps = 0;
     recovery_probability = 0.0;
-    relocalizing = keep_hypotheses = false;
     poor_fit_streak = converged_streak = 0;
     poor_fit_travel_m = 0.0;
   }
 
   LocalizerStatus currentStatus() const {
-    if (!initialised) return LocalizerStatus::kNotInitialised;
-    if (lost || particles.empty()) return LocalizerStatus::kLost;
+    if (mode == FilterMode::kUninitialised) return LocalizerStatus::kNotInitialised;
+    if (weights_collapsed || particles.empty()) return LocalizerStatus::kLost;
     const double spread = std::sqrt(estimate.covariance[0] + estimate.covariance[4]);
     const double heading_spread = std::sqrt(estimate.covariance[8]);
-    if (!pending_global && !global_mode &&
-        estimate.cluster_weight > options.tracking_cluster_weight &&
+    if (!inGlobalMode() && estimate.cluster_weight > options.tracking_cluster_weight &&
         spread < options.tracking_spread_m && heading_spread < options.tracking_heading_spread_rad)
       return LocalizerStatus::kTracking;
     return LocalizerStatus::kConverging;
@@ -125,7 +167,7 @@ struct MonteCarloLocalizer::Impl {
 
   // ---- the update ----
   bool updateDue(const OdometryIncrement& moved) const {
-    if (force_update || pending_global) return true;
+    if (mode == FilterMode::kAwaitingFirstScan || globalSearchDue()) return true;
     const double turned = std::abs(angleDifference(odometry_now.theta, odometry_at_update.theta));
     return std::abs(moved.trans) >= options.update_min_distance_m ||
            turned >= degToRad(options.update_min_angle_deg);
@@ -136,27 +178,26 @@ struct MonteCarloLocalizer::Impl {
       p = localization_detail::sampleOdometryMotion(p, moved, noise, random);
   }
 
-  // The prediction and the measurement: the motion and each particle's score, or the pending
-  // global search (which scores its own candidates).
+  // The prediction and the measurement: the motion and each particle's score, or the global
+  // search that is due (which scores its own candidates).
   void predictAndScore(const OdometryIncrement& moved) {
-    if (pending_global) {
+    if (globalSearchDue()) {
+      const bool relocalizing = mode == FilterMode::kRelocalizationDue;
       if (relocalizing) applyMotion(moved);
       search.search(particles, relocalizing, random);
-      keep_hypotheses = true;
-      pending_global = false;
-      relocalizing = false;
-    } else {
-      applyMotion(moved);
-      particles.scores.resize(particles.size());
-      for (std::size_t i = 0; i < particles.size(); ++i)
-        particles.scores[i] = fit.score(particles.poses[i]);
+      mode = FilterMode::kKeepingHypotheses;
+      return;
     }
-    force_update = false;
+    applyMotion(moved);
+    particles.scores.resize(particles.size());
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      particles.scores[i] = fit.score(particles.poses[i]);
+    if (mode == FilterMode::kAwaitingFirstScan) mode = FilterMode::kTracking;
   }
 
   // Importance weights from the scores (tempered in global mode); false on a collapse.
   bool weightParticles(int beam_count) {
-    const double exponent = global_mode ? options.global_beam_exponent : options.beam_exponent;
+    const double exponent = inGlobalMode() ? options.global_beam_exponent : options.beam_exponent;
     const localization_detail::Weighting weighting = particles.weigh(beam_count, exponent);
     updateLikelihoodAverages(weighting.average_likelihood);
     return !weighting.collapsed;
@@ -184,16 +225,16 @@ struct MonteCarloLocalizer::Impl {
       // Every particle explains the scan with probability 0: keep the set, forget the weights,
       // and let recovery inject particles (the fit has collapsed by definition).
       ++summary.weight_collapses;
-      lost = true;
+      weights_collapsed = true;
       particles.setUniformWeights();
       if (search.hasFreeSpace())
         recovery_probability =
             std::max(recovery_probability, options.collapse_recovery_probability);
     } else {
-      lost = false;
+      weights_collapsed = false;
     }
     if (!search.hasFreeSpace()) recovery_probability = 0.0;
-    if (recovery_probability > 0.0) global_mode = true;
+    if (recovery_probability > 0.0 && mode == FilterMode::kTracking) mode = FilterMode::kRecovering;
     if (recovery_probability > 0.0 ||
         particles.effectiveSampleSize() <
             options.resample_ess_fraction * static_cast<double>(particles.size()))
@@ -209,9 +250,9 @@ struct MonteCarloLocalizer::Impl {
     plan.injection_probability = recovery_probability;
     plan.min_particles = std::min(
         max_n, static_cast<std::size_t>(
-                   global_mode ? std::max(options.min_particles, options.global_min_particles)
-                               : options.min_particles));
-    plan.per_hypothesis = keep_hypotheses;
+                   inGlobalMode() ? std::max(options.min_particles, options.global_min_particles)
+                                  : options.min_particles));
+    plan.per_hypothesis = mode == FilterMode::kKeepingHypotheses;
     const std::size_t injected =
         particles.resample(plan, random, [this] { return search.bestOfRandomPoses(random); });
     countResampling(injected);
@@ -252,7 +293,7 @@ struct MonteCarloLocalizer::Impl {
       return;
     poor_fit_streak = 0;
     poor_fit_travel_m = 0.0;
-    pending_global = relocalizing = global_mode = true;
+    mode = FilterMode::kRelocalizationDue;
     w_slow = w_fast = 0.0;
     average_steps = 0;
     ++summary.relocalizations;
@@ -268,10 +309,10 @@ struct MonteCarloLocalizer::Impl {
     const bool converged =
         recovery_probability == 0.0 && estimate.cluster_weight > options.global_confirm_weight &&
         estimate.covariance[0] + estimate.covariance[4] < spread * spread &&
-        estimate.covariance[8] < heading * heading && poor_fit_streak == 0 && !pending_global;
-    converged_streak = global_mode && converged ? converged_streak + 1 : 0;
-    if (global_mode && converged_streak >= options.global_confirm_updates)
-      global_mode = keep_hypotheses = false;
+        estimate.covariance[8] < heading * heading && poor_fit_streak == 0 && !globalSearchDue();
+    converged_streak = inGlobalMode() && converged ? converged_streak + 1 : 0;
+    if (inGlobalMode() && converged_streak >= options.global_confirm_updates)
+      mode = FilterMode::kTracking;
   }
 
   void recordUpdate(Clock::time_point start) {
@@ -289,7 +330,7 @@ struct MonteCarloLocalizer::Impl {
 
   bool update(const LaserScan& scan) {
     ++summary.scans;
-    if (!initialised || particles.empty()) return false;
+    if (mode == FilterMode::kUninitialised || particles.empty()) return false;
     const OdometryIncrement moved =
         localization_detail::decomposeOdometry(odometry_at_update, odometry_now);
     if (!updateDue(moved)) return false;
@@ -354,9 +395,7 @@ void MonteCarloLocalizer::initialiseAt(const Pose2& pose, const PoseCovariance& 
          normalizeAngle(pose.theta + l[2][0] * g[0] + l[2][1] * g[1] + l[2][2] * g[2])};
   }
   m.particles.setUniformWeights();
-  m.resetFilterState();
-  m.pending_global = false;
-  m.global_mode = false;
+  m.resetFilterState(FilterMode::kAwaitingFirstScan);
   m.estimate = {};
   m.estimate.pose = pose;
   m.estimate.covariance = cov;
@@ -366,19 +405,16 @@ void MonteCarloLocalizer::initialiseAt(const Pose2& pose, const PoseCovariance& 
 
 void MonteCarloLocalizer::initialiseGlobal() {
   Impl& m = *impl_;
-  m.resetFilterState();
   m.estimate = {};
   m.particles.clear();
   if (!m.search.hasFreeSpace()) {
-    m.lost = true;
-    m.pending_global = false;
+    m.resetFilterState(FilterMode::kNoFreeSpace);
     return;
   }
+  m.resetFilterState(FilterMode::kGlobalSearchDue);
   m.particles.poses.resize(static_cast<std::size_t>(m.options.max_particles));
   for (Pose2& p : m.particles.poses) p = m.search.randomFreePose(m.random);
   m.particles.setUniformWeights();
-  m.pending_global = true;
-  m.global_mode = true;
   m.particles.estimateFromDominantCluster(m.estimate);
 }
 
