@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "global_search.h"
 #include "marblebot/core/error.h"
@@ -129,8 +130,8 @@ struct MonteCarloLocalizer::Impl {
   double w_slow = 0.0, w_fast = 0.0;
   std::uint64_t average_steps = 0;  ///< for the bias correction of w_slow / w_fast
   double recovery_probability = 0.0;
-  LocalizationEstimate estimate;
-  LocalizationSummary summary;
+  LocalizationEstimate estimate;  ///< its status kept current by refreshStatus
+  LocalizationSummary summary;    ///< its status kept current by refreshStatus
   double update_time_total_s = 0.0;
   double particles_total = 0.0;
 
@@ -164,6 +165,10 @@ struct MonteCarloLocalizer::Impl {
       return LocalizerStatus::kTracking;
     return LocalizerStatus::kConverging;
   }
+
+  // Called after every change of the mode, the set or the estimate, so that the const accessors
+  // only read.
+  void refreshStatus() { estimate.status = summary.status = currentStatus(); }
 
   // ---- the update ----
   bool updateDue(const OdometryIncrement& moved) const {
@@ -347,6 +352,7 @@ struct MonteCarloLocalizer::Impl {
     watchFit(std::abs(moved.trans));
     confirmGlobalMode();
     recordUpdate(start);
+    refreshStatus();
     return true;
   }
 };
@@ -401,6 +407,7 @@ void MonteCarloLocalizer::initialiseAt(const Pose2& pose, const PoseCovariance& 
   m.estimate.covariance = cov;
   m.estimate.cluster_weight = 1.0;
   m.estimate.clusters = 1;
+  m.refreshStatus();
 }
 
 void MonteCarloLocalizer::initialiseGlobal() {
@@ -409,6 +416,7 @@ void MonteCarloLocalizer::initialiseGlobal() {
   m.particles.clear();
   if (!m.search.hasFreeSpace()) {
     m.resetFilterState(FilterMode::kNoFreeSpace);
+    m.refreshStatus();
     return;
   }
   m.resetFilterState(FilterMode::kGlobalSearchDue);
@@ -416,6 +424,7 @@ void MonteCarloLocalizer::initialiseGlobal() {
   for (Pose2& p : m.particles.poses) p = m.search.randomFreePose(m.random);
   m.particles.setUniformWeights();
   m.particles.estimateFromDominantCluster(m.estimate);
+  m.refreshStatus();
 }
 
 void MonteCarloLocalizer::addOdometry(const OdometryReading& odometry) {
@@ -444,26 +453,30 @@ Pose2 MonteCarloLocalizer::estimate() const {
   return carried.isFinite() ? carried : m.estimate.pose;
 }
 
+// The const accessors read through a const Impl: they change no state (the statuses they
+// return are kept current by Impl::refreshStatus).
 const LocalizationEstimate& MonteCarloLocalizer::lastEstimate() const {
-  impl_->estimate.status = impl_->currentStatus();
-  return impl_->estimate;
+  const Impl& m = *impl_;
+  return m.estimate;
 }
 
 LocalizerStatus MonteCarloLocalizer::status() const {
-  return impl_->currentStatus();
+  const Impl& m = *impl_;
+  return m.currentStatus();
 }
 
 const LocalizationSummary& MonteCarloLocalizer::summary() const {
-  impl_->summary.status = impl_->currentStatus();
-  return impl_->summary;
+  const Impl& m = *impl_;
+  return m.summary;
 }
 
 std::size_t MonteCarloLocalizer::particleCount() const {
-  return impl_->particles.size();
+  const Impl& m = *impl_;
+  return m.particles.size();
 }
 
 std::vector<Particle> MonteCarloLocalizer::particles() const {
-  const ParticleSet& set = impl_->particles;
+  const ParticleSet& set = std::as_const(*impl_).particles;
   std::vector<Particle> out;
   out.reserve(set.size());
   for (std::size_t i = 0; i < set.size(); ++i) out.push_back({set.poses[i], set.weights[i]});
@@ -471,7 +484,8 @@ std::vector<Particle> MonteCarloLocalizer::particles() const {
 }
 
 double MonteCarloLocalizer::recoveryProbability() const {
-  return impl_->recovery_probability;
+  const Impl& m = *impl_;
+  return m.recovery_probability;
 }
 
 }  // namespace marblebot

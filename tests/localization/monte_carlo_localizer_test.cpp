@@ -298,6 +298,7 @@ TEST(MonteCarloLocalizer, ZeroWeightCollapseReportsLostAndStaysFinite) {
   expectFinite(filter);
   EXPECT_GT(filter.summary().weight_collapses, 0u);
   EXPECT_EQ(filter.status(), LocalizerStatus::kLost);
+  EXPECT_EQ(filter.lastEstimate().status, LocalizerStatus::kLost);
 }
 
 TEST(MonteCarloLocalizer, EmptyMapNeverCrashes) {
@@ -321,6 +322,32 @@ TEST(MonteCarloLocalizer, EmptyMapNeverCrashes) {
   on_open.initialiseGlobal();
   feed(on_open, scan, 3);
   expectFinite(on_open);
+}
+
+// The const accessors change no state: the statuses they return are the current one without
+// any call to status() first, and calling them repeatedly changes nothing.
+TEST(MonteCarloLocalizer, ConstAccessorsReportTheCurrentStatus) {
+  const LoadedMap map = maze();
+  MonteCarloLocalizer filter(map.grid, LocalizationOptions{}, 5);
+  const MonteCarloLocalizer& view = filter;
+  auto expectStatus = [&](LocalizerStatus expected) {
+    EXPECT_EQ(view.lastEstimate().status, expected);
+    EXPECT_EQ(view.summary().status, expected);
+    EXPECT_EQ(view.status(), expected);
+  };
+  expectStatus(LocalizerStatus::kNotInitialised);
+  filter.initialiseAt(*map.start_pose, diagonalCovariance(0.05, 0.05, 0.05));
+  expectStatus(LocalizerStatus::kTracking);
+  filter.initialiseGlobal();
+  expectStatus(LocalizerStatus::kConverging);
+  feed(filter, castScan(map.grid, *map.start_pose, 100), 3);
+  expectStatus(view.status());
+  const std::vector<Particle> before = view.particles();
+  const double probability = view.recoveryProbability();
+  expectStatus(view.status());
+  EXPECT_EQ(view.particles().size(), before.size());
+  EXPECT_EQ(view.particles().front().pose.x, before.front().pose.x);
+  EXPECT_EQ(view.recoveryProbability(), probability);
 }
 
 TEST(MonteCarloLocalizer, SameSeedSameParticles) {

@@ -146,7 +146,8 @@ class MonteCarloLocalizer {
   /// The pose estimate now: the dominant cluster's mean at the last update, carried forward
   /// by the odometry since. Always finite (the last good estimate if the filter is lost).
   Pose2 estimate() const;
-  /// The estimate with its covariance, as of the last update (not carried forward).
+  /// The estimate with its covariance, as of the last update (not carried forward), and the
+  /// status now. The accessors change no state.
   const LocalizationEstimate& lastEstimate() const;
   LocalizerStatus status() const;
   const LocalizationSummary& summary() const;
