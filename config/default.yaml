@@ -116,6 +116,7 @@ localization:
   alpha2: 0.01  # odometry model: rotation noise from translation (rad^2/m^2)
   alpha3: 0.002  # odometry model: translation noise from translation
   alpha4: 0.001  # odometry model: translation noise from rotation (m^2/rad^2)
+  motion_min_translation_m: 0.01  # odometry model: a shorter move has no direction of its own (all rotation, rot1 = 0) (m)
   max_beams: 60  # beams used per update
   sigma_hit_m: 0.08  # likelihood field: Gaussian width (m)
   z_hit: 0.9  # likelihood field: hit weight

@@ -218,6 +218,9 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "odometry model: translation noise from translation");
   v.field("alpha4", c.localization.alpha4, between(0.0, 10.0),
           "odometry model: translation noise from rotation (m^2/rad^2)");
+  v.field(
+      "motion_min_translation_m", c.localization.motion_min_translation_m, between(0.0, 10.0),
+      "odometry model: a shorter move has no direction of its own (all rotation, rot1 = 0) (m)");
   v.field("max_beams", c.localization.max_beams, between(1, 10000), "beams used per update");
   v.field("sigma_hit_m", c.localization.sigma_hit_m, aboveUpTo(0.0, 10.0),
           "likelihood field: Gaussian width (m)");

@@ -336,8 +336,8 @@ struct MonteCarloLocalizer::Impl {
   bool update(const LaserScan& scan) {
     ++summary.scans;
     if (mode == FilterMode::kUninitialised || particles.empty()) return false;
-    const OdometryIncrement moved =
-        localization_detail::decomposeOdometry(odometry_at_update, odometry_now);
+    const OdometryIncrement moved = localization_detail::decomposeOdometry(
+        odometry_at_update, odometry_now, options.motion_min_translation_m);
     if (!updateDue(moved)) return false;
     const int beam_count = fit.selectBeams(scan);
     if (beam_count == 0) {

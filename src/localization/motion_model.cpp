@@ -5,11 +5,11 @@
 
 namespace marblebot::localization_detail {
 
-OdometryIncrement decomposeOdometry(const Pose2& from, const Pose2& to) {
+OdometryIncrement decomposeOdometry(const Pose2& from, const Pose2& to, double min_translation_m) {
   OdometryIncrement inc;
   const double dx = to.x - from.x, dy = to.y - from.y;
   inc.trans = std::hypot(dx, dy);
-  if (inc.trans >= 0.01) {
+  if (inc.trans >= min_translation_m) {
     inc.rot1 = angleDifference(std::atan2(dy, dx), from.theta);
     if (std::abs(inc.rot1) > kPi / 2.0) {  // backwards: turn the other way, drive negative
       inc.rot1 = normalizeAngle(inc.rot1 + kPi);

@@ -6,8 +6,12 @@
 #include <cmath>
 #include <vector>
 
+#include "marblebot/core/config.h"
+
 namespace marblebot::localization_detail {
 namespace {
+
+const double kMinMove = LocalizationConfig{}.motion_min_translation_m;
 
 // Without noise, applying the increment must reproduce the odometry's relative motion
 // composed onto the particle: particle * (from^-1 * to).
@@ -18,7 +22,8 @@ TEST(MotionModel, NoiselessIncrementEqualsRelativeTransform) {
   for (const Pose2& to :
        {Pose2{1.5, 2.4, 0.9}, Pose2{0.6, 1.7, 0.2}, Pose2{1.0, 2.0, -1.0}, Pose2{1.0, 2.3, 3.0}}) {
     const Pose2 expected = particle.compose(from.inverse().compose(to));
-    const Pose2 moved = sampleOdometryMotion(particle, decomposeOdometry(from, to), none, random);
+    const Pose2 moved =
+        sampleOdometryMotion(particle, decomposeOdometry(from, to, kMinMove), none, random);
     EXPECT_NEAR(moved.x, expected.x, 1e-9);
     EXPECT_NEAR(moved.y, expected.y, 1e-9);
     EXPECT_NEAR(angleDifference(moved.theta, expected.theta), 0.0, 1e-9);
@@ -26,7 +31,7 @@ TEST(MotionModel, NoiselessIncrementEqualsRelativeTransform) {
 }
 
 TEST(MotionModel, BackwardMoveIsNegativeTranslation) {
-  const OdometryIncrement inc = decomposeOdometry({0, 0, 0}, {-0.5, 0.0, 0.0});
+  const OdometryIncrement inc = decomposeOdometry({0, 0, 0}, {-0.5, 0.0, 0.0}, kMinMove);
   EXPECT_NEAR(inc.trans, -0.5, 1e-12);
   EXPECT_NEAR(inc.rot1, 0.0, 1e-12);
   EXPECT_NEAR(inc.rot2, 0.0, 1e-12);
@@ -37,7 +42,7 @@ TEST(MotionModel, BackwardMoveIsNegativeTranslation) {
 TEST(MotionModel, NoiseVariancesFollowAlphas) {
   RandomStream random(11);
   const MotionNoise noise{0.0, 0.0004, 0.0009, 0.0};
-  const OdometryIncrement inc = decomposeOdometry({0, 0, 0}, {1.0, 0.0, 0.0});
+  const OdometryIncrement inc = decomposeOdometry({0, 0, 0}, {1.0, 0.0, 0.0}, kMinMove);
   const int n = 40000;
   double sum_t = 0, sum_t2 = 0, sum_h2 = 0;
   for (int i = 0; i < n; ++i) {
@@ -58,7 +63,7 @@ TEST(MotionModel, NoiseVariancesFollowAlphas) {
 TEST(MotionModel, RotationNoiseOnTheSpot) {
   RandomStream random(13);
   const MotionNoise noise{0.01, 0.0, 0.0, 0.0};
-  const OdometryIncrement inc = decomposeOdometry({0, 0, 0}, {0.0, 0.0, 1.0});
+  const OdometryIncrement inc = decomposeOdometry({0, 0, 0}, {0.0, 0.0, 1.0}, kMinMove);
   EXPECT_DOUBLE_EQ(inc.rot1, 0.0);
   const int n = 40000;
   double sum = 0, sum2 = 0;
