@@ -18,28 +18,52 @@
 //    from independent, and the plain product makes the posterior overconfident.
 //  - While localizing globally or recovering, beams are scaled by global_beam_exponent
 //    (tempering), and after a global search each cluster of particles (a hypothesis: a room, a
-//    corridor) is resampled on its own, keeping its share of the weight and at least 50
+//    corridor) holding at least hypothesis_min_weight (0.01%) of the weight is resampled on
+//    its own, keeping its share of the weight and at least hypothesis_min_particles (50)
 //    particles, so look-alike rooms keep their particles until the robot has seen enough to
 //    tell them apart (the mixture filter of Vermaak et al., ICCV 2003); global mode ends
-//    when one tight cluster has held > 95% of the weight for global_confirm_updates updates.
+//    when one tight cluster has held > global_confirm_weight (95%) of the weight, within
+//    global_confirm_spread_m and global_confirm_heading_deg, for global_confirm_updates updates.
 //  - A global start scores `global_candidates` uniform poses against the first scan on a wide
 //    likelihood field (global_sigma_hit_m: a basin a candidate 0.3 m off still falls into),
 //    keeps the best `max_particles` and lets each climb to its best fit nearby (coordinate
-//    ascent), an approximation of sampling from the measurement model, so a large map needs no
-//    million-particle filter. Without the climb the true room often lost to a look-alike whose
-//    nearest random candidate had landed closer (issue #5: global 24/30 -> 29/30 seeds).
+//    ascent: climb_levels x-y steps from climb_step_m, halving), an approximation of sampling from
+//    the measurement model, so a large map needs no million-particle filter. Without the climb the
+//    true room often lost to a look-alike whose nearest random candidate had landed closer (issue
+//    #5: global 24/30 -> 29/30 seeds).
 //  - An injected (recovery) particle is the best-fitting of `recovery_candidates` uniform poses,
-//    climbed to its best fit nearby,
-//    and particles are injected only when w_fast < recovery_threshold * w_slow (the textbook's
-//    threshold is 1, which injects on every dip of the fit and makes the estimate jump between
-//    look-alike corridors); the averages are bias-corrected for their start at 0.
+//    climbed to its best fit nearby, and particles are injected only when
+//    w_fast < recovery_threshold * w_slow (the textbook's threshold is 1, which injects on every
+//    dip of the fit and makes the estimate jump between look-alike corridors); the averages are
+//    bias-corrected for their start at 0.
 //  - Relocalization: when fewer than relocalize_fraction of the beams end within
 //    relocalize_inlier_m of a wall, seen from the estimate, for relocalize_updates updates in a
-//    row, the next scan runs the global search again (the current particles among the
-//    candidates). w_fast / w_slow alone missed kidnappings into look-alike rooms (issue #5:
-//    kidnapped 4/10 -> 9/10, no relocalization in 100 sim-minutes of tracking). The global search
-//    is coarse to fine (every 4th beam, then all beams on the best 4 x max_particles), and global
-//    mode ends after global_confirm_updates converged updates in a row.
+//    row while driving relocalize_travel_m (or relocalize_turning_factor times as many updates
+//    without), the next scan runs the global search again (the current particles among the
+//    candidates, with 1 - relocalize_candidate_share, half, of the prior weight). w_fast /
+//    w_slow alone missed kidnappings into look-alike rooms (issue #5: kidnapped 4/10 -> 9/10, no
+//    relocalization in 100 sim-minutes of tracking). The global search is coarse to fine (every
+//    global_coarse_stride-th beam, 4th, then all beams on the best global_shortlist_factor x
+//    max_particles, 4x), and global mode ends after global_confirm_updates converged updates in
+//    a row.
+//
+// Where it is (src/localization/):
+//  - monte_carlo_localizer.cpp: the update loop (motion, weighting, the likelihood averages,
+//    recovery, the relocalization watch) and the filter's mode: one FilterMode (uninitialised,
+//    awaiting the first scan, tracking, recovering, global search due, relocalization due,
+//    keeping hypotheses, no free space), each value documented there with what leaves it;
+//  - particle_set.{h,cpp}: the particle-set maths: weights, ESS, KLD bound and bins,
+//    low-variance resampling, per-hypothesis resampling, clusters, the estimate from the
+//    dominant cluster;
+//  - global_search.{h,cpp}: random free poses, candidate scoring coarse to fine, the climb,
+//    the recovery's injected pose;
+//  - scan_fit.{h,cpp}: the scan's selected beams scored on the narrow and the wide likelihood
+//    field, and the inlier fraction relocalization watches;
+//  - likelihood_field.h, motion_model.h: the two models (each with its own essay).
+// Status (LocalizerStatus): tracking when not in global mode and the dominant cluster holds
+// more than tracking_cluster_weight (90%) within tracking_spread_m and
+// tracking_heading_spread_rad. Every number that steers the filter is a key of
+// LocalizationConfig, its range declared once in src/core/config_schema.h.
 //
 // Frames: the map (world) frame for particles and estimates; the odometry frame of
 // OdometryReading::pose for motion increments; the scanner's mount pose from LaserScan.
