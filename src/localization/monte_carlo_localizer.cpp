@@ -5,7 +5,6 @@
 #include "marblebot/localization/monte_carlo_localizer.h"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -115,7 +114,7 @@ struct MonteCarloLocalizer::Impl {
   LocalizationOptions options;
   ScanFit fit;          ///< the current scan's beams and the likelihood fields
   GlobalSearch search;  ///< free space, global candidates, recovery poses
-  RandomStream random;  ///< the filter's one stream: motion, resampling, searches, in that order
+  RandomStream random;  ///< the filter's one stream (the order of its draws is behaviour)
   MotionNoise noise;
   ParticleSet particles;
 
@@ -365,42 +364,12 @@ MonteCarloLocalizer::MonteCarloLocalizer(const OccupancyGrid& grid,
 
 MonteCarloLocalizer::~MonteCarloLocalizer() = default;
 
-namespace {
-
-// Cholesky factor L of a 3x3 covariance (by hand); a tiny negative pivot (rounding) is 0.
-std::array<std::array<double, 3>, 3> choleskyFactor(const PoseCovariance& cov) {
-  std::array<std::array<double, 3>, 3> l{};
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c <= r; ++c) {
-      double sum = cov[r * 3 + c];
-      for (int k = 0; k < c; ++k) sum -= l[r][k] * l[c][k];
-      if (r == c) {
-        if (!std::isfinite(sum) || sum < -1e-12)
-          throw InputError("localization: initial covariance is not positive semi-definite");
-        l[r][r] = std::sqrt(std::max(0.0, sum));
-      } else {
-        l[r][c] = l[c][c] > 0.0 ? sum / l[c][c] : 0.0;
-      }
-    }
-  }
-  return l;
-}
-
-}  // namespace
-
 void MonteCarloLocalizer::initialiseAt(const Pose2& pose, const PoseCovariance& cov) {
   if (!pose.isFinite()) throw InputError("localization: initial pose is not finite");
-  const auto l = choleskyFactor(cov);
   Impl& m = *impl_;
   const std::size_t n = static_cast<std::size_t>(std::min(
       m.options.max_particles, std::max(m.options.min_particles, m.options.initial_particles)));
-  m.particles.poses.resize(n);
-  for (Pose2& p : m.particles.poses) {
-    const double g[3] = {m.random.gaussian(0, 1), m.random.gaussian(0, 1), m.random.gaussian(0, 1)};
-    p = {pose.x + l[0][0] * g[0], pose.y + l[1][0] * g[0] + l[1][1] * g[1],
-         normalizeAngle(pose.theta + l[2][0] * g[0] + l[2][1] * g[1] + l[2][2] * g[2])};
-  }
-  m.particles.setUniformWeights();
+  m.particles.drawGaussian(pose, cov, n, m.random);
   m.resetFilterState(FilterMode::kAwaitingFirstScan);
   m.estimate = {};
   m.estimate.pose = pose;

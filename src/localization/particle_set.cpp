@@ -2,15 +2,37 @@
 #include "particle_set.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <unordered_map>
 #include <utility>
 
+#include "marblebot/core/error.h"
+
 namespace marblebot::localization_detail {
 
 namespace {
+
+// Cholesky factor L of a 3x3 covariance (by hand); a tiny negative pivot (rounding) is 0.
+std::array<std::array<double, 3>, 3> choleskyFactor(const PoseCovariance& cov) {
+  std::array<std::array<double, 3>, 3> l{};
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c <= r; ++c) {
+      double sum = cov[r * 3 + c];
+      for (int k = 0; k < c; ++k) sum -= l[r][k] * l[c][k];
+      if (r == c) {
+        if (!std::isfinite(sum) || sum < -1e-12)
+          throw InputError("localization: initial covariance is not positive semi-definite");
+        l[r][r] = std::sqrt(std::max(0.0, sum));
+      } else {
+        l[r][c] = l[c][c] > 0.0 ? sum / l[c][c] : 0.0;
+      }
+    }
+  }
+  return l;
+}
 
 // Mean and covariance of a weighted set of poses; the heading by its circular mean.
 struct WeightedMoments {
@@ -46,6 +68,18 @@ void ParticleSet::clear() {
 void ParticleSet::setUniformWeights() {
   const std::size_t n = poses.size();
   weights.assign(n, n ? 1.0 / static_cast<double>(n) : 0.0);
+}
+
+void ParticleSet::drawGaussian(const Pose2& mean, const PoseCovariance& cov, std::size_t n,
+                               RandomStream& random) {
+  const auto l = choleskyFactor(cov);
+  poses.resize(n);
+  for (Pose2& p : poses) {
+    const double g[3] = {random.gaussian(0, 1), random.gaussian(0, 1), random.gaussian(0, 1)};
+    p = {mean.x + l[0][0] * g[0], mean.y + l[1][0] * g[0] + l[1][1] * g[1],
+         normalizeAngle(mean.theta + l[2][0] * g[0] + l[2][1] * g[1] + l[2][2] * g[2])};
+  }
+  setUniformWeights();
 }
 
 // ---- weights ----

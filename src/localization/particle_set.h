@@ -73,6 +73,11 @@ class ParticleSet {
   bool empty() const { return poses.empty(); }
   void clear();
   void setUniformWeights();
+  /// Replaces the set by `n` poses drawn from a Gaussian around `mean` with covariance `cov`
+  /// (map frame), uniform weights. Throws InputError, the set unchanged, when `cov` is not
+  /// positive semi-definite.
+  void drawGaussian(const Pose2& mean, const PoseCovariance& cov, std::size_t n,
+                    RandomStream& random);
 
   /// Importance weights from `scores`: w_i <- w_i exp(exponent s_i), normalised. `beam_count`
   /// turns a score into a per-beam likelihood for the average.
