@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "marblebot/core/error.h"
 #include "marblebot/map/distance_field.h"
@@ -297,6 +298,7 @@ TEST(MonteCarloLocalizer, ZeroWeightCollapseReportsLostAndStaysFinite) {
   expectFinite(filter);
   EXPECT_GT(filter.summary().weight_collapses, 0u);
   EXPECT_EQ(filter.status(), LocalizerStatus::kLost);
+  EXPECT_EQ(filter.lastEstimate().status, LocalizerStatus::kLost);
 }
 
 TEST(MonteCarloLocalizer, EmptyMapNeverCrashes) {
@@ -320,6 +322,32 @@ TEST(MonteCarloLocalizer, EmptyMapNeverCrashes) {
   on_open.initialiseGlobal();
   feed(on_open, scan, 3);
   expectFinite(on_open);
+}
+
+// The const accessors change no state: the statuses they return are the current one without
+// any call to status() first, and calling them repeatedly changes nothing.
+TEST(MonteCarloLocalizer, ConstAccessorsReportTheCurrentStatus) {
+  const LoadedMap map = maze();
+  MonteCarloLocalizer filter(map.grid, LocalizationOptions{}, 5);
+  const MonteCarloLocalizer& view = filter;
+  auto expectStatus = [&](LocalizerStatus expected) {
+    EXPECT_EQ(view.lastEstimate().status, expected);
+    EXPECT_EQ(view.summary().status, expected);
+    EXPECT_EQ(view.status(), expected);
+  };
+  expectStatus(LocalizerStatus::kNotInitialised);
+  filter.initialiseAt(*map.start_pose, diagonalCovariance(0.05, 0.05, 0.05));
+  expectStatus(LocalizerStatus::kTracking);
+  filter.initialiseGlobal();
+  expectStatus(LocalizerStatus::kConverging);
+  feed(filter, castScan(map.grid, *map.start_pose, 100), 3);
+  expectStatus(view.status());
+  const std::vector<Particle> before = view.particles();
+  const double probability = view.recoveryProbability();
+  expectStatus(view.status());
+  EXPECT_EQ(view.particles().size(), before.size());
+  EXPECT_EQ(view.particles().front().pose.x, before.front().pose.x);
+  EXPECT_EQ(view.recoveryProbability(), probability);
 }
 
 TEST(MonteCarloLocalizer, SameSeedSameParticles) {
@@ -353,9 +381,41 @@ TEST(MonteCarloLocalizer, OptionsAreValidated) {
   o.sigma_hit_m = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(MonteCarloLocalizer(grid, o, 1), InputError);
   MonteCarloLocalizer ok(grid, LocalizationOptions{}, 1);
+  EXPECT_NO_THROW(validateLocalizationOptions(LocalizationOptions{}));
   EXPECT_THROW(ok.initialiseAt({0.5, 0.5, 0.0}, {-1, 0, 0, 0, 1, 0, 0, 0, 1}), InputError);
   EXPECT_THROW(ok.initialiseAt({std::nan(""), 0.5, 0.0}, diagonalCovariance(0.1, 0.1, 0.1)),
                InputError);
+}
+
+// The ranges are the schema's (config_schema.h), and the message is worded as loadConfig's.
+TEST(MonteCarloLocalizer, RangeErrorsNameKeyValueAndTheSchemasRange) {
+  auto message = [](const LocalizationOptions& o) {
+    try {
+      validateLocalizationOptions(o);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  LocalizationOptions o;
+  o.max_particles = 0;
+  EXPECT_EQ(message(o),
+            "localization options: localization.max_particles = 0 is out of range; expected [1, "
+            "1e+06]");
+  o = {};
+  o.beam_exponent = 0.0;
+  EXPECT_EQ(
+      message(o),
+      "localization options: localization.beam_exponent = 0 is out of range; expected (0, 1]");
+  o = {};
+  o.hypothesis_min_particles = 0;
+  EXPECT_NE(message(o).find("localization.hypothesis_min_particles = 0"), std::string::npos);
+  o = {};
+  o.min_particles = 600;
+  o.max_particles = 500;
+  EXPECT_EQ(message(o),
+            "localization.min_particles = 600 is above localization.max_particles = 500; expected "
+            "min <= max");
 }
 
 }  // namespace
