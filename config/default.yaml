@@ -175,14 +175,21 @@ mission:
   fetch_min_observations: 2  # detections of a mapped marble before it is worth fetching
   fetch_radius_m: 15.0  # after a look-around, fetch mapped marbles this close (m); the rest at the end
   fetch_reach_m: 0.45  # a marble counts as fetched when the estimate is this close to it (m)
+  collector_reach_allowance_m: 0.3  # the collector's report counts for a pending marble within touching distance + this (m)
   max_attempts: 3  # plans per goal (node or marble) before it is skipped
   wide_clearance_margin_m: 0.25  # paths first try to keep robot radius + this from walls (m)
+  comfortable_margin_share: 0.4  # second try and look-out points keep robot radius + this share of the wide margin
+  valid_place_search_m: 0.75  # a start, goal or look-out point inside its clearance moves up to this far (m)
   avoidance_engage_m: 0.45  # front lidar range under which fuzzy avoidance shapes the command (m)
+  avoidance_unexplained_m: 0.3  # a return this much shorter than the map's ray is not explained by the map (m)
   marble_mask_margin_m: 0.2  # lidar returns this close to a mapped marble's surface are not obstacles (m)
   stuck_window_s: 10.0  # window of the stuck test (sim s)
   stuck_distance_m: 0.2  # moving less than this in the window while driving means stuck (m)
   backoff_s: 3.0  # when stuck, turn on the spot towards open space this long at most, then replan (s)
+  backoff_heading_tolerance_rad: 0.15  # the back-off turn ends this close to the open bearing (rad)
+  backoff_open_half_window_beams: 2  # open space: the beam whose range summed with this many neighbours each side is longest
   lost_position_sd_m: 0.35  # position spread of the estimate above which the robot stops to relocalize (m)
+  settled_sd_share: 0.7  # relocalized when the spread is at most this share of lost_position_sd_m
   relocalize_turn_rate_rad_s: 0.5  # turn rate while relocalizing (rad/s)
   relocalize_timeout_s: 60.0  # give up relocalizing and carry on after this (sim s)
   qlearn_clusters: 16  # --route qlearn: rooms grouped into at most this many road-map nodes

@@ -329,12 +329,20 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "after a look-around, fetch mapped marbles this close (m); the rest at the end");
   v.field("fetch_reach_m", c.mission.fetch_reach_m, aboveUpTo(0.0, 10.0),
           "a marble counts as fetched when the estimate is this close to it (m)");
+  v.field("collector_reach_allowance_m", c.mission.collector_reach_allowance_m, between(0.0, 10.0),
+          "the collector's report counts for a pending marble within touching distance + this (m)");
   v.field("max_attempts", c.mission.max_attempts, between(1, 100),
           "plans per goal (node or marble) before it is skipped");
   v.field("wide_clearance_margin_m", c.mission.wide_clearance_margin_m, between(0.0, 10.0),
           "paths first try to keep robot radius + this from walls (m)");
+  v.field("comfortable_margin_share", c.mission.comfortable_margin_share, between(0.0, 1.0),
+          "second try and look-out points keep robot radius + this share of the wide margin");
+  v.field("valid_place_search_m", c.mission.valid_place_search_m, between(0.0, 10.0),
+          "a start, goal or look-out point inside its clearance moves up to this far (m)");
   v.field("avoidance_engage_m", c.mission.avoidance_engage_m, between(0.0, 10.0),
           "front lidar range under which fuzzy avoidance shapes the command (m)");
+  v.field("avoidance_unexplained_m", c.mission.avoidance_unexplained_m, between(0.0, 10.0),
+          "a return this much shorter than the map's ray is not explained by the map (m)");
   v.field("marble_mask_margin_m", c.mission.marble_mask_margin_m, between(0.0, 10.0),
           "lidar returns this close to a mapped marble's surface are not obstacles (m)");
   v.field("stuck_window_s", c.mission.stuck_window_s, aboveUpTo(0.0, 1e4),
@@ -343,8 +351,15 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "moving less than this in the window while driving means stuck (m)");
   v.field("backoff_s", c.mission.backoff_s, between(0.0, 100.0),
           "when stuck, turn on the spot towards open space this long at most, then replan (s)");
+  v.field("backoff_heading_tolerance_rad", c.mission.backoff_heading_tolerance_rad,
+          between(0.0, 3.1416), "the back-off turn ends this close to the open bearing (rad)");
+  v.field("backoff_open_half_window_beams", c.mission.backoff_open_half_window_beams,
+          between(0, 1000),
+          "open space: the beam whose range summed with this many neighbours each side is longest");
   v.field("lost_position_sd_m", c.mission.lost_position_sd_m, aboveUpTo(0.0, 1e3),
           "position spread of the estimate above which the robot stops to relocalize (m)");
+  v.field("settled_sd_share", c.mission.settled_sd_share, between(0.0, 1.0),
+          "relocalized when the spread is at most this share of lost_position_sd_m");
   v.field("relocalize_turn_rate_rad_s", c.mission.relocalize_turn_rate_rad_s, between(0.0, 10.0),
           "turn rate while relocalizing (rad/s)");
   v.field("relocalize_timeout_s", c.mission.relocalize_timeout_s, aboveUpTo(0.0, 1e5),

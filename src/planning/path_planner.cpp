@@ -74,15 +74,22 @@ void PlannerOptions::validate() const {
   if (!s.str().empty()) throw InputError(s.str());
 }
 
-PlannerOptions plannerOptionsFromConfig(const Config& config, PlannerKind kind) {
+PlannerOptions plannerOptionsFromConfig(const RobotConfig& robot, const RoomsConfig& rooms,
+                                        const PlanningConfig& planning, std::uint64_t seed,
+                                        PlannerKind kind) {
   PlannerOptions o;
   o.kind = kind;
-  o.clearance_m = config.robot.radius_m + config.rooms.clearance_margin_m;
-  o.time_limit_s = config.planning.time_limit_s;
-  o.simplify = config.planning.simplify;
-  o.smooth = config.planning.smooth;
-  o.seed = config.sim.seed;
+  o.clearance_m = robot.radius_m + rooms.clearance_margin_m;
+  o.time_limit_s = planning.time_limit_s;
+  o.simplify = planning.simplify;
+  o.smooth = planning.smooth;
+  o.seed = seed;
   return o;
+}
+
+PlannerOptions plannerOptionsFromConfig(const Config& config, PlannerKind kind) {
+  return plannerOptionsFromConfig(config.robot, config.rooms, config.planning, config.sim.seed,
+                                  kind);
 }
 
 double pathLength(const std::vector<Point2>& path) {

@@ -479,16 +479,20 @@ void RoomsOptions::validate() const {
     fail("max_boundary_step_cells", max_boundary_step_cells, "[0, 1000]");
 }
 
-RoomsOptions roomsOptionsFromConfig(const Config& config) {
+RoomsOptions roomsOptionsFromConfig(const RobotConfig& robot, const RoomsConfig& rooms) {
   RoomsOptions o;
-  o.robot_radius_m = config.robot.radius_m;
-  o.clearance_margin_m = config.rooms.clearance_margin_m;
-  o.node_merge_distance_m = config.rooms.node_merge_distance_m;
-  o.coverage_range_m = config.rooms.coverage_range_m;
-  o.sliver_width_m = config.rooms.sliver_width_m;
-  o.speck_max_cells = config.rooms.speck_max_cells;
-  o.prune_redundant_nodes = config.rooms.prune_redundant_nodes;
+  o.robot_radius_m = robot.radius_m;
+  o.clearance_margin_m = rooms.clearance_margin_m;
+  o.node_merge_distance_m = rooms.node_merge_distance_m;
+  o.coverage_range_m = rooms.coverage_range_m;
+  o.sliver_width_m = rooms.sliver_width_m;
+  o.speck_max_cells = rooms.speck_max_cells;
+  o.prune_redundant_nodes = rooms.prune_redundant_nodes;
   return o;
+}
+
+RoomsOptions roomsOptionsFromConfig(const Config& config) {
+  return roomsOptionsFromConfig(config.robot, config.rooms);
 }
 
 double segmentClearance(const DistanceField& field, Point2 a, Point2 b, double step_m) {

@@ -337,12 +337,16 @@ void RouteOptions::validate() const {
   if (!s.str().empty()) throw InputError(s.str());
 }
 
-RouteOptions routeOptionsFromConfig(const Config& config) {
+RouteOptions routeOptionsFromConfig(const RobotConfig& robot, const RoomsConfig& rooms) {
   RouteOptions o;
-  o.clearance_m = config.robot.radius_m + config.rooms.clearance_margin_m;
-  o.geodesic_cell_m = config.rooms.geodesic_cell_m;
-  o.tsp_restarts = config.rooms.tsp_restarts;
+  o.clearance_m = robot.radius_m + rooms.clearance_margin_m;
+  o.geodesic_cell_m = rooms.geodesic_cell_m;
+  o.tsp_restarts = rooms.tsp_restarts;
   return o;
+}
+
+RouteOptions routeOptionsFromConfig(const Config& config) {
+  return routeOptionsFromConfig(config.robot, config.rooms);
 }
 
 RouteProblem makeRouteProblem(const OccupancyGrid& grid, const DistanceField& field,

@@ -251,23 +251,40 @@ struct AvoidanceConfig {
 /// unless named otherwise.
 struct MissionConfig {
   double look_turn_deg = 320.0;  ///< turn on the spot at each node (360 - camera FOV + overlap)
-  double look_turn_rate_rad_s = 0.8;      ///< turn rate while looking around
-  double frame_rate_turning_hz = 4.0;     ///< camera frames while looking around a node
-  double frame_rate_approach_hz = 2.0;    ///< while driving to a marble
-  double frame_rate_driving_hz = 1.0;     ///< while driving between nodes
-  int fetch_min_observations = 2;         ///< a mapped marble seen this often is worth fetching
-  double fetch_radius_m = 15.0;           ///< after a look-around, fetch mapped marbles this close
-  double fetch_reach_m = 0.45;            ///< fetched when the estimate is this close to the marble
+  double look_turn_rate_rad_s = 0.8;    ///< turn rate while looking around
+  double frame_rate_turning_hz = 4.0;   ///< camera frames while looking around a node
+  double frame_rate_approach_hz = 2.0;  ///< while driving to a marble
+  double frame_rate_driving_hz = 1.0;   ///< while driving between nodes
+  int fetch_min_observations = 2;       ///< a mapped marble seen this often is worth fetching
+  double fetch_radius_m = 15.0;         ///< after a look-around, fetch mapped marbles this close
+  double fetch_reach_m = 0.45;          ///< fetched when the estimate is this close to the marble
+  /// The collector's report counts for the pending marble nearest the estimate whose centre is
+  /// within robot radius + marble radius (touching) + this allowance for the estimate's error.
+  double collector_reach_allowance_m = 0.3;
   int max_attempts = 3;                   ///< plans per goal (node or marble) before skipping it
   double wide_clearance_margin_m = 0.25;  ///< paths first try radius + this from walls
-  double avoidance_engage_m = 0.45;       ///< front range under which fuzzy avoidance takes over
+  /// The second try keeps radius + this share of wide_clearance_margin_m, and so does the
+  /// look-out point of a node (a comfortable clearance; share, -).
+  double comfortable_margin_share = 0.4;
+  /// A start, goal or look-out point inside its clearance moves to the nearest valid place
+  /// within this distance (m).
+  double valid_place_search_m = 0.75;
+  double avoidance_engage_m = 0.45;  ///< front range under which fuzzy avoidance takes over
+  /// A return at least this much shorter than the map's ray along its beam is one the map does
+  /// not explain (an obstacle worth avoiding; m).
+  double avoidance_unexplained_m = 0.3;
   double marble_mask_margin_m =
       0.2;                       ///< lidar returns this close to a mapped marble are not obstacles
   double stuck_window_s = 10.0;  ///< moved less than stuck_distance_m in this: stuck
   double stuck_distance_m = 0.2;
   double backoff_s = 3.0;  ///< when stuck, turn towards open space this long at most
+  double backoff_heading_tolerance_rad = 0.15;  ///< the turn ends this close to the open bearing
+  /// Open space: the beam whose range summed with this many neighbours each side is longest.
+  int backoff_open_half_window_beams = 2;
   double lost_position_sd_m =
       0.35;  ///< estimate spread above which the robot stops and relocalizes
+  /// Relocalized (settled) when the spread is at most this share of lost_position_sd_m (-).
+  double settled_sd_share = 0.7;
   double relocalize_turn_rate_rad_s = 0.5;
   double relocalize_timeout_s = 60.0;   ///< give up relocalizing and carry on after this
   int qlearn_clusters = 16;             ///< --route qlearn: rooms grouped into at most this many

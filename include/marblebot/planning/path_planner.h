@@ -38,6 +38,10 @@ struct PlannerOptions {
   std::uint64_t seed = 1;     ///< OMPL's process-wide seed (first planner only)
   void validate() const;
 };
+/// Options from the robot, rooms (clearance margin) and planning sections; `seed` is the run's.
+PlannerOptions plannerOptionsFromConfig(const RobotConfig& robot, const RoomsConfig& rooms,
+                                        const PlanningConfig& planning, std::uint64_t seed,
+                                        PlannerKind kind);
 PlannerOptions plannerOptionsFromConfig(const Config& config, PlannerKind kind);
 
 enum class PlanStatus {

@@ -43,6 +43,7 @@ struct RoomsOptions {
 };
 
 /// Options from the config's robot and rooms sections.
+RoomsOptions roomsOptionsFromConfig(const RobotConfig& robot, const RoomsConfig& rooms);
 RoomsOptions roomsOptionsFromConfig(const Config& config);
 
 /// One cell of the decomposition: an x-monotone region (one run of free cells per column).

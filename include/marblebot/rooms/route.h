@@ -62,6 +62,8 @@ struct RouteOptions {
   int tsp_restarts = 64;         ///< multi-start count (>= 1)
   void validate() const;
 };
+/// Options from the config's robot and rooms sections.
+RouteOptions routeOptionsFromConfig(const RobotConfig& robot, const RoomsConfig& rooms);
 RouteOptions routeOptionsFromConfig(const Config& config);
 
 /// Distances between the start and every node of the decomposition.
