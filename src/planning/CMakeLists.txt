@@ -6,7 +6,8 @@ if(NOT TARGET marblebot_ompl)
   target_include_directories(marblebot_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
   target_link_libraries(marblebot_ompl INTERFACE ${OMPL_LIBRARIES})
 endif()
+# The straight-chain planner checks its segments with rooms' segmentKeepsClearance.
 marblebot_module(planning
-  SOURCES path_planner.cpp
+  SOURCES path_planner.cpp straight_chain_planner.cpp
   PUBLIC_DEPS marblebot::core marblebot::map
-  PRIVATE_DEPS marblebot_ompl)
+  PRIVATE_DEPS marblebot_ompl marblebot::rooms)

@@ -1,3 +1,6 @@
 # planning module: OMPL paths keep the clearance (dense check on the distance field).
 marblebot_test(path_planner_test SOURCES path_planner_test.cpp
   LIBS marblebot::planning marblebot::rooms marblebot::map)
+# The straight-chain planner (--planner straight) on a hand-checked map.
+marblebot_test(straight_chain_planner_test SOURCES straight_chain_planner_test.cpp
+  LIBS marblebot::planning marblebot::map)
