@@ -1,0 +1,60 @@
+#pragma once
+// When fuzzy avoidance takes over from a path follower: only for lidar returns the map does not
+// explain. A planned path already keeps its clearance from the mapped walls, so walls and
+// mapped clutter the path passes must not make the robot swerve (measured in issue #8:
+// swerving near mapped clutter caused more contacts than it avoided). The gate engages when a
+// return in the centre sector is closer than the engage range, no farther than the goal (what
+// lies beyond the end of the path is not in the way) and shorter, by the margin, than the ray
+// cast on the map along the same beam (or the map's ray hits nothing). Returns near given
+// positions (the mapped marbles still to fetch: targets, and touching one collects it) are
+// masked first, and the fuzzy controller is then fed the masked scan.
+#include <vector>
+
+#include "marblebot/core/pose.h"
+#include "marblebot/core/sensors.h"
+#include "marblebot/map/occupancy_grid.h"
+
+namespace marblebot {
+
+struct AvoidanceGateOptions {
+  double centre_fraction = 0.2;       ///< share of the lidar's field of view looked at (-)
+  double engage_range_m = 0.45;       ///< returns closer than this may engage (m, from scanner)
+  double unexplained_margin_m = 0.3;  ///< shorter than the map's ray by this: unexplained (m)
+  double mask_radius_m = 0.7;         ///< returns this close to a masked position are dropped (m)
+};
+
+/// Sets to +infinity (no return) every finite return of `scan`, taken from a robot at `robot`
+/// (world pose; the scanner at scan.mount), whose endpoint lies closer than radius_m to one of
+/// `positions` (world m).
+void maskReturnsNear(LaserScan& scan, const Pose2& robot, const std::vector<Point2>& positions,
+                     double radius_m);
+
+/// Whether `scan` (masked or not) from a robot at `robot` has a return the map does not
+/// explain in the centre sector: |beam bearing| <= centre_fraction * fov / 2, range below
+/// engage_range_m and at most goal_range_m, and the ray cast on `grid` along the beam (up to
+/// scan.range_max_m) hits nothing or hits farther than range + unexplained_margin_m.
+bool hasUnexplainedReturnAhead(const OccupancyGrid& grid, const LaserScan& scan, const Pose2& robot,
+                               double goal_range_m, const AvoidanceGateOptions& options);
+
+/// Both steps, once per scan; keeps the masked scan for the avoidance controller.
+class AvoidanceGate {
+ public:
+  /// Keeps a reference to `grid` (it must outlive the gate).
+  AvoidanceGate(const OccupancyGrid& grid, const AvoidanceGateOptions& options);
+
+  /// Masks the returns near `masked_positions` (world m) and says whether avoidance should
+  /// shape the command: a return ahead within goal_range_m (m, e.g. the path left plus the
+  /// robot radius) that the map does not explain.
+  bool engage(const LaserScan& scan, const Pose2& robot,
+              const std::vector<Point2>& masked_positions, double goal_range_m);
+  /// The scan of the last engage() call with the masked returns removed.
+  const LaserScan& maskedScan() const { return masked_; }
+  const AvoidanceGateOptions& options() const { return options_; }
+
+ private:
+  const OccupancyGrid& grid_;
+  AvoidanceGateOptions options_;
+  LaserScan masked_;
+};
+
+}  // namespace marblebot

@@ -1,0 +1,55 @@
+// Which lidar returns the map does not explain. See include/marblebot/avoidance/avoidance_gate.h.
+#include "marblebot/avoidance/avoidance_gate.h"
+
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "marblebot/map/raster.h"
+
+namespace marblebot {
+
+void maskReturnsNear(LaserScan& scan, const Pose2& robot, const std::vector<Point2>& positions,
+                     double radius_m) {
+  if (positions.empty()) return;
+  const Pose2 scanner = robot.compose(scan.mount);
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double r = scan.ranges[i];
+    if (!std::isfinite(r)) continue;
+    const double a = scanner.theta + scan.beamAngle(i);
+    const Point2 hit{scanner.x + r * std::cos(a), scanner.y + r * std::sin(a)};
+    for (const Point2& p : positions)
+      if (distance(hit, p) < radius_m) {
+        scan.ranges[i] = std::numeric_limits<double>::infinity();
+        break;
+      }
+  }
+}
+
+bool hasUnexplainedReturnAhead(const OccupancyGrid& grid, const LaserScan& scan, const Pose2& robot,
+                               double goal_range_m, const AvoidanceGateOptions& options) {
+  const double half_centre =
+      0.5 * options.centre_fraction * (scan.angle_increment_rad * (scan.ranges.size() - 1));
+  const Pose2 scanner = robot.compose(scan.mount);
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double angle = std::abs(normalizeAngle(scan.beamAngle(i) + scan.mount.theta));
+    const double r = scan.ranges[i];
+    if (angle > half_centre || !(r < options.engage_range_m) || r > goal_range_m) continue;
+    const std::optional<double> expected = castRayOnGrid(
+        grid, {scanner.x, scanner.y}, scanner.theta + scan.beamAngle(i), scan.range_max_m);
+    if (!expected || r < *expected - options.unexplained_margin_m) return true;
+  }
+  return false;
+}
+
+AvoidanceGate::AvoidanceGate(const OccupancyGrid& grid, const AvoidanceGateOptions& options)
+    : grid_(grid), options_(options) {}
+
+bool AvoidanceGate::engage(const LaserScan& scan, const Pose2& robot,
+                           const std::vector<Point2>& masked_positions, double goal_range_m) {
+  masked_ = scan;
+  maskReturnsNear(masked_, robot, masked_positions, options_.mask_radius_m);
+  return hasUnexplainedReturnAhead(grid_, masked_, robot, goal_range_m, options_);
+}
+
+}  // namespace marblebot

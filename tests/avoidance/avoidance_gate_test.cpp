@@ -1,0 +1,116 @@
+// AvoidanceGate on a synthetic grid and hand-built scans whose geometry is worked out here: a
+// wall across the room 0.4 m in front of the scanner, or open space ahead with an unmapped box
+// or a mapped marble in it.
+#include "marblebot/avoidance/avoidance_gate.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace marblebot {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const Pose2 kRobot{1.0, 5.0, 0.0};  // facing +x; the scanner 0.1 m ahead, at (1.1, 5.0)
+
+// 10 x 10 m, 5 cm cells, origin (0, 0); with `wall`, a band x in [1.5, 1.7] over the full height.
+OccupancyGrid room(bool wall) {
+  OccupancyGrid grid(200, 200, 0.05, {0.0, 0.0});
+  if (wall)
+    for (int row = 0; row < grid.rows(); ++row)
+      for (int col = 30; col < 34; ++col) grid.set({col, row}, CellState::kOccupied);
+  return grid;
+}
+
+// 200 beams over 270 deg, scanner 0.1 m ahead of the robot centre, no returns.
+LaserScan emptyScan() {
+  LaserScan s;
+  s.angle_min_rad = degToRad(-135.0);
+  s.angle_increment_rad = degToRad(270.0) / 199.0;
+  s.range_max_m = 10.0;
+  s.mount = {0.1, 0.0, 0.0};
+  s.ranges.assign(200, kInf);
+  return s;
+}
+
+// Sets the range of every beam within max_bearing of `bearing` (rad) from the scanner.
+void setReturns(LaserScan& s, double bearing, double max_bearing, double (*range)(double)) {
+  for (std::size_t i = 0; i < s.ranges.size(); ++i)
+    if (std::abs(s.beamAngle(i) - bearing) <= max_bearing) s.ranges[i] = range(s.beamAngle(i));
+}
+
+// The wall band seen from the scanner: it starts 0.4 m ahead.
+double wallRange(double bearing) {
+  return 0.4 / std::cos(bearing);
+}
+double boxRange(double /*bearing*/) {
+  return 0.35;
+}
+
+AvoidanceGateOptions options() {
+  AvoidanceGateOptions o;  // centre sector: |bearing| <= 0.2 * 270 / 2 = 27 deg
+  o.engage_range_m = 0.45;
+  o.unexplained_margin_m = 0.3;
+  o.mask_radius_m = 0.7;
+  return o;
+}
+
+TEST(AvoidanceGate, AReturnTheMapExplainsDoesNotEngage) {
+  const OccupancyGrid grid = room(true);
+  LaserScan scan = emptyScan();
+  setReturns(scan, 0.0, degToRad(60.0), wallRange);  // 0.40 m straight ahead: close, but mapped
+  ASSERT_LT(scan.ranges[99], 0.45);
+  AvoidanceGate gate(grid, options());
+  EXPECT_FALSE(gate.engage(scan, kRobot, {}, 10.0));
+  EXPECT_FALSE(hasUnexplainedReturnAhead(grid, scan, kRobot, 10.0, options()));
+}
+
+TEST(AvoidanceGate, AnUnmappedBoxAheadEngages) {
+  const OccupancyGrid grid = room(false);
+  LaserScan scan = emptyScan();
+  setReturns(scan, 0.0, degToRad(10.0), boxRange);
+  AvoidanceGate gate(grid, options());
+  EXPECT_TRUE(gate.engage(scan, kRobot, {}, 10.0));
+  // In front of the mapped wall, 0.35 m where the map says 0.40 m is within the 0.3 m margin
+  // (explained: the wall, ranged short); 0.09 m is 0.31 m short of it (unexplained).
+  const OccupancyGrid walled = room(true);
+  EXPECT_FALSE(hasUnexplainedReturnAhead(walled, scan, kRobot, 10.0, options()));
+  setReturns(scan, 0.0, degToRad(10.0), [](double) { return 0.09; });
+  EXPECT_TRUE(hasUnexplainedReturnAhead(walled, scan, kRobot, 10.0, options()));
+}
+
+TEST(AvoidanceGate, AMaskedMarbleDoesNotEngage) {
+  const OccupancyGrid grid = room(false);
+  LaserScan scan = emptyScan();
+  setReturns(scan, 0.0, degToRad(10.0), boxRange);
+  // A marble of radius 0.5 whose surface is the 0.35 m return: centre 0.85 m ahead of the
+  // scanner; every return of the box lies within 0.7 m of it.
+  const Point2 marble{1.1 + 0.85, 5.0};
+  AvoidanceGate gate(grid, options());
+  EXPECT_FALSE(gate.engage(scan, kRobot, {marble}, 10.0));
+  EXPECT_EQ(gate.maskedScan().ranges[99], kInf);
+  EXPECT_EQ(scan.ranges[99], 0.35);  // the scan itself is left alone
+  // A marble elsewhere masks nothing here.
+  EXPECT_TRUE(gate.engage(scan, kRobot, {{1.0, 8.0}}, 10.0));
+  EXPECT_EQ(gate.maskedScan().ranges[99], 0.35);
+}
+
+TEST(AvoidanceGate, AReturnBeyondTheGoalOrOutsideTheCentreDoesNotEngage) {
+  const OccupancyGrid grid = room(false);
+  LaserScan ahead = emptyScan();
+  setReturns(ahead, 0.0, degToRad(10.0), boxRange);
+  AvoidanceGate gate(grid, options());
+  EXPECT_FALSE(gate.engage(ahead, kRobot, {}, 0.3));  // the path ends before the box
+  EXPECT_TRUE(gate.engage(ahead, kRobot, {}, 0.36));
+  LaserScan side = emptyScan();
+  setReturns(side, degToRad(60.0), degToRad(10.0), boxRange);  // 50-70 deg: not ahead
+  EXPECT_FALSE(gate.engage(side, kRobot, {}, 10.0));
+  LaserScan far = emptyScan();
+  setReturns(far, 0.0, degToRad(10.0), [](double) { return 0.5; });  // beyond the engage range
+  EXPECT_FALSE(gate.engage(far, kRobot, {}, 10.0));
+}
+
+}  // namespace
+}  // namespace marblebot
