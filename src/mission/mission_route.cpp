@@ -141,12 +141,12 @@ struct Grouping {
   std::optional<learning::RoadMap> map;
 };
 
-Grouping groupRooms(const RouteProblem& p, const RoomDecomposition& rooms, const Config& config) {
+Grouping groupRooms(const RouteProblem& p, const RoomDecomposition& rooms, int max_groups) {
   Grouping g;
   for (int n = 0; n < p.size() - 1; ++n)
     (std::isfinite(p.d(0, n + 1)) ? g.nodes : g.unreachable).push_back(n);
   if (g.nodes.empty()) return g;
-  const int k = std::min<int>(config.mission.qlearn_clusters, static_cast<int>(g.nodes.size()));
+  const int k = std::min<int>(max_groups, static_cast<int>(g.nodes.size()));
   g.groups = k;
   g.group = groupNodes(p, g.nodes, k);
   std::vector<learning::RoadMapNode> road_nodes(k);
@@ -169,9 +169,9 @@ Grouping groupRooms(const RouteProblem& p, const RoomDecomposition& rooms, const
 }
 
 MissionRoute qlearnRoute(const RouteProblem& p, const RoomDecomposition& rooms,
-                         const Config& config) {
+                         const MissionSetup& setup) {
   MissionRoute route;
-  const Grouping grouping = groupRooms(p, rooms, config);
+  const Grouping grouping = groupRooms(p, rooms, setup.mission.qlearn_clusters);
   const std::vector<int>& nodes = grouping.nodes;
   const std::vector<int>& group = grouping.group;
   const int k = grouping.groups;
@@ -188,8 +188,8 @@ MissionRoute qlearnRoute(const RouteProblem& p, const RoomDecomposition& rooms,
   } else {
     const learning::RoadMap& map = *grouping.map;
     learning::QLearningOptions options;
-    options.episodes = config.mission.qlearn_episodes;
-    RandomStream random(config.sim.seed, "qlearn");
+    options.episodes = setup.mission.qlearn_episodes;
+    RandomStream random(setup.seed, "qlearn");
     const learning::LearnedRoute learned = learning::learnVisitingOrder(map, options, random);
     group_order = learned.visiting_order;
     for (int g = 0; g < k; ++g)
@@ -223,11 +223,11 @@ MissionRoute qlearnRoute(const RouteProblem& p, const RoomDecomposition& rooms,
 
 MissionRoute planMissionRoute(const OccupancyGrid& grid, const DistanceField& field,
                               const RoomDecomposition& rooms, Point2 start, RouteMode mode,
-                              const Config& config) {
-  const RouteOptions options = routeOptionsFromConfig(config);
+                              const MissionSetup& setup) {
+  const RouteOptions options = routeOptionsFromConfig(setup.robot, setup.rooms);
   const RouteProblem problem = makeRouteProblem(grid, field, rooms, start, options);
-  if (mode == RouteMode::kQLearn) return qlearnRoute(problem, rooms, config);
-  RandomStream random(config.sim.seed, "route");
+  if (mode == RouteMode::kQLearn) return qlearnRoute(problem, rooms, setup);
+  RandomStream random(setup.seed, "route");
   const Route route =
       planRoute(problem, mode == RouteMode::kGreedy ? RouteStrategy::kGreedy : RouteStrategy::kTsp,
                 options, random);
@@ -248,7 +248,7 @@ std::optional<learning::RoadMap> roomRoadMap(const OccupancyGrid& grid, const Di
                                              const Config& config) {
   const RouteProblem problem =
       makeRouteProblem(grid, field, rooms, start, routeOptionsFromConfig(config));
-  return mission_detail::groupRooms(problem, rooms, config).map;
+  return mission_detail::groupRooms(problem, rooms, config.mission.qlearn_clusters).map;
 }
 
 }  // namespace marblebot

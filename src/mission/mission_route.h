@@ -3,7 +3,6 @@
 #include <string>
 #include <vector>
 
-#include "marblebot/core/config.h"
 #include "marblebot/core/pose.h"
 #include "marblebot/map/distance_field.h"
 #include "marblebot/map/occupancy_grid.h"
@@ -20,12 +19,12 @@ struct MissionRoute {
 };
 
 /// tsp / greedy: the rooms module's route over the geodesic distances. qlearn: the nodes are
-/// grouped into at most config.mission.qlearn_clusters groups (k-medoids on geodesic
+/// grouped into at most setup.mission.qlearn_clusters groups (k-medoids on geodesic
 /// distance), the groups become a road map (edges where room edges join two groups, worth
 /// 5/10/15 by area tertile: seed section 6.3), Q-learning (learning module) learns the order of
 /// the groups, and the nodes of each group are visited nearest first.
 MissionRoute planMissionRoute(const OccupancyGrid& grid, const DistanceField& field,
                               const RoomDecomposition& rooms, Point2 start, RouteMode mode,
-                              const Config& config);
+                              const MissionSetup& setup);
 
 }  // namespace marblebot::mission_detail

@@ -167,8 +167,8 @@ void writeOutputs(const RunRequest& request, const OutputDirectory& out, const E
 std::unique_ptr<Behaviour> makeBehaviour(const RunRequest& request) {
   const Config& config = request.config;
   if (request.behaviour.mission)
-    return std::make_unique<Mission>(request.map->grid, config, request.behaviour.options,
-                                     request.start);
+    return std::make_unique<Mission>(request.map->grid, missionSetupFromConfig(config),
+                                     request.behaviour.options, request.start);
   return std::make_unique<ReactiveWanderBehaviour>(config.wander, config.robot,
                                                    RandomStream(config.sim.seed, "behaviour"));
 }

@@ -13,6 +13,7 @@
 // a lost estimate stops the robot to relocalize, a stuck robot backs off and replans, an OMPL
 // failure falls back to the straight segment when it keeps the clearance. Every such decision
 // is an event (time + one line) in the report.
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -78,13 +79,28 @@ struct MissionCounters {
   int frames = 0;  ///< camera frames taken (vision counts the detections)
 };
 
+/// The config sections the mission reads: none of the simulator's truth-side ones (sim,
+/// motor, odometry, lidar, marbles). Filled from a run's Config by missionSetupFromConfig.
+struct MissionSetup {
+  RobotConfig robot;          ///< radius and turn-rate limit (the robot's nominal geometry)
+  ControlConfig control;      ///< the path follower; the back-off's heading gain
+  AvoidanceConfig avoidance;  ///< the fuzzy rules; the centre sector of the avoidance gate
+  MissionConfig mission;
+  RoomsConfig rooms;  ///< decomposition, route, and the planners' clearance margin
+  PlanningConfig planning;
+  CameraConfig camera;     ///< the camera's frame rate bounds the mission's
+  VisionConfig vision;     ///< the marble radius (collector match, lidar mask)
+  std::uint64_t seed = 1;  ///< the run's seed: route and Q-learning streams, OMPL's seed
+};
+MissionSetup missionSetupFromConfig(const Config& config);
+
 /// The mission as the episode's behaviour. Marbles come from the robot's own marble map
 /// (Perception::marbles), fed by vision with the frames the mission asks for.
 class Mission final : public Behaviour {
  public:
   /// Builds the plan: rooms, route, planners, follower, avoidance (loads its rules file as given:
   /// the caller resolves it). Throws InputError on bad options.
-  Mission(const OccupancyGrid& grid, const Config& config, const MissionOptions& options,
+  Mission(const OccupancyGrid& grid, const MissionSetup& setup, const MissionOptions& options,
           const Pose2& start_estimate);
   ~Mission() override;
   Mission(const Mission&) = delete;

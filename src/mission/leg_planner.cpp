@@ -1,0 +1,113 @@
+#include "leg_planner.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace marblebot::mission_detail {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// --planner straight: the chain's vertices are the room nodes and the room cells' centroids
+// where the robot fits.
+std::vector<Point2> chainVertices(const DistanceField& field, const RoomDecomposition& rooms,
+                                  double clearance_m) {
+  std::vector<Point2> vertices;
+  for (const RoomNode& node : rooms.nodes) vertices.push_back(node.position);
+  for (const RoomCell& cell : rooms.cells)
+    if (field.atWorld(cell.centroid) >= clearance_m) vertices.push_back(cell.centroid);
+  return vertices;
+}
+
+}  // namespace
+
+LegPlanner::LegPlanner(const OccupancyGrid& grid, const DistanceField& field,
+                       const RoomDecomposition& rooms, const LegPlannerOptions& options)
+    : grid_(grid), field_(field), options_(options) {
+  const PlannerOptions& narrow_options = options_.planner;
+  // The order planners are made in is part of OMPL's random stream: wider, narrow, straight.
+  for (double margin :
+       {options_.wide_margin_m, options_.comfortable_share * options_.wide_margin_m}) {
+    PlannerOptions wide = narrow_options;
+    wide.clearance_m = options_.robot_radius_m + margin;
+    if (wide.clearance_m > narrow_options.clearance_m + 1e-9)
+      wider_.push_back(std::make_unique<PathPlanner>(grid, field, wide));
+  }
+  narrow_ = std::make_unique<PathPlanner>(grid, field, narrow_options);
+  if (narrow_options.kind == PlannerKind::kOmpl) {
+    PlannerOptions straight_options = narrow_options;
+    straight_options.kind = PlannerKind::kStraight;
+    straight_ = std::make_unique<PathPlanner>(grid, field, straight_options);
+  } else {
+    const double clearance = narrow_->options().clearance_m;
+    chain_ = std::make_unique<StraightChainPlanner>(
+        grid, field, chainVertices(field, rooms, clearance), clearance);
+  }
+}
+
+LegPlanner::~LegPlanner() = default;
+
+Point2 LegPlanner::lookoutPoint(Point2 node) const {
+  const double comfortable =
+      options_.robot_radius_m + options_.comfortable_share * options_.wide_margin_m;
+  return nearestValid(node, comfortable).value_or(node);
+}
+
+std::optional<Point2> LegPlanner::nearestValid(Point2 p, double clearance_m) const {
+  if (field_.atWorld(p) >= clearance_m) return p;
+  const double step = grid_.resolution();
+  const int reach = static_cast<int>(std::ceil(options_.valid_place_search_m / step));
+  std::optional<Point2> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int dy = -reach; dy <= reach; ++dy)
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const Point2 q{p.x + dx * step, p.y + dy * step};
+      const double d = std::hypot(dx * step, dy * step);
+      if (d < best_d && field_.atWorld(q) >= clearance_m) best_d = d, best = q;
+    }
+  return best;
+}
+
+Leg LegPlanner::plan(Point2 from, Point2 to) {
+  const auto t0 = Clock::now();
+  Leg leg;
+  for (const auto& planner : wider_) {  // level 1
+    const PlanResult r = planner->plan(from, to);
+    if (r.ok()) {
+      leg.path = r.waypoints;
+      break;
+    }
+  }
+  if (!leg.path) leg.path = planNarrow(from, to, leg.straight_fallback);
+  planning_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
+  return leg;
+}
+
+// Levels 2-4.
+std::optional<std::vector<Point2>> LegPlanner::planNarrow(Point2 from, Point2 to,
+                                                          bool& straight_fallback) {
+  const double clearance = narrow_->options().clearance_m;
+  const std::optional<Point2> a = nearestValid(from, clearance);
+  const std::optional<Point2> b = nearestValid(to, clearance);
+  if (!a || !b) return std::nullopt;
+  PlanResult r = narrow_->plan(*a, *b);
+  if (!r.ok() && r.status == PlanStatus::kNoPath && straight_) {
+    const PlanResult s = straight_->plan(*a, *b);
+    if (s.ok()) {
+      straight_fallback = true;
+      r = s;
+    }
+  }
+  if (r.status == PlanStatus::kStraightBlocked && chain_) {
+    const PlanResult c = chain_->plan(*a, *b);
+    if (c.ok()) r = c;
+  }
+  if (!r.ok()) return std::nullopt;
+  std::vector<Point2> waypoints = r.waypoints;
+  if (distance(waypoints.front(), from) > 1e-9) waypoints.insert(waypoints.begin(), from);
+  return waypoints;
+}
+
+}  // namespace marblebot::mission_detail

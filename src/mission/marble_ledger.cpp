@@ -1,0 +1,79 @@
+#include "marble_ledger.h"
+
+#include <cmath>
+#include <limits>
+
+namespace marblebot::mission_detail {
+
+MarbleLedger::MarbleLedger(int fetch_min_observations)
+    : fetch_min_observations_(fetch_min_observations) {}
+
+void MarbleLedger::track(const std::vector<MappedMarble>& mapped) {
+  if (mapped.size() <= tasks_.size()) return;
+  tasks_.resize(mapped.size(), MarbleTask::kPending);
+  done_observations_.resize(mapped.size(), 0);
+}
+
+MarbleTask MarbleLedger::task(std::size_t marble) const {
+  return marble < tasks_.size() ? tasks_[marble] : MarbleTask::kPending;
+}
+
+int MarbleLedger::nearestFetchable(const std::vector<MappedMarble>& mapped, Point2 at,
+                                   double radius_m, bool anywhere) const {
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < mapped.size(); ++i) {
+    if (task(i) != MarbleTask::kPending) continue;
+    if (mapped[i].observations < fetch_min_observations_) continue;
+    const double d = std::hypot(mapped[i].position.x - at.x, mapped[i].position.y - at.y);
+    if (!anywhere && d > radius_m) continue;
+    if (d < best_d) best_d = d, best = static_cast<int>(i);
+  }
+  return best;
+}
+
+int MarbleLedger::collectorMatch(const std::vector<MappedMarble>& mapped, Point2 at,
+                                 double reach_m) const {
+  int best = -1;
+  double best_d = reach_m;
+  for (std::size_t i = 0; i < mapped.size(); ++i) {
+    const double d = std::hypot(mapped[i].position.x - at.x, mapped[i].position.y - at.y);
+    if (task(i) == MarbleTask::kPending && d < best_d) best_d = d, best = static_cast<int>(i);
+  }
+  return best;
+}
+
+std::vector<Point2> MarbleLedger::pendingPositions(const std::vector<MappedMarble>& mapped) const {
+  std::vector<Point2> positions;
+  for (std::size_t i = 0; i < mapped.size(); ++i)
+    if (task(i) == MarbleTask::kPending) positions.push_back(mapped[i].position);
+  return positions;
+}
+
+void MarbleLedger::markDone(const std::vector<MappedMarble>& mapped, int marble) {
+  track(mapped);
+  tasks_[marble] = MarbleTask::kDone;
+  done_observations_[marble] = mapped[marble].observations;
+}
+
+void MarbleLedger::giveUp(int marble) {
+  if (static_cast<std::size_t>(marble) >= tasks_.size()) {
+    tasks_.resize(marble + 1, MarbleTask::kPending);
+    done_observations_.resize(marble + 1, 0);
+  }
+  tasks_[marble] = MarbleTask::kGivenUp;
+}
+
+std::vector<int> MarbleLedger::reopenSeenAgain(const std::vector<MappedMarble>& mapped) {
+  track(mapped);
+  std::vector<int> reopened;
+  for (std::size_t i = 0; i < mapped.size(); ++i)
+    if (tasks_[i] == MarbleTask::kDone &&
+        mapped[i].observations >= done_observations_[i] + fetch_min_observations_ + 1) {
+      tasks_[i] = MarbleTask::kPending;
+      reopened.push_back(static_cast<int>(i));
+    }
+  return reopened;
+}
+
+}  // namespace marblebot::mission_detail

@@ -1,0 +1,50 @@
+#pragma once
+// The mission's account of the mapped marbles (private to the mission library): per marble of
+// the robot's marble map whether it is still to fetch, counted collected, or given up; how
+// often it had been seen when counted collected (a marble the camera keeps seeing after that is
+// still there, and is reopened); which pending marble is worth fetching next; which one the
+// collector's report is about; and where the pending ones are (the avoidance gate masks them).
+// Marbles are the map's indices; the map only grows, and a marble the ledger has not yet been
+// told of (track()) counts as pending.
+#include <cstddef>
+#include <vector>
+
+#include "marblebot/core/pose.h"
+#include "marblebot/vision/marble_map.h"
+
+namespace marblebot::mission_detail {
+
+enum class MarbleTask { kPending, kDone, kGivenUp };
+
+class MarbleLedger {
+ public:
+  /// fetch_min_observations: detections before a marble is worth fetching (>= 1).
+  explicit MarbleLedger(int fetch_min_observations);
+
+  /// Follows the map's growth: new marbles are pending.
+  void track(const std::vector<MappedMarble>& mapped);
+  MarbleTask task(std::size_t marble) const;
+
+  /// The pending marble seen at least fetch_min_observations times nearest `at` (world m),
+  /// within radius_m unless `anywhere`; -1 when none.
+  int nearestFetchable(const std::vector<MappedMarble>& mapped, Point2 at, double radius_m,
+                       bool anywhere) const;
+  /// The pending marble nearest `at` closer than reach_m (the collector's report); -1 if none.
+  int collectorMatch(const std::vector<MappedMarble>& mapped, Point2 at, double reach_m) const;
+  /// Positions of the pending marbles (world m), in map order.
+  std::vector<Point2> pendingPositions(const std::vector<MappedMarble>& mapped) const;
+
+  /// Counted collected, remembering how often it had been seen.
+  void markDone(const std::vector<MappedMarble>& mapped, int marble);
+  void giveUp(int marble);
+  /// Marbles counted collected that have been seen fetch_min_observations + 1 more times since
+  /// become pending again; returns them in map order.
+  std::vector<int> reopenSeenAgain(const std::vector<MappedMarble>& mapped);
+
+ private:
+  int fetch_min_observations_;
+  std::vector<MarbleTask> tasks_;
+  std::vector<int> done_observations_;  // per marble: its observations when counted done
+};
+
+}  // namespace marblebot::mission_detail
