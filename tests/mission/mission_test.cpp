@@ -1,0 +1,397 @@
+// The mission's phase machine without a simulator: a room built here, beliefs, scans and
+// marble detections made by hand, and the Mission driven through its Behaviour API the way
+// the episode drives it (collector, frames, then a decision per scan). Each test checks the
+// phases, events, counters and commands the rules in mission.h and config.h give.
+#include "marblebot/mission/mission.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "marblebot/map/raster.h"
+#include "marblebot/vision/marble_map.h"
+
+namespace marblebot {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kTick = 0.1;  // one decision per scan, 10 Hz
+
+// An empty 8 x 6 m room (the grid's border is its wall), 5 cm cells, origin (0, 0).
+OccupancyGrid room() {
+  return OccupancyGrid(160, 120, 0.05, {0.0, 0.0});
+}
+
+MissionSetup setup() {
+  MissionSetup s = missionSetupFromConfig(Config{});
+  s.avoidance.rules_file = std::string(MARBLEBOT_SOURCE_DIR) + "/config/avoidance.fll";
+  return s;
+}
+
+MissionOptions straightOnly(bool avoidance = false) {
+  MissionOptions o;
+  o.ompl = false;  // no OMPL: straight segments (and chains) only
+  o.avoidance = avoidance;
+  return o;
+}
+
+// The default lidar (200 beams over 270 deg, 0.1 m ahead of the centre) cast on the grid: every
+// return is one the map explains.
+LaserScan scanOn(const OccupancyGrid& grid, const Pose2& pose) {
+  LaserScan s;
+  s.angle_min_rad = -degToRad(135.0);
+  s.angle_increment_rad = degToRad(270.0) / 199.0;
+  s.range_min_m = 0.08;
+  s.range_max_m = 10.0;
+  s.mount = {0.1, 0.0, 0.0};
+  const Pose2 scanner = pose.compose(s.mount);
+  for (int i = 0; i < 200; ++i) {
+    const auto r =
+        castRayOnGrid(grid, {scanner.x, scanner.y}, scanner.theta + s.beamAngle(i), 10.0);
+    s.ranges.push_back(r ? *r : kInf);
+  }
+  return s;
+}
+
+// A detection made by hand: bearing and range of the sphere centre from the optical centre.
+MarbleDetection detectionOf(const MissionSetup& s, const Pose2& robot, Point2 marble) {
+  const Point2 p = robot.inverse().transform(marble);  // robot frame
+  const double dx = p.x - s.camera.mount_x_m, dy = p.y;
+  const double dz = s.vision.marble_radius_m - s.camera.mount_height_m;
+  MarbleDetection d;
+  d.range_m = std::sqrt(dx * dx + dy * dy + dz * dz);
+  d.bearing_rad = std::atan2(dy, dx);
+  d.position_robot = {p.x, p.y, s.vision.marble_radius_m};
+  return d;
+}
+
+bool hasEvent(const Mission& m, const std::string& part) {
+  for (const MissionEvent& e : m.events())
+    if (e.text.find(part) != std::string::npos) return true;
+  return false;
+}
+
+// Drives a Mission the way the episode does, on a hand-made belief.
+struct Harness {
+  explicit Harness(MissionOptions options = straightOnly(), MissionSetup s = setup(),
+                   Pose2 start = {1.0, 1.0, 0.0})
+      : config(s),
+        grid(room()),
+        marbles(s.camera, s.vision),
+        mission(grid, s, options, start),
+        pose(start) {}
+
+  Perception now(const LaserScan* scan) const {
+    Perception p;
+    p.t_s = t;
+    p.belief = {pose, sd, 0.01, lost};
+    p.scan = scan;
+    p.marbles = &marbles;
+    return p;
+  }
+  // One decision on a scan cast from the current estimate; the clock moves on one tick.
+  VelocityCommand decide() { return decideOn(scanOn(grid, pose)); }
+  VelocityCommand decideOn(const LaserScan& scan) {
+    const std::optional<VelocityCommand> c = mission.decide(now(&scan));
+    t += kTick;
+    EXPECT_TRUE(c.has_value());
+    return c.value_or(VelocityCommand{});
+  }
+  // A camera frame from the current estimate that sees `seen` (world m).
+  void frame(const std::vector<Point2>& seen) {
+    std::vector<MarbleDetection> kept;
+    for (Point2 m : seen) kept.push_back(detectionOf(config, pose, m));
+    marbles.addObservations(kept, pose);
+    mission.frameTaken(now(nullptr), kept);
+  }
+  void collector() { mission.collectorTriggered(now(nullptr)); }
+  // Moves the estimate along the path being followed, step_m per decision, while `phase` lasts.
+  void followPath(MissionPhase phase, double step_m = 0.25) {
+    ASSERT_NE(mission.currentPath(), nullptr);
+    const std::vector<Point2> path = *mission.currentPath();
+    for (std::size_t i = 1; i < path.size() && mission.phase() == phase; ++i) {
+      const double length = distance(path[i - 1], path[i]);
+      const double heading = std::atan2(path[i].y - path[i - 1].y, path[i].x - path[i - 1].x);
+      for (double s = 0.0; s < length && mission.phase() == phase; s += step_m) {
+        const double f = std::min(1.0, (s + step_m) / length);
+        pose = {path[i - 1].x + f * (path[i].x - path[i - 1].x),
+                path[i - 1].y + f * (path[i].y - path[i - 1].y), heading};
+        decide();
+      }
+    }
+    for (int k = 0; k < 5 && mission.phase() == phase; ++k) decide();  // at the end
+  }
+  // Turns the estimate on the spot, step_rad per decision, while the look-around lasts;
+  // returns the turn commands it got.
+  int lookAround(double step_rad = 0.4) {
+    int turns = 0;
+    while (mission.phase() == MissionPhase::kLookAround && turns < 1000) {
+      pose.theta = normalizeAngle(pose.theta + step_rad);
+      const VelocityCommand c = decide();
+      if (mission.phase() != MissionPhase::kLookAround) break;
+      EXPECT_EQ(c.speed_m_s, 0.0);
+      EXPECT_EQ(c.turn_rate_rad_s, config.mission.look_turn_rate_rad_s);
+      ++turns;
+    }
+    return turns;
+  }
+  Point2 goal() const { return mission.currentPath()->back(); }
+
+  MissionSetup config;
+  OccupancyGrid grid;
+  MarbleMap marbles;
+  Mission mission;
+  Pose2 pose;
+  double t = 0.0, sd = 0.05;
+  bool lost = false;
+};
+
+TEST(Mission, TheRoomHasOneNodeAndTheFirstDecisionPlansTheLegToIt) {
+  Harness h;
+  ASSERT_EQ(h.mission.routeOrder().size(), 1u);  // one room: the tests below rely on it
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+  EXPECT_FALSE(h.mission.finished());
+  const VelocityCommand c = h.decide();
+  EXPECT_EQ(h.mission.counters().plans, 1);
+  EXPECT_EQ(h.mission.counters().decisions, 1);
+  ASSERT_NE(h.mission.currentPath(), nullptr);
+  EXPECT_EQ(h.mission.currentPath()->size(), 2u);  // open room: one straight segment
+  EXPECT_EQ(h.mission.currentPath()->front().x, 1.0);
+  EXPECT_EQ(h.mission.pathsDriven().size(), 1u);
+  EXPECT_TRUE(c.speed_m_s > 0.0 ||
+              c.turn_rate_rad_s != 0.0);  // the follower drives (or turns towards the node)
+  // Camera: 1 Hz between nodes.
+  EXPECT_TRUE(h.mission.wantsFrame(h.t));
+  h.frame({});
+  EXPECT_FALSE(h.mission.wantsFrame(h.t + 0.5));
+  EXPECT_TRUE(h.mission.wantsFrame(h.t + 1.0));
+  EXPECT_EQ(h.mission.counters().frames, 1);
+}
+
+TEST(Mission, ArrivalAtTheNodeStartsTheLookAroundAndItsEndCompletesTheMission) {
+  Harness h;
+  h.decide();
+  const int node = h.mission.routeOrder()[0];
+  h.followPath(MissionPhase::kDriveToNode);
+  ASSERT_EQ(h.mission.phase(), MissionPhase::kLookAround);
+  EXPECT_TRUE(h.mission.nodes()[node].visited);
+  EXPECT_LT(distance({h.pose.x, h.pose.y}, h.mission.pathsDriven()[0].back()),
+            h.config.control.goal_tolerance_m);
+  // Camera: 4 Hz while turning, the first frame at once.
+  EXPECT_TRUE(h.mission.wantsFrame(h.t));
+  h.frame({});
+  EXPECT_FALSE(h.mission.wantsFrame(h.t + 0.2));
+  EXPECT_TRUE(h.mission.wantsFrame(h.t + 0.25));
+  // 0.4 rad per decision: 320 deg = 5.585 rad is reached at the 14th, after 13 turns.
+  EXPECT_EQ(h.lookAround(0.4), 13);
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kDone);
+  EXPECT_TRUE(h.mission.finished());
+  EXPECT_EQ(h.mission.events().back().text,
+            "route done and no mapped marble left to fetch: mission complete");
+  EXPECT_EQ(h.mission.counters().fetched_marbles, 0);
+  EXPECT_EQ(h.mission.counters().skipped_nodes, 0);
+  EXPECT_EQ(h.mission.currentPath(), nullptr);
+  const VelocityCommand after = h.decide();
+  EXPECT_EQ(after.speed_m_s, 0.0);
+  EXPECT_EQ(after.turn_rate_rad_s, 0.0);
+}
+
+TEST(Mission, AMarbleSeenTwiceIsFetchedAfterTheLookAroundAndOneSeenOnceIsNot) {
+  Harness h;
+  const Point2 twice{6.5, 4.5}, once{6.5, 1.5};
+  h.decide();
+  h.followPath(MissionPhase::kDriveToNode);
+  ASSERT_EQ(h.mission.phase(), MissionPhase::kLookAround);
+  h.frame({twice, once});
+  h.pose.theta += 0.3;
+  h.frame({twice});
+  ASSERT_EQ(h.marbles.marbles().size(), 2u);
+  h.lookAround();
+  ASSERT_EQ(h.mission.phase(), MissionPhase::kFetchMarble);
+  EXPECT_NEAR(h.goal().x, twice.x, 1e-6);
+  EXPECT_NEAR(h.goal().y, twice.y, 1e-6);
+  EXPECT_EQ(h.mission.counters().plans, 2);
+  // Camera: 2 Hz on the way to a marble.
+  h.frame({});
+  EXPECT_FALSE(h.mission.wantsFrame(h.t + 0.4));
+  EXPECT_TRUE(h.mission.wantsFrame(h.t + 0.5));
+  // Within fetch_reach_m (0.45 m) of the marble it counts as fetched; the one seen once is
+  // not worth fetching, so the mission ends.
+  h.followPath(MissionPhase::kFetchMarble);
+  EXPECT_LT(distance({h.pose.x, h.pose.y}, twice), h.config.mission.fetch_reach_m);
+  EXPECT_EQ(h.mission.counters().fetched_marbles, 1);
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kDone);
+  EXPECT_EQ(h.mission.counters().plans, 2);
+}
+
+TEST(Mission, AStuckRobotTurnsToTheMostOpenBearingThenReplans) {
+  Harness h;
+  // Every beam 1 m except five around beam 120 (bearing +0.485 rad): the most open direction.
+  LaserScan scan = scanOn(h.grid, h.pose);
+  for (double& r : scan.ranges) r = 1.0;
+  for (int i = 118; i <= 122; ++i) scan.ranges[i] = 9.0;
+  const double open = scan.beamAngle(120);
+  ASSERT_LT(h.config.control.heading_gain * open, h.config.robot.max_turn_rate_rad_s);
+  h.decideOn(scan);
+  ASSERT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+  // The estimate does not move: stuck once stuck_window_s (10 s) has passed.
+  int decisions = 0;
+  while (h.mission.phase() == MissionPhase::kDriveToNode && decisions < 200) {
+    h.decideOn(scan);
+    ++decisions;
+  }
+  ASSERT_EQ(h.mission.phase(), MissionPhase::kBackOff);
+  EXPECT_GE(decisions * kTick, h.config.mission.stuck_window_s - 1e-6);
+  EXPECT_LE(decisions * kTick, h.config.mission.stuck_window_s + 2 * kTick);
+  EXPECT_EQ(h.mission.counters().stuck_backoffs, 1);
+  EXPECT_TRUE(hasEvent(h.mission, "stuck near (1, 1): turning to open space and replanning"));
+  // Turning on the spot towards it: heading_gain * error, within the turn-rate limit.
+  const VelocityCommand turn = h.decideOn(scan);
+  EXPECT_EQ(turn.speed_m_s, 0.0);
+  EXPECT_NEAR(turn.turn_rate_rad_s, h.config.control.heading_gain * open, 1e-12);
+  EXPECT_EQ(h.mission.currentPath(), nullptr);
+  EXPECT_FALSE(h.mission.wantsFrame(h.t + 100.0));  // no frames while backing off
+  // Within backoff_heading_tolerance_rad (0.15) of it: replan the same node.
+  h.pose.theta = open - 0.1;
+  h.decideOn(scan);
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+  EXPECT_EQ(h.mission.counters().plans, 2);
+  EXPECT_EQ(h.mission.pathsDriven().size(), 2u);
+}
+
+TEST(Mission, ANodeIsSkippedAfterMaxAttempts) {
+  Harness h;
+  const int node = h.mission.routeOrder()[0];
+  int decisions = 0;  // the estimate never moves: stuck, back off (3 s), replan, ...
+  while (!h.mission.finished() && decisions < 1000) {
+    h.decide();
+    ++decisions;
+  }
+  ASSERT_TRUE(h.mission.finished());
+  const int attempts = h.config.mission.max_attempts;
+  EXPECT_EQ(h.mission.counters().plans, attempts);
+  EXPECT_EQ(h.mission.counters().stuck_backoffs, attempts);
+  EXPECT_EQ(h.mission.counters().skipped_nodes, 1);
+  EXPECT_TRUE(h.mission.nodes()[node].skipped);
+  EXPECT_FALSE(h.mission.nodes()[node].visited);
+  EXPECT_TRUE(hasEvent(h.mission, "unreachable (after 3 attempts): skipped"));
+  // Each attempt: 10 s to notice, then up to backoff_s turning (the estimate never turns).
+  EXPECT_NEAR(h.t, attempts * (h.config.mission.stuck_window_s + h.config.mission.backoff_s),
+              attempts * 3 * kTick);
+}
+
+TEST(Mission, ALostEstimateStopsTheRobotToRelocalizeThenTheLegIsReplanned) {
+  Harness h;
+  h.decide();
+  h.decide();
+  ASSERT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+  h.sd = 0.5;  // above lost_position_sd_m (0.35)
+  EXPECT_FALSE(h.mission.trustsPose(h.now(nullptr).belief));
+  VelocityCommand c = h.decide();
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kRelocalize);
+  EXPECT_EQ(c.speed_m_s, 0.0);
+  EXPECT_EQ(c.turn_rate_rad_s, h.config.mission.relocalize_turn_rate_rad_s);
+  EXPECT_EQ(h.mission.counters().relocalizations, 1);
+  EXPECT_TRUE(hasEvent(h.mission, "localization uncertain (spread 0.5 m): stopping to relocalize"));
+  EXPECT_FALSE(h.mission.wantsFrame(h.t));
+  // Not yet settled: 0.3 m is above 0.7 x 0.35 = 0.245 m.
+  h.sd = 0.3;
+  c = h.decide();
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kRelocalize);
+  EXPECT_EQ(c.turn_rate_rad_s, h.config.mission.relocalize_turn_rate_rad_s);
+  h.sd = 0.2;
+  h.decide();
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+  EXPECT_TRUE(hasEvent(h.mission, "relocalized after 0.2 s"));
+  EXPECT_EQ(h.mission.counters().plans, 2);  // the same node, planned again from here
+  EXPECT_EQ(h.mission.counters().relocalizations, 1);
+  EXPECT_TRUE(h.mission.trustsPose(h.now(nullptr).belief));
+  // Lost (whatever the spread), and never settling: carry on after relocalize_timeout_s.
+  h.lost = true;
+  h.sd = 0.01;
+  h.decide();
+  EXPECT_TRUE(hasEvent(h.mission, "localization lost (spread 0.01 m)"));
+  for (int k = 0; k < 605 && h.mission.phase() == MissionPhase::kRelocalize; ++k) h.decide();
+  EXPECT_TRUE(hasEvent(h.mission, "relocalization timed out after 60"));
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+  EXPECT_EQ(h.mission.counters().relocalizations, 2);
+  EXPECT_EQ(h.mission.counters().plans, 3);
+}
+
+TEST(Mission, AMarbleCountedCollectedThatIsSeenAgainIsFetchedAgain) {
+  Harness h;
+  const Point2 marble{2.0, 4.5};
+  h.decide();
+  // Seen twice on the way, then the collector fires near it: counted collected, though it was
+  // not the goal.
+  h.frame({marble});
+  h.pose.theta += 0.2;
+  h.frame({marble});
+  h.pose = {marble.x, marble.y - 0.8, 0.0};
+  h.collector();
+  EXPECT_EQ(h.mission.counters().collector_triggers, 1);
+  EXPECT_EQ(h.mission.counters().fetched_marbles, 0);
+  h.decide();
+  h.followPath(MissionPhase::kDriveToNode);
+  ASSERT_EQ(h.mission.phase(), MissionPhase::kLookAround);
+  // Seen fetch_min_observations + 1 = 3 more times: still there.
+  h.frame({marble});
+  h.frame({marble});
+  EXPECT_FALSE(hasEvent(h.mission, "seen again"));
+  h.frame({marble});
+  EXPECT_TRUE(hasEvent(h.mission, "marble at (2, 4.5) seen again after it was counted collected"));
+  h.lookAround();
+  ASSERT_EQ(h.mission.phase(), MissionPhase::kFetchMarble);
+  EXPECT_NEAR(h.goal().x, marble.x, 1e-6);
+  EXPECT_NEAR(h.goal().y, marble.y, 1e-6);
+  // Reached, so collected again: and the mission ends (no marble pending).
+  h.followPath(MissionPhase::kFetchMarble);
+  EXPECT_EQ(h.mission.counters().fetched_marbles, 1);
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kDone);
+}
+
+TEST(Mission, ACollectedMarbleNotSeenAgainIsNotFetched) {
+  Harness h;
+  const Point2 marble{2.0, 4.5};
+  h.decide();
+  h.frame({marble});
+  h.frame({marble});
+  h.pose = {marble.x + 0.9, marble.y, kPi};  // touching: 0.25 + 0.5 + 0.15 m < reach
+  h.collector();
+  h.decide();
+  h.followPath(MissionPhase::kDriveToNode);
+  h.frame({marble});
+  h.frame({marble});  // two more sightings: fewer than 3
+  h.lookAround();
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kDone);
+  EXPECT_EQ(h.mission.counters().plans, 1);  // the collector does not end a leg to a node
+  EXPECT_EQ(h.mission.counters().fetched_marbles, 0);
+}
+
+TEST(Mission, AvoidanceTakesOverOnlyForWhatTheMapDoesNotExplain) {
+  Harness h(straightOnly(true));
+  h.decide();
+  ASSERT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+  h.pose.theta = std::atan2(h.goal().y - h.pose.y, h.goal().x - h.pose.x);  // facing the node
+  h.decide();
+  EXPECT_EQ(h.mission.counters().avoidance_ticks, 0);  // the walls are mapped
+  // An unmapped box 0.3 m ahead of the scanner.
+  LaserScan scan = scanOn(h.grid, h.pose);
+  for (int i = 90; i <= 110; ++i) scan.ranges[i] = 0.3;
+  h.decideOn(scan);
+  EXPECT_EQ(h.mission.counters().avoidance_ticks, 1);
+  // A mapped marble there (seen twice, so pending) is masked: a target, not an obstacle.
+  const Pose2 scanner = h.pose.compose(scan.mount);
+  const Point2 marble{scanner.x + 0.8 * std::cos(h.pose.theta),
+                      scanner.y + 0.8 * std::sin(h.pose.theta)};
+  h.frame({marble});
+  h.frame({marble});
+  h.decideOn(scan);
+  EXPECT_EQ(h.mission.counters().avoidance_ticks, 1);
+}
+
+}  // namespace
+}  // namespace marblebot
