@@ -29,4 +29,16 @@ SectorRanges extractSectors(const LaserScan& scan, double centre_fraction, doubl
   return s;
 }
 
+double mostOpenBearing(const LaserScan& scan, int half_window_beams) {
+  const std::size_t n = scan.ranges.size(), w = static_cast<std::size_t>(half_window_beams);
+  double best = -1.0, bearing = 0.0;
+  for (std::size_t i = w; i + w < n; ++i) {
+    double sum = 0.0;
+    for (std::size_t k = i - w; k <= i + w; ++k)
+      sum += std::isfinite(scan.ranges[k]) ? scan.ranges[k] : scan.range_max_m;
+    if (sum > best) best = sum, bearing = scan.beamAngle(i) + scan.mount.theta;
+  }
+  return bearing;
+}
+
 }  // namespace marblebot

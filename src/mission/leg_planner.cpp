@@ -23,6 +23,17 @@ std::vector<Point2> chainVertices(const DistanceField& field, const RoomDecompos
 
 }  // namespace
 
+LegPlannerOptions legPlannerOptions(const MissionSetup& s, bool ompl) {
+  LegPlannerOptions o;
+  o.planner = plannerOptionsFromConfig(s.robot, s.rooms, s.planning, s.seed,
+                                       ompl ? PlannerKind::kOmpl : PlannerKind::kStraight);
+  o.robot_radius_m = s.robot.radius_m;
+  o.wide_margin_m = s.mission.wide_clearance_margin_m;
+  o.comfortable_share = s.mission.comfortable_margin_share;
+  o.valid_place_search_m = s.mission.valid_place_search_m;
+  return o;
+}
+
 LegPlanner::LegPlanner(const OccupancyGrid& grid, const DistanceField& field,
                        const RoomDecomposition& rooms, const LegPlannerOptions& options)
     : grid_(grid), field_(field), options_(options) {

@@ -21,6 +21,7 @@
 #include "marblebot/core/pose.h"
 #include "marblebot/map/distance_field.h"
 #include "marblebot/map/occupancy_grid.h"
+#include "marblebot/mission/mission.h"
 #include "marblebot/planning/path_planner.h"
 #include "marblebot/planning/straight_chain_planner.h"
 #include "marblebot/rooms/decomposition.h"
@@ -34,6 +35,9 @@ struct LegPlannerOptions {
   double comfortable_share = 0.4;      ///< mission.comfortable_margin_share
   double valid_place_search_m = 0.75;  ///< mission.valid_place_search_m
 };
+
+/// From the mission's config sections; ompl: false for --planner straight.
+LegPlannerOptions legPlannerOptions(const MissionSetup& setup, bool ompl);
 
 struct Leg {
   std::optional<std::vector<Point2>> path;  ///< world m, from the start asked for; none: failed

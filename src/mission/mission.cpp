@@ -1,6 +1,7 @@
-// The mission's phase machine. Its parts: the legs' planning (leg_planner.h), the marbles'
-// account (marble_ledger.h), the visiting order (mission_route.h), and from the avoidance
-// module the gate that says when fuzzy avoidance takes over (avoidance_gate.h).
+// The mission's phase machine. Its parts: the visiting order (mission_route.h), the legs'
+// planning (leg_planner.h), the marbles' account (marble_ledger.h), the camera's schedule
+// (camera_schedule.h), and from the avoidance module the gate that says when fuzzy avoidance
+// takes over (avoidance_gate.h).
 #include "marblebot/mission/mission.h"
 
 #include <algorithm>
@@ -8,10 +9,12 @@
 #include <deque>
 #include <sstream>
 
+#include "camera_schedule.h"
 #include "leg_planner.h"
 #include "marble_ledger.h"
 #include "marblebot/avoidance/avoidance_gate.h"
 #include "marblebot/avoidance/fuzzy_avoidance.h"
+#include "marblebot/avoidance/lidar_sectors.h"
 #include "marblebot/control/path_follower.h"
 #include "marblebot/core/error.h"
 #include "marblebot/map/distance_field.h"
@@ -55,9 +58,9 @@ MissionSetup missionSetupFromConfig(const Config& config) {
 
 namespace {
 
+using mission_detail::CameraSchedule;
 using mission_detail::Leg;
 using mission_detail::LegPlanner;
-using mission_detail::LegPlannerOptions;
 using mission_detail::MarbleLedger;
 
 std::string pointText(Point2 p) {
@@ -69,17 +72,6 @@ std::string pointText(Point2 p) {
 
 enum class GoalKind { kNone, kNode, kMarble };
 
-LegPlannerOptions legPlannerOptions(const MissionSetup& s, bool ompl) {
-  LegPlannerOptions o;
-  o.planner = plannerOptionsFromConfig(s.robot, s.rooms, s.planning, s.seed,
-                                       ompl ? PlannerKind::kOmpl : PlannerKind::kStraight);
-  o.robot_radius_m = s.robot.radius_m;
-  o.wide_margin_m = s.mission.wide_clearance_margin_m;
-  o.comfortable_share = s.mission.comfortable_margin_share;
-  o.valid_place_search_m = s.mission.valid_place_search_m;
-  return o;
-}
-
 AvoidanceGateOptions gateOptions(const MissionSetup& s) {
   AvoidanceGateOptions o;
   o.centre_fraction = s.avoidance.centre_fraction;
@@ -87,20 +79,6 @@ AvoidanceGateOptions gateOptions(const MissionSetup& s) {
   o.unexplained_margin_m = s.mission.avoidance_unexplained_m;
   o.mask_radius_m = s.vision.marble_radius_m + s.mission.marble_mask_margin_m;
   return o;
-}
-
-// Bearing (robot frame) of the longest lidar return, its range summed with `half_window`
-// neighbours each side.
-double mostOpenBearing(const LaserScan& scan, int half_window) {
-  const std::size_t n = scan.ranges.size(), w = static_cast<std::size_t>(half_window);
-  double best = -1.0, bearing = 0.0;
-  for (std::size_t i = w; i + w < n; ++i) {
-    double sum = 0.0;
-    for (std::size_t k = i - w; k <= i + w; ++k)
-      sum += std::isfinite(scan.ranges[k]) ? scan.ranges[k] : scan.range_max_m;
-    if (sum > best) best = sum, bearing = scan.beamAngle(i) + scan.mount.theta;
-  }
-  return bearing;
 }
 
 }  // namespace
@@ -114,7 +92,8 @@ struct Mission::Impl {
         field(map_grid),
         follower(s.control, s.robot),
         ledger(s.mission.fetch_min_observations),
-        gate(map_grid, gateOptions(s)) {
+        gate(map_grid, gateOptions(s)),
+        camera(s.mission, s.camera, opts.vision) {
     if (!start.isFinite()) throw InputError("mission: the start estimate must be finite");
     const RoomsOptions rooms_options = roomsOptionsFromConfig(setup.robot, setup.rooms);
     rooms = decomposeRooms(grid, field, rooms_options, Point2{start.x, start.y});
@@ -131,7 +110,8 @@ struct Mission::Impl {
       addEvent(0.0, "node " + std::to_string(id) + " at " + pointText(nodes[id].position) +
                         " cannot be reached from the start: skipped");
     }
-    legs = std::make_unique<LegPlanner>(grid, field, rooms, legPlannerOptions(setup, options.ompl));
+    legs = std::make_unique<LegPlanner>(grid, field, rooms,
+                                        mission_detail::legPlannerOptions(setup, options.ompl));
     if (options.avoidance)
       avoidance = std::make_unique<FuzzyAvoidance>(setup.avoidance, setup.robot);
   }
@@ -216,8 +196,7 @@ struct Mission::Impl {
   }
 
   void setPhase(double t, MissionPhase next) {
-    if (next == MissionPhase::kLookAround || next != phase)
-      next_frame_t = std::min(next_frame_t, t);
+    camera.phaseChange(t, phase, next);
     phase = next;
     progress.clear();
   }
@@ -398,35 +377,10 @@ struct Mission::Impl {
     }
   }
 
-  double frameRate() const {
-    double rate = 0.0;
-    switch (phase) {
-      case MissionPhase::kLookAround:
-        rate = rules().frame_rate_turning_hz;
-        break;
-      case MissionPhase::kFetchMarble:
-        rate = rules().frame_rate_approach_hz;
-        break;
-      case MissionPhase::kDriveToNode:
-        rate = rules().frame_rate_driving_hz;
-        break;
-      default:
-        rate = 0.0;  // backing off, relocalizing (the pose is doubtful), done
-    }
-    return std::min(rate, setup.camera.rate_hz);
-  }
-
-  bool wantsFrame(double t) const {
-    if (!options.vision) return false;
-    const double rate = frameRate();
-    return rate > 0.0 && t + 1e-9 >= next_frame_t;
-  }
-
   // A marble counted collected (by the collector near it, or by reaching it) that the camera
   // keeps seeing is still there: fetch it again.
   void frameTaken(double t, const std::vector<MarbleDetection>& kept) {
-    const double rate = frameRate();
-    next_frame_t = t + (rate > 0 ? 1.0 / rate : 1.0);
+    camera.frameTaken(t, phase);
     ++counters.frames;
     if (!marble_map) return;
     const std::vector<MappedMarble>& mapped = marble_map->marbles();
@@ -452,6 +406,7 @@ struct Mission::Impl {
   PathFollower follower;
   MarbleLedger ledger;
   AvoidanceGate gate;
+  CameraSchedule camera;
   std::unique_ptr<LegPlanner> legs;
   std::unique_ptr<FuzzyAvoidance> avoidance;
   const MarbleMap* marble_map = nullptr;  // the robot's marble map (from each Perception)
@@ -468,7 +423,6 @@ struct Mission::Impl {
   double backoff_heading = 0.0;
   double relocalize_since = 0.0;
   std::deque<std::pair<double, Point2>> progress;  // (t, estimate) per decision while driving
-  double next_frame_t = 0.0;
 
   std::vector<MissionEvent> events;
   MissionCounters counters;
@@ -489,7 +443,7 @@ void Mission::collectorTriggered(const Perception& now) {
   impl_->collectorTriggered(now.belief);
 }
 bool Mission::wantsFrame(double t_s) const {
-  return impl_->wantsFrame(t_s);
+  return impl_->camera.wantsFrame(t_s, impl_->phase);
 }
 bool Mission::trustsPose(const PoseBelief& belief) const {
   return !impl_->isLost(belief);

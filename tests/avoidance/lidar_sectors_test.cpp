@@ -46,6 +46,20 @@ TEST(LidarSectors, SanitisesInfinityNanAndNegative) {
   for (double v : {r.left_m, r.centre_m, r.right_m}) EXPECT_TRUE(std::isfinite(v));
 }
 
+TEST(LidarSectors, MostOpenBearingSumsAWindowOfBeams) {
+  LaserScan s = fanScan();  // every beam 5 m
+  s.ranges[9] = 9.0;        // +40 deg: the longest single beam, but at the fan's edge
+  s.ranges[1] = s.ranges[2] = s.ranges[3] = 7.0;  // -40..-20 deg: the longest window of 3
+  EXPECT_NEAR(mostOpenBearing(s, 1), degToRad(-30), 1e-12);
+  EXPECT_NEAR(mostOpenBearing(s, 0), degToRad(40), 1e-12);
+  // No return counts as range_max_m (10 m); the mount's heading is added.
+  s.ranges[6] = s.ranges[7] = std::numeric_limits<double>::infinity();
+  s.mount.theta = 0.5;
+  // Windows at +10 and +20 deg both sum to 25 m (> 21): the first one wins.
+  EXPECT_NEAR(mostOpenBearing(s, 1), degToRad(10) + 0.5, 1e-12);
+  EXPECT_EQ(mostOpenBearing(s, 6), 0.0);  // 13 beams needed, 11 there
+}
+
 TEST(LidarSectors, EmptyScanReadsNothingNear) {
   LaserScan s;
   const SectorRanges r = extractSectors(s, 0.2, 10.0);

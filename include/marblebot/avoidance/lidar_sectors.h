@@ -19,4 +19,10 @@ struct SectorRanges {
 /// A sector with no beam at all reads max_range_m. centre_fraction in (0, 1).
 SectorRanges extractSectors(const LaserScan& scan, double centre_fraction, double max_range_m);
 
+/// The most open direction of a scan: the bearing (robot frame, rad: beam angle + mount
+/// heading) of the beam whose range summed with half_window_beams neighbours on each side is
+/// the longest (the first such beam); a beam with no return (or NaN) counts as range_max_m.
+/// 0 when the scan has fewer than 2 half_window_beams + 1 beams.
+double mostOpenBearing(const LaserScan& scan, int half_window_beams);
+
 }  // namespace marblebot
