@@ -27,9 +27,9 @@
 #include "marblebot/core/error.h"
 #include "marblebot/core/random.h"
 #include "marblebot/map/occupancy_grid.h"
+#include "marblebot/report/charts.h"
 #include "marblebot/report/output_directory.h"
 #include "marblebot/sim/camera.h"
-#include "marblebot/vision/line_chart.h"
 #include "marblebot/vision/marble_detector.h"
 #include "subcommand.h"
 

@@ -15,8 +15,8 @@
 #include "cli_common.h"
 #include "marblebot/core/error.h"
 #include "marblebot/learning/optimal_policy.h"
-#include "marblebot/learning/plots.h"
 #include "marblebot/learning/q_learning.h"
+#include "marblebot/report/charts.h"
 #include "marblebot/report/output_directory.h"
 #include "subcommand.h"
 
@@ -174,8 +174,8 @@ int runEvalQlearning(const EvalQlearningOptions& o) {
           if (c.alpha == a && c.gamma == g && c.epsilon == e) values.push_back(c.ratio);
     }
   const std::string png = out.temporaryPath("qlearning_heatmap.png");
-  learning::writeHeatMapPng(png, "Q-learning (journal A6 redone): mean return / optimum",
-                            "alpha, epsilon", rows, "gamma", cols, values);
+  writeHeatMapPng(png, "Q-learning (journal A6 redone): mean return / optimum", "alpha, epsilon",
+                  rows, "gamma", cols, values);
   out.commit("qlearning_heatmap.png");
   nlohmann::json j;
   j["roadmap"] = o.roadmap;

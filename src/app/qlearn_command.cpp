@@ -10,10 +10,10 @@
 #include "cli_common.h"
 #include "marblebot/core/error.h"
 #include "marblebot/learning/optimal_policy.h"
-#include "marblebot/learning/plots.h"
 #include "marblebot/learning/q_learning.h"
 #include "marblebot/map/distance_field.h"
 #include "marblebot/mission/room_road_map.h"
+#include "marblebot/report/charts.h"
 #include "marblebot/report/output_directory.h"
 #include "marblebot/rooms/decomposition.h"
 #include "marblebot/runner/run.h"
@@ -108,7 +108,7 @@ int runQlearn(QlearnCliOptions& o) {
   const OutputDirectory out(o.out_dir, {"qlearn.json", "learning_curve.csv", "learning_curve.png"});
   out.writeText("learning_curve.csv", curveCsv(trained.curve));
   const std::string png = out.temporaryPath("learning_curve.png");
-  learning::writeLearningCurvePng(png, trained.curve, optimal.optimal_return, learned_return);
+  writeLearningCurvePng(png, trained.curve, optimal.optimal_return, learned_return);
   out.commit("learning_curve.png");
 
   const double start_share = optimal.expected_rewards[map.start];

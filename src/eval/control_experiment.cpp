@@ -6,9 +6,9 @@
 #include <memory>
 #include <sstream>
 
-#include "marblebot/control/chart.h"
 #include "marblebot/core/error.h"
 #include "marblebot/mission/behaviours.h"
+#include "marblebot/report/charts.h"
 #include "marblebot/runner/episode.h"
 
 namespace marblebot::eval {

@@ -7,12 +7,12 @@
 #include <memory>
 #include <sstream>
 
-#include "marblebot/control/chart.h"
 #include "marblebot/core/error.h"
 #include "marblebot/core/random.h"
 #include "marblebot/eval/metrics.h"
 #include "marblebot/eval/table.h"
 #include "marblebot/mission/behaviours.h"
+#include "marblebot/report/charts.h"
 #include "marblebot/runner/episode.h"
 #include "marblebot/runner/run.h"
 

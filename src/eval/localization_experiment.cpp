@@ -9,8 +9,8 @@
 
 #include "marblebot/core/error.h"
 #include "marblebot/core/random.h"
-#include "marblebot/localization/error_plot.h"
 #include "marblebot/mission/behaviours.h"
+#include "marblebot/report/charts.h"
 #include "marblebot/runner/episode.h"
 #include "marblebot/runner/run.h"
 

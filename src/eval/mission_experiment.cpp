@@ -6,9 +6,9 @@
 #include <map>
 #include <sstream>
 
-#include "marblebot/control/chart.h"
 #include "marblebot/core/error.h"
 #include "marblebot/mission/mission.h"
+#include "marblebot/report/charts.h"
 
 namespace marblebot::eval {
 namespace {

@@ -1,6 +1,4 @@
 # Monte Carlo localization (issue #5). Robot stack: never links sim.
 marblebot_module(localization
   SOURCES monte_carlo_localizer.cpp likelihood_field.cpp motion_model.cpp carmen_log.cpp
-          error_plot.cpp
-  PUBLIC_DEPS marblebot::core marblebot::map
-  PRIVATE_DEPS marblebot_opencv)
+  PUBLIC_DEPS marblebot::core marblebot::map)

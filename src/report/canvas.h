@@ -1,6 +1,6 @@
 #pragma once
 // A map image to draw on: world metres -> pixels, the occupancy grid as background (private to
-// the report library: overview.png and the video's map view).
+// the report library: overview.png, the video's map view and rooms.png).
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -10,40 +10,56 @@
 
 namespace marblebot::report_detail {
 
-// World metres -> overview pixels.
+// World metres -> pixels: the grid scaled by min(max_scale, max_px / its longer side) px per
+// cell, below a white band of top_px rows (for a title; 0 for none).
 class Canvas {
  public:
-  Canvas(const OccupancyGrid& grid, int max_px, double max_scale = 4.0) : grid_(grid) {
+  /// The map in grey (greyCells), area-averaged to the canvas scale.
+  Canvas(const OccupancyGrid& grid, int max_px, double max_scale = 4.0)
+      : Canvas(grid, max_px, max_scale, 0) {
+    drawMap(greyCells(grid), cv::INTER_AREA);
+  }
+  /// A white canvas; the caller draws the map with drawMap.
+  Canvas(const OccupancyGrid& grid, int max_px, double max_scale, int top_px)
+      : grid_(grid), top_px_(top_px) {
     const int longest = std::max(grid.cols(), grid.rows());
     scale_ = std::min(max_scale, static_cast<double>(max_px) / longest);  // px per cell
-    image_ = cv::Mat(static_cast<int>(grid.rows() * scale_), static_cast<int>(grid.cols() * scale_),
-                     CV_8UC3);
-    drawMap();
+    image_ = cv::Mat(static_cast<int>(grid.rows() * scale_) + top_px,
+                     static_cast<int>(grid.cols() * scale_), CV_8UC3, cv::Scalar(255, 255, 255));
+  }
+  /// One BGR pixel per cell, row 0 on top: free 250, occupied 40, unknown 170 grey.
+  static cv::Mat greyCells(const OccupancyGrid& grid) {
+    cv::Mat cells(grid.rows(), grid.cols(), CV_8UC3);
+    for (int r = 0; r < grid.rows(); ++r)
+      for (int c = 0; c < grid.cols(); ++c) {
+        const CellState s = grid.at({c, r});
+        const uchar v = s == CellState::kFree ? 250 : s == CellState::kOccupied ? 40 : 170;
+        cells.at<cv::Vec3b>(r, c) = {v, v, v};
+      }
+    return cells;
+  }
+  /// Scales `cells` (one pixel per grid cell) into the map area with cv::resize's
+  /// `interpolation` (cv::INTER_AREA, cv::INTER_NEAREST, ...).
+  void drawMap(const cv::Mat& cells, int interpolation) {
+    cv::Mat area = image_(cv::Rect(0, top_px_, image_.cols, image_.rows - top_px_));
+    cv::resize(cells, area, area.size(), 0, 0, interpolation);
   }
   cv::Point toPixel(Point2 p) const {
     double col, row;
     grid_.worldToContinuous(p, col, row);
     return {static_cast<int>(std::lround(col * scale_)),
-            static_cast<int>(std::lround(row * scale_))};
+            static_cast<int>(std::lround(row * scale_)) + top_px_};
   }
   int metresToPixels(double m) const {
     return std::max(1, static_cast<int>(std::lround(m / grid_.resolution() * scale_)));
   }
+  double scale() const { return scale_; }  ///< px per cell
   cv::Mat& image() { return image_; }
 
  private:
-  void drawMap() {
-    cv::Mat cells(grid_.rows(), grid_.cols(), CV_8UC3);
-    for (int r = 0; r < grid_.rows(); ++r)
-      for (int c = 0; c < grid_.cols(); ++c) {
-        const CellState s = grid_.at({c, r});
-        const uchar v = s == CellState::kFree ? 250 : s == CellState::kOccupied ? 40 : 170;
-        cells.at<cv::Vec3b>(r, c) = {v, v, v};
-      }
-    cv::resize(cells, image_, image_.size(), 0, 0, cv::INTER_AREA);
-  }
   const OccupancyGrid& grid_;
   double scale_ = 1.0;
+  int top_px_ = 0;
   cv::Mat image_;
 };
 
