@@ -1,267 +1,37 @@
-// `marblebot calibrate`: renders a checkerboard from --views seeded random poses with the
-// configured camera (true intrinsics and Brown distortion), finds its corners with OpenCV,
-// estimates fx, fy, cx, cy, k1, k2, p1, p2 with Ceres (Zhang's method, reprojection residuals
-// over intrinsics and board poses) and with cv::calibrateCamera, and compares both with the
-// true values. Table on stdout, calibration.csv, board.png (the first view). Acceptance (issue
-// #7, item 6): f within 0.5 %, k1 and k2 within 5 % of the true values.
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
+// `marblebot calibrate`: calibrate the camera from rendered checkerboard views with Ceres and
+// with OpenCV, against the true values (eval/calibration_experiment.h). Table on stdout,
+// calibration.csv and board.png (the first view) in --out.
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli_common.h"
 #include "marblebot/core/config.h"
 #include "marblebot/core/error.h"
-#include "marblebot/core/random.h"
-#include "marblebot/map/occupancy_grid.h"
+#include "marblebot/eval/calibration_experiment.h"
 #include "marblebot/report/output_directory.h"
-#include "marblebot/sim/camera.h"
-#include "marblebot/vision/calibration.h"
 #include "subcommand.h"
 
 namespace marblebot::app {
 namespace {
 
-constexpr double kBoardHeightM = 1.2;  // board centre above the floor
-
 struct CalibrateOptions {
-  int views = 20;
-  int inner_cols = 8;
-  int inner_rows = 6;
-  double square_m = 0.06;
-  int supersample = 4;
-  std::uint64_t seed = 1;
+  eval::CalibrationExperimentOptions experiment;
   std::string config_path;
   std::vector<std::string> overrides;
   std::string out_dir = "out/calibrate";
 };
 
-using Vec3 = std::array<double, 3>;
-
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Vec3 unit(const Vec3& a) {
-  const double n = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-  return {a[0] / n, a[1] / n, a[2] / n};
-}
-
-// A camera at `position` looking at `target`, rolled about its optical axis (rad).
-CameraPose lookAt(const Vec3& position, const Vec3& target, double roll) {
-  const Vec3 z = unit({target[0] - position[0], target[1] - position[1], target[2] - position[2]});
-  const Vec3 x0 = unit(cross(z, {0.0, 0.0, 1.0}));  // right, level
-  const Vec3 y0 = cross(z, x0);                     // down
-  const double c = std::cos(roll), s = std::sin(roll);
-  const Vec3 x{c * x0[0] + s * y0[0], c * x0[1] + s * y0[1], c * x0[2] + s * y0[2]};
-  const Vec3 y = cross(z, x);
-  CameraPose pose;
-  pose.position = position;
-  pose.rotation = {x[0], y[0], z[0], x[1], y[1], z[1], x[2], y[2], z[2]};
-  return pose;
-}
-
-// Board in the world plane y = 0, centred at (0, 0, kBoardHeightM).
-CheckerboardTarget makeBoard(const CalibrateOptions& o) {
-  CheckerboardTarget board;
-  board.square_m = o.square_m;
-  board.inner_cols = o.inner_cols;
-  board.inner_rows = o.inner_rows;
-  board.x_axis = {1, 0, 0};
-  board.y_axis = {0, 0, -1};
-  board.origin = {-0.5 * (o.inner_cols - 1) * o.square_m, 0.0,
-                  kBoardHeightM + 0.5 * (o.inner_rows - 1) * o.square_m};
-  return board;
-}
-
-// Rotates a camera about its optical centre so that the ray that was its optical axis passes
-// through the normalised image point (x, y): the aimed point then appears off centre.
-CameraPose offsetAim(const CameraPose& pose, double x, double y) {
-  const Vec3 d = unit({x, y, 1.0});
-  // Q takes e_z to d (rotation about e_z x d); the new camera is R Q^T.
-  const Vec3 axis = cross({0.0, 0.0, 1.0}, d);
-  const double s = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
-  const double c = d[2];
-  std::array<double, 9> q{1, 0, 0, 0, 1, 0, 0, 0, 1};
-  if (s > 1e-12) {
-    const Vec3 k{axis[0] / s, axis[1] / s, axis[2] / s};
-    const std::array<double, 9> kx{0, -k[2], k[1], k[2], 0, -k[0], -k[1], k[0], 0};
-    std::array<double, 9> kx2{};
-    for (int r = 0; r < 3; ++r)
-      for (int col = 0; col < 3; ++col)
-        for (int m = 0; m < 3; ++m) kx2[r * 3 + col] += kx[r * 3 + m] * kx[m * 3 + col];
-    for (int i = 0; i < 9; ++i) q[i] += s * kx[i] + (1.0 - c) * kx2[i];  // Rodrigues
-  }
-  CameraPose out = pose;
-  for (int r = 0; r < 3; ++r)
-    for (int col = 0; col < 3; ++col) {
-      double sum = 0.0;
-      for (int m = 0; m < 3; ++m) sum += pose.rotation[r * 3 + m] * q[col * 3 + m];  // R Q^T
-      out.rotation[r * 3 + col] = sum;
-    }
-  return out;
-}
-
-// A seeded random view: the camera in front of the board at 1.1-2.6 board widths, up to 40 deg
-// off its normal, rolled up to 30 deg, turned so that the board centre lands anywhere within
-// 0.7 of the half-image from the centre: boards near the image corners constrain k1 and k2.
-CameraPose randomView(const CalibrateOptions& o, const CameraConfig& camera, RandomStream& random) {
-  const double width = (o.inner_cols + 1) * o.square_m;
-  const double azimuth = degToRad(random.uniform(-40.0, 40.0));
-  const double elevation = degToRad(random.uniform(-30.0, 30.0));
-  const double range = width * random.uniform(1.1, 2.6);
-  const Vec3 centre{0.0, 0.0, kBoardHeightM};
-  const Vec3 position{centre[0] + range * std::sin(azimuth) * std::cos(elevation),
-                      centre[1] - range * std::cos(azimuth) * std::cos(elevation),
-                      centre[2] + range * std::sin(elevation)};
-  const CameraPose aimed = lookAt(position, centre, degToRad(random.uniform(-30.0, 30.0)));
-  const double f = focalLengthPx(camera);
-  const double x = random.uniform(-0.7, 0.7) * 0.5 * camera.width_px / f;
-  const double y = random.uniform(-0.7, 0.7) * 0.5 * camera.height_px / f;
-  return offsetAim(aimed, x, y);
-}
-
-// The configured camera at `factor` times the resolution: the same field of view, distortion
-// (focal-normalised) and pixel grid, each pixel split into factor x factor sub-pixels. Pixel u
-// covers sub-pixels factor u .. factor u + factor - 1, whose centre is factor u + (factor - 1) / 2.
-CameraConfig supersampled(const CameraConfig& camera, int factor) {
-  CameraConfig fine = camera;
-  fine.width_px = camera.width_px * factor;
-  fine.height_px = camera.height_px * factor;
-  fine.cx_px = factor * camera.cx_px + 0.5 * (factor - 1);
-  fine.cy_px = factor * camera.cy_px + 0.5 * (factor - 1);
-  fine.noise_stddev = 0.0;  // noise is added per output pixel
-  return fine;
-}
-
-// Box average of factor x factor sub-pixels (a sensor integrates light over each pixel's area;
-// one sample per pixel leaves staircase edges that bias sub-pixel corners by a few 1/100 px,
-// enough to move k2 by 10-30 %), plus the configured pixel noise.
-CameraImage downsample(const CameraImage& fine, int factor, double noise_stddev,
-                       RandomStream& noise) {
-  CameraImage out;
-  out.width = fine.width / factor;
-  out.height = fine.height / factor;
-  out.bgr.resize(static_cast<std::size_t>(out.width) * out.height * 3);
-  const double scale = 1.0 / (factor * factor);
-  for (int v = 0; v < out.height; ++v)
-    for (int u = 0; u < out.width; ++u)
-      for (int ch = 0; ch < 3; ++ch) {
-        double sum = 0.0;
-        for (int dv = 0; dv < factor; ++dv)
-          for (int du = 0; du < factor; ++du)
-            sum += fine.bgr[(static_cast<std::size_t>(v * factor + dv) * fine.width + u * factor +
-                             du) *
-                                3 +
-                            ch];
-        double value = sum * scale;
-        if (noise_stddev > 0.0) value += noise.gaussian(0.0, noise_stddev);
-        out.bgr[(static_cast<std::size_t>(v) * out.width + u) * 3 + ch] =
-            static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
-      }
-  return out;
-}
-
-void validate(const CalibrateOptions& o) {
-  if (o.supersample < 1 || o.supersample > 8)
-    throw InputError("--supersample " + std::to_string(o.supersample) + ": expected in [1, 8]");
-  if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
-  if (o.views < 3 || o.views > 500)
-    throw InputError("--views " + std::to_string(o.views) + ": expected in [3, 500]");
-  if (o.inner_cols < 3 || o.inner_cols > 30 || o.inner_rows < 3 || o.inner_rows > 30)
-    throw InputError("--cols/--rows " + std::to_string(o.inner_cols) + "x" +
-                     std::to_string(o.inner_rows) + ": inner corners expected in [3, 30] each");
-  if (!(o.square_m >= 0.005 && o.square_m <= 1.0))
-    throw InputError("--square " + std::to_string(o.square_m) + ": expected in [0.005, 1] m");
-}
-
-std::string percent(double estimate, double truth) {
-  char buffer[32];
-  if (std::abs(truth) < 1e-12)
-    std::snprintf(buffer, sizeof buffer, "(abs %+.2e)", estimate - truth);
-  else
-    std::snprintf(buffer, sizeof buffer, "%+.3f", 100.0 * (estimate - truth) / std::abs(truth));
-  return buffer;
-}
-
 int runCalibrate(const CalibrateOptions& o) {
-  validate(o);
+  if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
+  o.experiment.validate();
   const Config config = loadConfig(resolveDataPath(o.config_path), o.overrides);
-  const CameraConfig& camera = config.camera;
-  const OccupancyGrid grid(100, 100, 0.1, {-5.0, -5.0});  // no walls
-  const CameraRenderer renderer(grid, supersampled(camera, o.supersample), config.marbles.radius_m);
-  const CheckerboardTarget board = makeBoard(o);
-  const BoardGeometry geometry{o.inner_cols, o.inner_rows, o.square_m};
-  RandomStream random(o.seed, "calibrate");
-  RandomStream noise(o.seed, "calibrate-noise");
-  std::vector<ChessboardCorners> views;
-  CameraImage first;
-  int rendered = 0;
-  while (static_cast<int>(views.size()) < o.views && rendered < 20 * o.views) {
-    const CameraImage image =
-        downsample(renderer.renderFrom(randomView(o, camera, random), {}, board), o.supersample,
-                   camera.noise_stddev, noise);
-    ++rendered;
-    ChessboardCorners corners =
-        findChessboard({image.bgr.data(), image.width, image.height}, o.inner_cols, o.inner_rows);
-    if (!corners.found) continue;
-    if (views.empty()) first = image;
-    views.push_back(std::move(corners));
-  }
-  if (static_cast<int>(views.size()) < o.views)
-    throw RunError("calibrate: the board was found in only " + std::to_string(views.size()) +
-                   " of " + std::to_string(rendered) + " rendered views");
-  const CalibrationResult ceres =
-      calibrateWithCeres(views, geometry, camera.width_px, camera.height_px, camera.hfov_rad);
-  const CalibrationResult opencv =
-      calibrateWithOpenCv(views, geometry, camera.width_px, camera.height_px);
-  const double f = focalLengthPx(camera);
-  const CameraIntrinsics truth{f,         f,         camera.cx_px, camera.cy_px,
-                               camera.k1, camera.k2, camera.p1,    camera.p2};
-  struct Row {
-    const char* name;
-    double truth, ceres, opencv;
-  };
-  const CameraIntrinsics& c = ceres.intrinsics;
-  const CameraIntrinsics& v = opencv.intrinsics;
-  const std::vector<Row> rows{{"fx", truth.fx, c.fx, v.fx}, {"fy", truth.fy, c.fy, v.fy},
-                              {"cx", truth.cx, c.cx, v.cx}, {"cy", truth.cy, c.cy, v.cy},
-                              {"k1", truth.k1, c.k1, v.k1}, {"k2", truth.k2, c.k2, v.k2},
-                              {"p1", truth.p1, c.p1, v.p1}, {"p2", truth.p2, c.p2, v.p2}};
-  std::ostringstream table, csv;
-  csv << "parameter,true,ceres,ceres_error_percent,opencv,opencv_error_percent\n";
-  char line[256];
-  std::snprintf(line, sizeof line, "%-4s %12s %12s %12s %12s %12s\n", "", "true", "ceres",
-                "ceres err %", "opencv", "opencv err %");
-  table << line;
-  for (const Row& r : rows) {
-    std::snprintf(line, sizeof line, "%-4s %12.6g %12.6g %12s %12.6g %12s\n", r.name, r.truth,
-                  r.ceres, percent(r.ceres, r.truth).c_str(), r.opencv,
-                  percent(r.opencv, r.truth).c_str());
-    table << line;
-    csv << r.name << ',' << r.truth << ',' << r.ceres << ',' << percent(r.ceres, r.truth) << ','
-        << r.opencv << ',' << percent(r.opencv, r.truth) << '\n';
-  }
-  std::snprintf(line, sizeof line,
-                "views %d (of %d rendered), reprojection RMS: ceres %.4f px (%s, %d iterations), "
-                "opencv %.4f px\n",
-                ceres.views, rendered, ceres.rms_px, toString(ceres.status), ceres.iterations,
-                opencv.rms_px);
-  table << line;
-  csv << "rms_px,," << ceres.rms_px << ",," << opencv.rms_px << ",\n";
-  auto within = [](double e, double t, double tol) { return std::abs(e - t) <= tol * std::abs(t); };
-  const bool f_ok = within(c.fx, truth.fx, 0.005) && within(c.fy, truth.fy, 0.005);
-  const bool k_ok = within(c.k1, truth.k1, 0.05) && within(c.k2, truth.k2, 0.05);
-  table << "acceptance (ceres): f within 0.5 %: " << (f_ok ? "PASS" : "FAIL")
-        << "; k1, k2 within 5 %: " << (k_ok ? "PASS" : "FAIL") << "\n";
-  const OutputDirectory out(o.out_dir, {"calibration.csv", "board.png"});
-  out.writeText("calibration.csv", csv.str());
-  writeCameraImagePng(first, out.temporaryPath("board.png"));
-  out.commit("board.png");
-  std::cout << table.str();
+  const eval::CalibrationExperimentResult result =
+      eval::runCalibrationExperiment(config, o.experiment);
+  const OutputDirectory out(o.out_dir, eval::calibrationOutputFiles());
+  eval::writeCalibrationOutputs(result, out);
+  std::cout << eval::calibrationTableText(result);
   return 0;
 }
 
@@ -272,15 +42,16 @@ Subcommand addCalibrateCommand(CLI::App& app) {
       app.add_subcommand("calibrate", "Calibrate the camera from rendered checkerboards");
   auto options = std::make_shared<CalibrateOptions>();
   CalibrateOptions& o = *options;
-  cmd->add_option("--views", o.views, "Views of the board found and used (>= 15 advised)")
+  eval::CalibrationExperimentOptions& e = o.experiment;
+  cmd->add_option("--views", e.views, "Views of the board found and used (>= 15 advised)")
       ->capture_default_str();
-  cmd->add_option("--cols", o.inner_cols, "Inner corners per row")->capture_default_str();
-  cmd->add_option("--rows", o.inner_rows, "Inner corners per column")->capture_default_str();
-  cmd->add_option("--square", o.square_m, "Square size (m)")->capture_default_str();
-  cmd->add_option("--supersample", o.supersample,
+  cmd->add_option("--cols", e.inner_cols, "Inner corners per row")->capture_default_str();
+  cmd->add_option("--rows", e.inner_rows, "Inner corners per column")->capture_default_str();
+  cmd->add_option("--square", e.square_m, "Square size (m)")->capture_default_str();
+  cmd->add_option("--supersample", e.supersample,
                   "Sub-pixels per pixel side averaged per pixel (1 = one sample per pixel)")
       ->capture_default_str();
-  cmd->add_option("--seed", o.seed, "Seed of the views and pixel noise")->capture_default_str();
+  cmd->add_option("--seed", e.seed, "Seed of the views and pixel noise")->capture_default_str();
   cmd->add_option("--config", o.config_path, "YAML config over the built-in defaults");
   cmd->add_option("--set", o.overrides, "Any config value: section.key=value (repeatable)");
   cmd->add_option("--out", o.out_dir, "Output folder")->capture_default_str();

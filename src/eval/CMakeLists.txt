@@ -4,7 +4,8 @@ file(GLOB eval_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 marblebot_module(eval
   SOURCES ${eval_sources}
   PUBLIC_DEPS marblebot::core marblebot::map marblebot::report marblebot::runner
-  PRIVATE_DEPS marblebot::sim marblebot::mission marblebot::localization marblebot::vision
-               marblebot::control marblebot::avoidance marblebot::rooms marblebot::learning
-               marblebot::planning)
+              marblebot::vision marblebot::planning
+  PRIVATE_DEPS marblebot::sim marblebot::mission marblebot::localization marblebot::control
+               marblebot::avoidance marblebot::rooms marblebot::learning
+               nlohmann_json::nlohmann_json)
 target_compile_definitions(marblebot_eval PRIVATE MARBLEBOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,345 @@
+#include "marblebot/eval/hough_experiment.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "marblebot/core/error.h"
+#include "marblebot/core/random.h"
+#include "marblebot/report/charts.h"
+#include "marblebot/sim/camera.h"
+
+namespace marblebot::eval {
+namespace {
+
+constexpr double kRoomHalfM = 25.0;
+constexpr double kResolutionM = 0.05;
+constexpr int kLimbPoints = 72;
+constexpr double kNearFarSplitM = 8.0;  // the rows for 1-8 m and 8-12 m
+
+double ratio(double a, int b) {
+  return b > 0 ? a / b : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::string fmt(double v, int decimals) {
+  if (!std::isfinite(v)) return "-";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
+  return buffer;
+}
+
+// 72 points of the limb circle: the tangent points at distance range cos(beta) from the
+// optical centre `o`, around the unit direction `a` to the sphere centre.
+std::vector<std::array<double, 3>> limbPoints(const std::array<double, 3>& o,
+                                              const std::array<double, 3>& a, double range_m,
+                                              double beta) {
+  std::array<double, 3> e1{-a[1], a[0], 0.0};
+  const double n1 = std::hypot(e1[0], e1[1]);
+  e1 = {e1[0] / n1, e1[1] / n1, 0.0};
+  const std::array<double, 3> e2{a[1] * e1[2] - a[2] * e1[1], a[2] * e1[0] - a[0] * e1[2],
+                                 a[0] * e1[1] - a[1] * e1[0]};
+  const double tangent = range_m * std::cos(beta);
+  std::vector<std::array<double, 3>> limb;
+  for (int k = 0; k < kLimbPoints; ++k) {
+    const double phi = 2.0 * kPi * k / kLimbPoints;
+    std::array<double, 3> p{};
+    for (int i = 0; i < 3; ++i)
+      p[i] = o[i] + tangent * (std::cos(beta) * a[i] +
+                               std::sin(beta) * (std::cos(phi) * e1[i] + std::sin(phi) * e2[i]));
+    limb.push_back(p);
+  }
+  return limb;
+}
+
+// One trial: a random robot pose near the room's centre and a marble at a random range and
+// bearing in the field of view.
+struct TrialScene {
+  Pose2 robot;
+  Point2 marble;
+};
+TrialScene randomScene(const HoughExperimentOptions& o, const CameraConfig& camera, double radius_m,
+                       RandomStream& random) {
+  const Pose2 robot{random.uniform(-1.0, 1.0), random.uniform(-1.0, 1.0),
+                    random.uniform(-kPi, kPi)};
+  const double range = random.uniform(o.min_range_m, o.max_range_m);
+  const double bearing = random.uniform(-0.5, 0.5) * camera.hfov_rad;
+  const double horizontal =
+      std::sqrt(std::max(0.0, range * range - std::pow(radius_m - camera.mount_height_m, 2)));
+  const Point2 origin = robot.transform({camera.mount_x_m, 0.0});
+  return {robot,
+          {origin.x + horizontal * std::cos(robot.theta + bearing),
+           origin.y + horizontal * std::sin(robot.theta + bearing)}};
+}
+
+// Every run and trial of one noise level into its bins.
+void runNoiseLevel(const OccupancyGrid& room, const Config& config, const HoughExperimentOptions& o,
+                   double noise_stddev, std::vector<DetectionBin>& bins) {
+  const double radius = config.marbles.radius_m;
+  VisionConfig vision = config.vision;
+  vision.marble_radius_m = radius;
+  vision.max_range_m = std::max(vision.max_range_m, o.max_range_m + 1.0);
+  CameraConfig camera = config.camera;
+  camera.noise_stddev = noise_stddev;
+  const CameraRenderer renderer(room, camera, radius);
+  const MarbleDetector detector(camera, vision);
+  const int bin_count = static_cast<int>(bins.size());
+  for (int run = 0; run < o.runs; ++run) {
+    RandomStream random(o.seed + run, "eval-marbles");
+    RandomStream noise(o.seed + run, "eval-marbles-noise");
+    for (int trial = 0; trial < o.trials; ++trial) {
+      const TrialScene scene = randomScene(o, camera, radius, random);
+      const MarbleTruth truth = marbleTruth(camera, radius, scene.robot, scene.marble);
+      const int bin =
+          std::clamp(static_cast<int>((truth.range_m - o.min_range_m) / o.bin_m), 0, bin_count - 1);
+      const CameraImage image =
+          renderer.render(scene.robot, std::vector<Point2>{scene.marble}, &noise);
+      const DetectionResult result = detector.detect({image.bgr.data(), image.width, image.height});
+      scoreTrial(truth, result.marbles, bins[bin]);
+    }
+  }
+}
+
+}  // namespace
+
+void HoughExperimentOptions::validate() const {
+  if (runs < 1 || runs > 10000)
+    throw InputError("--runs " + std::to_string(runs) + ": expected in [1, 10000]");
+  if (trials < 1 || trials > 100000)
+    throw InputError("--trials " + std::to_string(trials) + ": expected in [1, 100000]");
+  if (!(noise >= 0.0 && noise <= 100.0))
+    throw InputError("--noise " + std::to_string(noise) + ": expected in [0, 100]");
+  if (!(min_range_m >= 0.6 && max_range_m > min_range_m && max_range_m <= 40.0))
+    throw InputError("--min-range/--max-range " + std::to_string(min_range_m) + "/" +
+                     std::to_string(max_range_m) + ": expected 0.6 <= min < max <= 40 m");
+  if (!(bin_m >= 0.1 && bin_m <= max_range_m - min_range_m))
+    throw InputError("--bin " + std::to_string(bin_m) + ": expected in [0.1, max - min] m");
+}
+
+int HoughExperimentOptions::bins() const {
+  return static_cast<int>(std::ceil((max_range_m - min_range_m) / bin_m - 1e-9));
+}
+
+MarbleTruth marbleTruth(const CameraConfig& camera, double radius, const Pose2& robot,
+                        Point2 marble) {
+  std::array<double, 9> r{};
+  std::array<double, 3> o{};
+  cameraExtrinsics(camera, robot, r, o);
+  const std::array<double, 3> w{marble.x - o[0], marble.y - o[1], radius - o[2]};
+  // Camera coordinates: R^T w (columns of R are the camera axes in the world).
+  const double x = r[0] * w[0] + r[3] * w[1] + r[6] * w[2];
+  const double y = r[1] * w[0] + r[4] * w[1] + r[7] * w[2];
+  const double z = r[2] * w[0] + r[5] * w[1] + r[8] * w[2];
+  const double f = focalLengthPx(camera);
+  MarbleTruth t;
+  t.range_m = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+  const double beta = std::asin(std::min(1.0, radius / t.range_m));
+  t.radius_px = f * std::tan(beta);
+  t.u = camera.cx_px + f * x / z;
+  t.v = camera.cy_px + f * y / z;
+  const double c = std::cos(robot.theta), s = std::sin(robot.theta);
+  t.bearing_rad = std::atan2(-s * w[0] + c * w[1], c * w[0] + s * w[1]);
+  const std::array<double, 3> a{w[0] / t.range_m, w[1] / t.range_m, w[2] / t.range_m};
+  t.in_view = true;
+  for (const ProjectedPoint& p :
+       projectWorldPoints(camera, robot, limbPoints(o, a, t.range_m, beta)))
+    t.in_view = t.in_view && p.in_view && p.u_px >= 0.5 && p.v_px >= 0.5 &&
+                p.u_px <= camera.width_px - 1.5 && p.v_px <= camera.height_px - 1.5;
+  return t;
+}
+
+void DetectionBin::add(const DetectionBin& o) {
+  trials += o.trials, in_view += o.in_view, found_in_view += o.found_in_view;
+  detections += o.detections, true_detections += o.true_detections, measured += o.measured;
+  centre_sum += o.centre_sum, radius_sum += o.radius_sum, range_abs_sum += o.range_abs_sum;
+  range_sum += o.range_sum, bearing_sum += o.bearing_sum;
+  centre_max = std::max(centre_max, o.centre_max);
+  bearing_max = std::max(bearing_max, o.bearing_max);
+}
+
+double DetectionBin::recall() const {
+  return ratio(100.0 * found_in_view, in_view);
+}
+double DetectionBin::precision() const {
+  return ratio(100.0 * true_detections, detections);
+}
+double DetectionBin::centre() const {
+  return ratio(centre_sum, measured);
+}
+double DetectionBin::radius() const {
+  return ratio(radius_sum, measured);
+}
+double DetectionBin::rangeMae() const {
+  return ratio(range_abs_sum, measured);
+}
+double DetectionBin::rangeBias() const {
+  return ratio(range_sum, measured);
+}
+double DetectionBin::bearing() const {
+  return ratio(bearing_sum, measured);
+}
+
+void scoreTrial(const MarbleTruth& t, const std::vector<MarbleDetection>& detections,
+                DetectionBin& s) {
+  ++s.trials;
+  if (t.in_view) ++s.in_view;
+  bool found = false;
+  for (const MarbleDetection& d : detections) {
+    ++s.detections;
+    const double centre = std::hypot(d.centre_u_px - t.u, d.centre_v_px - t.v);
+    if (found || centre > std::max(3.0, 0.5 * t.radius_px)) continue;
+    found = true;
+    ++s.true_detections;
+    ++s.measured;
+    s.centre_sum += centre;
+    s.centre_max = std::max(s.centre_max, centre);
+    s.radius_sum += 100.0 * std::abs(d.radius_px - t.radius_px) / t.radius_px;
+    s.range_abs_sum += 100.0 * std::abs(d.range_m - t.range_m) / t.range_m;
+    s.range_sum += 100.0 * (d.range_m - t.range_m) / t.range_m;
+    const double be = radToDeg(std::abs(angleDifference(d.bearing_rad, t.bearing_rad)));
+    s.bearing_sum += be;
+    s.bearing_max = std::max(s.bearing_max, be);
+  }
+  if (found && t.in_view) ++s.found_in_view;
+}
+
+OccupancyGrid detectionRoom() {
+  const int n = static_cast<int>(std::lround(2.0 * kRoomHalfM / kResolutionM));
+  OccupancyGrid grid(n, n, kResolutionM, {-kRoomHalfM, -kRoomHalfM});
+  for (int i = 0; i < n; ++i)
+    for (int t = 0; t < 2; ++t) {
+      grid.set({i, t}, CellState::kOccupied);
+      grid.set({t, i}, CellState::kOccupied);
+      grid.set({i, n - 1 - t}, CellState::kOccupied);
+      grid.set({n - 1 - t, i}, CellState::kOccupied);
+    }
+  // Pillars 15-20 m out: wall edges and corners in the background of many frames.
+  const double pillars[][2] = {{16, 3}, {-15, -6}, {4, 17}, {-7, -18}, {12, -14}, {-13, 12}};
+  for (const auto& p : pillars) {
+    const int c0 = static_cast<int>((p[0] + kRoomHalfM) / kResolutionM);
+    const int r0 = static_cast<int>((p[1] + kRoomHalfM) / kResolutionM);
+    for (int r = r0; r < r0 + 20; ++r)
+      for (int c = c0; c < c0 + 20; ++c) grid.set({c, r}, CellState::kOccupied);
+  }
+  return grid;
+}
+
+HoughResults runHoughExperiment(const Config& config, const HoughExperimentOptions& options) {
+  const OccupancyGrid room = detectionRoom();
+  HoughResults results;
+  results.noise_levels = {0.0, options.noise};
+  results.bins.assign(results.noise_levels.size(), std::vector<DetectionBin>(options.bins()));
+  for (std::size_t n = 0; n < results.noise_levels.size(); ++n)
+    runNoiseLevel(room, config, options, results.noise_levels[n], results.bins[n]);
+  return results;
+}
+
+std::vector<HoughRow> houghRows(const HoughResults& results,
+                                const HoughExperimentOptions& options) {
+  std::vector<HoughRow> rows;
+  for (std::size_t n = 0; n < results.noise_levels.size(); ++n) {
+    const double noise = results.noise_levels[n];
+    DetectionBin near, far;
+    for (std::size_t b = 0; b < results.bins[n].size(); ++b) {
+      const double from = options.min_range_m + b * options.bin_m;
+      const double to = std::min(options.max_range_m, from + options.bin_m);
+      rows.push_back({noise, from, to, results.bins[n][b]});
+      (to <= kNearFarSplitM + 1e-9 ? near : far).add(results.bins[n][b]);
+    }
+    rows.push_back({noise, options.min_range_m, kNearFarSplitM, near});
+    rows.push_back({noise, kNearFarSplitM, options.max_range_m, far});
+  }
+  return rows;
+}
+
+std::string houghTableText(const std::vector<HoughRow>& rows) {
+  std::ostringstream table;
+  char line[320];
+  std::snprintf(line, sizeof line, "%5s %11s %6s %6s %7s %7s %8s %8s %8s %8s %8s %8s\n", "noise",
+                "range (m)", "trials", "inview", "recall%", "prec%", "centre", "radius%", "dist%",
+                "bias%", "bear deg", "bear max");
+  table << line;
+  for (const HoughRow& r : rows) {
+    const DetectionBin& s = r.bin;
+    std::snprintf(line, sizeof line, "%5.1f %5.1f-%-5.1f %6d %6d %7s %7s %8s %8s %8s %8s %8s %8s\n",
+                  r.noise, r.from_m, r.to_m, s.trials, s.in_view, fmt(s.recall(), 1).c_str(),
+                  fmt(s.precision(), 1).c_str(), fmt(s.centre(), 3).c_str(),
+                  fmt(s.radius(), 3).c_str(), fmt(s.rangeMae(), 3).c_str(),
+                  fmt(s.rangeBias(), 3).c_str(), fmt(s.bearing(), 4).c_str(),
+                  fmt(s.bearing_max, 4).c_str());
+    table << line;
+  }
+  return table.str();
+}
+
+std::string houghCsv(const std::vector<HoughRow>& rows) {
+  std::ostringstream csv;
+  csv << "noise_stddev,range_from_m,range_to_m,trials,fully_in_view,recall_percent,"
+         "precision_percent,centre_error_px,centre_error_max_px,radius_error_percent,"
+         "distance_mae_percent,distance_bias_percent,bearing_error_deg,bearing_error_max_deg\n";
+  for (const HoughRow& r : rows) {
+    const DetectionBin& s = r.bin;
+    csv << r.noise << ',' << r.from_m << ',' << r.to_m << ',' << s.trials << ',' << s.in_view << ','
+        << fmt(s.recall(), 3) << ',' << fmt(s.precision(), 3) << ',' << fmt(s.centre(), 4) << ','
+        << fmt(s.centre_max, 4) << ',' << fmt(s.radius(), 4) << ',' << fmt(s.rangeMae(), 4) << ','
+        << fmt(s.rangeBias(), 4) << ',' << fmt(s.bearing(), 5) << ',' << fmt(s.bearing_max, 5)
+        << '\n';
+  }
+  return csv.str();
+}
+
+namespace {
+
+// One panel per metric, one series per noise level.
+LineChart houghChart(const HoughResults& results, const HoughExperimentOptions& o,
+                     bool distance_view) {
+  LineChart chart;
+  chart.title = distance_view ? "eval distance: range and bearing error by distance"
+                              : "eval hough: detection by distance";
+  chart.x_label = "distance to the marble centre (m, bin centre)";
+  const int bins = o.bins();
+  for (int b = 0; b < bins; ++b) chart.x.push_back(o.min_range_m + (b + 0.5) * o.bin_m);
+  auto panel = [&](const std::string& title, double reference,
+                   double (DetectionBin::*metric)() const) {
+    LinePanel p;
+    p.title = title;
+    p.reference = reference;
+    for (std::size_t n = 0; n < results.noise_levels.size(); ++n) {
+      LineSeries s;
+      s.name = "noise " + fmt(results.noise_levels[n], 1);
+      for (int b = 0; b < bins; ++b) s.y.push_back((results.bins[n][b].*metric)());
+      p.series.push_back(s);
+    }
+    chart.panels.push_back(p);
+  };
+  if (distance_view) {
+    panel("distance MAE (%), bound 2 % to 8 m", 2.0, &DetectionBin::rangeMae);
+    panel("distance bias (%)", -1.0, &DetectionBin::rangeBias);
+    panel("bearing error (deg), bound 0.5", 0.5, &DetectionBin::bearing);
+    panel("recall (%)", 95.0, &DetectionBin::recall);
+  } else {
+    panel("recall (%), bound 95 to 8 m", 95.0, &DetectionBin::recall);
+    panel("precision (%), bound 99", 99.0, &DetectionBin::precision);
+    panel("centre error (px), bound 1", 1.0, &DetectionBin::centre);
+    panel("radius error (%), bound 2", 2.0, &DetectionBin::radius);
+  }
+  return chart;
+}
+
+}  // namespace
+
+std::vector<std::string> houghOutputFiles(const std::string& stem) {
+  return {stem + ".csv", stem + ".png"};
+}
+
+void writeHoughOutputs(const HoughResults& results, const HoughExperimentOptions& options,
+                       const std::string& stem, const OutputDirectory& out) {
+  out.writeText(stem + ".csv", houghCsv(houghRows(results, options)));
+  writeLineChartPng(houghChart(results, options, stem == "distance"),
+                    out.temporaryPath(stem + ".png"));
+  out.commit(stem + ".png");
+}
+
+}  // namespace marblebot::eval
