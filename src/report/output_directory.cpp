@@ -32,7 +32,12 @@ std::string OutputDirectory::file(const std::string& name) const {
 std::string OutputDirectory::temporaryPath(const std::string& name) const {
   const fs::path p(name);
   // Keep the extension last: image and video writers choose the format from it.
-  return file("." + p.stem().string() + ".partial" + p.extension().string());
+  // Appended piece by piece: GCC 12 gives a false -Wrestrict warning on "." + std::string.
+  std::string hidden = ".";
+  hidden += p.stem().string();
+  hidden += ".partial";
+  hidden += p.extension().string();
+  return file(hidden);
 }
 
 void OutputDirectory::commit(const std::string& name) const {
