@@ -1,22 +1,32 @@
-// marblebot-mapgen: writes the committed maps (PNG + ROS map_server YAML) deterministically.
+// marblebot-mapgen: writes the committed maps (PNG + ROS map_server YAML) deterministically,
+// random office plans from a seed, and scan-like renderings of any plan.
 //   marblebot-mapgen --out DIR [--only NAME]
+//   marblebot-mapgen office --seed N --out DIR [--name NAME] [--size WxH] [--scan]
+//   marblebot-mapgen scan --in PLAN.yaml --seed N --out DIR [--name NAME]
 // NAME is a map's relative name ("bigworld", "fixtures/maze") or its last part ("maze").
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "grid_map.h"
 #include "map_spec.h"
 #include "maps.h"
+#include "office.h"
 #include "render.h"
+#include "scan.h"
 
 namespace fs = std::filesystem;
+using marblebot::mapgen::formatNumber;
 using marblebot::mapgen::MapSpec;
 
 namespace {
@@ -32,9 +42,16 @@ struct Options {
 
 void printUsage(std::ostream& os) {
   os << "usage: marblebot-mapgen --out DIR [--only NAME]\n"
-        "  writes every map (NAME.png + NAME.yaml) under DIR; maps:";
+        "  writes every committed map (NAME.png + NAME.yaml) under DIR; maps:";
   for (const MapSpec& spec : marblebot::mapgen::allMaps()) os << ' ' << spec.name;
-  os << '\n';
+  os << "\n"
+        "usage: marblebot-mapgen office --seed N --out DIR [--name NAME] [--size WxH] [--scan]\n"
+        "  a random office floor plan from seed N (0.05 m/px; WxH in metres, each 15-200,\n"
+        "  default random 30-80 x 20-50) as DIR/NAME.png + .yaml (NAME: office_N, or\n"
+        "  office_N_scan with --scan, which renders the plan like a lidar SLAM scan)\n"
+        "usage: marblebot-mapgen scan --in PLAN.yaml --seed N --out DIR [--name NAME]\n"
+        "  any plan (map_server YAML or image) rendered like a lidar SLAM scan, seed N\n"
+        "  (NAME: the plan's name + _scan_N)\n";
 }
 
 // Returns nullopt after printing one line on stderr when the arguments are not usable.
@@ -62,17 +79,6 @@ std::optional<Options> parseArgs(int argc, char** argv) {
 
 bool nameMatches(const MapSpec& spec, const std::string& wanted) {
   return spec.name == wanted || fs::path(spec.name).filename().string() == wanted;
-}
-
-// Shortest fixed-point text with at most 5 decimals and at least one ("0.05", "27.5", "0.0"),
-// so the YAML text never depends on locale or printf's %g choices.
-std::string formatNumber(double value) {
-  if (std::abs(value) < 5e-6) value = 0.0;  // no "-0.0"
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.5f", value);
-  std::string text = buffer;
-  while (text.back() == '0' && text[text.size() - 2] != '.') text.pop_back();
-  return text;
 }
 
 std::string yamlText(const MapSpec& spec) {
@@ -115,15 +121,122 @@ bool writeMap(const MapSpec& spec, const fs::path& out_dir) {
   return true;
 }
 
-}  // namespace
+// --- office and scan ------------------------------------------------------------------------
 
-int main(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
-      printUsage(std::cout);
-      return kExitOk;
+struct GenOptions {
+  std::string command;  // "office" or "scan"
+  std::optional<std::uint64_t> seed;
+  fs::path out;
+  fs::path in;
+  std::optional<std::string> name;
+  std::optional<std::pair<double, double>> size_m;
+  bool scan = false;
+};
+
+bool usageError(const std::string& command, const std::string& what) {
+  std::cerr << "marblebot-mapgen " << command << ": " << what << " (see --help)\n";
+  return false;
+}
+
+std::optional<std::uint64_t> parseSeed(const std::string& text) {
+  if (text.empty() || text.size() > 19 || text.find_first_not_of("0123456789") != text.npos) {
+    return std::nullopt;
+  }
+  return std::stoull(text);
+}
+
+// "60x40" -> (60, 40) metres, each in [15, 200].
+std::optional<std::pair<double, double>> parseSize(const std::string& text) {
+  double w = 0.0;
+  double h = 0.0;
+  char x = 0;
+  char rest = 0;
+  if (std::sscanf(text.c_str(), "%lf%c%lf%c", &w, &x, &h, &rest) != 3 || x != 'x') {
+    return std::nullopt;
+  }
+  if (!(w >= 15.0 && w <= 200.0 && h >= 15.0 && h <= 200.0)) return std::nullopt;
+  return std::make_pair(w, h);
+}
+
+bool parseGenFlag(GenOptions& o, const std::string& arg, const std::string& value) {
+  if (arg == "--seed") {
+    o.seed = parseSeed(value);
+    return o.seed || usageError(o.command, "--seed '" + value + "' is not a whole number >= 0");
+  }
+  if (arg == "--out") {
+    o.out = value;
+  } else if (arg == "--name" && !value.empty()) {
+    o.name = value;
+  } else if (arg == "--in" && o.command == "scan") {
+    o.in = value;
+  } else if (arg == "--size" && o.command == "office") {
+    o.size_m = parseSize(value);
+    return o.size_m || usageError(o.command, "--size '" + value + "' is not WxH in metres, 15-200");
+  } else {
+    return usageError(o.command, "unexpected argument '" + arg + "'");
+  }
+  return true;
+}
+
+// Returns nullopt after printing one line on stderr when the arguments are not usable.
+std::optional<GenOptions> parseGenArgs(int argc, char** argv) {
+  GenOptions o;
+  o.command = argv[1];
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--scan" && o.command == "office") {
+      o.scan = true;
+    } else if (i + 1 >= argc) {
+      usageError(o.command, "'" + arg + "' needs a value or is unknown");
+      return std::nullopt;
+    } else if (!parseGenFlag(o, arg, argv[++i])) {
+      return std::nullopt;
     }
   }
+  if (!o.seed) usageError(o.command, "missing --seed N");
+  if (o.seed && o.out.empty()) usageError(o.command, "missing --out DIR");
+  if (o.seed && !o.out.empty() && o.command == "scan" && o.in.empty()) {
+    usageError(o.command, "missing --in PLAN.yaml");
+  }
+  if (!o.seed || o.out.empty() || (o.command == "scan" && o.in.empty())) return std::nullopt;
+  return o;
+}
+
+int writeOrFail(const marblebot::mapgen::GridMap& map, const GenOptions& o,
+                const std::string& name) {
+  const std::string error = marblebot::mapgen::writeGridMap(map, o.out, name);
+  if (error.empty()) return kExitOk;
+  std::cerr << "marblebot-mapgen " << o.command << ": " << error << '\n';
+  return kExitRuntime;
+}
+
+int runOffice(const GenOptions& o) {
+  std::string error;
+  const std::optional<marblebot::mapgen::GridMap> plan =
+      marblebot::mapgen::generateOffice({*o.seed, o.size_m}, error);
+  if (!plan) {
+    std::cerr << "marblebot-mapgen office: " << error << '\n';
+    return kExitRuntime;
+  }
+  const std::string seed = std::to_string(*o.seed);
+  if (!o.scan) return writeOrFail(*plan, o, o.name.value_or("office_" + seed));
+  return writeOrFail(marblebot::mapgen::renderScan(*plan, *o.seed), o,
+                     o.name.value_or("office_" + seed + "_scan"));
+}
+
+int runScan(const GenOptions& o) {
+  marblebot::mapgen::GridMap plan;
+  try {
+    plan = marblebot::mapgen::readPlan(o.in);
+  } catch (const std::exception& e) {
+    std::cerr << "marblebot-mapgen scan: " << e.what() << '\n';
+    return kExitUsage;
+  }
+  const std::string name = o.in.stem().string() + "_scan_" + std::to_string(*o.seed);
+  return writeOrFail(marblebot::mapgen::renderScan(plan, *o.seed), o, o.name.value_or(name));
+}
+
+int runCommittedMaps(int argc, char** argv) {
   const std::optional<Options> options = parseArgs(argc, argv);
   if (!options) return kExitUsage;
 
@@ -138,4 +251,22 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      printUsage(std::cout);
+      return kExitOk;
+    }
+  }
+  const std::string command = argc > 1 ? argv[1] : "";
+  if (command == "office" || command == "scan") {
+    const std::optional<GenOptions> options = parseGenArgs(argc, argv);
+    if (!options) return kExitUsage;
+    return command == "office" ? runOffice(*options) : runScan(*options);
+  }
+  return runCommittedMaps(argc, argv);
 }
