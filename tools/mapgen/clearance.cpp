@@ -50,9 +50,4 @@ cv::Mat grow(const cv::Mat& mask, double radius_px) {
   return distance <= radius_px;
 }
 
-cv::Mat wideFree(const cv::Mat& clearance_px, double radius_px) {
-  const cv::Mat centres = (clearance_px >= radius_px);
-  return grow(centres, radius_px) & (clearance_px > 0);
-}
-
 }  // namespace marblebot::mapgen

@@ -25,10 +25,6 @@ cv::Mat robotFits(const cv::Mat& clearance_px, double resolution_m);
 // seed is not in the mask, the largest component). Empty mask -> all zero.
 cv::Mat componentOf(const cv::Mat& mask, cv::Point seed, int connectivity = 4);
 
-// CV_8U 0/255: the free pixels covered by a disc of radius `radius_px` lying wholly in free
-// space (the morphological opening of free space): where the local free width is >= 2 radius.
-cv::Mat wideFree(const cv::Mat& clearance_px, double radius_px);
-
 // CV_8U 0/255: pixels within `radius_px` of a nonzero pixel of `mask` (the mask included).
 cv::Mat grow(const cv::Mat& mask, double radius_px);
 

@@ -210,18 +210,39 @@ int writeOrFail(const marblebot::mapgen::GridMap& map, const GenOptions& o,
   return kExitRuntime;
 }
 
+// One line on stdout per map written, e.g. "office_3: 43 x 35 m, 2 corridors, ...".
+void printOffice(const std::string& name, const marblebot::mapgen::OfficeStats& s) {
+  std::cout << name << ": " << formatNumber(s.width_m) << " x " << formatNumber(s.height_m)
+            << " m, " << s.corridors << " corridors, " << s.rooms << " rooms, " << s.cores
+            << " cores" << (s.notched ? ", a corner left out" : "") << ", " << s.doors << " doors, "
+            << s.pillars << " pillars, " << s.pilasters << " pilasters, " << s.furniture
+            << " pieces of furniture (draw " << s.draws << ")\n";
+}
+
+void printScan(const std::string& name, const marblebot::mapgen::ScanStats& s) {
+  std::cout << name << ": scan-like, " << s.bump_px << " px of ragged bumps, " << s.gaps
+            << " wall gaps, " << s.specks << " specks, " << s.reverted_px
+            << " px removed again to keep every region reachable\n";
+}
+
 int runOffice(const GenOptions& o) {
   std::string error;
+  marblebot::mapgen::OfficeStats stats;
   const std::optional<marblebot::mapgen::GridMap> plan =
-      marblebot::mapgen::generateOffice({*o.seed, o.size_m}, error);
+      marblebot::mapgen::generateOffice({*o.seed, o.size_m}, error, &stats);
   if (!plan) {
     std::cerr << "marblebot-mapgen office: " << error << '\n';
     return kExitRuntime;
   }
   const std::string seed = std::to_string(*o.seed);
-  if (!o.scan) return writeOrFail(*plan, o, o.name.value_or("office_" + seed));
-  return writeOrFail(marblebot::mapgen::renderScan(*plan, *o.seed), o,
-                     o.name.value_or("office_" + seed + "_scan"));
+  const std::string name = o.name.value_or("office_" + seed + (o.scan ? "_scan" : ""));
+  printOffice(name, stats);
+  if (!o.scan) return writeOrFail(*plan, o, name);
+  marblebot::mapgen::ScanStats scan_stats;
+  const marblebot::mapgen::GridMap scan =
+      marblebot::mapgen::renderScan(*plan, *o.seed, &scan_stats);
+  printScan(name, scan_stats);
+  return writeOrFail(scan, o, name);
 }
 
 int runScan(const GenOptions& o) {
@@ -232,8 +253,12 @@ int runScan(const GenOptions& o) {
     std::cerr << "marblebot-mapgen scan: " << e.what() << '\n';
     return kExitUsage;
   }
-  const std::string name = o.in.stem().string() + "_scan_" + std::to_string(*o.seed);
-  return writeOrFail(marblebot::mapgen::renderScan(plan, *o.seed), o, o.name.value_or(name));
+  const std::string name =
+      o.name.value_or(o.in.stem().string() + "_scan_" + std::to_string(*o.seed));
+  marblebot::mapgen::ScanStats stats;
+  const marblebot::mapgen::GridMap scan = marblebot::mapgen::renderScan(plan, *o.seed, &stats);
+  printScan(name, stats);
+  return writeOrFail(scan, o, name);
 }
 
 int runCommittedMaps(int argc, char** argv) {

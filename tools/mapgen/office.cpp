@@ -72,7 +72,31 @@ Pose chooseStart(const OfficePlan& plan, const cv::Mat& image, Rng& rng) {
   return {(p.x + 0.5) * kResolution, (image.rows - p.y - 0.5) * kResolution, theta};
 }
 
-std::optional<GridMap> drawOnce(const OfficeOptions& options, int draw) {
+OfficeStats countParts(const OfficePlan& plan, int draw) {
+  OfficeStats stats;
+  stats.width_m = metres(plan.width_px);
+  stats.height_m = metres(plan.height_px);
+  stats.corridors = static_cast<int>(plan.corridors.size());
+  for (const OfficeRoom& room : plan.rooms) {
+    stats.rooms += room.kind == RoomKind::kRoom;
+    stats.cores += room.kind == RoomKind::kCore;
+    stats.notched = stats.notched || room.kind == RoomKind::kOutside;
+  }
+  stats.doors = static_cast<int>(plan.doors.size());
+  for (const OfficeItem& item : plan.items) {
+    if (item.room < 0) {
+      ++stats.pilasters;
+    } else if (item.pillar) {
+      ++stats.pillars;
+    } else {
+      ++stats.furniture;
+    }
+  }
+  stats.draws = draw + 1;
+  return stats;
+}
+
+std::optional<GridMap> drawOnce(const OfficeOptions& options, int draw, OfficeStats* stats) {
   Rng rng(options.seed, static_cast<std::uint64_t>(draw));
   std::optional<OfficePlan> plan = layoutOffice(options.size_m, rng);
   if (!plan || !placeDoors(*plan, rng)) return std::nullopt;
@@ -84,14 +108,16 @@ std::optional<GridMap> drawOnce(const OfficeOptions& options, int draw) {
   map.image = image;
   map.resolution_m = kResolution;
   map.start = chooseStart(*plan, image, start_rng);
+  if (stats) *stats = countParts(*plan, draw);
   return map;
 }
 
 }  // namespace
 
-std::optional<GridMap> generateOffice(const OfficeOptions& options, std::string& error) {
+std::optional<GridMap> generateOffice(const OfficeOptions& options, std::string& error,
+                                      OfficeStats* stats) {
   for (int draw = 0; draw < kMaxDraws; ++draw) {
-    std::optional<GridMap> map = drawOnce(options, draw);
+    std::optional<GridMap> map = drawOnce(options, draw, stats);
     if (map) return map;
   }
   error = "no reachable office plan in " + std::to_string(kMaxDraws) + " draws for seed " +

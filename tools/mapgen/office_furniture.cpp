@@ -33,8 +33,8 @@ class RoomFurnisher {
 
   const PxBox& inner() const { return inner_; }
 
-  // Adds `box` if it keeps the passage rule; `round` marks a round pillar.
-  bool tryAdd(const PxBox& box, bool round = false) {
+  // Adds `box` if it keeps the passage rule; `pillar` and `round` mark pillars.
+  bool tryAdd(const PxBox& box, bool pillar = false, bool round = false) {
     if (box.width() <= 0 || box.height() <= 0) return false;
     for (const PxBox& k : keep_out_) {
       if (overlaps(k, box)) return false;
@@ -43,7 +43,7 @@ class RoomFurnisher {
       if (overlaps(grown(p, kPassagePx), box)) return false;
     }
     placed_.push_back(box);
-    plan_.items.push_back({box, room_, round});
+    plan_.items.push_back({box, room_, pillar, round});
     return true;
   }
 
@@ -131,7 +131,7 @@ void placeHallPillars(RoomFurnisher& room, Rng& rng) {
     for (int j = 0; j < ny; ++j) {
       const int x0 = x_first + i * pitch;
       const int y0 = y_first + j * pitch;
-      room.tryAdd({x0, y0, x0 + side, y0 + side}, round);
+      room.tryAdd({x0, y0, x0 + side, y0 + side}, true, round);
     }
   }
 }
@@ -199,7 +199,7 @@ void addPilaster(OfficePlan& plan, const PxBox& box) {
   for (const OfficeItem& item : plan.items) {
     if (item.box == box) return;
   }
-  plan.items.push_back({box, -1, false});
+  plan.items.push_back({box, -1, false, false});
 }
 
 // Pilasters (0.3-0.4 m wide, 0.1-0.25 m proud of the wall) where partitions meet a corridor

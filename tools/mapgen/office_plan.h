@@ -76,8 +76,9 @@ struct OfficeDoor {
 // An obstacle: furniture, a square or round pillar, or a pilaster on a corridor wall.
 struct OfficeItem {
   PxBox box;
-  int room = -1;       // the room it stands in (-1: corridor)
-  bool round = false;  // a round pillar inscribed in `box`
+  int room = -1;        // the room it stands in (-1: a pilaster in a corridor)
+  bool pillar = false;  // a free-standing pillar (else furniture)
+  bool round = false;   // a round pillar inscribed in `box`
 };
 
 struct OfficePlan {

@@ -67,7 +67,7 @@ Point slamOrigin(const cv::Mat& image, cv::Point start, double res, Rng& rng) {
 
 }  // namespace
 
-GridMap renderScan(const GridMap& plan, std::uint64_t seed) {
+GridMap renderScan(const GridMap& plan, std::uint64_t seed, ScanStats* stats) {
   Rng rng(seed, kScanStream);
   const double res = plan.resolution_m;
   cv::Mat base = plan.image.clone();
@@ -81,13 +81,15 @@ GridMap renderScan(const GridMap& plan, std::uint64_t seed) {
   const cv::Mat base_clearance = clearancePx(base);
   cv::Mat classes = base.clone();
   cv::Mat added = cv::Mat::zeros(base.size(), CV_8UC1);
+  ScanStats counts;
   recessThickFaces(classes, rng);
-  addRaggedBumps(classes, base_clearance, added, res, rng);
-  cutThinWallGaps(classes, res, rng);
+  counts.bump_px = addRaggedBumps(classes, base_clearance, added, res, rng);
+  counts.gaps = cutThinWallGaps(classes, res, rng);
   hideWallInteriors(classes, rng);
-  addClutterSpecks(classes, base_clearance, added, start, res, rng);
-  keepPassagesOpen(classes, base, added, start, res);
+  counts.specks = addClutterSpecks(classes, added, start, res, rng);
+  counts.reverted_px = keepPassagesOpen(classes, base, added, start, res);
   start = keepStartClear(classes, start, res);
+  if (stats) *stats = counts;
 
   GridMap scan;
   scan.image = shadeScan(classes, rng);

@@ -16,11 +16,17 @@ namespace marblebot::mapgen {
 //    everything outside the outer walls is unknown; free pockets the start cannot see too;
 //  - clutter specks (1-3 px) near walls and in open floor;
 //  - grey levels in walls (still occupied) and a grey halo in the unknown behind them.
-// Navigability is kept: bumps and specks only go where the plan's free width is >= 1 m
-// (specks: 1.2 m near walls, 2 m in the open), so no passage narrower than that (doors,
-// furniture gaps) is touched and wider ones lose at most 0.2 m; then a flood fill on the
-// robot's clearance checks that every place the robot reached in the plan is still reached,
-// and removes artifacts around any region that was cut off.
-GridMap renderScan(const GridMap& plan, std::uint64_t seed);
+// Navigability is kept: bumps only where the plan's passage is >= 0.8 m wide (so it keeps
+// >= 0.6 m), specks only with a free lane of >= 0.7 m beside them, gaps only through walls
+// with free space on both sides and too short (<= 0.15 m) for the robot; then a flood fill on
+// the robot's clearance checks that every place the robot reached in the plan is still
+// reached, and removes bumps and specks around any region that was cut off.
+struct ScanStats {
+  int bump_px = 0;      // pixels of ragged bumps
+  int gaps = 0;         // gaps through thin walls
+  int specks = 0;       // clutter specks
+  int reverted_px = 0;  // bump and speck pixels removed again to keep a region reachable
+};
+GridMap renderScan(const GridMap& plan, std::uint64_t seed, ScanStats* stats = nullptr);
 
 }  // namespace marblebot::mapgen

@@ -17,27 +17,30 @@ void hideUnseenPockets(cv::Mat& classes, cv::Point start);
 // Faces of walls at least 5 px thick recede by a pixel in places.
 void recessThickFaces(cv::Mat& classes, Rng& rng);
 
-// Wall faces grow 1-2 px bumps where the plan's free width (`plan_clearance_px` is the plan's
-// clearance) is at least 1 m. Marks what it adds in `added`.
-void addRaggedBumps(cv::Mat& classes, const cv::Mat& plan_clearance_px, cv::Mat& added, double res,
-                    Rng& rng);
+// Wall faces grow 1-2 px bumps, only where the plan's passage across the bump is >= 0.8 m
+// wide (`plan_clearance_px` is the plan's clearance), so it stays >= 0.6 m with bumps on both
+// sides. Marks what it adds in `added`; returns the pixels added.
+int addRaggedBumps(cv::Mat& classes, const cv::Mat& plan_clearance_px, cv::Mat& added, double res,
+                   Rng& rng);
 
 // Gaps 1-3 px long through walls at most 7 px thick with free space on both sides, >= 1 m
 // apart: too small for the robot, and never in an outer wall (unknown behind it).
-void cutThinWallGaps(cv::Mat& classes, double res, Rng& rng);
+// Returns the number of gaps.
+int cutThinWallGaps(cv::Mat& classes, double res, Rng& rng);
 
 // Wall pixels more than 1-3 px (varying along the face) from free space become unknown.
 void hideWallInteriors(cv::Mat& classes, Rng& rng);
 
-// Specks of 1-3 px, >= 0.8 m apart and >= 1 m from `start`: near walls (0.15-0.5 m from
-// them) where the plan's free width is >= 1.2 m, and in open floor where it is >= 2 m.
-void addClutterSpecks(cv::Mat& classes, const cv::Mat& plan_clearance_px, cv::Mat& added,
-                      cv::Point start, double res, Rng& rng);
+// Specks of 1-3 px, >= 1 m apart and from `start`, near walls (0.15-0.5 m from them) and in
+// open floor, each only where every obstacle within 0.85 m lies on one side of it: a free
+// lane of >= 0.7 m stays beside it, so no speck closes a door or passage.
+int addClutterSpecks(cv::Mat& classes, cv::Mat& added, cv::Point start, double res, Rng& rng);
 
 // Removes added pixels (back to free) around any robot-reachable region of `plan` that
 // `classes` cut off from `start`, until none is.
-void keepPassagesOpen(cv::Mat& classes, const cv::Mat& plan, cv::Mat& added, cv::Point start,
-                      double res);
+// Returns the pixels removed.
+int keepPassagesOpen(cv::Mat& classes, const cv::Mat& plan, cv::Mat& added, cv::Point start,
+                     double res);
 
 // The final grey image: walls mostly 0 with greys up to 80 (still occupied), a grey halo
 // (100-200, still unknown) in unknown pixels touching a wall, free 254, unknown 205.
