@@ -27,7 +27,7 @@ namespace {
 constexpr int kSeeds = 10;                // seeds 1..kSeeds
 constexpr double kRobotClearance = 0.30;  // m to wall surfaces: radius 0.25 + margin 0.05
 constexpr double kStartClearance = 0.60;  // m
-constexpr double kOneRegion = 0.999;  // of the robot's free space in one region (slivers aside)
+constexpr double kOneRegion = 0.999;      // of the robot's free space in one region (slivers aside)
 constexpr double kFloorReached = 0.90;    // of the plan's free floor the robot can sweep
 constexpr unsigned char kUnknownGrey = 205;
 
@@ -168,10 +168,30 @@ void expectStartInTheOpen(const Analysis& a) {
   EXPECT_LE(s.theta, 3.14159266);
 }
 
+// Room cores: free space with >= kRoomCoreClearance, in pieces of >= kMinCoreArea. Every one
+// must lie in the main region (a room cut off by a closed door would not).
+int coresOutsideTheMainRegion(const Analysis& a) {
+  constexpr double kRoomCoreClearance = 0.5;  // m
+  constexpr double kMinCoreArea = 1.0;        // m^2
+  const double res = a.map.grid.resolution();
+  cv::Mat labels;
+  cv::Mat stats;
+  cv::Mat centroids;
+  const cv::Mat cores = (a.clearance_m >= kRoomCoreClearance) & a.free;
+  const int n = cv::connectedComponentsWithStats(cores, labels, stats, centroids, 4);
+  int outside = 0;
+  for (int label = 1; label < n; ++label) {
+    if (stats.at<int>(label, cv::CC_STAT_AREA) * res * res < kMinCoreArea) continue;
+    outside += cv::countNonZero((labels == label) & a.main) == 0;
+  }
+  return outside;
+}
+
 void expectOneRegion(const Analysis& a, int floor_cells) {
   ASSERT_GT(a.fit_cells, 0);
   EXPECT_GE(a.main_cells, kOneRegion * a.fit_cells) << "the robot's free space falls apart";
   EXPECT_GE(a.swept_cells, kFloorReached * floor_cells) << "floor the robot cannot reach";
+  EXPECT_EQ(coresOutsideTheMainRegion(a), 0) << "rooms the robot cannot reach";
 }
 
 // Every border cell is unknown (a margin around the building) and the origin is not zero.
@@ -264,6 +284,40 @@ TEST(mapgen, BigworldAsAScanStaysReachable) {
   expectStartInTheOpen(a);
   expectScanFrame(a, png);
   expectScanTexture(png);
+}
+
+// Two 5 x 6 m rooms joined by a 0.7 m door in a 0.1 m wall: the robot (0.6 m with its
+// margin) just fits through. Rendered as a scan, the door must stay open for it.
+void writeNarrowDoorPlan(const fs::path& dir) {
+  constexpr int kWidth = 200;  // px, 10 m
+  constexpr int kHeight = 120;
+  cv::Mat plan(kHeight, kWidth, CV_8UC1, cv::Scalar(254));
+  cv::rectangle(plan, cv::Rect(0, 0, kWidth, kHeight), cv::Scalar(0), 4);
+  plan(cv::Rect(99, 0, 2, kHeight)).setTo(0);
+  plan(cv::Rect(99, 53, 2, 14)).setTo(254);  // the door, 14 px
+  fs::create_directories(dir);
+  cv::imwrite((dir / "narrow_door.png").string(), plan);
+  std::ofstream(dir / "narrow_door.yaml")
+      << "image: narrow_door.png\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+         "occupied_thresh: 0.65\nfree_thresh: 0.196\nstart: [2.5, 3.0, 0.0]\n";
+}
+
+TEST(mapgen, ScanKeepsANarrowDoorOpen) {
+  const fs::path dir = suiteDir() / "narrow";
+  writeNarrowDoorPlan(dir);
+  const Analysis plan = analyse(dir / "narrow_door.yaml");
+  ASSERT_EQ(coresOutsideTheMainRegion(plan), 0) << "the test plan itself is not passable";
+  for (int seed = 1; seed <= 3; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const std::string name = "narrow_scan_" + std::to_string(seed);
+    ASSERT_EQ(
+        run(generator() + " scan --in " + quoted(dir / "narrow_door.yaml") + " --seed " +
+            std::to_string(seed) + " --name " + name + " --out " + quoted(dir) + " >/dev/null"),
+        0);
+    const Analysis a = analyse(dir / (name + ".yaml"));
+    expectOneRegion(a, plan.free_cells);
+    expectStartInTheOpen(a);
+  }
 }
 
 TEST(mapgen, SameSeedGivesTheSameBytes) {

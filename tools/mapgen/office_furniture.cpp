@@ -115,11 +115,12 @@ Size drawSize(Rng& rng, double along_lo, double along_hi, double depth_lo, doubl
   return size;
 }
 
-// A grid of square or round pillars, 4.5-7 m apart and at least 2 m from the walls.
+// In rooms of at least 6 x 6 m and 40 m^2: a grid of square or round pillars, 4.5-7 m apart
+// and at least 2 m from the walls (one pillar in the middle of a small hall).
 void placeHallPillars(RoomFurnisher& room, Rng& rng) {
   const PxBox& inner = room.inner();
-  if (std::min(inner.width(), inner.height()) < px(8.0) || inner.areaM2() < 80.0) return;
-  if (!rng.chance(0.7)) return;
+  if (std::min(inner.width(), inner.height()) < px(6.0) || inner.areaM2() < 40.0) return;
+  if (!rng.chance(0.6)) return;
   const int pitch = px(rng.steps(4.5, 7.0, 0.5));
   const int side = px(rng.steps(0.3, 0.6, 0.05));
   const bool round = rng.chance(0.5);
@@ -203,9 +204,11 @@ void addPilaster(OfficePlan& plan, const PxBox& box) {
 }
 
 // Pilasters (0.3-0.4 m wide, 0.1-0.25 m proud of the wall) where partitions meet a corridor
-// wall, on the corridor side.
+// wall, on the corridor side: in half the plans, and always in a plan without hall pillars.
 void placePilasters(OfficePlan& plan, int corridor_wall_px, Rng& rng) {
-  if (!rng.chance(0.5)) return;
+  const bool has_pillars = std::any_of(plan.items.begin(), plan.items.end(),
+                                       [](const OfficeItem& item) { return item.pillar; });
+  if (!rng.chance(0.5) && has_pillars) return;
   const int width = px(rng.steps(0.3, 0.4, 0.05));
   const int depth = corridor_wall_px / 2 + px(rng.steps(0.1, 0.25, 0.05)) + 1;
   for (const PxBox& c : plan.corridors) {
