@@ -2,7 +2,7 @@
 // generated plan (seeds 1-10, plain and scan-like) loads with the project's map loader, keeps
 // its free space for the robot in one region holding >= 90% of the plan's floor, and starts
 // with >= 0.6 m clearance; scan-like plans have unknown around the building, a non-zero
-// origin, grey walls and clutter. The maps are generated once, in parallel, for the suite.
+// origin, grey walls and clutter. Each test generates the maps it reads (once per process).
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -67,32 +67,33 @@ std::string quoted(const fs::path& path) {
   return text;
 }
 
-// Every seed plain and scan-like, plus bigworld as a scan, two processes at a time (xargs
-// splits the argument lines at blanks: the temporary folder has none).
-void generateSuiteMaps() {
-  const fs::path dir = suiteDir();
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::string lines;
-  for (int s = 1; s <= kSeeds; ++s) {
-    const std::string seed = std::to_string(s);
-    lines += "office --seed " + seed + " --out " + dir.string() + "\\n";
-    lines += "office --seed " + seed + " --scan --out " + dir.string() + "\\n";
+// DIR/NAME.yaml of office_SEED (or office_SEED_scan) in the suite's folder, generated once.
+fs::path office(int seed, bool scan = false) {
+  const std::string name = scan ? scanName(seed) : plainName(seed);
+  const fs::path yaml = suiteDir() / (name + ".yaml");
+  if (!fs::exists(yaml)) {
+    const std::string flags = " office --seed " + std::to_string(seed) + (scan ? " --scan" : "");
+    EXPECT_EQ(run(generator() + flags + " --out " + quoted(suiteDir()) + " >/dev/null"), 0);
   }
-  lines += "scan --in " + (fs::path(MARBLEBOT_SOURCE_DIR) / "maps" / "bigworld.yaml").string() +
-           " --seed 4 --name bigworld_scan --out " + dir.string() + "\\n";
-  const std::string command = "printf '" + lines + "' | xargs -P 2 -L 1 " + generator();
-  ASSERT_EQ(run(command), 0) << command;
+  return yaml;
 }
 
-class GeneratedMaps : public testing::Environment {
+fs::path withPng(const fs::path& yaml) {
+  return fs::path(yaml).replace_extension(".png");
+}
+
+// The suite's folder exists for the process (ctest runs every test in a process of its own,
+// so each test generates the maps it reads, once per process).
+class SuiteFolder : public testing::Environment {
  public:
-  void SetUp() override { generateSuiteMaps(); }
+  void SetUp() override {
+    fs::remove_all(suiteDir());
+    fs::create_directories(suiteDir());
+  }
   void TearDown() override { fs::remove_all(suiteDir()); }
 };
 
-const testing::Environment* const kEnvironment =
-    testing::AddGlobalTestEnvironment(new GeneratedMaps);
+const testing::Environment* const kEnvironment = testing::AddGlobalTestEnvironment(new SuiteFolder);
 
 // --- analysis on the loaded grid ---------------------------------------------------------
 
@@ -234,24 +235,21 @@ void expectScanTexture(const cv::Mat& png) {
 class OfficePlanTest : public testing::TestWithParam<int> {};
 class OfficeScanTest : public testing::TestWithParam<int> {};
 
-TEST_P(OfficePlanTest, LoadsFreeAndWallOnlyAtOfficeSize) {
-  const fs::path yaml = suiteDir() / (plainName(GetParam()) + ".yaml");
-  const marblebot::LoadedMap map = marblebot::loadMap(yaml.string());
-  EXPECT_DOUBLE_EQ(map.grid.resolution(), 0.05);
-  EXPECT_EQ(map.grid.origin().x, 0.0);
-  EXPECT_EQ(map.grid.origin().y, 0.0);
-  EXPECT_GE(map.grid.widthMetres(), 30.0);
-  EXPECT_LE(map.grid.widthMetres(), 80.0);
-  EXPECT_GE(map.grid.heightMetres(), 20.0);
-  EXPECT_LE(map.grid.heightMetres(), 50.0);
-  const cv::Mat png =
-      cv::imread((suiteDir() / (plainName(GetParam()) + ".png")).string(), cv::IMREAD_UNCHANGED);
+TEST_P(OfficePlanTest, IsAnOfficeFloorTheRobotCovers) {
+  const fs::path yaml = office(GetParam());
+  const Analysis a = analyse(yaml);
+  const marblebot::OccupancyGrid& grid = a.map.grid;
+  EXPECT_DOUBLE_EQ(grid.resolution(), 0.05);
+  EXPECT_EQ(grid.origin().x, 0.0);
+  EXPECT_EQ(grid.origin().y, 0.0);
+  EXPECT_GE(grid.widthMetres(), 30.0);
+  EXPECT_LE(grid.widthMetres(), 80.0);
+  EXPECT_GE(grid.heightMetres(), 20.0);
+  EXPECT_LE(grid.heightMetres(), 50.0);
+  const cv::Mat png = cv::imread(withPng(yaml).string(), cv::IMREAD_UNCHANGED);
   ASSERT_EQ(png.type(), CV_8UC1);
-  EXPECT_EQ(cv::countNonZero((png == 254) | (png == 0)), static_cast<int>(png.total()));
-}
-
-TEST_P(OfficePlanTest, RobotReachesTheWholeFloorFromTheStart) {
-  const Analysis a = analyse(suiteDir() / (plainName(GetParam()) + ".yaml"));
+  EXPECT_EQ(cv::countNonZero((png == 254) | (png == 0)), static_cast<int>(png.total()))
+      << "grey levels other than free 254 and wall 0";
   RecordProperty("main_fraction", std::to_string(double(a.main_cells) / a.fit_cells));
   RecordProperty("swept_fraction", std::to_string(double(a.swept_cells) / a.free_cells));
   expectOneRegion(a, a.free_cells);
@@ -259,10 +257,10 @@ TEST_P(OfficePlanTest, RobotReachesTheWholeFloorFromTheStart) {
 }
 
 TEST_P(OfficeScanTest, IsScanLikeAroundAReachablePlan) {
-  const Analysis plain = analyse(suiteDir() / (plainName(GetParam()) + ".yaml"));
-  const Analysis a = analyse(suiteDir() / (scanName(GetParam()) + ".yaml"));
-  const cv::Mat png =
-      cv::imread((suiteDir() / (scanName(GetParam()) + ".png")).string(), cv::IMREAD_UNCHANGED);
+  const Analysis plain = analyse(office(GetParam()));
+  const fs::path yaml = office(GetParam(), true);
+  const Analysis a = analyse(yaml);
+  const cv::Mat png = cv::imread(withPng(yaml).string(), cv::IMREAD_UNCHANGED);
   ASSERT_EQ(png.type(), CV_8UC1);
   EXPECT_DOUBLE_EQ(a.map.grid.resolution(), 0.05);
   RecordProperty("main_fraction", std::to_string(double(a.main_cells) / a.fit_cells));
@@ -277,7 +275,11 @@ INSTANTIATE_TEST_SUITE_P(mapgen, OfficePlanTest, testing::Range(1, kSeeds + 1));
 INSTANTIATE_TEST_SUITE_P(mapgen, OfficeScanTest, testing::Range(1, kSeeds + 1));
 
 TEST(mapgen, BigworldAsAScanStaysReachable) {
-  const Analysis plan = analyse(fs::path(MARBLEBOT_SOURCE_DIR) / "maps" / "bigworld.yaml");
+  const fs::path bigworld = fs::path(MARBLEBOT_SOURCE_DIR) / "maps" / "bigworld.yaml";
+  ASSERT_EQ(run(generator() + " scan --in " + quoted(bigworld) +
+                " --seed 4 --name bigworld_scan --out " + quoted(suiteDir()) + " >/dev/null"),
+            0);
+  const Analysis plan = analyse(bigworld);
   const Analysis a = analyse(suiteDir() / "bigworld_scan.yaml");
   const cv::Mat png = cv::imread((suiteDir() / "bigworld_scan.png").string(), cv::IMREAD_UNCHANGED);
   expectOneRegion(a, plan.free_cells);
@@ -322,7 +324,9 @@ TEST(mapgen, ScanKeepsANarrowDoorOpen) {
 
 TEST(mapgen, SameSeedGivesTheSameBytes) {
   const fs::path again = suiteDir() / "again";
-  const std::string out = " --out " + quoted(again);
+  const std::string out = " --out " + quoted(again) + " >/dev/null";
+  office(3);
+  office(3, true);
   ASSERT_EQ(run(generator() + " office --seed 3" + out), 0);
   ASSERT_EQ(run(generator() + " office --seed 3 --scan" + out), 0);
   for (const std::string& name : {plainName(3), scanName(3)}) {
@@ -335,19 +339,21 @@ TEST(mapgen, SameSeedGivesTheSameBytes) {
   }
 }
 
+// Seeds 1-4 pairwise: different footprints, or at least 5% of the pixels differ.
 TEST(mapgen, SeedsGiveDifferentPlans) {
-  std::vector<std::string> plans;
-  for (int s = 1; s <= kSeeds; ++s)
-    plans.push_back(readBytes(suiteDir() / (plainName(s) + ".png")));
-  for (int i = 0; i < kSeeds; ++i) {
-    for (int j = i + 1; j < kSeeds; ++j) EXPECT_NE(plans[i], plans[j]) << i + 1 << " vs " << j + 1;
+  constexpr int kCompared = 4;
+  std::vector<cv::Mat> plans;
+  for (int s = 1; s <= kCompared; ++s) {
+    plans.push_back(cv::imread(withPng(office(s)).string(), cv::IMREAD_UNCHANGED));
+    ASSERT_FALSE(plans.back().empty());
   }
-  const cv::Mat a =
-      cv::imread((suiteDir() / (plainName(1) + ".png")).string(), cv::IMREAD_UNCHANGED);
-  const cv::Mat b =
-      cv::imread((suiteDir() / (plainName(2) + ".png")).string(), cv::IMREAD_UNCHANGED);
-  if (a.size() == b.size()) {
-    EXPECT_GT(cv::countNonZero(a != b), 0.05 * a.total());
+  for (int i = 0; i < kCompared; ++i) {
+    for (int j = i + 1; j < kCompared; ++j) {
+      const cv::Mat& a = plans[i];
+      const cv::Mat& b = plans[j];
+      const bool differ = a.size() != b.size() || cv::countNonZero(a != b) > 0.05 * a.total();
+      EXPECT_TRUE(differ) << "seeds " << i + 1 << " and " << j + 1 << " give the same plan";
+    }
   }
 }
 
@@ -364,7 +370,9 @@ TEST(mapgen, OfficeAndScanBadUsageExitsWithTwo) {
 
 TEST(mapgen, OfficeHonoursSizeAndName) {
   const fs::path dir = suiteDir() / "sized";
-  ASSERT_EQ(run(generator() + " office --seed 5 --size 24x36 --name tall --out " + quoted(dir)), 0);
+  ASSERT_EQ(run(generator() + " office --seed 5 --size 24x36 --name tall --out " + quoted(dir) +
+                " >/dev/null"),
+            0);
   const Analysis a = analyse(dir / "tall.yaml");
   EXPECT_DOUBLE_EQ(a.map.grid.widthMetres(), 24.0);
   EXPECT_DOUBLE_EQ(a.map.grid.heightMetres(), 36.0);
