@@ -178,6 +178,14 @@ bool parseGenFlag(GenOptions& o, const std::string& arg, const std::string& valu
   return true;
 }
 
+// The first required argument missing, or empty.
+std::string missingArgument(const GenOptions& o) {
+  if (!o.seed) return "--seed N";
+  if (o.out.empty()) return "--out DIR";
+  if (o.command == "scan" && o.in.empty()) return "--in PLAN.yaml";
+  return {};
+}
+
 // Returns nullopt after printing one line on stderr when the arguments are not usable.
 std::optional<GenOptions> parseGenArgs(int argc, char** argv) {
   GenOptions o;
@@ -193,12 +201,11 @@ std::optional<GenOptions> parseGenArgs(int argc, char** argv) {
       return std::nullopt;
     }
   }
-  if (!o.seed) usageError(o.command, "missing --seed N");
-  if (o.seed && o.out.empty()) usageError(o.command, "missing --out DIR");
-  if (o.seed && !o.out.empty() && o.command == "scan" && o.in.empty()) {
-    usageError(o.command, "missing --in PLAN.yaml");
+  const std::string missing = missingArgument(o);
+  if (!missing.empty()) {
+    usageError(o.command, "missing " + missing);
+    return std::nullopt;
   }
-  if (!o.seed || o.out.empty() || (o.command == "scan" && o.in.empty())) return std::nullopt;
   return o;
 }
 
