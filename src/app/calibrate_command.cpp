@@ -27,10 +27,11 @@ int runCalibrate(const CalibrateOptions& o) {
   if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
   o.experiment.validate();
   const Config config = loadConfig(resolveDataPath(o.config_path), o.overrides);
+  OutputDirectory out(o.out_dir, eval::calibrationOutputFiles());
   const eval::CalibrationExperimentResult result =
       eval::runCalibrationExperiment(config, o.experiment);
-  const OutputDirectory out(o.out_dir, eval::calibrationOutputFiles());
   eval::writeCalibrationOutputs(result, out);
+  out.publish();
   std::cout << eval::calibrationTableText(result);
   return 0;
 }

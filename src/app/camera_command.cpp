@@ -36,9 +36,10 @@ int runCamera(const CameraOptions& o) {
     marbles.push_back({p.x, p.y});
   }
   const LoadedMap map = loadMapForConfig(o.map_path, config);
+  OutputDirectory out(o.out_dir, eval::cameraFrameOutputFiles());
   const eval::CameraFrame frame = eval::renderCameraFrame(map.grid, config, pose, marbles, o.seed);
-  const OutputDirectory out(o.out_dir, eval::cameraFrameOutputFiles());
   eval::writeCameraFrameOutputs(frame, config, out);
+  out.publish();
   return 0;
 }
 

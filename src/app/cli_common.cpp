@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -46,6 +47,31 @@ Pose2 parsePose(const std::string& text, const std::string& flag) {
   if (values.size() != 2 && values.size() != 3)
     throw InputError(flag + " " + text + ": expected x,y or x,y,theta (m, m, rad)");
   return {values[0], values[1], values.size() == 3 ? normalizeAngle(values[2]) : 0.0};
+}
+
+namespace {
+
+std::string checkSeedText(std::string& text) {
+  unsigned long long value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, error] = std::from_chars(text.data(), end, value);
+  if (error != std::errc() || ptr != end)
+    return "'" + text + "' is not an integer in [0, 18446744073709551615]";
+  return {};
+}
+
+}  // namespace
+
+void addSeedChecks(CLI::App& app) {
+  static const CLI::Validator seed_check(checkSeedText, "");
+  for (const char* name : {"--seed", "--first-seed"})
+    if (CLI::Option* option = app.get_option_no_throw(name)) option->check(seed_check);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) addSeedChecks(*sub);
+}
+
+std::vector<std::string> withStatus(std::vector<std::string> files) {
+  files.push_back("status.json");
+  return files;
 }
 
 bool stderrIsTerminal() {

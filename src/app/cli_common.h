@@ -1,7 +1,10 @@
 #pragma once
 // Shared pieces of the marblebot command line.
+#include <CLI/CLI.hpp>
+
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "marblebot/core/config.h"
 #include "marblebot/core/pose.h"
@@ -21,6 +24,13 @@ LoadedMap loadMapForConfig(const std::string& path, const Config& config);
 
 /// Parses "x,y" or "x,y,theta" (m, m, rad); throws InputError naming the flag.
 Pose2 parsePose(const std::string& text, const std::string& flag);
+
+/// Checks every --seed and --first-seed option of `app` and its subcommands, at any depth:
+/// an integer in [0, 2^64 - 1] (CLI11 alone turns "-1" into 2^64 - 1 and saturates above).
+void addSeedChecks(CLI::App& app);
+
+/// `files` and status.json: the files of an experiment's output folder (eval/interruption.h).
+std::vector<std::string> withStatus(std::vector<std::string> files);
 
 /// True when stderr is a terminal (progress lines are for people, not logs).
 bool stderrIsTerminal();

@@ -5,8 +5,10 @@
 
 #include "cli_common.h"
 #include "marblebot/core/error.h"
+#include "marblebot/eval/interruption.h"
 #include "marblebot/eval/control_experiment.h"
 #include "marblebot/report/output_directory.h"
+#include "stop_signal.h"
 #include "subcommand.h"
 
 namespace marblebot::app {
@@ -20,17 +22,20 @@ struct EvalControlOptions {
   bool quiet = false;
 };
 
-int runEvalControl(const EvalControlOptions& o) {
+int runEvalControl(EvalControlOptions& o) {
   if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
   o.experiment.validate();
+  o.experiment.stop_requested = installStopHandlers();
   const Config config = loadConfig(resolveDataPath(o.config_path), o.overrides);
-  const OutputDirectory out(o.out_dir, eval::controlOutputFiles());
+  OutputDirectory out(o.out_dir, withStatus(eval::controlOutputFiles()));
   const eval::ControlResults results = eval::runControlExperiment(config, o.experiment);
   std::cout << eval::controlTableText(results, !o.quiet)
             << eval::controlTotalsText(results, config);
   eval::writeControlOutputs(results, out);
+  eval::writeStatus(out, "eval control", results.completed, static_cast<long>(results.rows.size()));
+  out.publish();
   if (!o.quiet) std::cerr << "eval control: outputs in " << o.out_dir << "/\n";
-  return 0;
+  return results.completed ? 0 : 1;
 }
 
 }  // namespace

@@ -7,8 +7,10 @@
 #include "cli_common.h"
 #include "marblebot/avoidance/fuzzy_avoidance.h"
 #include "marblebot/core/error.h"
+#include "marblebot/eval/interruption.h"
 #include "marblebot/eval/fuzzy_experiment.h"
 #include "marblebot/report/output_directory.h"
+#include "stop_signal.h"
 #include "subcommand.h"
 
 namespace marblebot::app {
@@ -25,8 +27,9 @@ struct EvalFuzzyOptions {
   bool quiet = false;
 };
 
-int runEvalFuzzy(const EvalFuzzyOptions& o) {
+int runEvalFuzzy(EvalFuzzyOptions& o) {
   o.experiment.validate();
+  o.experiment.stop_requested = installStopHandlers();
   if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
   const Config config = loadConfig(resolveDataPath(o.config_path), o.overrides);
   std::vector<std::string> rule_files;
@@ -39,7 +42,7 @@ int runEvalFuzzy(const EvalFuzzyOptions& o) {
   std::vector<eval::FuzzyArena> arenas;
   for (const std::string& m : o.maps)
     arenas.push_back(eval::makeFuzzyArena(m, loadMapForConfig(m, config), config));
-  const OutputDirectory out(o.out_dir, eval::fuzzyOutputFiles());
+  OutputDirectory out(o.out_dir, withStatus(eval::fuzzyOutputFiles()));
   const auto progress = [&](const eval::FuzzyAggregate& g) {
     if (!o.quiet) std::cerr << "eval fuzzy: " << g.map << " / " << g.rules << " done\n";
   };
@@ -47,8 +50,10 @@ int runEvalFuzzy(const EvalFuzzyOptions& o) {
       eval::runFuzzyExperiment(arenas, o.rules, rule_files, config, o.experiment, progress);
   std::cout << eval::fuzzyTableText(results.table, config.robot.max_speed_m_s);
   eval::writeFuzzyOutputs(results, o.experiment, config.robot.max_speed_m_s, out);
+  eval::writeStatus(out, "eval fuzzy", results.completed, static_cast<long>(results.table.size()));
+  out.publish();
   if (!o.quiet) std::cerr << "eval fuzzy: outputs in " << o.out_dir << "/\n";
-  return 0;
+  return results.completed ? 0 : 1;
 }
 
 }  // namespace

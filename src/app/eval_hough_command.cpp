@@ -9,8 +9,10 @@
 #include "cli_common.h"
 #include "marblebot/core/config.h"
 #include "marblebot/core/error.h"
+#include "marblebot/eval/interruption.h"
 #include "marblebot/eval/hough_experiment.h"
 #include "marblebot/report/output_directory.h"
+#include "stop_signal.h"
 #include "subcommand.h"
 
 namespace marblebot::app {
@@ -29,15 +31,18 @@ struct MarbleEvalOptions {
   std::string out_dir;
 };
 
-int runMarbleEval(const MarbleEvalOptions& o) {
+int runMarbleEval(MarbleEvalOptions& o) {
   if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
   o.experiment.validate();
+  o.experiment.stop_requested = installStopHandlers();
   const Config config = loadConfig(resolveDataPath(o.config_path), o.overrides);
+  OutputDirectory out(o.out_dir, withStatus(eval::houghOutputFiles(o.name)));
   const eval::HoughResults results = eval::runHoughExperiment(config, o.experiment);
-  const OutputDirectory out(o.out_dir, eval::houghOutputFiles(o.name));
   eval::writeHoughOutputs(results, o.experiment, o.name, out);
+  eval::writeStatus(out, "eval " + o.name, results.completed, o.experiment.runs);
+  out.publish();
   std::cout << eval::houghTableText(eval::houghRows(results, o.experiment));
-  return 0;
+  return results.completed ? 0 : 1;
 }
 
 }  // namespace

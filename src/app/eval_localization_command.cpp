@@ -6,11 +6,13 @@
 
 #include "cli_common.h"
 #include "marblebot/core/error.h"
+#include "marblebot/eval/interruption.h"
 #include "marblebot/eval/localization_experiment.h"
 #include "marblebot/eval/table.h"
 #include "marblebot/map/distance_field.h"
 #include "marblebot/report/output_directory.h"
 #include "marblebot/runner/run.h"
+#include "stop_signal.h"
 #include "subcommand.h"
 
 namespace marblebot::app {
@@ -25,14 +27,16 @@ struct EvalLocalizationOptions {
   bool quiet = false;
 };
 
-int runEvalLocalization(const EvalLocalizationOptions& o) {
+int runEvalLocalization(EvalLocalizationOptions& o) {
   if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
   o.experiment.validate();
+  o.experiment.stop_requested = installStopHandlers();
   const Config config = loadConfig(resolveDataPath(o.config_path), o.overrides);
   const LoadedMap map = loadMapForConfig(o.map_path, config);
   const DistanceField field(map.grid);
   checkMapFitsRobot(map, field, config.robot.radius_m);
-  const OutputDirectory out(o.out_dir, eval::localizationOutputFiles(o.experiment));
+  checkMemoryBudget(config, map);
+  OutputDirectory out(o.out_dir, withStatus(eval::localizationOutputFiles(o.experiment)));
   const auto progress = [&](const eval::LocalizationRun& r) {
     if (o.quiet) return;
     std::cerr << "eval localization: " << r.case_name << " seed " << r.seed << ": rmse "
@@ -43,7 +47,10 @@ int runEvalLocalization(const EvalLocalizationOptions& o) {
   const std::vector<eval::LocalizationRun> runs =
       eval::runLocalizationExperiment(config, map, field, o.experiment, progress);
   std::cout << eval::writeLocalizationOutputs(runs, o.experiment, out);
-  return 0;
+  const bool completed = !stopRequested();
+  eval::writeStatus(out, "eval localization", completed, static_cast<long>(runs.size()));
+  out.publish();
+  return completed ? 0 : 1;
 }
 
 }  // namespace

@@ -8,10 +8,12 @@
 
 #include "cli_common.h"
 #include "marblebot/core/error.h"
+#include "marblebot/eval/interruption.h"
 #include "marblebot/eval/mission_experiment.h"
 #include "marblebot/map/distance_field.h"
 #include "marblebot/report/output_directory.h"
 #include "marblebot/runner/run.h"
+#include "stop_signal.h"
 #include "subcommand.h"
 
 namespace marblebot::app {
@@ -27,8 +29,9 @@ struct EvalMissionOptions {
   bool quiet = false;
 };
 
-int runEvalMission(const EvalMissionOptions& o) {
+int runEvalMission(EvalMissionOptions& o) {
   o.experiment.validate();
+  o.experiment.stop_requested = installStopHandlers();
   if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
   const std::vector<eval::MissionVariant> variants = eval::chooseMissionVariants(o.variants);
   const Config config = loadConfig(resolveDataPath(o.config_path), o.overrides);
@@ -39,10 +42,11 @@ int runEvalMission(const EvalMissionOptions& o) {
     entry->map = loadMapForConfig(path, config);
     const DistanceField field(entry->map.grid);
     checkMapFitsRobot(entry->map, field, config.robot.radius_m);
+    checkMemoryBudget(config, entry->map);
     entry->start = chooseStartPose(std::nullopt, entry->map, field, config.robot.radius_m);
     maps.push_back(std::move(entry));
   }
-  const OutputDirectory out(o.out_dir, eval::missionOutputFiles());
+  OutputDirectory out(o.out_dir, withStatus(eval::missionOutputFiles()));
   const auto run_dir = [&](const std::string& name) { return out.file("runs/" + name); };
   const auto progress = [&](const eval::MissionRunRow& row) {
     if (!o.quiet) std::cerr << eval::missionRunLine(row);
@@ -51,8 +55,10 @@ int runEvalMission(const EvalMissionOptions& o) {
       config, maps, variants, o.experiment, resolveDataPath, run_dir, progress);
   std::cout << eval::missionTableText(results.table);
   eval::writeMissionOutputs(results, o.experiment, out);
+  eval::writeStatus(out, "eval mission", results.completed, static_cast<long>(results.runs.size()));
+  out.publish();
   if (!o.quiet) std::cerr << "eval mission: outputs in " << o.out_dir << "/\n";
-  return 0;
+  return results.completed ? 0 : 1;
 }
 
 }  // namespace

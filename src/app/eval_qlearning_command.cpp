@@ -7,8 +7,10 @@
 
 #include "cli_common.h"
 #include "marblebot/core/error.h"
+#include "marblebot/eval/interruption.h"
 #include "marblebot/eval/qlearning_experiment.h"
 #include "marblebot/report/output_directory.h"
+#include "stop_signal.h"
 #include "subcommand.h"
 
 namespace marblebot::app {
@@ -20,18 +22,21 @@ struct EvalQlearningOptions {
   std::string out_dir = "out/eval-qlearning";
 };
 
-int runEvalQlearning(const EvalQlearningOptions& o) {
+int runEvalQlearning(EvalQlearningOptions& o) {
   o.sweep.validate();
+  o.sweep.stop_requested = installStopHandlers();
   if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
   const learning::QLearningOptions base = o.sweep.baseOptions();
   const learning::RoadMap map = learning::loadRoadMap(resolveDataPath(o.roadmap));
+  OutputDirectory out(o.out_dir, withStatus(eval::qlearningOutputFiles()));
   const eval::QlearningSweep sweep = eval::runQlearningSweep(map, o.sweep, base);
-  const OutputDirectory out(o.out_dir, eval::qlearningOutputFiles());
   eval::writeQlearningOutputs(sweep, o.sweep, o.roadmap, out);
+  eval::writeStatus(out, "eval qlearning", sweep.completed, static_cast<long>(sweep.cells.size()));
+  out.publish();
   const eval::QlearningBest best = eval::bestQlearningCells(sweep.cells);
   std::cout << eval::qlearningTableMarkdown(sweep.cells, o.sweep.k_moves,
                                             eval::qlearningSummaryText(best, o.sweep.k_moves));
-  return 0;
+  return sweep.completed ? 0 : 1;
 }
 
 }  // namespace

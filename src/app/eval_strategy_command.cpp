@@ -6,8 +6,11 @@
 
 #include "cli_common.h"
 #include "marblebot/core/error.h"
+#include "marblebot/eval/interruption.h"
 #include "marblebot/eval/strategy_experiment.h"
 #include "marblebot/report/output_directory.h"
+#include "marblebot/runner/run.h"
+#include "stop_signal.h"
 #include "subcommand.h"
 
 namespace marblebot::app {
@@ -25,18 +28,31 @@ struct EvalStrategyOptions {
 int evalStrategyCommand(const EvalStrategyOptions& o) {
   o.experiment.validate();
   if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
+  installStopHandlers();
   const Config config = loadConfig(resolveDataPath(o.config_path), o.overrides);
   std::vector<eval::StrategyRow> rows;
+  std::vector<LoadedMap> maps;
   for (const std::string& map_path : o.maps) {
+    maps.push_back(loadMapForConfig(map_path, config));
+    checkMemoryBudget(config, maps.back());
+  }
+  OutputDirectory out(o.out_dir, withStatus(eval::strategyOutputFiles()));
+  bool completed = true;
+  for (std::size_t i = 0; i < o.maps.size(); ++i) {
+    if (stopRequested()) {
+      completed = false;
+      break;
+    }
     const std::vector<eval::StrategyRow> map_rows =
-        eval::runStrategyOnMap(map_path, loadMapForConfig(map_path, config), config, o.experiment);
+        eval::runStrategyOnMap(o.maps[i], maps[i], config, o.experiment);
     rows.insert(rows.end(), map_rows.begin(), map_rows.end());
   }
-  const OutputDirectory out(o.out_dir, eval::strategyOutputFiles());
   eval::writeStrategyOutputs(rows, out);
+  eval::writeStatus(out, "eval strategy", completed, static_cast<long>(rows.size()));
+  out.publish();
   std::cout << eval::strategyTableText(rows, o.maps);
   std::cout << "outputs in " << o.out_dir << "/ (strategy.csv, strategy.png)\n";
-  return 0;
+  return completed ? 0 : 1;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "cli_common.h"
 #include "commands.h"
 #include "marblebot/core/error.h"
 
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1, 1);
   app.fallthrough(false);
   marblebot::app::Commands commands(app);
+  marblebot::app::addSeedChecks(app);
   // DESIGN.md: --help and --version everywhere.
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
     sub->set_version_flag("--version", version);

@@ -11,6 +11,7 @@
 #include "marblebot/map/distance_field.h"
 #include "marblebot/report/output_directory.h"
 #include "marblebot/runner/run.h"
+#include "stop_signal.h"
 #include "subcommand.h"
 
 namespace marblebot::app {
@@ -32,6 +33,7 @@ struct OpenloopOptions {
 int runOpenloop(const OpenloopOptions& o) {
   if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
   if (o.script.empty()) throw InputError("--script: required (a YAML list of commands)");
+  const std::atomic<bool>* stop = installStopHandlers();
   std::vector<std::string> overrides = o.overrides;
   if (o.seed) overrides.push_back("sim.seed=" + std::to_string(*o.seed));
   const Config config = loadConfig(resolveDataPath(o.config_path), overrides);
@@ -48,15 +50,17 @@ int runOpenloop(const OpenloopOptions& o) {
       eval::planOpenLoopScript(commands, config, shape, o.allow_infeasible, o.script, warnings);
   for (const std::string& w : warnings) std::cerr << "marblebot openloop: " << w << "\n";
   eval::OpenLoopDrive drive(map, config, start, std::move(profiles));
-  const OutputDirectory out(o.out_dir, eval::OpenLoopDrive::outputFiles());
-  drive.run();
+  OutputDirectory out(o.out_dir, eval::OpenLoopDrive::outputFiles());
+  drive.streamInto(out);
+  drive.run(stop);
   if (!o.quiet) std::cout << drive.commandRows();
   drive.writeOutputs(o.script, o.shape, out);
+  out.publish();
   if (!o.quiet)
     std::cerr << "marblebot openloop: " << drive.withinTolerance() << "/" << commands.size()
               << " commands within tolerance (1% or 1 deg / 2 cm); outputs in " << o.out_dir
               << "/\n";
-  return 0;
+  return drive.completed() ? 0 : 1;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "marblebot/core/error.h"
 #include "marblebot/eval/qlearn_experiment.h"
 #include "marblebot/report/output_directory.h"
+#include "marblebot/runner/run.h"
 #include "subcommand.h"
 
 namespace marblebot::app {
@@ -26,8 +27,9 @@ struct QlearnCliOptions {
 // --map: the road map `run --route qlearn` learns on, with the default config.
 learning::RoadMap roadMapOfRooms(const std::string& map_path) {
   const Config config = loadConfig("");
-  std::optional<learning::RoadMap> road_map =
-      eval::roadMapOfRooms(loadMapForConfig(map_path, config), config);
+  const LoadedMap map = loadMapForConfig(map_path, config);
+  checkMemoryBudget(config, map);
+  std::optional<learning::RoadMap> road_map = eval::roadMapOfRooms(map, config);
   if (!road_map)
     throw InputError("--map " + map_path + ": fewer than two groups of rooms, nothing to learn");
   return *road_map;
@@ -41,9 +43,10 @@ int runQlearn(QlearnCliOptions& o) {
   o.run.validate();
   const learning::RoadMap map =
       o.map.empty() ? learning::loadRoadMap(resolveDataPath(o.roadmap)) : roadMapOfRooms(o.map);
+  OutputDirectory out(o.out_dir, eval::qlearnOutputFiles());
   const eval::QlearnResult result = eval::runQlearn(map, o.run);
-  const OutputDirectory out(o.out_dir, eval::qlearnOutputFiles());
   eval::writeQlearnOutputs(result, map, o.run, o.roadmap, out);
+  out.publish();
   if (!o.quiet) std::cerr << eval::qlearnClosingLine(result, o.run, o.out_dir);
   return 0;
 }

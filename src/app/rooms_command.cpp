@@ -7,6 +7,7 @@
 #include "marblebot/core/error.h"
 #include "marblebot/eval/rooms_plan.h"
 #include "marblebot/report/output_directory.h"
+#include "marblebot/runner/run.h"
 #include "subcommand.h"
 
 namespace marblebot::app {
@@ -28,11 +29,13 @@ int roomsCommand(const RoomsCommandOptions& o) {
   const PlannerKind planner = parsePlannerKind(o.planner);
   const Config config = loadConfig(resolveDataPath(o.config_path), o.overrides);
   const LoadedMap map = loadMapForConfig(o.map_path, config);
+  checkMemoryBudget(config, map);
   std::optional<Pose2> requested;
   if (!o.start.empty()) requested = parsePose(o.start, "--start");
+  OutputDirectory out(o.out_dir, eval::roomsOutputFiles());
   const eval::RoomsPlan plan = eval::planRooms(map, config, requested, strategy, planner);
-  const OutputDirectory out(o.out_dir, eval::roomsOutputFiles());
   eval::writeRoomsOutputs(map, plan, o.planner, config.output.overview_max_px, out);
+  out.publish();
   std::cout << eval::roomsReportText(map.source_path, plan, planner);
   std::cout << "outputs in " << o.out_dir << "/ (rooms.json, rooms.png)\n";
   return 0;

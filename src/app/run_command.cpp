@@ -2,7 +2,6 @@
 // run the tick loop and write the outputs.
 #include <atomic>
 #include <charconv>
-#include <csignal>
 #include <iostream>
 #include <memory>
 
@@ -12,16 +11,10 @@
 #include "marblebot/map/distance_field.h"
 #include "marblebot/report/run_video.h"
 #include "marblebot/runner/run.h"
+#include "stop_signal.h"
 
 namespace marblebot::app {
 namespace {
-
-std::atomic<bool> g_stop_requested{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
-
-extern "C" void requestStop(int) {
-  g_stop_requested.store(true);
-}
 
 // --gui needs a display: without one, a clear error before anything runs (OpenCV's Qt
 // backend would abort the process).
@@ -65,6 +58,7 @@ int runCommand(const RunOptions& o) {
   const LoadedMap map = loadMapForConfig(o.map_path, request.config);
   const DistanceField field(map.grid);
   checkMapFitsRobot(map, field, request.config.robot.radius_m);
+  checkMemoryBudget(request.config, map);
   std::optional<Pose2> requested_start;
   if (!o.start.empty()) requested_start = parsePose(o.start, "--start");
   request.start = chooseStartPose(requested_start, map, field, request.config.robot.radius_m);
@@ -92,9 +86,7 @@ int runCommand(const RunOptions& o) {
                      {"collect", o.collect},
                      {"behaviour", request.behaviour.mission ? "mission" : "wander (no route)"}};
   request.show_progress = !o.quiet && stderrIsTerminal();
-  request.stop_requested = &g_stop_requested;
-  std::signal(SIGINT, requestStop);
-  std::signal(SIGTERM, requestStop);
+  request.stop_requested = installStopHandlers();
 
   const RunOutcome outcome = runMission(request);
   if (!o.quiet) {
@@ -118,18 +110,7 @@ Subcommand addRunCommand(CLI::App& app) {
   run->add_option("--start", o.start,
                   "Start pose x,y[,theta] in m, m, rad (default: the map's start, else the most "
                   "open free place)");
-  // CLI11 converts "-1" to 2^64-1 and saturates values above it: accept only what fits.
-  const CLI::Validator seed_check(
-      [](std::string& text) -> std::string {
-        unsigned long long value = 0;
-        const char* end = text.data() + text.size();
-        const auto [ptr, error] = std::from_chars(text.data(), end, value);
-        if (error != std::errc() || ptr != end)
-          return "'" + text + "' is not an integer in [0, 18446744073709551615]";
-        return {};
-      },
-      "");
-  run->add_option("--seed", o.seed, "Run seed (sim.seed)")->check(seed_check);
+  run->add_option("--seed", o.seed, "Run seed (sim.seed)");  // checked by addSeedChecks
   run->add_option("--duration", o.duration_s, "Time limit in sim seconds (sim.duration_s)");
   run->add_option("--marbles", o.marbles, "Number of marbles (marbles.count)");
   run->add_option("--out", o.out_dir, "Output folder")->capture_default_str();

@@ -10,6 +10,7 @@
 #include "marblebot/map/distance_field.h"
 #include "marblebot/report/output_directory.h"
 #include "marblebot/runner/run.h"
+#include "stop_signal.h"
 #include "subcommand.h"
 
 namespace marblebot::app {
@@ -29,6 +30,7 @@ struct WanderOptions {
 
 int runWander(const WanderOptions& o) {
   if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
+  const std::atomic<bool>* stop = installStopHandlers();
   o.drive.validate();
   std::vector<std::string> overrides = o.overrides;
   if (o.seed) overrides.push_back("sim.seed=" + std::to_string(*o.seed));
@@ -38,15 +40,18 @@ int runWander(const WanderOptions& o) {
   const LoadedMap map = loadMapForConfig(o.map_path, config);
   const DistanceField field(map.grid);
   checkMapFitsRobot(map, field, config.robot.radius_m);
+  checkMemoryBudget(config, map);
   std::optional<Pose2> requested;
   if (!o.start.empty()) requested = parsePose(o.start, "--start");
   const Pose2 start = chooseStartPose(requested, map, field, config.robot.radius_m);
   eval::WanderDrive drive(map, field, config, start, o.drive);  // InputError on a bad FLL file
-  const OutputDirectory out(o.out_dir, eval::WanderDrive::outputFiles());
-  drive.run();
+  OutputDirectory out(o.out_dir, eval::WanderDrive::outputFiles());
+  drive.streamInto(out);
+  drive.run(stop);
   drive.writeOutputs(o.map_path, out);
+  out.publish();
   if (!o.quiet) std::cerr << drive.closingLine(o.out_dir);
-  return 0;
+  return drive.completed() ? 0 : 1;
 }
 
 }  // namespace

@@ -91,6 +91,31 @@ TimedCommand parseEntry(const YAML::Node& entry, const std::string& at, double d
   return c;
 }
 
+// A script is a short experiment: each command at most an hour, all within a sim day (the
+// profiles and the per-tick log of the drive hold every tick in memory).
+constexpr double kMaxCommandS = 3600.0;
+constexpr double kMaxScriptS = 86400.0;
+constexpr double kMaxAmount = 1e5;  // deg or m
+constexpr std::size_t kMaxCommands = 10000;
+
+std::string number(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+void checkBounds(const TimedCommand& c, const std::string& at) {
+  if (!std::isfinite(c.amount) || std::abs(c.amount) > kMaxAmount)
+    throw InputError(at + " amount " + number(c.amount) + ": expected |amount| <= " +
+                     number(kMaxAmount) + " (deg or m)");
+  if (!(c.duration_s > 0.0 && c.duration_s <= kMaxCommandS))
+    throw InputError(at + ".duration_s " + number(c.duration_s) + ": expected in (0, " +
+                     number(kMaxCommandS) + "] s");
+  if (!(c.start_s >= 0.0 && c.start_s + c.duration_s <= kMaxScriptS))
+    throw InputError(at + ".start_s " + number(c.start_s) + ": expected >= 0 and the command " +
+                     "to end within " + number(kMaxScriptS) + " s");
+}
+
 }  // namespace
 
 TimedCommand changeDirection(double seed_angle_deg, double duration_s, double start_s) {
@@ -113,15 +138,13 @@ std::vector<TimedCommand> loadOpenLoopScript(const std::string& path) {
     throw InputError("open-loop script " + path + ": expected a list under 'commands:'");
   std::vector<TimedCommand> commands;
   double previous_end = 0.0;
+  if (root["commands"].size() > kMaxCommands)
+    throw InputError("open-loop script " + path + ": " + std::to_string(root["commands"].size()) +
+                     " commands; expected at most " + std::to_string(kMaxCommands));
   for (std::size_t i = 0; i < root["commands"].size(); ++i) {
     commands.push_back(parseEntry(root["commands"][i], where(path, i), previous_end));
     const TimedCommand& c = commands.back();
-    if (!(c.duration_s > 0.0))
-      throw InputError(where(path, i) + ".duration_s " + std::to_string(c.duration_s) +
-                       ": expected > 0");
-    if (!(c.start_s >= 0.0))
-      throw InputError(where(path, i) + ".start_s " + std::to_string(c.start_s) +
-                       ": expected >= 0");
+    checkBounds(c, where(path, i));
     previous_end = c.endS();
   }
   if (commands.empty()) throw InputError("open-loop script " + path + ": no commands");

@@ -159,13 +159,13 @@ class YamlReader {
     if (!root_ || root_.IsNull()) return;
     if (!root_.IsMap()) throw InputError(source_ + ": expected a mapping of sections at the top");
     for (const auto& entry : root_) {
-      const std::string section = entry.first.as<std::string>();
+      const std::string section = scalarKey(entry.first, "section");
       if (!known_sections_.count(section))
         throw InputError(source_ + ": unknown section '" + section + "'; expected one of " +
                          joined(known_sections_));
       if (!entry.second.IsMap()) continue;
       for (const auto& item : entry.second) {
-        const std::string key = item.first.as<std::string>();
+        const std::string key = scalarKey(item.first, "key in section '" + section + "'");
         const auto& keys = known_keys_.at(section);
         if (!keys.count(key))
           throw InputError(source_ + ": unknown key '" + section + "." + key +
@@ -199,6 +199,14 @@ class YamlReader {
                        "' has the wrong type; expected " + typeName<T>() +
                        (std::is_unsigned_v<T> && !std::is_same_v<T, bool> ? " >= 0" : ""));
     }
+  }
+
+  // A key must be a plain name: `[a]: 1` or `{a: 1}: 2` is refused, naming its line.
+  std::string scalarKey(const YAML::Node& key, const std::string& what) const {
+    if (key.IsScalar()) return key.Scalar();
+    throw InputError(source_ + ": line " + std::to_string(key.Mark().line + 1) + ": a " + what +
+                     " is a " + (key.IsSequence() ? "list" : "mapping") +
+                     "; expected a plain name");
   }
 
   static std::string joined(const std::set<std::string>& names) {

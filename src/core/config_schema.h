@@ -50,16 +50,16 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.field("mass_kg", c.robot.mass_kg, aboveUpTo(0.0, 1000.0), "body mass (kg)");
 
   v.section("motor");
-  v.field("resistance_ohm", c.motor.resistance_ohm, above(0.0), "armature resistance R (ohm)");
-  v.field("inductance_h", c.motor.inductance_h, above(0.0), "armature inductance L (H)");
-  v.field("torque_constant_nm_per_a", c.motor.torque_constant_nm_per_a, above(0.0),
+  v.field("resistance_ohm", c.motor.resistance_ohm, aboveUpTo(0.0, 1e6), "armature resistance R (ohm)");
+  v.field("inductance_h", c.motor.inductance_h, aboveUpTo(0.0, 1e6), "armature inductance L (H)");
+  v.field("torque_constant_nm_per_a", c.motor.torque_constant_nm_per_a, aboveUpTo(0.0, 1e6),
           "torque constant Kt at the wheel (N m/A)");
-  v.field("back_emf_v_s_per_rad", c.motor.back_emf_v_s_per_rad, above(0.0),
+  v.field("back_emf_v_s_per_rad", c.motor.back_emf_v_s_per_rad, aboveUpTo(0.0, 1e6),
           "back-EMF constant Ke at the wheel (V s/rad)");
-  v.field("inertia_kg_m2", c.motor.inertia_kg_m2, above(0.0), "inertia J at the wheel (kg m^2)");
-  v.field("viscous_friction_nm_s", c.motor.viscous_friction_nm_s, atLeast(0.0),
+  v.field("inertia_kg_m2", c.motor.inertia_kg_m2, aboveUpTo(0.0, 1e6), "inertia J at the wheel (kg m^2)");
+  v.field("viscous_friction_nm_s", c.motor.viscous_friction_nm_s, between(0.0, 1e6),
           "viscous friction b (N m s)");
-  v.field("supply_voltage_v", c.motor.supply_voltage_v, above(0.0), "driver voltage limit (V)");
+  v.field("supply_voltage_v", c.motor.supply_voltage_v, aboveUpTo(0.0, 1e6), "driver voltage limit (V)");
   v.field("relative_tolerance", c.motor.relative_tolerance, aboveUpTo(0.0, 0.1), "CVODE rtol");
   v.field("absolute_tolerance", c.motor.absolute_tolerance, aboveUpTo(0.0, 0.1), "CVODE atol");
 
@@ -74,7 +74,7 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.section("lidar");
   v.field("beams", c.lidar.beams, between(1, 10000), "number of beams");
   v.field("fov_deg", c.lidar.fov_deg, aboveUpTo(0.0, 360.0), "field of view (deg)");
-  v.field("range_min_m", c.lidar.range_min_m, atLeast(0.0), "shortest valid range (m)");
+  v.field("range_min_m", c.lidar.range_min_m, between(0.0, 1000.0), "shortest valid range (m)");
   v.field("range_max_m", c.lidar.range_max_m, aboveUpTo(0.0, 1000.0), "longest valid range (m)");
   v.field("noise_stddev_m", c.lidar.noise_stddev_m, between(0.0, 1.0), "range noise (m)");
   v.field("rate_hz", c.lidar.rate_hz, aboveUpTo(0.0, 1000.0), "scans per sim second");
@@ -88,9 +88,9 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.section("marbles");
   v.field("count", c.marbles.count, between(0, 10000), "marbles spawned");
   v.field("radius_m", c.marbles.radius_m, aboveUpTo(0.0, 10.0), "marble radius (m)");
-  v.field("wall_clearance_m", c.marbles.wall_clearance_m, atLeast(0.0),
+  v.field("wall_clearance_m", c.marbles.wall_clearance_m, between(0.0, 1000.0),
           "gap between a marble and the nearest wall (m)");
-  v.field("min_spacing_m", c.marbles.min_spacing_m, atLeast(0.0),
+  v.field("min_spacing_m", c.marbles.min_spacing_m, between(0.0, 1000.0),
           "gap between two marbles' surfaces (m)");
 
   v.section("map");
@@ -104,12 +104,12 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "bare PNG: occupancy below this is free");
 
   v.section("wander");
-  v.field("cruise_speed_m_s", c.wander.cruise_speed_m_s, above(0.0), "forward speed (m/s)");
-  v.field("stop_distance_m", c.wander.stop_distance_m, above(0.0),
+  v.field("cruise_speed_m_s", c.wander.cruise_speed_m_s, aboveUpTo(0.0, 20.0), "forward speed (m/s)");
+  v.field("stop_distance_m", c.wander.stop_distance_m, aboveUpTo(0.0, 1000.0),
           "front range that stops forward motion (m)");
   v.field("front_sector_deg", c.wander.front_sector_deg, aboveUpTo(0.0, 360.0),
           "front sector width (deg)");
-  v.field("turn_rate_rad_s", c.wander.turn_rate_rad_s, above(0.0),
+  v.field("turn_rate_rad_s", c.wander.turn_rate_rad_s, aboveUpTo(0.0, 50.0),
           "turn rate when blocked (rad/s)");
   v.field("explore_min_s", c.wander.explore_min_s, between(0.1, 600.0),
           "shortest drive before turning into a side opening (sim s)");

@@ -1,5 +1,7 @@
 #include "marblebot/eval/control_experiment.h"
 
+#include "marblebot/eval/interruption.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -169,6 +171,17 @@ Achieved runControlProfile(const OccupancyGrid& world, const Config& config,
   return a;
 }
 
+// Ctrl-C: the requests with all their rows (shape x wheels) are kept, the charts need them whole.
+ControlResults stoppedEarly(ControlResults& results, std::string runs_csv) {
+  constexpr std::size_t kRowsPerRequest = 4;
+  const std::size_t done = results.rows.size() / kRowsPerRequest;
+  results.rows.resize(done * kRowsPerRequest);
+  results.grid.resize(done);
+  results.runs_csv = std::move(runs_csv);
+  results.completed = false;
+  return results;
+}
+
 ControlResults runControlExperiment(const Config& config, const ControlExperimentOptions& o) {
   Config base = config;
   base.marbles.count = 0;
@@ -190,8 +203,10 @@ ControlResults runControlExperiment(const Config& config, const ControlExperimen
               "error_at_end,error_final,tolerance,nominal_final,wheel_scale_error_pct,cause\n";
   for (const TimedCommand& c : results.grid)
     for (ProfileShape shape : {ProfileShape::kShaped, ProfileShape::kNaive})
-      for (const char* wheels : {"default", "ideal"})
+      for (const char* wheels : {"default", "ideal"}) {
+        if (stopRequested(o.stop_requested)) return stoppedEarly(results, runs_csv.str());
         results.rows.push_back(runRow(world, base, ideal, planner, c, shape, wheels, o, runs_csv));
+      }
   results.runs_csv = runs_csv.str();
   return results;
 }

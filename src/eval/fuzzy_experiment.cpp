@@ -1,5 +1,7 @@
 #include "marblebot/eval/fuzzy_experiment.h"
 
+#include "marblebot/eval/interruption.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -155,7 +157,7 @@ FuzzyRun runFuzzyOnce(const FuzzyArena& a, Config config, const std::string& rul
   Episode episode(spec, std::move(behaviour));
   FuzzyMetrics metrics(a, config, spec.max_ticks);
   episode.addObserver(metrics);
-  episode.run();
+  episode.run(options.stop_requested);
   const Simulator& sim = episode.simulator();
   m.collisions = sim.collisionCount();
   m.min_clearance_m = metrics.min_clearance_m;
@@ -185,6 +187,11 @@ FuzzyResults runFuzzyExperiment(const std::vector<FuzzyArena>& arenas,
       std::vector<float> pooled;
       for (int run = 0; run < o.runs; ++run) {
         const FuzzyRun m = runFuzzyOnce(a, config, rule_files[r], run, o);
+        if (stopRequested(o.stop_requested)) {
+          results.completed = false;
+          results.runs_csv = runs_csv.str();
+          return results;
+        }
         runs_csv << runRow(g, run, m);
         addRun(g, m, o.runs);
         pooled.insert(pooled.end(), m.clearances.begin(), m.clearances.end());

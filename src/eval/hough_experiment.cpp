@@ -1,5 +1,7 @@
 #include "marblebot/eval/hough_experiment.h"
 
+#include "marblebot/eval/interruption.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -86,7 +88,7 @@ void runNoiseLevel(const OccupancyGrid& room, const Config& config, const HoughE
   const CameraRenderer renderer(room, camera, radius);
   const MarbleDetector detector(camera, vision);
   const int bin_count = static_cast<int>(bins.size());
-  for (int run = 0; run < o.runs; ++run) {
+  for (int run = 0; run < o.runs && !stopRequested(o.stop_requested); ++run) {
     RandomStream random(o.seed + run, "eval-marbles");
     RandomStream noise(o.seed + run, "eval-marbles-noise");
     for (int trial = 0; trial < o.trials; ++trial) {
@@ -233,6 +235,7 @@ HoughResults runHoughExperiment(const Config& config, const HoughExperimentOptio
   results.bins.assign(results.noise_levels.size(), std::vector<DetectionBin>(options.bins()));
   for (std::size_t n = 0; n < results.noise_levels.size(); ++n)
     runNoiseLevel(room, config, options, results.noise_levels[n], results.bins[n]);
+  results.completed = !stopRequested(options.stop_requested);
   return results;
 }
 

@@ -1,5 +1,7 @@
 #include "marblebot/eval/localization_experiment.h"
 
+#include "marblebot/eval/interruption.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -170,7 +172,7 @@ LocalizationRun runLocalizationCase(const std::string& case_name, std::uint64_t 
                                                                   RandomStream(seed, "behaviour")));
   LocalizationSampler sampler(result, grid, field, o, base.sim.dt_s);
   episode.addObserver(sampler);
-  episode.run();
+  episode.run(o.stop_requested);
   result.sim_s = episode.simulator().time();
   result.rss_end_mb = residentMegabytes();
   result.filter = episode.filter()->summary();
@@ -187,6 +189,7 @@ std::vector<LocalizationRun> runLocalizationExperiment(
     for (int i = 0; i < runsOfCase(c, options); ++i) {
       runs.push_back(runLocalizationCase(c, options.first_seed + i, config, map, field, options));
       if (progress) progress(runs.back());
+      if (stopRequested(options.stop_requested)) return runs;
     }
   }
   return runs;

@@ -1,5 +1,7 @@
 #include "marblebot/eval/mission_experiment.h"
 
+#include "marblebot/eval/interruption.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -69,7 +71,8 @@ void MissionExperimentOptions::validate() const {
 
 RunRequest missionRunRequest(const Config& base, const MissionMap& map, const MissionVariant& v,
                              std::uint64_t seed, const std::string& out_dir,
-                             const std::function<std::string(const std::string&)>& resolve) {
+                             const std::function<std::string(const std::string&)>& resolve,
+                             const std::atomic<bool>* stop_requested) {
   RunRequest r;
   r.config = base;
   r.config.sim.seed = seed;
@@ -77,6 +80,7 @@ RunRequest missionRunRequest(const Config& base, const MissionMap& map, const Mi
   r.map = &map.map;
   r.start = map.start;
   r.out_dir = out_dir;
+  r.stop_requested = stop_requested;
   std::map<std::string, std::string> modes{{"localization", "pf"}, {"route", "tsp"},
                                            {"planner", "ompl"},    {"avoidance", "fuzzy"},
                                            {"vision", "on"},       {"collect", "on"}};
@@ -124,12 +128,17 @@ MissionResults runMissionExperiment(
         const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(i);
         const std::string dir = run_dir(map->name + "_" + v.name + "_" + std::to_string(seed));
         const RunOutcome outcome =
-            runMission(missionRunRequest(config, *map, v, seed, dir, resolve));
+            runMission(missionRunRequest(config, *map, v, seed, dir, resolve, o.stop_requested));
         results.runs.push_back({map->name, v.name, seed, outcome.summary});
         g.add(outcome.summary);
         if (progress) progress(results.runs.back());
+        if (stopRequested(o.stop_requested)) break;
       }
       results.table.push_back(g);
+      if (stopRequested(o.stop_requested)) {
+        results.completed = false;
+        return results;
+      }
     }
   }
   return results;
@@ -202,7 +211,7 @@ std::string missionRunLine(const MissionRunRow& r) {
 }
 
 std::vector<std::string> missionOutputFiles() {
-  return {"mission_runs.csv", "mission_summary.csv", "mission.png"};
+  return {"mission_runs.csv", "mission_summary.csv", "mission.png", "runs"};
 }
 
 void writeMissionOutputs(const MissionResults& results, const MissionExperimentOptions& o,

@@ -97,6 +97,9 @@ struct OpenLoopDrive::Impl {
   Episode episode;
   VelocityLog velocities;
   TrajectoryRecorder trajectory;
+  std::unique_ptr<TrajectoryFiles> files;
+  std::unique_ptr<OverviewPath> path;
+  std::string exit_reason;
 };
 
 std::string OpenLoopDrive::Impl::row(std::size_t i, int& within) const {
@@ -131,8 +134,20 @@ OpenLoopDrive::OpenLoopDrive(const LoadedMap& map, const Config& config, const P
 
 OpenLoopDrive::~OpenLoopDrive() = default;
 
+void OpenLoopDrive::streamInto(const OutputDirectory& out) {
+  Impl& m = *impl_;
+  m.files = std::make_unique<TrajectoryFiles>(out.file("trajectory.csv"));
+  m.path = std::make_unique<OverviewPath>(m.map.grid, m.config.output.overview_max_px);
+  m.trajectory.streamTo(m.files.get(), m.path.get());
+}
+
 std::string OpenLoopDrive::run(const std::atomic<bool>* stop_requested) {
-  return impl_->episode.run(stop_requested);
+  impl_->exit_reason = impl_->episode.run(stop_requested);
+  return impl_->exit_reason;
+}
+
+bool OpenLoopDrive::completed() const {
+  return impl_->exit_reason != "interrupted";
 }
 
 std::string OpenLoopDrive::commandRows() const {
@@ -161,23 +176,27 @@ void OpenLoopDrive::writeOutputs(const std::string& script, const std::string& s
                 "index,kind,shape,amount,unit,duration_s,start_s,feasible,peak_command,limit,"
                 "achieved_at_end,achieved_final,error_at_end,error_final,model_final\n" +
                     commandRows());
-  out.writeText("trajectory.csv", trajectoryCsv(m.trajectory.samples()));
+  if (m.files)
+    m.files->close();
+  else
+    out.writeText("trajectory.csv", trajectoryCsv(m.trajectory.samples()));
   OverviewContent overview;
   overview.grid = &m.map.grid;
   overview.trajectory = &m.trajectory.samples();
+  overview.path = m.path.get();
   const std::vector<MarbleRecord> no_marbles;
   overview.marbles = &no_marbles;
   overview.collisions = &sim.collisionPoints();
   overview.robot_radius_m = m.config.robot.radius_m;
   overview.title = script + "  " + shape;
-  writeOverviewPng(overview, m.config.output.overview_max_px, out.temporaryPath("overview.png"));
-  out.commit("overview.png");
+  writeOverviewPng(overview, m.config.output.overview_max_px, out.file("overview.png"));
   std::ostringstream json;
   json << "{\n  \"script\": \"" << script << "\",\n  \"shape\": \"" << shape
        << "\",\n  \"commands\": " << m.profiles.size()
        << ",\n  \"within_tolerance\": " << withinTolerance()
        << ",\n  \"collisions\": " << sim.collisionCount() << ",\n  \"sim_time_s\": " << sim.time()
-       << ",\n  \"completed\": true\n}\n";
+       << ",\n  \"completed\": " << (completed() ? "true" : "false")
+       << ",\n  \"exit_reason\": \"" << m.exit_reason << "\"\n}\n";
   out.writeText("summary.json", json.str());
 }
 

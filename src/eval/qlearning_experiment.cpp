@@ -1,5 +1,7 @@
 #include "marblebot/eval/qlearning_experiment.h"
 
+#include "marblebot/eval/interruption.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -123,6 +125,11 @@ QlearningSweep runQlearningSweep(const learning::RoadMap& map, const QlearningSw
         cell.alpha = alpha, cell.gamma = gamma, cell.epsilon = epsilon;
         cell.optimal = optimal.optimal_return;
         cell.optimal_marbles_k = optimal_eval.mean_marbles_within_k;
+        if (!sweep.cells.empty() && stopRequested(o.stop_requested)) {
+          sweep.completed = false;
+          sweep.runs_csv = runs_csv.str();
+          return sweep;
+        }
         sweep.cells.push_back(runCell(map, o, base, cell, runs_csv));
       }
   }

@@ -117,6 +117,9 @@ struct WanderDrive::Impl {
   Episode episode;
   TrajectoryRecorder trajectory;
   WanderMetrics metrics;
+  std::unique_ptr<TrajectoryFiles> files;
+  std::unique_ptr<OverviewPath> path;
+  std::string exit_reason;
 };
 
 WanderDrive::WanderDrive(const LoadedMap& map, const DistanceField& field, const Config& config,
@@ -125,8 +128,20 @@ WanderDrive::WanderDrive(const LoadedMap& map, const DistanceField& field, const
 
 WanderDrive::~WanderDrive() = default;
 
+void WanderDrive::streamInto(const OutputDirectory& out) {
+  Impl& m = *impl_;
+  m.files = std::make_unique<TrajectoryFiles>(out.file("trajectory.csv"));
+  m.path = std::make_unique<OverviewPath>(m.map.grid, m.config.output.overview_max_px);
+  m.trajectory.streamTo(m.files.get(), m.path.get());
+}
+
 std::string WanderDrive::run(const std::atomic<bool>* stop_requested) {
-  return impl_->episode.run(stop_requested);
+  impl_->exit_reason = impl_->episode.run(stop_requested);
+  return impl_->exit_reason;
+}
+
+bool WanderDrive::completed() const {
+  return impl_->exit_reason != "interrupted";
 }
 
 std::vector<std::string> WanderDrive::outputFiles() {
@@ -137,10 +152,14 @@ void WanderDrive::writeOutputs(const std::string& map_name, const OutputDirector
   const Impl& m = *impl_;
   const Simulator& sim = m.episode.simulator();
   out.writeText("config.yaml", configToYaml(m.config));
-  out.writeText("trajectory.csv", trajectoryCsv(m.trajectory.samples()));
+  if (m.files)
+    m.files->close();
+  else
+    out.writeText("trajectory.csv", trajectoryCsv(m.trajectory.samples()));
   OverviewContent overview;
   overview.grid = &m.map.grid;
   overview.trajectory = &m.trajectory.samples();
+  overview.path = m.path.get();
   const std::vector<MarbleRecord> no_marbles;
   overview.marbles = &no_marbles;
   overview.collisions = &sim.collisionPoints();
@@ -149,8 +168,7 @@ void WanderDrive::writeOutputs(const std::string& map_name, const OutputDirector
                    (m.fuzzy ? m.config.avoidance.rules_file : std::string("reactive")) + "  " +
                    std::to_string(static_cast<long>(m.options.duration_s)) + " s  collisions " +
                    std::to_string(sim.collisionCount());
-  writeOverviewPng(overview, m.config.output.overview_max_px, out.temporaryPath("overview.png"));
-  out.commit("overview.png");
+  writeOverviewPng(overview, m.config.output.overview_max_px, out.file("overview.png"));
   const double mean_speed = m.metrics.distance_m / sim.time();
   std::ostringstream json;
   json << "{\n  \"map\": " << jsonString(map_name)
@@ -164,7 +182,8 @@ void WanderDrive::writeOutputs(const std::string& map_name, const OutputDirector
        << ",\n  \"min_clearance_m\": " << jsonNumber(m.metrics.min_clearance_m)
        << ",\n  \"coverage_share\": " << jsonNumber(m.metrics.coverageShare())
        << ",\n  \"escaping_share\": " << jsonNumber(m.escapingShare())
-       << ",\n  \"completed\": true\n}\n";
+       << ",\n  \"completed\": " << (completed() ? "true" : "false")
+       << ",\n  \"exit_reason\": " << jsonString(m.exit_reason) << "\n}\n";
   out.writeText("summary.json", json.str());
 }
 

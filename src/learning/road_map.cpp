@@ -1,6 +1,7 @@
 // Road-map loading and validation (seed section 6.2; format in road_map.h).
 #include "marblebot/learning/road_map.h"
 
+#include <filesystem>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -32,6 +33,19 @@ double readNumber(const YAML::Node& node, const std::string& source, const std::
   } catch (const YAML::Exception&) {
     fail(source, where + " '" + node.Scalar() + "': expected a number");
   }
+}
+
+// Node positions (m): as wide as a city, so that distances and rewards stay finite.
+constexpr double kMaxCoordinateM = 1e6;
+
+double readCoordinate(const YAML::Node& node, const std::string& source, const std::string& where) {
+  const double value = readNumber(node, source, where);
+  if (std::abs(value) > kMaxCoordinateM) {
+    std::ostringstream text;
+    text << where << " " << value << ": expected |value| <= " << kMaxCoordinateM << " m";
+    fail(source, text.str());
+  }
+  return value;
 }
 
 // Breadth-first search from node 0: the indices of the nodes it reaches.
@@ -117,6 +131,11 @@ RoadMap makeRoadMap(std::vector<RoadMapNode> nodes, const std::vector<std::pair<
 }
 
 RoadMap loadRoadMap(const std::string& path) {
+  std::error_code ignored;
+  if (!std::filesystem::is_regular_file(path, ignored))
+    fail(path, std::filesystem::exists(path, ignored)
+                   ? "is not a regular file (a folder?); expected a road-map YAML file"
+                   : "does not exist; expected a road-map YAML file");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -151,8 +170,8 @@ RoadMap loadRoadMap(const std::string& path) {
     }
     RoadMapNode node;
     node.id = scalarText(n["id"], path, where + ".id");
-    node.x_m = readNumber(n["x"], path, where + ".x");
-    node.y_m = readNumber(n["y"], path, where + ".y");
+    node.x_m = readCoordinate(n["x"], path, where + ".x");
+    node.y_m = readCoordinate(n["y"], path, where + ".y");
     const double worth = readNumber(n["worth"], path, where + ".worth");
     if (worth != 5 && worth != 10 && worth != 15) {
       std::ostringstream text;

@@ -7,16 +7,20 @@
 // silenced around the decode for the same reason.
 #include <yaml-cpp/yaml.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <optional>
 #include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -90,6 +94,39 @@ void checkResolution(double resolution_m, std::string_view what, const std::stri
          "resolution " + formatNumber(resolution_m) + std::string(source) +
              " must be a finite number > 0 (m per pixel)");
   }
+  if (resolution_m < MapLimits::kMinResolutionM || resolution_m > MapLimits::kMaxResolutionM) {
+    fail(what, path,
+         "resolution " + formatNumber(resolution_m) + std::string(source) + " is out of range [" +
+             formatNumber(MapLimits::kMinResolutionM) + ", " +
+             formatNumber(MapLimits::kMaxResolutionM) + "] m per pixel");
+  }
+}
+
+void checkOrigin(double x, double y, std::string_view what, const std::string& path) {
+  if (std::abs(x) > MapLimits::kMaxOriginM || std::abs(y) > MapLimits::kMaxOriginM) {
+    fail(what, path,
+         "origin [" + formatNumber(x) + ", " + formatNumber(y) + "] is out of range: |x| and |y| " +
+             "must be at most " + formatNumber(MapLimits::kMaxOriginM) +
+             " m (the simulator computes in float)");
+  }
+}
+
+/// Size limits, checked on the image's header before it is decoded.
+void checkImageSize(double cols, double rows, double resolution_m, std::string_view what,
+                    const std::string& path) {
+  const std::string size = formatNumber(cols) + " x " + formatNumber(rows) + " px";
+  if (cols * rows > MapLimits::kMaxCells) {
+    fail(what, path,
+         "is " + size + ", more than the " + formatNumber(MapLimits::kMaxCells) +
+             " pixels a map may have");
+  }
+  const double width_m = cols * resolution_m, height_m = rows * resolution_m;
+  if (width_m > MapLimits::kMaxExtentM || height_m > MapLimits::kMaxExtentM) {
+    fail(what, path,
+         "is " + size + " at " + formatNumber(resolution_m) + " m per pixel = " +
+             formatNumber(width_m) + " x " + formatNumber(height_m) + " m; a map may be at most " +
+             formatNumber(MapLimits::kMaxExtentM) + " m a side");
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -147,55 +184,106 @@ void checkPngChunks(const std::vector<std::uint8_t>& bytes, std::string_view wha
   }
 }
 
-/// For its lifetime: OpenCV's log level is silent and std::cerr is captured. OpenCV 4.6's
-/// imdecode prints "imdecode_(''): can't read data: ..." on std::cerr (not through its logger)
-/// when a decoder throws, e.g. on a truncated PGM; the capture keeps stderr to our one line and
-/// tells a damaged file from one that is no image at all. Not thread-safe: maps load at startup.
+/// For its lifetime: OpenCV's log level is silent, std::cerr is captured and so is file
+/// descriptor 2 (libpng, inside OpenCV, prints its warnings and errors there with fprintf).
+/// OpenCV 4.6's imdecode prints "imdecode_(''): can't read data: ..." on std::cerr when a decoder
+/// throws, e.g. on a truncated PGM; the capture keeps stderr to our one line, and what the
+/// decoder said is folded into that line. Not thread-safe: maps load at startup.
 class QuietOpenCv {
  public:
   QuietOpenCv()
       : previous_level_(cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT)),
-        previous_cerr_(std::cerr.rdbuf(captured_.rdbuf())) {}
+        previous_cerr_(std::cerr.rdbuf(captured_.rdbuf())) {
+    std::fflush(stderr);
+    sink_ = std::tmpfile();
+    saved_fd_ = sink_ ? ::dup(STDERR_FILENO) : -1;
+    if (saved_fd_ >= 0) ::dup2(::fileno(sink_), STDERR_FILENO);
+  }
   ~QuietOpenCv() {
+    restoreStderr();
+    if (sink_) std::fclose(sink_);
     std::cerr.rdbuf(previous_cerr_);
     cv::utils::logging::setLogLevel(previous_level_);
   }
   QuietOpenCv(const QuietOpenCv&) = delete;
   QuietOpenCv& operator=(const QuietOpenCv&) = delete;
 
-  bool printedSomething() const { return !captured_.str().empty(); }
+  /// What the decoder printed (std::cerr and file descriptor 2), on one line.
+  std::string printed() {
+    restoreStderr();
+    std::string text = captured_.str();
+    if (sink_) {
+      std::rewind(sink_);
+      char buffer[512];
+      const std::size_t n = std::fread(buffer, 1, sizeof buffer, sink_);
+      text += std::string(buffer, n);
+    }
+    return oneLine(text);
+  }
 
  private:
+  void restoreStderr() {
+    if (saved_fd_ < 0) return;
+    std::fflush(stderr);
+    ::dup2(saved_fd_, STDERR_FILENO);
+    ::close(saved_fd_);
+    saved_fd_ = -1;
+  }
   std::ostringstream captured_;
   cv::utils::logging::LogLevel previous_level_;
   std::streambuf* previous_cerr_;
+  std::FILE* sink_ = nullptr;
+  int saved_fd_ = -1;
 };
 
-cv::Mat decodeImage(const std::string& path, std::string_view what) {
+/// Width and height from a PNG's IHDR chunk (the first chunk), or nothing.
+std::optional<std::pair<double, double>> pngSize(const std::vector<std::uint8_t>& bytes) {
+  constexpr std::size_t kIhdrEnd = 8 + 8 + 8;  // signature, length + type, width + height
+  if (bytes.size() < kIhdrEnd ||
+      std::string_view(reinterpret_cast<const char*>(&bytes[12]), 4) != "IHDR")
+    return std::nullopt;
+  return std::make_pair(static_cast<double>(readBigEndian32(&bytes[16])),
+                        static_cast<double>(readBigEndian32(&bytes[20])));
+}
+
+cv::Mat decodeImage(const std::string& path, std::string_view what, double resolution_m) {
   if (fs::is_directory(path)) fail(what, path, "is a directory, expected an image file");
   const std::vector<std::uint8_t> bytes = readBytes(path, what);
   if (bytes.empty()) {
     fail(what, path, "is empty (expected a " + std::string(kImageFormats) + " image)");
   }
-  if (hasPngSignature(bytes)) checkPngChunks(bytes, what, path);
+  if (hasPngSignature(bytes)) {
+    checkPngChunks(bytes, what, path);
+    if (const auto size = pngSize(bytes))
+      checkImageSize(size->first, size->second, resolution_m, what, path);
+  }
 
   cv::Mat image;
-  bool decoder_complained = false;
+  std::string decoder_said;
   try {
-    const QuietOpenCv quiet;
+    QuietOpenCv quiet;
     image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
-    decoder_complained = quiet.printedSomething();
+    decoder_said = quiet.printed();
   } catch (const cv::Exception& e) {
     fail(what, path, "could not be decoded as an image: " + e.msg);
   }
-  if (decoder_complained) {
-    fail(what, path, "could not be decoded (a truncated or damaged image file)");
+  // libpng also warns on images it decodes well (e.g. an odd colour profile): for a PNG,
+  // whose chunks and CRCs were checked above, only a failed decode is an error.
+  const bool png = hasPngSignature(bytes);
+  if (png && image.empty()) {
+    fail(what, path,
+         "is a damaged PNG: its image data stream could not be decoded" +
+             (decoder_said.empty() ? std::string() : " (" + decoder_said + ")"));
+  }
+  if (!png && !decoder_said.empty()) {
+    fail(what, path, "could not be decoded (a truncated or damaged image file: " + decoder_said + ")");
   }
   if (image.empty()) {
     fail(what, path,
          "is not an image OpenCV can read (expected " + std::string(kImageFormats) + ")");
   }
   if (image.rows == 0 || image.cols == 0) fail(what, path, "has zero rows or columns");
+  checkImageSize(image.cols, image.rows, resolution_m, what, path);
   return image;
 }
 
@@ -396,6 +484,7 @@ LoadedMap loadYamlMap(const std::string& path, const MapLoadOptions& options) {
   constexpr std::string_view kOrigin = "a list [x, y, yaw] of numbers, m and rad";
   const auto origin =
       readTriple(requireKey(root, path, "origin", kOrigin), path, "origin", kOrigin);
+  checkOrigin(origin[0], origin[1], kYaml, path);
   if (origin[2] != 0.0) {
     fail(kYaml, path,
          "origin yaw " + formatNumber(origin[2]) +
@@ -431,7 +520,7 @@ LoadedMap loadYamlMap(const std::string& path, const MapLoadOptions& options) {
 
   // Errors in the image name the YAML first, then the image.
   const std::string what = std::string(kYaml) + " '" + path + "': image";
-  const cv::Mat image = decodeImage(loaded.image_path, what);
+  const cv::Mat image = decodeImage(loaded.image_path, what, resolution_m);
   loaded.grid = gridFromImage(image, resolution_m, {origin[0], origin[1]}, thresholds, what,
                               loaded.image_path);
   return loaded;
@@ -442,7 +531,7 @@ LoadedMap loadImageMap(const std::string& path, const MapLoadOptions& options) {
   checkResolution(options.resolution_m, kImage, path, " (from the map options)");
   const Thresholds thresholds{options.negate, options.occupied_thresh, options.free_thresh};
   checkThresholds(thresholds, kImage, path);
-  const cv::Mat image = decodeImage(path, kImage);
+  const cv::Mat image = decodeImage(path, kImage, options.resolution_m);
 
   LoadedMap loaded;
   loaded.source_path = path;

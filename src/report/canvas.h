@@ -22,8 +22,7 @@ class Canvas {
   /// A white canvas; the caller draws the map with drawMap.
   Canvas(const OccupancyGrid& grid, int max_px, double max_scale, int top_px)
       : grid_(grid), top_px_(top_px) {
-    const int longest = std::max(grid.cols(), grid.rows());
-    scale_ = std::min(max_scale, static_cast<double>(max_px) / longest);  // px per cell
+    scale_ = scaleFor(grid, max_px, max_scale);
     image_ = cv::Mat(static_cast<int>(grid.rows() * scale_) + top_px,
                      static_cast<int>(grid.cols() * scale_), CV_8UC3, cv::Scalar(255, 255, 255));
   }
@@ -44,12 +43,19 @@ class Canvas {
     cv::Mat area = image_(cv::Rect(0, top_px_, image_.cols, image_.rows - top_px_));
     cv::resize(cells, area, area.size(), 0, 0, interpolation);
   }
-  cv::Point toPixel(Point2 p) const {
-    double col, row;
-    grid_.worldToContinuous(p, col, row);
-    return {static_cast<int>(std::lround(col * scale_)),
-            static_cast<int>(std::lround(row * scale_)) + top_px_};
+  /// Pixels per grid cell of a canvas of the grid with its longer side at most max_px.
+  static double scaleFor(const OccupancyGrid& grid, int max_px, double max_scale = 4.0) {
+    const int longest = std::max(grid.cols(), grid.rows());
+    return std::min(max_scale, static_cast<double>(max_px) / longest);
   }
+  /// toPixel of a canvas with that scale and top band, without one (e.g. to keep a path).
+  static cv::Point pixelOf(const OccupancyGrid& grid, double scale, int top_px, Point2 p) {
+    double col, row;
+    grid.worldToContinuous(p, col, row);
+    return {static_cast<int>(std::lround(col * scale)),
+            static_cast<int>(std::lround(row * scale)) + top_px};
+  }
+  cv::Point toPixel(Point2 p) const { return pixelOf(grid_, scale_, top_px_, p); }
   int metresToPixels(double m) const {
     return std::max(1, static_cast<int>(std::lround(m / grid_.resolution() * scale_)));
   }

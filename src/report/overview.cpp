@@ -2,6 +2,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cstdlib>
+#include <cstring>
+
 #include "canvas.h"
 #include "marblebot/core/error.h"
 #include "marblebot/report/run_report.h"
@@ -31,6 +34,14 @@ void drawPath(Canvas& canvas, const std::vector<TrajectorySample>& samples, bool
     const Pose2& p = estimate ? s.estimate : s.truth;
     points.push_back(canvas.toPixel({p.x, p.y}));
   }
+  if (points.size() >= 2) cv::polylines(canvas.image(), points, false, colour, 1, cv::LINE_AA);
+}
+
+void drawPixelPath(Canvas& canvas, const std::vector<std::pair<int, int>>& pixels,
+                   const cv::Scalar& colour) {
+  std::vector<cv::Point> points;
+  points.reserve(pixels.size());
+  for (const auto& [x, y] : pixels) points.emplace_back(x, y);
   if (points.size() >= 2) cv::polylines(canvas.image(), points, false, colour, 1, cv::LINE_AA);
 }
 
@@ -120,8 +131,66 @@ void drawLegend(cv::Mat& image, const std::string& title) {
 
 }  // namespace
 
+// A step of more than this many pixels is kept as an escape byte and the absolute point.
+constexpr int kMaxSmallStep = 127;
+constexpr std::int8_t kEscape = -128;
+
+void OverviewPath::Steps::add(int px, int py, bool first) {
+  const int dx = px - x, dy = py - y;
+  x = px;
+  y = py;
+  if (!first && std::abs(dx) <= kMaxSmallStep && std::abs(dy) <= kMaxSmallStep) {
+    steps.push_back(static_cast<std::int8_t>(dx));
+    steps.push_back(static_cast<std::int8_t>(dy));
+    return;
+  }
+  steps.push_back(kEscape);
+  for (const std::int32_t v : {static_cast<std::int32_t>(px), static_cast<std::int32_t>(py)}) {
+    const auto* bytes = reinterpret_cast<const std::int8_t*>(&v);
+    steps.insert(steps.end(), bytes, bytes + sizeof v);
+  }
+}
+
+std::vector<std::pair<int, int>> OverviewPath::Steps::decode() const {
+  std::vector<std::pair<int, int>> points;
+  int px = 0, py = 0;
+  for (std::size_t i = 0; i < steps.size();) {
+    if (steps[i] == kEscape) {
+      std::int32_t v[2];
+      std::memcpy(v, &steps[i + 1], sizeof v);
+      px = v[0];
+      py = v[1];
+      i += 1 + sizeof v;
+    } else {
+      px += steps[i];
+      py += steps[i + 1];
+      i += 2;
+    }
+    points.emplace_back(px, py);
+  }
+  return points;
+}
+
+OverviewPath::OverviewPath(const OccupancyGrid& grid, int max_px)
+    : grid_(&grid), scale_(Canvas::scaleFor(grid, max_px)) {}
+
+void OverviewPath::add(const TrajectorySample& sample) {
+  const cv::Point t = Canvas::pixelOf(*grid_, scale_, 0, {sample.truth.x, sample.truth.y});
+  const cv::Point e = Canvas::pixelOf(*grid_, scale_, 0, {sample.estimate.x, sample.estimate.y});
+  truth_.add(t.x, t.y, count_ == 0);
+  estimate_.add(e.x, e.y, count_ == 0);
+  if (!first_) first_ = sample;
+  last_ = sample;
+  ++count_;
+}
+
+std::vector<std::pair<int, int>> OverviewPath::pixels(bool estimate) const {
+  return (estimate ? estimate_ : truth_).decode();
+}
+
 void writeOverviewPng(const OverviewContent& content, int max_px, const std::string& png_path) {
-  MB_ASSERT(content.grid && content.trajectory && content.marbles && content.collisions,
+  MB_ASSERT(content.grid && (content.trajectory || content.path) && content.marbles &&
+                content.collisions,
             "overview content incomplete");
   Canvas canvas(*content.grid, max_px);
   if (content.room_outlines) drawRooms(canvas, *content.room_outlines);
@@ -129,13 +198,21 @@ void writeOverviewPng(const OverviewContent& content, int max_px, const std::str
   if (content.visited_nodes) drawNodes(canvas, *content.visited_nodes, kVisited, cv::MARKER_CROSS);
   if (content.skipped_nodes)
     drawNodes(canvas, *content.skipped_nodes, kSkipped, cv::MARKER_TILTED_CROSS);
-  drawPath(canvas, *content.trajectory, false, kTruePath);
-  drawPath(canvas, *content.trajectory, true, kEstimatePath);
+  if (content.path) {
+    drawPixelPath(canvas, content.path->pixels(false), kTruePath);
+    drawPixelPath(canvas, content.path->pixels(true), kEstimatePath);
+  } else {
+    drawPath(canvas, *content.trajectory, false, kTruePath);
+    drawPath(canvas, *content.trajectory, true, kEstimatePath);
+  }
   drawMarbles(canvas, *content.marbles, content.marble_radius_m);
   if (content.false_marbles)
     drawFalseMarbles(canvas, *content.false_marbles, content.marble_radius_m);
   drawCollisions(canvas, *content.collisions);
-  if (!content.trajectory->empty()) {
+  if (content.path && content.path->first()) {
+    drawRobot(canvas, content.path->first()->truth, content.robot_radius_m, kText);
+    drawRobot(canvas, content.path->last()->truth, content.robot_radius_m, kTruePath);
+  } else if (!content.path && !content.trajectory->empty()) {
     drawRobot(canvas, content.trajectory->front().truth, content.robot_radius_m, kText);
     drawRobot(canvas, content.trajectory->back().truth, content.robot_radius_m, kTruePath);
   }

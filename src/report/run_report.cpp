@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "marblebot/core/error.h"
+
 namespace marblebot {
 namespace {
 
@@ -100,29 +102,67 @@ std::string summaryJson(const RunSummary& s) {
   return j.dump(2) + "\n";
 }
 
+const char* const kTrajectoryCsvHeader =
+    "t,x,y,theta,est_x,est_y,est_theta,odom_x,odom_y,odom_theta,v,omega\n";
+
+std::string trajectoryCsvRow(const TrajectorySample& s) {
+  std::string row = fixed(s.t_s, 3);
+  for (const Pose2* p : {&s.truth, &s.estimate, &s.odometry})
+    row += ',' + fixed(p->x, 5) + ',' + fixed(p->y, 5) + ',' + fixed(p->theta, 6);
+  row += ',' + fixed(s.speed_m_s, 5) + ',' + fixed(s.turn_rate_rad_s, 6) + '\n';
+  return row;
+}
+
 std::string trajectoryCsv(const std::vector<TrajectorySample>& samples) {
-  std::ostringstream out;
-  out << "t,x,y,theta,est_x,est_y,est_theta,odom_x,odom_y,odom_theta,v,omega\n";
-  for (const auto& s : samples) {
-    out << fixed(s.t_s, 3);
-    for (const Pose2* p : {&s.truth, &s.estimate, &s.odometry})
-      out << ',' << fixed(p->x, 5) << ',' << fixed(p->y, 5) << ',' << fixed(p->theta, 6);
-    out << ',' << fixed(s.speed_m_s, 5) << ',' << fixed(s.turn_rate_rad_s, 6) << '\n';
-  }
-  return out.str();
+  std::string out = kTrajectoryCsvHeader;
+  for (const auto& s : samples) out += trajectoryCsvRow(s);
+  return out;
+}
+
+std::string tumHeader(bool estimate) {
+  return std::string("# timestamp tx ty tz qx qy qz qw (") +
+         (estimate ? "robot estimate" : "ground truth") + ", world frame, s and m)\n";
+}
+
+std::string tumRow(const TrajectorySample& s, bool estimate) {
+  const Pose2& p = estimate ? s.estimate : s.truth;
+  // Rotation about z by theta as a unit quaternion.
+  return fixed(s.t_s, 3) + ' ' + fixed(p.x, 5) + ' ' + fixed(p.y, 5) + " 0 0 0 " +
+         fixed(std::sin(p.theta / 2), 7) + ' ' + fixed(std::cos(p.theta / 2), 7) + '\n';
 }
 
 std::string tumTrajectory(const std::vector<TrajectorySample>& samples, bool estimate) {
-  std::ostringstream out;
-  out << "# timestamp tx ty tz qx qy qz qw (" << (estimate ? "robot estimate" : "ground truth")
-      << ", world frame, s and m)\n";
-  for (const auto& s : samples) {
-    const Pose2& p = estimate ? s.estimate : s.truth;
-    // Rotation about z by theta as a unit quaternion.
-    out << fixed(s.t_s, 3) << ' ' << fixed(p.x, 5) << ' ' << fixed(p.y, 5) << " 0 0 0 "
-        << fixed(std::sin(p.theta / 2), 7) << ' ' << fixed(std::cos(p.theta / 2), 7) << '\n';
+  std::string out = tumHeader(estimate);
+  for (const auto& s : samples) out += tumRow(s, estimate);
+  return out;
+}
+
+TrajectoryFiles::TrajectoryFiles(const std::string& csv_path, const std::string& truth_tum_path,
+                                 const std::string& estimate_tum_path) {
+  const auto open = [](File& file, const std::string& path, const std::string& header) {
+    if (path.empty()) return;
+    file.path = path;
+    file.out.open(path, std::ios::binary | std::ios::trunc);
+    file.out << header;
+    if (!file.out) throw RunError(path + ": cannot be written");
+  };
+  open(csv_, csv_path, kTrajectoryCsvHeader);
+  open(truth_tum_, truth_tum_path, tumHeader(false));
+  open(estimate_tum_, estimate_tum_path, tumHeader(true));
+}
+
+void TrajectoryFiles::add(const TrajectorySample& sample) {
+  csv_.out << trajectoryCsvRow(sample);
+  if (truth_tum_.out.is_open()) truth_tum_.out << tumRow(sample, false);
+  if (estimate_tum_.out.is_open()) estimate_tum_.out << tumRow(sample, true);
+}
+
+void TrajectoryFiles::close() {
+  for (File* file : {&csv_, &truth_tum_, &estimate_tum_}) {
+    if (!file->out.is_open()) continue;
+    file->out.close();
+    if (!file->out) throw RunError(file->path + ": write failed (disk full?)");
   }
-  return out.str();
 }
 
 std::string marblesCsv(const std::vector<MarbleRecord>& marbles) {

@@ -19,11 +19,22 @@ std::uint64_t TrajectoryRecorder::everyFor(double rate_hz, double dt_s) {
   return static_cast<std::uint64_t>(std::max<long long>(1, std::llround(1.0 / (rate_hz * dt_s))));
 }
 
+void TrajectoryRecorder::streamTo(TrajectoryFiles* files, OverviewPath* path) {
+  files_ = files;
+  path_ = path;
+}
+
 void TrajectoryRecorder::add(const Episode& episode, double t_s, const Pose2& estimate,
                              const Pose2& odometry) {
   const Simulator& sim = episode.simulator();
   const VelocityCommand v = sim.trueVelocity();
-  samples_.push_back({t_s, sim.truePose(), estimate, odometry, v.speed_m_s, v.turn_rate_rad_s});
+  const TrajectorySample sample{t_s,      sim.truePose(), estimate, odometry, v.speed_m_s,
+                                v.turn_rate_rad_s};
+  ++rows_;
+  last_t_s_ = t_s;
+  if (files_) files_->add(sample);
+  if (path_) path_->add(sample);
+  if (!files_ && !path_) samples_.push_back(sample);
 }
 
 void TrajectoryRecorder::onStart(Episode& episode) {
@@ -41,7 +52,7 @@ void TrajectoryRecorder::onTick(Episode& episode, const TickRecord& tick) {
 void TrajectoryRecorder::onFinish(Episode& episode) {
   if (layout_ != Layout::kStartTicksEnd) return;
   const double now = episode.simulator().time();
-  if (samples_.back().t_s < now) add(episode, now, last_estimate_, last_odometry_);
+  if (last_t_s_ < now) add(episode, now, last_estimate_, last_odometry_);
 }
 
 void RunMetrics::onStart(Episode& episode) {
@@ -56,21 +67,17 @@ void RunMetrics::onTick(Episode& episode, const TickRecord& tick) {
   errors_.add(truth, tick.estimate);
 }
 
-CarmenLogWriter::CarmenLogWriter(std::string path) : path_(std::move(path)) {
-  out_.open(temporary(), std::ios::trunc);
-  if (!out_) throw InputError(path_ + ": cannot write the CARMEN log");
-  out_ << "# CARMEN log from marblebot: ROBOTLASER1 lines, poses are wheel odometry\n";
+CarmenLogWriter::CarmenLogWriter(std::string path) : file_(std::move(path), "--carmen-log") {
+  file_.stream() << "# CARMEN log from marblebot: ROBOTLASER1 lines, poses are wheel odometry\n";
 }
 
 void CarmenLogWriter::onTick(Episode& /*episode*/, const TickRecord& tick) {
-  if (tick.step->scan) out_ << carmenRobotLaserLine(*tick.step->scan, tick.step->odometry) << '\n';
+  if (tick.step->scan)
+    file_.stream() << carmenRobotLaserLine(*tick.step->scan, tick.step->odometry) << '\n';
 }
 
 void CarmenLogWriter::finish() {
-  if (!out_.is_open()) return;
-  out_.close();
-  if (!out_) throw RunError(path_ + ": writing the CARMEN log failed");
-  std::filesystem::rename(temporary(), path_);
+  file_.commit();
 }
 
 int collectedMarbles(const Simulator& sim) {

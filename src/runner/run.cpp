@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 
@@ -117,8 +118,7 @@ void summariseMission(const Mission& mission, const MarbleVision* vision, const 
 }
 
 void writeOutputs(const RunRequest& request, const OutputDirectory& out, const Episode& episode,
-                  const Mission* mission, const std::vector<TrajectorySample>& trajectory,
-                  RunSummary& summary) {
+                  const Mission* mission, const OverviewPath& path, RunSummary& summary) {
   const auto t0 = Clock::now();
   const Simulator& sim = episode.simulator();
   std::vector<MarbleRecord> marbles = marbleRecords(sim);
@@ -128,13 +128,10 @@ void writeOutputs(const RunRequest& request, const OutputDirectory& out, const E
     summariseMission(*mission, episode.vision(), plan, marbles, summary);
   }
   out.writeText("config.yaml", configToYaml(request.config));
-  out.writeText("trajectory.csv", trajectoryCsv(trajectory));
-  out.writeText("groundtruth.tum", tumTrajectory(trajectory, false));
-  out.writeText("estimate.tum", tumTrajectory(trajectory, true));
   out.writeText("marbles.csv", marblesCsv(marbles));
   OverviewContent overview;
   overview.grid = &request.map->grid;
-  overview.trajectory = &trajectory;
+  overview.path = &path;
   overview.marbles = &marbles;
   overview.collisions = &sim.collisionPoints();
   overview.marble_radius_m = request.config.marbles.radius_m;
@@ -155,9 +152,7 @@ void writeOutputs(const RunRequest& request, const OutputDirectory& out, const E
           << summary.marbles_mapped_within_0_3m << "/" << summary.marbles_total << " (0.3 m)";
   title << "  collected " << summary.marbles_collected << "/" << summary.marbles_total;
   overview.title = title.str();
-  writeOverviewPng(overview, request.config.output.overview_max_px,
-                   out.temporaryPath("overview.png"));
-  out.commit("overview.png");
+  writeOverviewPng(overview, request.config.output.overview_max_px, out.file("overview.png"));
   summary.profile.emplace_back("output", secondsSince(t0));
   out.writeText("summary.json", summaryJson(summary));  // last: marks a finished write
 }
@@ -250,6 +245,38 @@ void checkMapFitsRobot(const LoadedMap& map, const DistanceField& field, double 
   }
 }
 
+namespace {
+
+// Bytes per cell of the route's geodesic grid: passable and move flags, and the distance,
+// settled and wanted arrays of each search (rooms/route.cpp).
+constexpr double kGeodesicBytesPerCell = 24.0;
+// Bytes per shortlisted candidate of the global search (score + pose), buffer of two.
+constexpr double kCandidateBytes = 2.0 * 32.0;
+
+[[noreturn]] void refuseMemory(const std::string& map_name, const std::string& key, double value,
+                               double bytes) {
+  std::ostringstream message;
+  message << key << " = " << value << " on " << map_name << " would need about "
+          << std::llround(bytes / (1024.0 * 1024.0)) << " MB; at most "
+          << std::llround(kMemoryBudgetBytes / (1024.0 * 1024.0)) << " MB is allowed";
+  throw InputError(message.str());
+}
+
+}  // namespace
+
+void checkMemoryBudget(const Config& config, const LoadedMap& map) {
+  const double cell = config.rooms.geodesic_cell_m;
+  const double geodesic = std::ceil(map.grid.widthMetres() / cell) *
+                          std::ceil(map.grid.heightMetres() / cell) * kGeodesicBytesPerCell;
+  if (geodesic > kMemoryBudgetBytes)
+    refuseMemory(map.source_path, "rooms.geodesic_cell_m", cell, geodesic);
+  const LocalizationConfig& l = config.localization;
+  const double shortlist = static_cast<double>(l.max_particles) * l.global_shortlist_factor;
+  if (shortlist * kCandidateBytes > kMemoryBudgetBytes)
+    refuseMemory(map.source_path, "localization.global_shortlist_factor",
+                 l.global_shortlist_factor, shortlist * kCandidateBytes);
+}
+
 Pose2 chooseStartPose(const std::optional<Pose2>& requested, const LoadedMap& map,
                       const DistanceField& field, double robot_radius_m) {
   std::optional<Pose2> start = requested ? requested : map.start_pose;
@@ -276,46 +303,82 @@ Pose2 chooseStartPose(const std::optional<Pose2>& requested, const LoadedMap& ma
   return *start;
 }
 
-RunOutcome runMission(const RunRequest& request) {
-  MB_ASSERT(request.map != nullptr, "run request without a map");
-  const Config& config = request.config;
-  const auto wall_start = Clock::now();
-  // Clear the previous run's files before anything else, so a failure below cannot leave a
-  // mix of two runs.
-  const OutputDirectory out(request.out_dir, runOutputFiles());
-  EpisodeSpec spec;
-  spec.grid = &request.map->grid;
-  spec.config = config;
-  spec.start = request.start;
-  spec.localization = request.localization;
-  spec.vision = request.behaviour.mission && request.behaviour.options.vision;
-  Episode episode(spec, [&request] { return makeBehaviour(request); });
-  const auto* mission = dynamic_cast<const Mission*>(&episode.behaviour());
+namespace {
 
-  TrajectoryRecorder trajectory(
-      TrajectoryRecorder::everyFor(config.output.trajectory_rate_hz, config.sim.dt_s),
-      TrajectoryRecorder::Layout::kStartTicksEnd);
-  RunMetrics metrics;
-  episode.addObserver(trajectory);
-  episode.addObserver(metrics);
-  std::unique_ptr<CarmenLogWriter> carmen_log;
-  if (!request.carmen_log_path.empty()) {
-    carmen_log = std::make_unique<CarmenLogWriter>(request.carmen_log_path);
-    episode.addObserver(*carmen_log);
+// The observers that write files while the run goes: the trajectory (streamed), the CARMEN
+// log (a side file), the live view and video.
+struct RunRecorders {
+  RunRecorders(const RunRequest& request, const OutputDirectory& out)
+      : trajectory(TrajectoryRecorder::everyFor(request.config.output.trajectory_rate_hz,
+                                                request.config.sim.dt_s),
+                   TrajectoryRecorder::Layout::kStartTicksEnd),
+        files(out.file("trajectory.csv"), out.file("groundtruth.tum"), out.file("estimate.tum")),
+        path(request.map->grid, request.config.output.overview_max_px) {
+    trajectory.streamTo(&files, &path);
+    if (!request.carmen_log_path.empty())
+      carmen_log = std::make_unique<CarmenLogWriter>(request.carmen_log_path);
   }
-  std::unique_ptr<LiveView> live_view;
-  std::unique_ptr<LiveViewRecorder> live_recorder;
-  if (!request.video_path.empty() || request.gui) {
-    const std::string video_file = request.video_path.empty() ? "" : out.temporaryPath("video.mp4");
+  void addLiveView(const RunRequest& request, const OutputDirectory& out) {
+    if (request.video_path.empty() && !request.gui) return;
+    const Config& config = request.config;
+    const std::string video_file = request.video_path.empty() ? "" : out.file("video.mp4");
     live_view = std::make_unique<LiveView>(request.map->grid, config.marbles.radius_m,
                                            config.robot.radius_m, video_file, request.gui,
                                            1.0 / config.mission.video_frame_interval_s);
     live_recorder = std::make_unique<LiveViewRecorder>(*live_view, config.camera,
                                                        config.mission.video_frame_interval_s);
-    episode.addObserver(*live_recorder);
   }
+  void observe(Episode& episode, bool show_progress) {
+    episode.addObserver(trajectory);
+    episode.addObserver(metrics);
+    if (carmen_log) episode.addObserver(*carmen_log);
+    if (live_recorder) episode.addObserver(*live_recorder);
+    if (show_progress) episode.addObserver(progress);
+  }
+  /// Closes the streams; a video without a frame is not kept.
+  void close(const RunRequest& request, const OutputDirectory& out) {
+    files.close();
+    if (!live_view) return;
+    live_view->close();
+    std::error_code ignored;
+    if (!request.video_path.empty() && live_view->frames() == 0)
+      std::filesystem::remove(out.file("video.mp4"), ignored);
+  }
+
+  TrajectoryRecorder trajectory;
+  TrajectoryFiles files;
+  OverviewPath path;
+  RunMetrics metrics;
+  std::unique_ptr<CarmenLogWriter> carmen_log;
+  std::unique_ptr<LiveView> live_view;
+  std::unique_ptr<LiveViewRecorder> live_recorder;
   ProgressLine progress;
-  if (request.show_progress) episode.addObserver(progress);
+};
+
+EpisodeSpec episodeSpec(const RunRequest& request) {
+  EpisodeSpec spec;
+  spec.grid = &request.map->grid;
+  spec.config = request.config;
+  spec.start = request.start;
+  spec.localization = request.localization;
+  spec.vision = request.behaviour.mission && request.behaviour.options.vision;
+  return spec;
+}
+
+}  // namespace
+
+RunOutcome runMission(const RunRequest& request) {
+  MB_ASSERT(request.map != nullptr, "run request without a map");
+  const auto wall_start = Clock::now();
+  // Outputs go to a temporary folder first (report/output_directory.h): a failure below leaves
+  // the previous run's files as they were. The folder and the CARMEN log are checked before
+  // the world is built.
+  OutputDirectory out(request.out_dir, runOutputFiles());
+  RunRecorders recorders(request, out);
+  Episode episode(episodeSpec(request), [&request] { return makeBehaviour(request); });
+  const auto* mission = dynamic_cast<const Mission*>(&episode.behaviour());
+  recorders.addLiveView(request, out);
+  recorders.observe(episode, request.show_progress);
 
   const std::string exit_reason = episode.run(request.stop_requested);
 
@@ -323,17 +386,16 @@ RunOutcome runMission(const RunRequest& request) {
   outcome.completed = exit_reason != "interrupted";
   outcome.exit_reason = exit_reason;
   RunSummary& s = outcome.summary;
-  summariseRun(request, episode, metrics, mission, s);
+  summariseRun(request, episode, recorders.metrics, mission, s);
   s.completed = outcome.completed;
   s.exit_reason = exit_reason;
   s.wall_time_s = secondsSince(wall_start);
   s.real_time_factor = s.wall_time_s > 0 ? s.sim_time_s / s.wall_time_s : 0.0;
-  if (carmen_log) carmen_log->finish();
-  if (live_view) {
-    live_view->close();
-    if (!request.video_path.empty() && live_view->frames() > 0) out.commit("video.mp4");
-  }
-  writeOutputs(request, out, episode, mission, trajectory.samples(), s);
+  recorders.close(request, out);
+  writeOutputs(request, out, episode, mission, recorders.path, s);
+  out.publish();
+  // A side file that fails costs only itself: the run's outputs are already in place.
+  if (recorders.carmen_log) recorders.carmen_log->finish();
   return outcome;
 }
 

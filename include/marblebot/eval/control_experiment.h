@@ -6,6 +6,7 @@
 // those errors set to 0. The achieved amount comes from ground truth at the command's end and
 // control.settle_s later.
 #include <cstdint>
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,8 @@ struct ControlExperimentOptions {
   std::vector<double> move_durations_s = {1, 2, 5, 10, 20, 30};
   int seeds = 5;           ///< seeds per request with the default config
   std::uint64_t seed = 1;  ///< first seed
+  /// Set by Ctrl-C: the experiment stops after the request being run (results.completed false).
+  const std::atomic<bool>* stop_requested = nullptr;
   void validate() const;
 };
 
@@ -59,6 +62,7 @@ struct ControlResults {
   std::vector<TimedCommand> grid;  ///< the requests, in order
   std::vector<ControlRow> rows;    ///< per request x shape x wheels
   std::string runs_csv;            ///< control_runs.csv
+  bool completed = true;           ///< false: stopped early, rows for part of the grid only
 };
 ControlResults runControlExperiment(const Config& config, const ControlExperimentOptions& options);
 

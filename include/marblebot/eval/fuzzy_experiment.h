@@ -4,6 +4,7 @@
 // collisions, minimum and 5th-percentile clearance (the distance field at the true pose minus
 // the robot's radius), mean speed, time stuck (moved < 0.2 m in the last 10 s), share of the
 // reachable free area covered (within 1 m of the true path), share of scans escaping.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -22,6 +23,9 @@ struct FuzzyExperimentOptions {
   int runs = 20;           ///< runs per map and rule base
   double minutes = 10.0;   ///< sim minutes per run
   std::uint64_t seed = 1;  ///< base seed; each run's seed derives from it, the map and the run
+  /// Set by Ctrl-C: the run in progress stops at the next tick and is dropped with its map and
+  /// rule base (results.completed false); the finished rows are kept.
+  const std::atomic<bool>* stop_requested = nullptr;
   void validate() const;
 };
 
@@ -61,6 +65,7 @@ struct FuzzyAggregate {
 struct FuzzyResults {
   std::vector<FuzzyAggregate> table;  ///< one row per map and rule base
   std::string runs_csv;               ///< fuzzy_runs.csv
+  bool completed = true;              ///< false: stopped early
 };
 /// Every map x rule base x run; `progress` after each map and rule base.
 FuzzyResults runFuzzyExperiment(const std::vector<FuzzyArena>& arenas,

@@ -13,6 +13,7 @@
 // error (%), distance MAE (%), distance bias (%), bearing error (deg); rows for 1-8 m and 8-12 m.
 // `eval hough` writes hough.csv and hough.png, `eval distance` distance.csv and distance.png; the
 // CSV has every column in both.
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -33,6 +34,8 @@ struct HoughExperimentOptions {
   double max_range_m = 12.0;
   double bin_m = 1.0;  ///< distance bin width
   std::uint64_t seed = 1;
+  /// Set by Ctrl-C: no further run starts (results.completed false; the bins hold the runs done).
+  const std::atomic<bool>* stop_requested = nullptr;
   /// InputError naming the flag (--runs, --trials, ...) and the range expected.
   void validate() const;
   /// ceil((max - min) / bin): the last bin may be narrower.
@@ -81,6 +84,7 @@ OccupancyGrid detectionRoom();
 struct HoughResults {
   std::vector<double> noise_levels;             ///< 0 and options.noise
   std::vector<std::vector<DetectionBin>> bins;  ///< [noise level][distance bin]
+  bool completed = true;                        ///< false: stopped early
 };
 /// Every noise level x run x trial; config's camera, vision and marble radius.
 HoughResults runHoughExperiment(const Config& config, const HoughExperimentOptions& options);

@@ -6,6 +6,7 @@
 //   global     from a uniform start over free space, `global_seconds` per seed;
 //   kidnapped  tracking, then the robot is teleported at kidnap_at_s, kidnap_seconds more;
 //   soak       one long run (`minutes`, e.g. 1440 for 24 h) with resident memory sampled.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -29,6 +30,9 @@ struct LocalizationExperimentOptions {
   double kidnap_at_s = 120.0;     ///< sim second of the kidnapping
   double kidnap_seconds = 120.0;  ///< sim seconds after it
   ConvergenceBound converged;     ///< issue #5's acceptance bounds
+  /// Set by Ctrl-C: the run in progress stops at the next tick and is kept as it is (its sim_s
+  /// says how far it got); no further run starts.
+  const std::atomic<bool>* stop_requested = nullptr;
   /// Throws InputError naming the option when out of range.
   void validate() const;
 };

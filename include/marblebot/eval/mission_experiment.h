@@ -6,6 +6,7 @@
 //
 // Runs share one process, so OMPL's process-wide random stream (seeded once) continues from
 // run to run: a run here may take other (equally valid) paths than the same seed run alone.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -33,6 +34,9 @@ std::vector<MissionVariant> chooseMissionVariants(const std::vector<std::string>
 struct MissionExperimentOptions {
   int runs = 10;           ///< seeds per map and variant
   std::uint64_t seed = 1;  ///< seed of the first run (then +1 per run)
+  /// Set by Ctrl-C: the run in progress stops at the next tick and writes its outputs marked
+  /// incomplete (as `run` does); no further run starts.
+  const std::atomic<bool>* stop_requested = nullptr;
   void validate() const;
 };
 
@@ -47,7 +51,8 @@ struct MissionMap {
 RunRequest missionRunRequest(const Config& base, const MissionMap& map,
                              const MissionVariant& variant, std::uint64_t seed,
                              const std::string& out_dir,
-                             const std::function<std::string(const std::string&)>& resolve);
+                             const std::function<std::string(const std::string&)>& resolve,
+                             const std::atomic<bool>* stop_requested = nullptr);
 
 struct MissionRunRow {
   std::string map, variant;
@@ -67,6 +72,7 @@ struct MissionAggregate {
 struct MissionResults {
   std::vector<MissionRunRow> runs;
   std::vector<MissionAggregate> table;  ///< per map and variant
+  bool completed = true;                ///< false: stopped early
 };
 
 /// Every map x variant x seed; each run writes its outputs to `run_dir(map, variant, seed)`;

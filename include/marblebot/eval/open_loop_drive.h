@@ -28,8 +28,13 @@ class OpenLoopDrive {
   OpenLoopDrive(const LoadedMap& map, const Config& config, const Pose2& start,
                 std::vector<CommandProfile> profiles);
   ~OpenLoopDrive();
-  /// Plays the script and settles; returns the exit reason.
+  /// Writes trajectory.csv into `out` while the drive goes; call before run(). Without it the
+  /// rows are kept and written by writeOutputs.
+  void streamInto(const OutputDirectory& out);
+  /// Plays the script and settles; returns the exit reason ("time_limit" or "interrupted").
   std::string run(const std::atomic<bool>* stop_requested = nullptr);
+  /// False when run() was interrupted.
+  bool completed() const;
   /// commands.csv's rows (without the header), one per command.
   std::string commandRows() const;
   /// Commands within tolerance at their end and settled (1% or 1 deg / 2 cm).

@@ -6,6 +6,7 @@
 // qlearning_grid.csv (one row per run), qlearning_table.csv and qlearning_table.md (means per
 // setting), qlearning_heatmap.png (return / optimum over alpha x gamma, per epsilon),
 // qlearning_eval.json (the best setting and its shortfall).
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -27,6 +28,8 @@ struct QlearningSweepOptions {
   std::uint64_t first_seed = 1;
   int eval_episodes = 2000;  ///< Monte Carlo episodes per policy
   int k_moves = 10;          ///< marbles counted within the first K moves
+  /// Set by Ctrl-C: after the first setting, no further setting starts (sweep.completed false).
+  const std::atomic<bool>* stop_requested = nullptr;
   /// The grids, --seeds and --eval-episodes; InputError naming the flag.
   void validate() const;
   /// The training options every run starts from (schedules parsed and validated).
@@ -48,6 +51,7 @@ struct QlearningCell {
 struct QlearningSweep {
   std::vector<QlearningCell> cells;  ///< gamma-major, then alpha, then epsilon
   std::string runs_csv;              ///< qlearning_grid.csv
+  bool completed = true;             ///< false: stopped early, part of the grid only
 };
 /// Every setting x seed, each run starting from `base` (options.baseOptions()).
 QlearningSweep runQlearningSweep(const learning::RoadMap& map, const QlearningSweepOptions& options,

@@ -33,8 +33,14 @@ class WanderDrive {
   WanderDrive(const LoadedMap& map, const DistanceField& field, const Config& config,
               const Pose2& start, const WanderDriveOptions& options);
   ~WanderDrive();
-  /// Drives until the duration is up (or *stop_requested); returns the exit reason.
+  /// Writes trajectory.csv into `out` while the drive goes (memory stays flat); without it the
+  /// rows are kept and written by writeOutputs. Call before run(); `out` must outlive the drive.
+  void streamInto(const OutputDirectory& out);
+  /// Drives until the duration is up (or *stop_requested); returns the exit reason
+  /// ("time_limit" or "interrupted").
   std::string run(const std::atomic<bool>* stop_requested = nullptr);
+  /// False when run() was interrupted.
+  bool completed() const;
   /// summary.json, trajectory.csv, overview.png, config.yaml.
   static std::vector<std::string> outputFiles();
   void writeOutputs(const std::string& map_name, const OutputDirectory& out) const;

@@ -71,6 +71,17 @@ struct LoadedMap {
   std::optional<Pose2> start_pose;  ///< YAML `start: [x, y, theta]`, if present
 };
 
+/// The geometry a map may have (issue #17): wider than any real floor plan, small enough that
+/// the world, its distance field and its likelihood fields fit in memory and that Box2D, which
+/// computes in float, keeps millimetres: a float near 12 km has steps of 1 mm.
+struct MapLimits {
+  static constexpr double kMinResolutionM = 0.005;  ///< m per pixel
+  static constexpr double kMaxResolutionM = 1.0;
+  static constexpr double kMaxOriginM = 1e4;       ///< |origin x|, |origin y|
+  static constexpr double kMaxExtentM = 2000.0;    ///< width and height of the map
+  static constexpr double kMaxCells = 100e6;       ///< width x height in pixels
+};
+
 struct MapLoadOptions {
   double resolution_m = 0.05;  ///< for a bare PNG
   bool negate = false;         ///< for a bare PNG
@@ -82,7 +93,8 @@ struct MapLoadOptions {
 /// (any case) is read as YAML, anything else as an image.
 ///
 /// YAML keys: image (relative to the YAML's folder unless absolute), resolution (m per pixel,
-/// finite and > 0), origin [x, y, yaw] (m, rad; only yaw 0 is supported) are required;
+/// in [0.005, 1]), origin [x, y, yaw] (m, rad; |x|, |y| <= 1e4; only yaw 0 is supported) are
+/// required; the map may be at most 2 km a side and 100 million pixels (MapLimits);
 /// negate (0/1 or a boolean), occupied_thresh and free_thresh (in [0, 1], free < occupied)
 /// default to `options`; mode is trinary, scale or raw, all read as trinary (marblebot only
 /// needs free / occupied / unknown); start [x, y, theta] (m, rad) is marblebot's own key. Any

@@ -3,6 +3,8 @@
 // overview.png. Reports may read ground truth (they compare it with the robot's estimate);
 // they take it as plain records, so this library does not depend on the simulator.
 #include <cstdint>
+#include <fstream>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -102,12 +104,72 @@ std::string summaryJson(const RunSummary& summary);
 std::string trajectoryCsv(const std::vector<TrajectorySample>& samples);
 /// TUM format "t x y z qx qy qz qw" of the truth or of the estimate.
 std::string tumTrajectory(const std::vector<TrajectorySample>& samples, bool estimate);
+/// The header line and one row of trajectory.csv (each with its newline).
+extern const char* const kTrajectoryCsvHeader;
+std::string trajectoryCsvRow(const TrajectorySample& sample);
+/// The comment line and one row of a TUM file of the truth or of the estimate.
+std::string tumHeader(bool estimate);
+std::string tumRow(const TrajectorySample& sample, bool estimate);
+
+/// trajectory.csv (and, when given paths, groundtruth.tum and estimate.tum) written row by row
+/// as the run goes, through buffered streams: memory stays flat however long the run.
+class TrajectoryFiles {
+ public:
+  /// Opens the files and writes their headers; an empty TUM path writes no TUM file. Throws
+  /// RunError when a file cannot be opened.
+  TrajectoryFiles(const std::string& csv_path, const std::string& truth_tum_path = "",
+                  const std::string& estimate_tum_path = "");
+  void add(const TrajectorySample& sample);
+  /// Flushes and closes every file; throws RunError when a write failed.
+  void close();
+
+ private:
+  struct File {
+    std::string path;
+    std::ofstream out;
+  };
+  File csv_, truth_tum_, estimate_tum_;
+};
+
+/// The true and the estimated path as overview.png draws them, kept while the run goes: their
+/// pixel points at the overview's scale, each as its step from the point before (2 bytes while
+/// the step is under 128 px, 9 bytes otherwise), and the first and last samples (the robot is
+/// drawn there). A 24 sim-hour run at 10 rows a second keeps about 3.5 MB, where the samples
+/// themselves would take 80 MB; the picture is exactly the one drawn from the samples.
+class OverviewPath {
+ public:
+  OverviewPath(const OccupancyGrid& grid, int max_px);
+  void add(const TrajectorySample& sample);
+  std::size_t size() const { return count_; }
+  const std::optional<TrajectorySample>& first() const { return first_; }
+  const std::optional<TrajectorySample>& last() const { return last_; }
+  /// The pixel points of the truth (false) or the estimate (true), in order.
+  std::vector<std::pair<int, int>> pixels(bool estimate) const;
+  /// Bytes held for the points (for the memory tests).
+  std::size_t bytes() const { return truth_.steps.capacity() + estimate_.steps.capacity(); }
+
+ private:
+  struct Steps {
+    std::vector<std::int8_t> steps;
+    int x = 0, y = 0;
+    void add(int px, int py, bool first);
+    std::vector<std::pair<int, int>> decode() const;
+  };
+  const OccupancyGrid* grid_;
+  double scale_;
+  Steps truth_, estimate_;
+  std::size_t count_ = 0;
+  std::optional<TrajectorySample> first_, last_;
+};
+
 /// marbles.csv: id,x,y,collected,collected_at_s,mapped,mapped_x,mapped_y,error_m
 std::string marblesCsv(const std::vector<MarbleRecord>& marbles);
 
 struct OverviewContent {
   const OccupancyGrid* grid = nullptr;
+  /// The paths: `path` if set (streamed runs), else `trajectory`.
   const std::vector<TrajectorySample>* trajectory = nullptr;
+  const OverviewPath* path = nullptr;
   const std::vector<MarbleRecord>* marbles = nullptr;
   const std::vector<Point2>* collisions = nullptr;
   double marble_radius_m = 0.5;

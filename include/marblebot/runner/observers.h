@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "marblebot/core/sensors.h"
+#include "marblebot/report/output_directory.h"
 #include "marblebot/report/run_report.h"
 #include "marblebot/runner/episode.h"
 
@@ -28,19 +29,29 @@ class TrajectoryRecorder final : public TickObserver {
     kFromFirstTick,  ///< ticks 1, 1 + every, ... (wander, openloop)
   };
   TrajectoryRecorder(std::uint64_t every, Layout layout) : every_(every), layout_(layout) {}
+  /// Streams every row to `files` and `path` (either may be null) instead of keeping the rows
+  /// in samples(): memory stays flat over long runs. Not owned; they must outlive the run.
+  void streamTo(TrajectoryFiles* files, OverviewPath* path);
   /// Ticks between rows for `rate_hz` rows per sim second (at least 1).
   static std::uint64_t everyFor(double rate_hz, double dt_s);
   std::string name() const override { return "record"; }
   void onStart(Episode& episode) override;
   void onTick(Episode& episode, const TickRecord& tick) override;
   void onFinish(Episode& episode) override;
+  /// The rows, unless streamed.
   const std::vector<TrajectorySample>& samples() const { return samples_; }
+  /// Rows recorded so far (kept or streamed).
+  std::uint64_t rows() const { return rows_; }
 
  private:
   void add(const Episode& episode, double t_s, const Pose2& estimate, const Pose2& odometry);
   std::uint64_t every_;
   Layout layout_;
   std::vector<TrajectorySample> samples_;
+  TrajectoryFiles* files_ = nullptr;
+  OverviewPath* path_ = nullptr;
+  std::uint64_t rows_ = 0;
+  double last_t_s_ = 0.0;
   Pose2 last_estimate_, last_odometry_;  ///< of the last tick, for the closing row
 };
 
@@ -62,11 +73,12 @@ class RunMetrics final : public TickObserver {
   std::vector<std::pair<double, Point2>> collisions_;
 };
 
-/// Odometry and scans as CARMEN ROBOTLASER1 lines, written to a temporary name beside `path`
-/// and moved into place by finish().
+/// Odometry and scans as CARMEN ROBOTLASER1 lines, written to a unique temporary file beside
+/// `path` and moved into place by finish() (report/output_directory.h, SideFile).
 class CarmenLogWriter final : public TickObserver {
  public:
-  /// Throws InputError when the file cannot be opened.
+  /// Throws InputError when `path` is a folder, a device or any non-regular file, or its
+  /// folder cannot be written: before the run starts.
   explicit CarmenLogWriter(std::string path);
   std::string name() const override { return "carmen_log"; }
   void onTick(Episode& episode, const TickRecord& tick) override;
@@ -74,9 +86,7 @@ class CarmenLogWriter final : public TickObserver {
   void finish();
 
  private:
-  std::string temporary() const { return path_ + ".partial"; }
-  std::string path_;
-  std::ofstream out_;
+  SideFile file_;
 };
 
 /// The live view (--video, --gui): a frame every interval of sim time.

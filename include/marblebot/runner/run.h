@@ -47,6 +47,14 @@ struct RunOutcome {
 /// Checks that the robot fits somewhere on the map; throws InputError naming the map.
 void checkMapFitsRobot(const LoadedMap& map, const DistanceField& field, double robot_radius_m);
 
+/// Estimates what the config's size-setting keys would allocate on this map (the route's
+/// geodesic grid, rooms.geodesic_cell_m; the global search's shortlist,
+/// localization.max_particles x global_shortlist_factor) and throws InputError naming the key,
+/// its value, the estimate and the limit (kMemoryBudgetBytes) when it would not fit: up front,
+/// instead of running out of memory minutes later.
+void checkMemoryBudget(const Config& config, const LoadedMap& map);
+inline constexpr double kMemoryBudgetBytes = 4.0 * 1024 * 1024 * 1024;
+
 /// The start pose: the one given, else the map's YAML start, else defaultStartPose. Throws
 /// InputError if it is outside the map or closer to a wall than the robot's radius.
 Pose2 chooseStartPose(const std::optional<Pose2>& requested, const LoadedMap& map,
