@@ -216,3 +216,4 @@ mission:
   qlearn_clusters: 16  # --route qlearn: rooms grouped into at most this many road-map nodes
   qlearn_episodes: 200000  # --route qlearn: Q-learning training episodes
   video_frame_interval_s: 0.5  # --video and --gui: sim seconds between frames
+  repeat_route: false  # soak runs: start the route again when it is done (never mission_complete)

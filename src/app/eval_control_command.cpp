@@ -5,8 +5,8 @@
 
 #include "cli_common.h"
 #include "marblebot/core/error.h"
-#include "marblebot/eval/interruption.h"
 #include "marblebot/eval/control_experiment.h"
+#include "marblebot/eval/interruption.h"
 #include "marblebot/report/output_directory.h"
 #include "stop_signal.h"
 #include "subcommand.h"

@@ -106,8 +106,8 @@ std::string number(double value) {
 
 void checkBounds(const TimedCommand& c, const std::string& at) {
   if (!std::isfinite(c.amount) || std::abs(c.amount) > kMaxAmount)
-    throw InputError(at + " amount " + number(c.amount) + ": expected |amount| <= " +
-                     number(kMaxAmount) + " (deg or m)");
+    throw InputError(at + " amount " + number(c.amount) +
+                     ": expected |amount| <= " + number(kMaxAmount) + " (deg or m)");
   if (!(c.duration_s > 0.0 && c.duration_s <= kMaxCommandS))
     throw InputError(at + ".duration_s " + number(c.duration_s) + ": expected in (0, " +
                      number(kMaxCommandS) + "] s");

@@ -50,16 +50,19 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.field("mass_kg", c.robot.mass_kg, aboveUpTo(0.0, 1000.0), "body mass (kg)");
 
   v.section("motor");
-  v.field("resistance_ohm", c.motor.resistance_ohm, aboveUpTo(0.0, 1e6), "armature resistance R (ohm)");
+  v.field("resistance_ohm", c.motor.resistance_ohm, aboveUpTo(0.0, 1e6),
+          "armature resistance R (ohm)");
   v.field("inductance_h", c.motor.inductance_h, aboveUpTo(0.0, 1e6), "armature inductance L (H)");
   v.field("torque_constant_nm_per_a", c.motor.torque_constant_nm_per_a, aboveUpTo(0.0, 1e6),
           "torque constant Kt at the wheel (N m/A)");
   v.field("back_emf_v_s_per_rad", c.motor.back_emf_v_s_per_rad, aboveUpTo(0.0, 1e6),
           "back-EMF constant Ke at the wheel (V s/rad)");
-  v.field("inertia_kg_m2", c.motor.inertia_kg_m2, aboveUpTo(0.0, 1e6), "inertia J at the wheel (kg m^2)");
+  v.field("inertia_kg_m2", c.motor.inertia_kg_m2, aboveUpTo(0.0, 1e6),
+          "inertia J at the wheel (kg m^2)");
   v.field("viscous_friction_nm_s", c.motor.viscous_friction_nm_s, between(0.0, 1e6),
           "viscous friction b (N m s)");
-  v.field("supply_voltage_v", c.motor.supply_voltage_v, aboveUpTo(0.0, 1e6), "driver voltage limit (V)");
+  v.field("supply_voltage_v", c.motor.supply_voltage_v, aboveUpTo(0.0, 1e6),
+          "driver voltage limit (V)");
   v.field("relative_tolerance", c.motor.relative_tolerance, aboveUpTo(0.0, 0.1), "CVODE rtol");
   v.field("absolute_tolerance", c.motor.absolute_tolerance, aboveUpTo(0.0, 0.1), "CVODE atol");
 
@@ -104,7 +107,8 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "bare PNG: occupancy below this is free");
 
   v.section("wander");
-  v.field("cruise_speed_m_s", c.wander.cruise_speed_m_s, aboveUpTo(0.0, 20.0), "forward speed (m/s)");
+  v.field("cruise_speed_m_s", c.wander.cruise_speed_m_s, aboveUpTo(0.0, 20.0),
+          "forward speed (m/s)");
   v.field("stop_distance_m", c.wander.stop_distance_m, aboveUpTo(0.0, 1000.0),
           "front range that stops forward motion (m)");
   v.field("front_sector_deg", c.wander.front_sector_deg, aboveUpTo(0.0, 360.0),
@@ -421,6 +425,8 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "--route qlearn: Q-learning training episodes");
   v.field("video_frame_interval_s", c.mission.video_frame_interval_s, aboveUpTo(0.0, 1e4),
           "--video and --gui: sim seconds between frames");
+  v.field("repeat_route", c.mission.repeat_route, anyValue(),
+          "soak runs: start the route again when it is done (never mission_complete)");
   // ---- module sections: each module adds its section above this line ----
 }
 

@@ -195,8 +195,8 @@ void OpenLoopDrive::writeOutputs(const std::string& script, const std::string& s
        << "\",\n  \"commands\": " << m.profiles.size()
        << ",\n  \"within_tolerance\": " << withinTolerance()
        << ",\n  \"collisions\": " << sim.collisionCount() << ",\n  \"sim_time_s\": " << sim.time()
-       << ",\n  \"completed\": " << (completed() ? "true" : "false")
-       << ",\n  \"exit_reason\": \"" << m.exit_reason << "\"\n}\n";
+       << ",\n  \"completed\": " << (completed() ? "true" : "false") << ",\n  \"exit_reason\": \""
+       << m.exit_reason << "\"\n}\n";
   out.writeText("summary.json", json.str());
 }
 

@@ -1,8 +1,8 @@
 // Road-map loading and validation (seed section 6.2; format in road_map.h).
 #include "marblebot/learning/road_map.h"
 
-#include <filesystem>
 #include <yaml-cpp/yaml.h>
+#include <filesystem>
 
 #include <algorithm>
 #include <cmath>

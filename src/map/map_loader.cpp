@@ -20,10 +20,10 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
-#include <optional>
 #include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <vector>
@@ -123,9 +123,9 @@ void checkImageSize(double cols, double rows, double resolution_m, std::string_v
   const double width_m = cols * resolution_m, height_m = rows * resolution_m;
   if (width_m > MapLimits::kMaxExtentM || height_m > MapLimits::kMaxExtentM) {
     fail(what, path,
-         "is " + size + " at " + formatNumber(resolution_m) + " m per pixel = " +
-             formatNumber(width_m) + " x " + formatNumber(height_m) + " m; a map may be at most " +
-             formatNumber(MapLimits::kMaxExtentM) + " m a side");
+         "is " + size + " at " + formatNumber(resolution_m) +
+             " m per pixel = " + formatNumber(width_m) + " x " + formatNumber(height_m) +
+             " m; a map may be at most " + formatNumber(MapLimits::kMaxExtentM) + " m a side");
   }
 }
 
@@ -276,7 +276,8 @@ cv::Mat decodeImage(const std::string& path, std::string_view what, double resol
              (decoder_said.empty() ? std::string() : " (" + decoder_said + ")"));
   }
   if (!png && !decoder_said.empty()) {
-    fail(what, path, "could not be decoded (a truncated or damaged image file: " + decoder_said + ")");
+    fail(what, path,
+         "could not be decoded (a truncated or damaged image file: " + decoder_said + ")");
   }
   if (image.empty()) {
     fail(what, path,

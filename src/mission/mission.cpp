@@ -184,6 +184,12 @@ struct Mission::Impl {
         return;
       }
     }
+    if (route_done && rules().repeat_route && !route.empty()) {
+      route_index = 0;
+      addEvent(t, "route done: starting it again (mission.repeat_route)");
+      advance(t, belief);
+      return;
+    }
     if (!route_done) {
       const int id = route[route_index];
       startGoal(t, belief, GoalKind::kNode, id, legs->lookoutPoint(nodes[id].position));

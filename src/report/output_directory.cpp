@@ -115,7 +115,8 @@ void OutputDirectory::lock() {
       throw InputError(path_ + ": another marblebot process is writing into this folder (lock " +
                        lock_path_ + "); wait for it or choose another --out");
     }
-    struct stat held {}, at_path {};
+    struct stat held {
+    }, at_path{};
     if (::fstat(fd, &held) == 0 && ::stat(lock_path_.c_str(), &at_path) == 0 &&
         held.st_ino == at_path.st_ino && held.st_dev == at_path.st_dev) {
       lock_fd_ = fd;
@@ -163,7 +164,8 @@ void OutputDirectory::publish() {
   std::error_code error;
   if (!fs::exists(path_, error)) {
     fs::rename(staging_, path_, error);
-    if (error) throw RunError(path_ + ": cannot move the outputs into place (" + error.message() + ")");
+    if (error)
+      throw RunError(path_ + ": cannot move the outputs into place (" + error.message() + ")");
     published_ = true;
     return;
   }
@@ -193,8 +195,7 @@ SideFile::SideFile(std::string path, std::string what)
                      "expected a new or regular file");
   const fs::path folder = parentOf(path_);
   if (!fs::is_directory(folder, error))
-    throw InputError(what_ + " " + path_ + ": the folder '" + folder.string() +
-                     "' does not exist");
+    throw InputError(what_ + " " + path_ + ": the folder '" + folder.string() + "' does not exist");
   temporary_ = (folder / hiddenName(path_, ".partial-" + uniqueSuffix())).string();
   const int fd = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0)
@@ -219,7 +220,8 @@ void SideFile::commit() {
   if (fs::exists(status) && !fs::is_regular_file(status))
     throw RunError(what_ + " " + path_ + ": is no longer a regular file; not replaced");
   fs::rename(temporary_, path_, error);
-  if (error) throw RunError(what_ + " " + path_ + ": cannot move into place (" + error.message() + ")");
+  if (error)
+    throw RunError(what_ + " " + path_ + ": cannot move into place (" + error.message() + ")");
   committed_ = true;
 }
 

@@ -189,9 +189,9 @@ std::vector<std::pair<int, int>> OverviewPath::pixels(bool estimate) const {
 }
 
 void writeOverviewPng(const OverviewContent& content, int max_px, const std::string& png_path) {
-  MB_ASSERT(content.grid && (content.trajectory || content.path) && content.marbles &&
-                content.collisions,
-            "overview content incomplete");
+  MB_ASSERT(
+      content.grid && (content.trajectory || content.path) && content.marbles && content.collisions,
+      "overview content incomplete");
   Canvas canvas(*content.grid, max_px);
   if (content.room_outlines) drawRooms(canvas, *content.room_outlines);
   if (content.route) drawRoute(canvas, *content.route);

@@ -28,8 +28,8 @@ void TrajectoryRecorder::add(const Episode& episode, double t_s, const Pose2& es
                              const Pose2& odometry) {
   const Simulator& sim = episode.simulator();
   const VelocityCommand v = sim.trueVelocity();
-  const TrajectorySample sample{t_s,      sim.truePose(), estimate, odometry, v.speed_m_s,
-                                v.turn_rate_rad_s};
+  const TrajectorySample sample{t_s,      sim.truePose(), estimate,
+                                odometry, v.speed_m_s,    v.turn_rate_rad_s};
   ++rows_;
   last_t_s_ = t_s;
   if (files_) files_->add(sample);

@@ -273,8 +273,8 @@ void checkMemoryBudget(const Config& config, const LoadedMap& map) {
   const LocalizationConfig& l = config.localization;
   const double shortlist = static_cast<double>(l.max_particles) * l.global_shortlist_factor;
   if (shortlist * kCandidateBytes > kMemoryBudgetBytes)
-    refuseMemory(map.source_path, "localization.global_shortlist_factor",
-                 l.global_shortlist_factor, shortlist * kCandidateBytes);
+    refuseMemory(map.source_path, "localization.global_shortlist_factor", l.global_shortlist_factor,
+                 shortlist * kCandidateBytes);
 }
 
 Pose2 chooseStartPose(const std::optional<Pose2>& requested, const LoadedMap& map,

@@ -8,3 +8,8 @@ add_dependencies(run_scenario_test marblebot)
 marblebot_test(qlearn_cli_test SOURCES qlearn_cli_test.cpp
                LIBS nlohmann_json::nlohmann_json LABELS scenario)
 add_dependencies(qlearn_cli_test marblebot)
+# Issue #17: hostile but fair input, outputs that survive failures, Ctrl-C in every long command.
+find_package(ZLIB REQUIRED)
+marblebot_test(reliability_scenario_test SOURCES reliability_scenario_test.cpp
+               LIBS nlohmann_json::nlohmann_json ZLIB::ZLIB LABELS scenario)
+add_dependencies(reliability_scenario_test marblebot)

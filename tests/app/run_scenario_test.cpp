@@ -26,9 +26,17 @@
 #include <thread>
 #include <vector>
 
+#include "child_process.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+using marblebot_test::Child;
+using marblebot_test::describe;
+using marblebot_test::ProcessResult;
+using marblebot_test::readFile;
+using marblebot_test::stagingFolderExists;
+using marblebot_test::writeFile;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
@@ -39,107 +47,6 @@ const std::string kEmptyBox = kSource + "/maps/fixtures/empty_box.yaml";
 const std::vector<std::string> kRunFiles = {"summary.json", "trajectory.csv",  "marbles.csv",
                                             "overview.png", "groundtruth.tum", "estimate.tum",
                                             "config.yaml"};
-
-// ---------------------------------------------------------------- running the binary
-
-struct ProcessResult {
-  int exit_code = -1;  ///< -1 unless the process exited normally
-  int signal = 0;      ///< the signal that ended it, if any
-  bool timed_out = false;
-  std::string out, err;
-};
-
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void writeFile(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-}
-
-// A started marblebot process; stdout and stderr go to files in `dir`, stdin is /dev/null.
-class Child {
- public:
-  Child(const std::vector<std::string>& args, const fs::path& dir) {
-    static int counter = 0;
-    const std::string tag = std::to_string(++counter);
-    out_path_ = dir / ("stdout." + tag);
-    err_path_ = dir / ("stderr." + tag);
-    std::vector<std::string> storage{MARBLEBOT_BINARY};
-    storage.insert(storage.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& s : storage) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    const std::string out = out_path_.string(), err = err_path_.string(), cwd = dir.string();
-    pid_ = fork();
-    if (pid_ == 0) {  // child: async-signal-safe calls only
-      const int in_fd = open("/dev/null", O_RDONLY);
-      const int out_fd = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int err_fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (in_fd < 0 || out_fd < 0 || err_fd < 0) _exit(126);
-      dup2(in_fd, STDIN_FILENO);
-      dup2(out_fd, STDOUT_FILENO);
-      dup2(err_fd, STDERR_FILENO);
-      if (chdir(cwd.c_str()) != 0) _exit(126);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-  ~Child() {
-    if (pid_ > 0 && !reaped_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-
-  bool started() const { return pid_ > 0; }
-  void signal(int sig) const { kill(pid_, sig); }
-
-  /// Waits at most `timeout`; on timeout kills the process (SIGKILL) and says so.
-  ProcessResult wait(std::chrono::milliseconds timeout) {
-    ProcessResult r;
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    int status = 0;
-    for (;;) {
-      const pid_t done = waitpid(pid_, &status, WNOHANG);
-      if (done == pid_) break;
-      if (done < 0) return r;
-      if (std::chrono::steady_clock::now() > deadline) {
-        r.timed_out = true;
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &status, 0);
-        break;
-      }
-      std::this_thread::sleep_for(5ms);
-    }
-    reaped_ = true;
-    if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-    if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
-    r.out = readFile(out_path_);
-    r.err = readFile(err_path_);
-    return r;
-  }
-
- private:
-  pid_t pid_ = -1;
-  bool reaped_ = false;
-  fs::path out_path_, err_path_;
-};
-
-std::string describe(const ProcessResult& r) {
-  std::ostringstream text;
-  text << "exit " << r.exit_code << ", signal " << r.signal << (r.timed_out ? ", TIMED OUT" : "")
-       << "\n--- stdout:\n"
-       << r.out << "\n--- stderr:\n"
-       << r.err;
-  return text.str();
-}
 
 // ---------------------------------------------------------------- reading the outputs
 
@@ -984,10 +891,11 @@ TEST_P(Interrupt, WritesAnIncompleteSummaryAndExitsOne) {
   Child child({"run", "--map", kBigWorld, "--duration", "100000", "--out", out.string(), "--quiet"},
               tmp_);
   ASSERT_TRUE(child.started());
-  // The run creates --out after its signal handlers are in place: on a loaded machine, wait for
-  // that rather than signal a process that is still loading the map. Then let it drive a while.
+  // The run makes its temporary folder beside --out after its signal handlers are in place: on
+  // a loaded machine, wait for that rather than signal a process that is still loading the map.
+  // Then let it drive a while.
   const auto started = std::chrono::steady_clock::now();
-  while (!fs::exists(out) && std::chrono::steady_clock::now() - started < 20s)
+  while (!stagingFolderExists(tmp_, "out") && std::chrono::steady_clock::now() - started < 20s)
     std::this_thread::sleep_for(10ms);
   // Usually past the mission's setup (rooms, route) and into the ticks; a signal during the
   // setup must give a valid summary too (sim time 0).

@@ -189,5 +189,30 @@ TEST(OpenLoop, NaiveCommandLagsByTheMotorTimeConstant) {
   EXPECT_NEAR(settled, 6.0 - 1.0 * tau * std::exp(-config.control.settle_s / tau), 0.01);
 }
 
+// Issue #17: duration_s 1e7 ran out of memory (a profile value per tick), start_s 1e300
+// reported completed and never ran. Durations, starts and amounts are bounded.
+TEST(OpenLoop, ScriptTimesAndAmountsAreBounded) {
+  const struct {
+    const char* entry;
+    const char* fragment;
+  } cases[] = {{"{move_m: 1, duration_s: 1e7}", "duration_s 1e+07: expected in (0, 3600] s"},
+               {"{move_m: 1, duration_s: 2, start_s: 1e300}", "start_s 1e+300"},
+               {"{move_m: 1, duration_s: 2, start_s: 86399}", "within 86400 s"},
+               {"{move_m: 1e300, duration_s: 2}", "|amount| <= 100000"},
+               {"{turn_deg: .nan, duration_s: 2}", "amount"},
+               {"{change_speed: [1, .inf, 0]}", "duration_s"}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.entry);
+    const std::string path = writeTemp("bounded.yaml", std::string("commands:\n  - ") + c.entry);
+    try {
+      loadOpenLoopScript(path);
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.fragment), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace marblebot

@@ -105,5 +105,31 @@ TEST(Config, ValidateCatchesValuesSetInCode) {
   EXPECT_NO_THROW(validateConfig(Config{}));
 }
 
+// Issue #17: keys that are lists or mappings were an internal error (exit 1).
+TEST(Config, KeysThatAreNotNamesAreInputErrors) {
+  for (const char* text : {"[a]: 1\n", "{a: 1}: 2\n", "lidar:\n  [beams]: 3\n"}) {
+    SCOPED_TRACE(text);
+    const std::string path = writeTemp("non_scalar_key.yaml", text);
+    const std::string message = inputErrorOf([&] { loadConfig(path); });
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    EXPECT_NE(message.find("line 1"), std::string::npos) << message;
+  }
+}
+
+// Issue #17: every number has an upper bound (huge values would overflow or allocate).
+TEST(Config, HugeValuesAreOutOfRange) {
+  for (const char* key :
+       {"motor.resistance_ohm", "motor.inertia_kg_m2", "motor.supply_voltage_v",
+        "motor.viscous_friction_nm_s", "lidar.range_min_m", "marbles.min_spacing_m",
+        "wander.cruise_speed_m_s", "wander.turn_rate_rad_s"}) {
+    SCOPED_TRACE(key);
+    const std::string message =
+        inputErrorOf([&] { loadConfig("", {std::string(key) + "=1e300"}); });
+    EXPECT_NE(message.find("out of range"), std::string::npos) << message;
+  }
+  for (const char* value : {".nan", ".inf", "-.inf"})
+    EXPECT_NE(inputErrorOf([&] { loadConfig("", {std::string("sim.dt_s=") + value}); }), "");
+}
+
 }  // namespace
 }  // namespace marblebot

@@ -109,5 +109,22 @@ TEST(RoadMap, BadWorthDuplicateIdAndSelfLoopAreRejected) {
               ::testing::HasSubstr("unknown key 'nodez'"));
 }
 
+// Issue #17: a folder given as the road map, or coordinates of 1e308 (distances overflow to
+// infinity), were internal errors.
+TEST(RoadMap, AFolderOrHugeCoordinatesAreInputErrors) {
+  const auto folder = std::filesystem::temp_directory_path() / "marblebot_learning_a_folder";
+  std::filesystem::create_directories(folder);
+  try {
+    loadRoadMap(folder.string());
+    ADD_FAILURE() << "a folder loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+  const std::string far = loadError("far.yaml",
+                                    "start: a\nnodes:\n  - {id: a, x: 0, y: 0, worth: 5}\n"
+                                    "  - {id: b, x: 1e308, y: 0, worth: 10}\nedges:\n  - [a, b]\n");
+  EXPECT_NE(far.find("nodes[1].x 1e+308: expected |value| <= 1e+06 m"), std::string::npos) << far;
+}
+
 }  // namespace
 }  // namespace marblebot::learning

@@ -488,5 +488,64 @@ TEST_F(MapLoaderTest, MissingOrBadImageNamesYamlAndImage) {
   EXPECT_NE(m.find("truncated"), std::string::npos) << m;
 }
 
+// Issue #17: map geometry is bounded, with the limit in the message (Box2D asserted on
+// resolution 1e9 or an origin of 1e300; 100 m per pixel ran out of memory).
+TEST_F(MapLoaderTest, ResolutionOriginAndSizeAreBounded) {
+  writeSmallPng();
+  const struct {
+    const char* body;
+    const char* fragment;
+  } cases[] = {
+      {"image: map.png\nresolution: 1e9\norigin: [0, 0, 0]\n", "[0.005, 1]"},
+      {"image: map.png\nresolution: 100\norigin: [0, 0, 0]\n", "[0.005, 1]"},
+      {"image: map.png\nresolution: 0.001\norigin: [0, 0, 0]\n", "[0.005, 1]"},
+      {"image: map.png\nresolution: 0.05\norigin: [1e300, 0, 0]\n", "at most 10000 m"},
+      {"image: map.png\nresolution: 0.05\norigin: [0, -1e8, 0]\n", "at most 10000 m"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.body);
+    expectInputError(writeYaml("bounded.yaml", c.body), "bounded.yaml", c.fragment);
+  }
+  MapLoadOptions coarse;
+  coarse.resolution_m = 50.0;
+  expectInputError(dir_ / "map.png", "map.png", "[0.005, 1]", coarse);
+}
+
+TEST_F(MapLoaderTest, ExtentIsBoundedAtTwoKilometres) {
+  writeImage("wide.png", cv::Mat(10, 2001, CV_8UC1, cv::Scalar(254)));
+  MapLoadOptions options;
+  options.resolution_m = 1.0;
+  expectInputError(dir_ / "wide.png", "wide.png", "at most 2000 m a side", options);
+  options.resolution_m = 0.5;
+  EXPECT_EQ(loadMap((dir_ / "wide.png").string(), options).grid.cols(), 2001);
+}
+
+// Issue #17: a PNG with good chunks but a corrupt data stream says so, with libpng's words
+// folded into the one line and nothing printed.
+TEST_F(MapLoaderTest, PngWithCorruptImageDataIsNamedDamaged) {
+  const fs::path good = writeSmallPng("good.png");
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // Overwrite the IDAT data with bytes no inflater accepts, then fix the chunk's CRC.
+  const std::size_t idat = bytes.find("IDAT");
+  ASSERT_NE(idat, std::string::npos);
+  const auto length = static_cast<std::uint32_t>(
+      (std::uint8_t(bytes[idat - 4]) << 24) | (std::uint8_t(bytes[idat - 3]) << 16) |
+      (std::uint8_t(bytes[idat - 2]) << 8) | std::uint8_t(bytes[idat - 1]));
+  for (std::size_t i = 2; i < length; ++i) bytes[idat + 4 + i] = static_cast<char>(0xFF);
+  std::uint32_t crc = 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < 4 + length; ++i) {
+    crc ^= std::uint8_t(bytes[idat + i]);
+    for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+  }
+  crc ^= 0xFFFFFFFFu;
+  for (int k = 0; k < 4; ++k) bytes[idat + 4 + length + k] = static_cast<char>(crc >> (24 - 8 * k));
+  const fs::path bad = writeText("corrupt.png", bytes);
+  expectInputError(bad, "corrupt.png", "damaged PNG: its image data stream could not be decoded");
+}
+
 }  // namespace
 }  // namespace marblebot

@@ -311,6 +311,9 @@ struct MissionConfig {
   int qlearn_clusters = 16;             ///< --route qlearn: rooms grouped into at most this many
   int qlearn_episodes = 200000;         ///< --route qlearn: training episodes
   double video_frame_interval_s = 0.5;  ///< --video / --gui: sim seconds between frames
+  /// Soak runs: when the route is done, start it again instead of completing (the mission then
+  /// only ends at the time limit or on Ctrl-C).
+  bool repeat_route = false;
 };
 
 // ---- module config structs: each module adds its struct above this line ----

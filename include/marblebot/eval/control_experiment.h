@@ -5,8 +5,8 @@
 // its own true wheel radii and track: errors the open-loop controller cannot know) and with
 // those errors set to 0. The achieved amount comes from ground truth at the command's end and
 // control.settle_s later.
-#include <cstdint>
 #include <atomic>
+#include <cstdint>
 #include <string>
 #include <vector>
 

@@ -77,9 +77,9 @@ struct LoadedMap {
 struct MapLimits {
   static constexpr double kMinResolutionM = 0.005;  ///< m per pixel
   static constexpr double kMaxResolutionM = 1.0;
-  static constexpr double kMaxOriginM = 1e4;       ///< |origin x|, |origin y|
-  static constexpr double kMaxExtentM = 2000.0;    ///< width and height of the map
-  static constexpr double kMaxCells = 100e6;       ///< width x height in pixels
+  static constexpr double kMaxOriginM = 1e4;     ///< |origin x|, |origin y|
+  static constexpr double kMaxExtentM = 2000.0;  ///< width and height of the map
+  static constexpr double kMaxCells = 100e6;     ///< width x height in pixels
 };
 
 struct MapLoadOptions {
