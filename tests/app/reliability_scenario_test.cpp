@@ -138,11 +138,12 @@ INSTANTIATE_TEST_SUITE_P(Run, MapGeometry, ::testing::ValuesIn(kMapCases),
 // its header, at once.
 TEST_F(Reliability, HugePngIsRefusedFromItsHeader) {
   marblebot_test::writeBlankPng(tmp_ / "huge.png", 20000, 20000);
-  const auto started = std::chrono::steady_clock::now();
   const ProcessResult r =
       marblebot(shortRun(path("huge.png"), path("out"), {"--set", "map.resolution_m=0.05"}), 60s);
   expectOneLineBadInput(r, {"huge.png", "20000 x 20000", "100000000"});
-  EXPECT_LT(std::chrono::steady_clock::now() - started, 10s);
+  // Refused before decoding: the decoded grey image alone would be 400 MB (no timing here:
+  // the machines are shared, memory is what tells whether the pixels were read).
+  EXPECT_LT(r.max_rss_kb / 1024.0, 200.0) << "peak resident memory, MB";
 }
 
 // A PNG whose chunks and CRCs are fine but whose compressed data is not: libpng printed two or
@@ -168,11 +169,10 @@ TEST_F(Reliability, ConfigKeyThatIsASequenceIsBadInput) {
 }
 
 TEST_F(Reliability, GeodesicCellThatWouldNeedTerabytesIsRefusedUpFront) {
-  const auto started = std::chrono::steady_clock::now();
   const ProcessResult r =
       marblebot(shortRun(kSmallWorld, path("out"), {"--set", "rooms.geodesic_cell_m=1e-4"}), 60s);
   expectOneLineBadInput(r, {"rooms.geodesic_cell_m", "0.0001", "MB"});
-  EXPECT_LT(std::chrono::steady_clock::now() - started, 20s);
+  EXPECT_LT(r.max_rss_kb / 1024.0, 500.0) << "peak resident memory, MB: allocated before refusing";
 }
 
 TEST_F(Reliability, HugeConfigValuesAreOutOfRange) {
@@ -189,12 +189,10 @@ TEST_F(Reliability, OpenLoopScriptBoundsAreChecked) {
   writeFile(tmp_ / "late.yaml", "commands:\n  - {move_m: 1, duration_s: 2, start_s: 1e300}\n");
   for (const char* script : {"long.yaml", "late.yaml"}) {
     SCOPED_TRACE(script);
-    const auto started = std::chrono::steady_clock::now();
     const ProcessResult r = marblebot(
         {"openloop", "--script", path(script), "--map", kEmptyBox, "--out", path("out"), "--quiet"},
         60s);
     expectOneLineBadInput(r, {script, "86400"});
-    EXPECT_LT(std::chrono::steady_clock::now() - started, 20s);
     EXPECT_FALSE(fs::exists(tmp_ / "out"));
   }
 }
@@ -296,11 +294,11 @@ TEST_F(Reliability, UnwritableOutIsRefusedBeforeTheSimulation) {
   for (const std::string& out :
        std::vector<std::string>{"/proc/marblebot-out", "/proc/self/marblebot-out"}) {
     SCOPED_TRACE(out);
-    const auto started = std::chrono::steady_clock::now();
+    // A day of simulation takes minutes: a binary that simulated before refusing runs into
+    // the child's time limit, which fails the check below (no timing of our own).
     const ProcessResult r = marblebot(
-        {"run", "--map", kSmallWorld, "--out", out, "--quiet", "--duration", "3000"}, 120s);
+        {"run", "--map", kSmallWorld, "--out", out, "--quiet", "--duration", "86400"}, 120s);
     expectOneLineBadInput(r, {out});
-    EXPECT_LT(std::chrono::steady_clock::now() - started, 20s) << "ran before refusing";
   }
 }
 
@@ -311,11 +309,10 @@ TEST_F(Reliability, CarmenLogIsNeverRenamedOverAFolderOrADevice) {
   fs::create_directories(tmp_ / "a_folder");
   for (const std::string& target : {path("fifo"), path("a_folder")}) {
     SCOPED_TRACE(target);
-    const auto started = std::chrono::steady_clock::now();
+    // As above: a day-long run that simulated first would run into the child's time limit.
     const ProcessResult r = marblebot(
-        shortRun(kEmptyBox, path("out"), {"--duration", "600", "--carmen-log", target}), 120s);
+        shortRun(kEmptyBox, path("out"), {"--duration", "86400", "--carmen-log", target}), 120s);
     expectOneLineBadInput(r, {"--carmen-log", target});
-    EXPECT_LT(std::chrono::steady_clock::now() - started, 20s) << "ran before refusing";
   }
   EXPECT_TRUE(fs::is_fifo(tmp_ / "fifo")) << "the FIFO was replaced";
   EXPECT_TRUE(fs::is_directory(tmp_ / "a_folder"));
