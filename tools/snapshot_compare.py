@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Compares two folders made by tools/behaviour-snapshot, file by file, byte for byte, except
 the wall-clock fields (they differ between identical runs):
-  - summary.json: wall_time_s, real_time_factor, profile;
+  - summary.json: wall_time_s, real_time_factor, profile, and command (issue #15: the argument
+    list that remakes a run; BEFORE has none, and it holds paths);
   - CSV columns wall_time_s, real_time_factor, update_mean_us_wall, rss_start_mb, rss_end_mb;
   - localization_summary.txt / eval stdout: the wall time per update, resident memory lines;
   - eval mission's stdout table: its last column (rtf);
@@ -16,7 +17,7 @@ import os
 import re
 import sys
 
-TIMING_KEYS = {"wall_time_s", "real_time_factor", "profile"}
+TIMING_KEYS = {"wall_time_s", "real_time_factor", "profile", "command"}
 TIMING_COLUMNS = {"wall_time_s", "real_time_factor", "update_mean_us_wall", "rss_start_mb",
                   "rss_end_mb"}
 TEXT_PATTERNS = [

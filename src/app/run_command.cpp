@@ -8,6 +8,7 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "localization_case_run.h"
 #include "marblebot/core/error.h"
 #include "marblebot/map/distance_field.h"
 #include "marblebot/report/run_video.h"
@@ -51,24 +52,67 @@ std::vector<std::string> configOverrides(const RunOptions& o) {
   return overrides;
 }
 
+// Where a mode differs from run's default, as the option that selects it.
+void addModuleOptions(const RunOptions& o, std::vector<std::string>& args) {
+  const RunOptions defaults;
+  const std::pair<const char*, std::pair<const std::string*, const std::string*>> modes[] = {
+      {"--localization", {&o.localization, &defaults.localization}},
+      {"--route", {&o.route, &defaults.route}},
+      {"--planner", {&o.planner, &defaults.planner}},
+      {"--avoidance", {&o.avoidance, &defaults.avoidance}},
+      {"--vision", {&o.vision, &defaults.vision}},
+      {"--collect", {&o.collect, &defaults.collect}}};
+  for (const auto& [flag, values] : modes)
+    if (*values.first != *values.second) args.insert(args.end(), {flag, *values.first});
+}
+
 }  // namespace
+
+std::vector<std::string> runCommandLine(const RunOptions& o, const Config& config) {
+  std::vector<std::string> args{"marblebot", "run", "--map", o.map_path};
+  if (!o.config_path.empty()) args.insert(args.end(), {"--config", o.config_path});
+  args.insert(args.end(), {"--seed", std::to_string(config.sim.seed), "--duration",
+                           exactText(config.sim.duration_s), "--marbles",
+                           std::to_string(config.marbles.count)});
+  if (!o.start.empty()) args.insert(args.end(), {"--start", o.start});
+  addModuleOptions(o, args);
+  if (o.video) args.push_back("--video");
+  if (!o.carmen_log.empty()) args.insert(args.end(), {"--carmen-log", o.carmen_log});
+  if (!o.localization_case.empty())
+    args.insert(args.end(), {"--localization-case", o.localization_case});
+  if (o.kidnap_at_s) args.insert(args.end(), {"--kidnap-at", exactText(*o.kidnap_at_s)});
+  for (const std::string& assignment : o.overrides) args.insert(args.end(), {"--set", assignment});
+  return args;
+}
+
+PreparedRun prepareRun(const RunOptions& o) {
+  checkLocalizationCase(o);
+  PreparedRun run;
+  run.config = loadConfig(resolveDataPath(o.config_path), configOverrides(o));
+  run.map = loadMapForConfig(o.map_path, run.config);
+  const DistanceField field(run.map.grid);
+  checkMapFitsRobot(run.map, field, run.config.robot.radius_m);
+  std::optional<Pose2> requested_start;
+  if (!o.start.empty()) requested_start = parsePose(o.start, "--start");
+  run.start = chooseStartPose(requested_start, run.map, field, run.config.robot.radius_m);
+  run.start = localizationCaseStartFor(o, run);
+  run.command = runCommandLine(o, run.config);
+  return run;
+}
 
 int runCommand(const RunOptions& o) {
   if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
   if (!o.print_config) checkGui(o);
-  RunRequest request;
-  request.config = loadConfig(resolveDataPath(o.config_path), configOverrides(o));
   if (o.print_config) {
-    std::cout << configToYaml(request.config);
+    std::cout << configToYaml(loadConfig(resolveDataPath(o.config_path), configOverrides(o)));
     return 0;
   }
-  const LoadedMap map = loadMapForConfig(o.map_path, request.config);
-  const DistanceField field(map.grid);
-  checkMapFitsRobot(map, field, request.config.robot.radius_m);
-  std::optional<Pose2> requested_start;
-  if (!o.start.empty()) requested_start = parsePose(o.start, "--start");
-  request.start = chooseStartPose(requested_start, map, field, request.config.robot.radius_m);
-
+  const PreparedRun prepared = prepareRun(o);
+  const LoadedMap& map = prepared.map;
+  RunRequest request;
+  request.config = prepared.config;
+  request.start = prepared.start;
+  request.command = prepared.command;
   request.map = &map;
   request.out_dir = o.out_dir;
   request.localization = o.localization == "truth" ? LocalizationMode::kTruth
@@ -93,6 +137,7 @@ int runCommand(const RunOptions& o) {
                      {"behaviour", request.behaviour.mission ? "mission" : "wander (no route)"}};
   request.show_progress = !o.quiet && stderrIsTerminal();
   request.stop_requested = &g_stop_requested;
+  const LocalizationCaseHandle localization_case = attachLocalizationCase(o, prepared, request);
   std::signal(SIGINT, requestStop);
   std::signal(SIGTERM, requestStop);
 
@@ -108,10 +153,7 @@ int runCommand(const RunOptions& o) {
   return outcome.completed ? 0 : 1;
 }
 
-Subcommand addRunCommand(CLI::App& app) {
-  CLI::App* run = app.add_subcommand("run", "Run the mission on a map and write its outputs");
-  auto options = std::make_shared<RunOptions>();
-  RunOptions& o = *options;
+void addRunOptions(CLI::App* run, RunOptions& o) {
   run->add_option("--config", o.config_path,
                   "YAML config over the built-in defaults (config/default.yaml lists every key)");
   run->add_option("--map", o.map_path, "Map: ROS map_server YAML or PNG")->capture_default_str();
@@ -171,6 +213,33 @@ Subcommand addRunCommand(CLI::App& app) {
   run->add_flag("--print-config", o.print_config,
                 "Print the config in force (defaults + --config + --set) as YAML and exit");
   run->add_option("--set", o.overrides, "Any config value: section.key=value (repeatable)");
+  run->add_option("--localization-case", o.localization_case,
+                  "A case of eval localization as a run (with --route none --localization pf): "
+                  "tracking | global (random start, filter not told) | kidnapped | soak; also "
+                  "writes localization.json")
+      ->check(CLI::IsMember({"tracking", "global", "kidnapped", "soak"}));
+  run->add_option("--kidnap-at", o.kidnap_at_s,
+                  "With --localization-case kidnapped: sim second of the kidnapping [120]")
+      ->check(CLI::Range(1.0, 1e6));
+}
+
+RunOptions parseRunArguments(const std::vector<std::string>& args) {
+  CLI::App parser{"marblebot run"};
+  RunOptions o;
+  addRunOptions(&parser, o);
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
+  try {
+    parser.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    throw InputError(std::string(e.what()));
+  }
+  return o;
+}
+
+Subcommand addRunCommand(CLI::App& app) {
+  CLI::App* run = app.add_subcommand("run", "Run the mission on a map and write its outputs");
+  auto options = std::make_shared<RunOptions>();
+  addRunOptions(run, *options);
   return {run, [options] { return runCommand(*options); }};
 }
 

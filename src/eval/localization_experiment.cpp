@@ -43,62 +43,8 @@ Pose2 randomPlace(const OccupancyGrid& grid, const DistanceField& field, const P
   throw RunError("eval localization: no free place to teleport the robot to");
 }
 
-// Samples the filter's and odometry's errors against the truth (10 Hz; 1 Hz in the soak,
-// whose 24 h at 10 Hz held 35 MB of samples and made the process grow by that much), kidnaps
-// the robot once in the kidnapped case, and reads resident memory every sim hour.
-class LocalizationSampler final : public TickObserver {
- public:
-  LocalizationSampler(LocalizationRun& run, const OccupancyGrid& grid, const DistanceField& field,
-                      const LocalizationExperimentOptions& options, double dt_s)
-      : run_(run),
-        grid_(grid),
-        field_(field),
-        kidnap_at_s_(run.case_name == "kidnapped" ? options.kidnap_at_s : -1.0),
-        kidnap_random_(run.seed, "kidnap"),
-        sample_every_(std::max<std::uint64_t>(1, ticksIn(sampleInterval(run.case_name), dt_s))),
-        hour_every_(std::max<std::uint64_t>(1, ticksIn(3600.0, dt_s))) {}
-
-  static double sampleInterval(const std::string& case_name) {
-    return case_name == "soak" ? 1.0 : 0.1;
-  }
-  std::string name() const override { return "localization_errors"; }
-  void onStart(Episode& /*episode*/) override { run_.rss_start_mb = residentMegabytes(); }
-  void onTick(Episode& episode, const TickRecord& tick) override {
-    if (kidnap_at_s_ >= 0.0 && !kidnapped_ && tick.t_s >= kidnap_at_s_) {
-      const Pose2 here = episode.simulator().truePose();
-      episode.teleportRobot(randomPlace(grid_, field_, here, kKidnapDistanceM, kidnap_random_));
-      kidnapped_ = true;
-    }
-    if (tick.tick % hour_every_ == 0) run_.rss_hourly_mb.push_back(residentMegabytes());
-    if (tick.tick % sample_every_ != 0) return;
-    const Pose2 truth = episode.simulator().truePose();
-    const MonteCarloLocalizer& filter = *episode.filter();
-    const Pose2 estimate = filter.estimate();
-    samples.push_back({tick.t_s, distance(truth, estimate),
-                       std::abs(radToDeg(angleDifference(estimate.theta, truth.theta))),
-                       distance(truth, tick.odometry_world),
-                       filter.lastEstimate().beam_inlier_fraction});
-  }
-  std::vector<ErrorSample> samples;
-
- private:
-  LocalizationRun& run_;
-  const OccupancyGrid& grid_;
-  const DistanceField& field_;
-  double kidnap_at_s_;
-  RandomStream kidnap_random_;
-  bool kidnapped_ = false;
-  std::uint64_t sample_every_, hour_every_;
-};
-
 int runsOfCase(const std::string& case_name, const LocalizationExperimentOptions& o) {
   return case_name == "soak" ? 1 : o.runs;
-}
-
-double caseDuration(const std::string& case_name, const LocalizationExperimentOptions& o) {
-  if (case_name == "global") return o.global_seconds;
-  if (case_name == "kidnapped") return o.kidnap_at_s + o.kidnap_seconds;
-  return o.minutes * 60.0;
 }
 
 // Statistics: tracking and soak over the whole run; global after convergence; kidnapped
@@ -122,8 +68,8 @@ void scoreRun(LocalizationRun& r, const std::vector<ErrorSample>& samples,
   r.pf_heading_rmse_deg = rms(heading);
   r.odom_rmse_m = rms(odom);
   r.odom_final_m = samples.empty() ? 0.0 : samples.back().odom_m;
-  const auto per_second =
-      static_cast<std::size_t>(std::lround(1.0 / LocalizationSampler::sampleInterval(r.case_name)));
+  const auto per_second = static_cast<std::size_t>(
+      std::lround(1.0 / LocalizationCaseObserver::sampleInterval(r.case_name)));
   for (std::size_t i = 0; i < samples.size(); i += per_second) r.series.push_back(samples[i]);
 }
 
@@ -135,6 +81,13 @@ std::string fixed(double value, int decimals) {
 
 }  // namespace
 
+double localizationCaseDuration(const std::string& case_name,
+                                const LocalizationExperimentOptions& o) {
+  if (case_name == "global") return o.global_seconds;
+  if (case_name == "kidnapped") return o.kidnap_at_s + o.kidnap_seconds;
+  return o.minutes * 60.0;
+}
+
 void LocalizationExperimentOptions::validate() const {
   if (runs < 1 || runs > 10000) throw InputError("--runs: expected an integer in [1, 10000]");
   if (!(minutes > 0.0 && minutes <= 1e5)) throw InputError("--minutes: expected (0, 1e5]");
@@ -143,39 +96,85 @@ void LocalizationExperimentOptions::validate() const {
       throw InputError("--cases " + c + ": expected tracking, global, kidnapped or soak");
 }
 
+LocalizationCaseObserver::LocalizationCaseObserver(const std::string& case_name, std::uint64_t seed,
+                                                   const OccupancyGrid& grid,
+                                                   const DistanceField& field,
+                                                   const LocalizationExperimentOptions& options,
+                                                   double dt_s)
+    : grid_(grid),
+      field_(field),
+      options_(options),
+      kidnap_at_s_(case_name == "kidnapped" ? options.kidnap_at_s : -1.0),
+      kidnap_random_(seed, "kidnap"),
+      sample_every_(std::max<std::uint64_t>(1, ticksIn(sampleInterval(case_name), dt_s))),
+      hour_every_(std::max<std::uint64_t>(1, ticksIn(3600.0, dt_s))) {
+  run_.case_name = case_name;
+  run_.seed = seed;
+}
+
+double LocalizationCaseObserver::sampleInterval(const std::string& case_name) {
+  return case_name == "soak" ? 1.0 : 0.1;
+}
+
+void LocalizationCaseObserver::onStart(Episode& /*episode*/) {
+  run_.rss_start_mb = residentMegabytes();
+}
+
+void LocalizationCaseObserver::onTick(Episode& episode, const TickRecord& tick) {
+  if (kidnap_at_s_ >= 0.0 && !kidnapped_ && tick.t_s >= kidnap_at_s_) {
+    const Pose2 here = episode.simulator().truePose();
+    episode.teleportRobot(randomPlace(grid_, field_, here, kKidnapDistanceM, kidnap_random_));
+    kidnapped_ = true;
+  }
+  if (tick.tick % hour_every_ == 0) run_.rss_hourly_mb.push_back(residentMegabytes());
+  if (tick.tick % sample_every_ != 0) return;
+  const Pose2 truth = episode.simulator().truePose();
+  const MonteCarloLocalizer& filter = *episode.filter();
+  const Pose2 estimate = filter.estimate();
+  samples_.push_back({tick.t_s, distance(truth, estimate),
+                      std::abs(radToDeg(angleDifference(estimate.theta, truth.theta))),
+                      distance(truth, tick.odometry_world),
+                      filter.lastEstimate().beam_inlier_fraction});
+}
+
+LocalizationRun LocalizationCaseObserver::finish(const Episode& episode) const {
+  LocalizationRun result = run_;
+  result.sim_s = episode.simulator().time();
+  result.rss_end_mb = residentMegabytes();
+  result.filter = episode.filter()->summary();
+  scoreRun(result, samples_, options_);
+  return result;
+}
+
+Pose2 localizationCaseStart(const std::string& case_name, std::uint64_t seed, const LoadedMap& map,
+                            const DistanceField& field, double robot_radius_m) {
+  // Tracking, kidnapped and soak start at the map's start; the global case starts at a random
+  // place per seed (bigworld's start is the mouth of a 70 m corridor that looks, for a minute
+  // of driving, like the perpendicular one: see the closing note of issue #5).
+  const Pose2 start = chooseStartPose(std::nullopt, map, field, robot_radius_m);
+  if (case_name != "global") return start;
+  RandomStream start_random(seed, "global-start");
+  return randomPlace(map.grid, field, start, 0.0, start_random);
+}
+
 LocalizationRun runLocalizationCase(const std::string& case_name, std::uint64_t seed,
                                     const Config& base, const LoadedMap& map,
                                     const DistanceField& field,
                                     const LocalizationExperimentOptions& o) {
-  LocalizationRun result;
-  result.case_name = case_name;
-  result.seed = seed;
   EpisodeSpec spec;
-  const OccupancyGrid& grid = map.grid;
-  spec.grid = &grid;
+  spec.grid = &map.grid;
   spec.config = base;
   spec.config.sim.seed = seed;
   spec.localization = LocalizationMode::kParticleFilter;
-  // Tracking, kidnapped and soak start at the map's start; the global case starts at a random
-  // place per seed (bigworld's start is the mouth of a 70 m corridor that looks, for a minute
-  // of driving, like the perpendicular one: see the closing note of issue #5).
-  spec.start = chooseStartPose(std::nullopt, map, field, base.robot.radius_m);
-  if (case_name == "global") {
-    RandomStream start_random(seed, "global-start");
-    spec.start = randomPlace(grid, field, spec.start, 0.0, start_random);
-    spec.global_localization = true;
-  }
-  spec.max_ticks = ticksIn(caseDuration(case_name, o), base.sim.dt_s);
+  spec.start = localizationCaseStart(case_name, seed, map, field, base.robot.radius_m);
+  spec.global_localization = case_name == "global";
+  spec.max_ticks = ticksIn(localizationCaseDuration(case_name, o), base.sim.dt_s);
   Episode episode(spec, std::make_unique<ReactiveWanderBehaviour>(base.wander, base.robot,
                                                                   RandomStream(seed, "behaviour")));
-  LocalizationSampler sampler(result, grid, field, o, base.sim.dt_s);
-  episode.addObserver(sampler);
+  LocalizationCaseObserver observer(case_name, seed, map.grid, field, o, base.sim.dt_s);
+  episode.addObserver(observer);
   episode.run();
-  result.sim_s = episode.simulator().time();
-  result.rss_end_mb = residentMegabytes();
-  result.filter = episode.filter()->summary();
-  scoreRun(result, sampler.samples, o);
-  return result;
+  return observer.finish(episode);
 }
 
 std::vector<LocalizationRun> runLocalizationExperiment(

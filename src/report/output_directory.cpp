@@ -9,8 +9,8 @@ namespace marblebot {
 namespace fs = std::filesystem;
 
 std::vector<std::string> runOutputFiles() {
-  return {"summary.json",    "trajectory.csv", "marbles.csv", "overview.png",
-          "groundtruth.tum", "estimate.tum",   "config.yaml", "video.mp4"};
+  return {"summary.json", "trajectory.csv", "marbles.csv", "overview.png",     "groundtruth.tum",
+          "estimate.tum", "config.yaml",    "video.mp4",   "localization.json"};
 }
 
 OutputDirectory::OutputDirectory(std::string path, std::vector<std::string> owned_files)

@@ -46,6 +46,7 @@ std::string summaryJson(const RunSummary& s) {
   j["version"] = s.version;
   j["seed"] = s.seed;
   j["map"] = s.map;
+  j["command"] = s.command;
   j["sim_time_s"] = s.sim_time_s;
   j["wall_time_s"] = s.wall_time_s;
   j["real_time_factor"] = numberOrNull(s.real_time_factor);

@@ -158,6 +158,7 @@ void writeOutputs(const RunRequest& request, const OutputDirectory& out, const E
   writeOverviewPng(overview, request.config.output.overview_max_px,
                    out.temporaryPath("overview.png"));
   out.commit("overview.png");
+  if (request.write_extra_outputs) request.write_extra_outputs(episode, out);
   summary.profile.emplace_back("output", secondsSince(t0));
   out.writeText("summary.json", summaryJson(summary));  // last: marks a finished write
 }
@@ -187,6 +188,7 @@ void summariseRun(const RunRequest& request, const Episode& episode, const RunMe
   s.version = MARBLEBOT_VERSION;
   s.seed = config.sim.seed;
   s.map = request.map->source_path;
+  s.command = request.command;
   s.sim_time_s = sim.time();
   s.ticks = sim.ticks();
   s.collisions = sim.collisionCount();
@@ -288,6 +290,7 @@ RunOutcome runMission(const RunRequest& request) {
   spec.config = config;
   spec.start = request.start;
   spec.localization = request.localization;
+  spec.global_localization = request.global_localization;
   spec.vision = request.behaviour.mission && request.behaviour.options.vision;
   Episode episode(spec, [&request] { return makeBehaviour(request); });
   const auto* mission = dynamic_cast<const Mission*>(&episode.behaviour());
@@ -314,6 +317,7 @@ RunOutcome runMission(const RunRequest& request) {
                                                        config.mission.video_frame_interval_s);
     episode.addObserver(*live_recorder);
   }
+  for (TickObserver* observer : request.observers) episode.addObserver(*observer);
   ProgressLine progress;
   if (request.show_progress) episode.addObserver(progress);
 

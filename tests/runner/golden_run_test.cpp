@@ -1,7 +1,8 @@
 // Golden run, in the manner of Box2D's determinism test (test/test_determinism.c): a fixed
 // map, seed and duration give outputs whose hash is checked in. Any change of behaviour
 // changes the hash; such a change must update kGoldenHash on purpose, and its commit must say
-// why. Wall-clock fields of summary.json, the map path and the version are left out of the hash.
+// why. Wall-clock fields of summary.json, the map path, the command (it holds paths) and the
+// version are left out of the hash.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -38,8 +39,10 @@ std::uint64_t fnv1a(const std::string& bytes, std::uint64_t hash = 1469598103934
 
 std::string summaryWithoutWallClock(const fs::path& path) {
   nlohmann::json s = nlohmann::json::parse(readFile(path));
-  // The map path depends on where the checkout is, the version on the release.
-  for (const char* key : {"wall_time_s", "real_time_factor", "profile", "map", "version"})
+  // The map path depends on where the checkout is, the version on the release; the command
+  // holds paths too.
+  for (const char* key :
+       {"wall_time_s", "real_time_factor", "profile", "map", "version", "command"})
     s.erase(key);
   return s.dump();
 }

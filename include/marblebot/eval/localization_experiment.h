@@ -12,11 +12,13 @@
 #include <vector>
 
 #include "marblebot/core/config.h"
+#include "marblebot/core/random.h"
 #include "marblebot/eval/metrics.h"
 #include "marblebot/localization/monte_carlo_localizer.h"
 #include "marblebot/map/distance_field.h"
 #include "marblebot/map/occupancy_grid.h"
 #include "marblebot/report/output_directory.h"
+#include "marblebot/runner/episode.h"
 
 namespace marblebot::eval {
 
@@ -45,6 +47,52 @@ struct LocalizationRun {
   LocalizationSummary filter;
   std::vector<ErrorSample> series;  ///< 1 Hz
 };
+
+/// Sim seconds of a case: global_seconds, kidnap_at_s + kidnap_seconds, else minutes.
+double localizationCaseDuration(const std::string& case_name,
+                                const LocalizationExperimentOptions& options);
+
+/// The true start of a case: the map's start (else the most open place); for "global" a random
+/// free place drawn from the seed (stream "global-start").
+Pose2 localizationCaseStart(const std::string& case_name, std::uint64_t seed, const LoadedMap& map,
+                            const DistanceField& field, double robot_radius_m);
+
+/// One localization case as an observer of an episode driven by the reactive wander with the
+/// particle filter (what `marblebot run --route none --localization pf --localization-case`
+/// adds): samples the filter's and odometry's errors against the truth (10 Hz; 1 Hz in the
+/// soak, whose 24 h at 10 Hz held 35 MB of samples), kidnaps the robot once in the kidnapped
+/// case, and reads resident memory every sim hour.
+class LocalizationCaseObserver final : public TickObserver {
+ public:
+  LocalizationCaseObserver(const std::string& case_name, std::uint64_t seed,
+                           const OccupancyGrid& grid, const DistanceField& field,
+                           const LocalizationExperimentOptions& options, double dt_s);
+  /// Sim seconds between error samples.
+  static double sampleInterval(const std::string& case_name);
+  std::string name() const override { return "localization_errors"; }
+  void onStart(Episode& episode) override;
+  void onTick(Episode& episode, const TickRecord& tick) override;
+  /// After the run: its figures, scored (statistics, convergence or recovery time).
+  LocalizationRun finish(const Episode& episode) const;
+
+ private:
+  LocalizationRun run_;
+  std::vector<ErrorSample> samples_;
+  const OccupancyGrid& grid_;
+  const DistanceField& field_;
+  LocalizationExperimentOptions options_;
+  double kidnap_at_s_;
+  RandomStream kidnap_random_;
+  bool kidnapped_ = false;
+  std::uint64_t sample_every_, hour_every_;
+};
+
+/// localization.json of a case run: every field of the run, the 1 Hz series included, with
+/// exact doubles; resident memory and the filter's wall time per update under "profile"
+/// (they vary between identical runs).
+std::string localizationRunJson(const LocalizationRun& run);
+/// Reads localizationRunJson's text back; throws InputError naming `source` when malformed.
+LocalizationRun parseLocalizationRunJson(const std::string& text, const std::string& source);
 
 /// One case and seed on `map` (its start pose, else the most open place). Throws RunError when the
 /// map has no place to kidnap to.

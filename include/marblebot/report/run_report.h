@@ -56,6 +56,9 @@ struct RunSummary {
   std::string version;
   std::uint64_t seed = 0;
   std::string map;
+  /// The marblebot argument list that remakes this run alone ("marblebot", "run", ...; no
+  /// --out): every option that changes what the run does.
+  std::vector<std::string> command;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   double real_time_factor = 0.0;

@@ -3,6 +3,7 @@
 // (runner/episode.h), with the trajectory, the run's metrics, the CARMEN log, the live view and
 // the progress line watching it, and every output file of DESIGN.md written at the end.
 #include <atomic>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -16,6 +17,8 @@
 #include "marblebot/runner/episode.h"
 
 namespace marblebot {
+
+class OutputDirectory;
 
 /// What drives the robot: the mission (issue #8) or the reactive wander (no route).
 struct BehaviourRequest {
@@ -33,9 +36,16 @@ struct RunRequest {
   std::string out_dir;
   LocalizationMode localization = LocalizationMode::kOdometry;
   std::vector<std::pair<std::string, std::string>> modules;  ///< recorded in summary.json
-  std::string carmen_log_path;  ///< if set: odometry and scans as CARMEN ROBOTLASER1 lines
-  bool show_progress = false;   ///< progress line on stderr
+  std::vector<std::string> command;  ///< the argument list that remakes this run (summary.json)
+  std::string carmen_log_path;       ///< if set: odometry and scans as CARMEN ROBOTLASER1 lines
+  bool show_progress = false;        ///< progress line on stderr
   const std::atomic<bool>* stop_requested = nullptr;  ///< set by Ctrl-C
+  bool global_localization = false;  ///< pf: the filter starts uniform over free space
+  /// More observers (an experiment's), called after the run's own; not owned.
+  std::vector<TickObserver*> observers;
+  /// Writes an experiment's own files into the run's folder after the run's files and before
+  /// summary.json (the marker of a finished run).
+  std::function<void(const Episode&, const OutputDirectory&)> write_extra_outputs;
 };
 
 struct RunOutcome {
