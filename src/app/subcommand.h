@@ -22,6 +22,8 @@ Subcommand addWanderCommand(CLI::App& app);     // issue #4
 Subcommand addQlearnCommand(CLI::App& app);     // issue #6
 Subcommand addCameraCommand(CLI::App& app);     // issue #7
 Subcommand addCalibrateCommand(CLI::App& app);  // issue #7
+Subcommand addSweepCommand(CLI::App& app);      // issue #15
+Subcommand addReportCommand(CLI::App& app);     // issue #15
 
 // `marblebot eval NAME`: one function per experiment, given the `eval` subcommand.
 Subcommand addEvalStrategyCommand(CLI::App& eval);      // issue #3

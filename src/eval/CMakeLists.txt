@@ -7,5 +7,5 @@ marblebot_module(eval
               marblebot::vision marblebot::planning
   PRIVATE_DEPS marblebot::sim marblebot::mission marblebot::localization marblebot::control
                marblebot::avoidance marblebot::rooms marblebot::learning
-               nlohmann_json::nlohmann_json)
+               nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(marblebot_eval PRIVATE MARBLEBOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

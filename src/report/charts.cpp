@@ -44,11 +44,9 @@ class BarAxis {
   explicit BarAxis(const BarChart& chart) : log_(chart.log_scale) {
     lo_ = log_ ? INFINITY : 0.0, hi_ = log_ ? -INFINITY : 0.0;
     for (const ChartSeries& s : chart.series)
-      for (double v : s.values)
-        if (std::isfinite(v) && (!log_ || v > 0)) {
-          lo_ = std::min(lo_, transform(v));
-          hi_ = std::max(hi_, transform(v));
-        }
+      for (double v : s.values) include(v);
+    for (const ErrorBars& bars : chart.error_bars)
+      for (const auto& [low, high] : bars) include(low), include(high);
     if (chart.reference_line >= 0) hi_ = std::max(hi_, transform(chart.reference_line));
     if (!std::isfinite(lo_) || !std::isfinite(hi_)) lo_ = 0, hi_ = 1;
     if (log_) lo_ = std::floor(lo_), hi_ = std::ceil(hi_);
@@ -69,6 +67,11 @@ class BarAxis {
 
  private:
   double transform(double v) const { return log_ ? std::log10(std::max(v, 1e-12)) : v; }
+  void include(double v) {
+    if (!std::isfinite(v) || (log_ && v <= 0)) return;
+    lo_ = std::min(lo_, transform(v));
+    hi_ = std::max(hi_, transform(v));
+  }
   bool log_;
   double lo_, hi_;
 };
@@ -105,6 +108,20 @@ void drawCategoryLabel(cv::Mat& image, const std::string& text, int x0) {
     rotated(cv::Rect(0, rotated.rows - h, w, h)).copyTo(image(cv::Rect(lx, ly, w, h)));
 }
 
+// An error bar (whisker with caps) over the bar from x0 to x1, when series s has one here.
+void drawErrorBar(cv::Mat& image, const BarChart& chart, int s, int c, int x0, int x1,
+                  const BarAxis& axis) {
+  if (s >= static_cast<int>(chart.error_bars.size()) ||
+      c >= static_cast<int>(chart.error_bars[s].size()))
+    return;
+  const double low = chart.error_bars[s][c].first, high = chart.error_bars[s][c].second;
+  if (!std::isfinite(low) || !std::isfinite(high)) return;
+  const int x = (x0 + x1) / 2, cap = std::max(1, (x1 - x0) / 4);
+  cv::line(image, {x, axis.row(low)}, {x, axis.row(high)}, kBlack, 1);
+  for (double v : {low, high})
+    cv::line(image, {x - cap, axis.row(v)}, {x + cap, axis.row(v)}, kBlack, 1);
+}
+
 void drawBars(cv::Mat& image, const BarChart& chart, const BarAxis& axis) {
   const int series_count = static_cast<int>(chart.series.size());
   const int bar = std::max(3, (kBarCategoryPx - 14) / std::max(1, series_count));
@@ -116,6 +133,7 @@ void drawBars(cv::Mat& image, const BarChart& chart, const BarAxis& axis) {
       cv::rectangle(image, cv::Point(x0 + s * bar, axis.row(values[c])),
                     cv::Point(x0 + (s + 1) * bar - 1, axis.row(axis.base())),
                     kTab10[s % kBarColours], cv::FILLED);
+      drawErrorBar(image, chart, s, c, x0 + s * bar, x0 + (s + 1) * bar - 1, axis);
     }
     drawCategoryLabel(image, chart.categories[c], x0);
   }

@@ -9,6 +9,7 @@
 // it; the PNG encoding does not depend on the extension). Each throws RunError when the file
 // cannot be written.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "marblebot/learning/q_learning.h"
@@ -22,13 +23,18 @@ struct ChartSeries {
   std::vector<double> values;  ///< one per category; NaN leaves a gap
 };
 
+/// Error bars of one series (e.g. a confidence interval): one (low, high) per category; NaN
+/// leaves that bar without one.
+using ErrorBars = std::vector<std::pair<double, double>>;
+
 struct BarChart {
   std::string title;
   std::string y_label;
   std::vector<std::string> categories;
   std::vector<ChartSeries> series;
-  double reference_line = -1.0;  ///< a dashed horizontal line at this value when >= 0
-  bool log_scale = false;        ///< log10 y axis (values <= 0 drawn at the bottom)
+  double reference_line = -1.0;       ///< a dashed horizontal line at this value when >= 0
+  bool log_scale = false;             ///< log10 y axis (values <= 0 drawn at the bottom)
+  std::vector<ErrorBars> error_bars;  ///< optional: one per series, or empty for none
 };
 
 /// 70 px per category (at least 4), 560 px high; category labels rotated under the bars.
