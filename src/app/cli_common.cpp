@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -46,6 +47,12 @@ Pose2 parsePose(const std::string& text, const std::string& flag) {
   if (values.size() != 2 && values.size() != 3)
     throw InputError(flag + " " + text + ": expected x,y or x,y,theta (m, m, rad)");
   return {values[0], values[1], values.size() == 3 ? normalizeAngle(values[2]) : 0.0};
+}
+
+std::string exactNumberText(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
 }
 
 bool stderrIsTerminal() {

@@ -22,6 +22,9 @@ LoadedMap loadMapForConfig(const std::string& path, const Config& config);
 /// Parses "x,y" or "x,y,theta" (m, m, rad); throws InputError naming the flag.
 Pose2 parsePose(const std::string& text, const std::string& flag);
 
+/// The shortest text that reads back as the same double (std::to_string keeps 6 decimals).
+std::string exactNumberText(double value);
+
 /// True when stderr is a terminal (progress lines are for people, not logs).
 bool stderrIsTerminal();
 

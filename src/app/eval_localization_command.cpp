@@ -1,17 +1,21 @@
 // `marblebot eval localization`: the seed's journal A3 redone over seeds (issue #5); the
-// experiment is eval/localization_experiment.h. Outputs in --out: localization_runs.csv,
-// localization_error.csv (1 Hz), localization_<case>.png, localization_summary.txt.
+// experiment is eval/localization_experiment.h. Since issue #15 a predefined sweep: each case
+// and seed is `marblebot run --localization-case CASE` in its own process (--jobs at once),
+// its outputs and localization.json under --out/runs/. Outputs in --out as before:
+// localization_runs.csv, localization_error.csv (1 Hz), localization_<case>.png,
+// localization_summary.txt; the sweep's report in --out/report/.
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "cli_common.h"
 #include "marblebot/core/error.h"
 #include "marblebot/eval/localization_experiment.h"
+#include "marblebot/eval/sweep.h"
 #include "marblebot/eval/table.h"
-#include "marblebot/map/distance_field.h"
 #include "marblebot/report/output_directory.h"
-#include "marblebot/runner/run.h"
 #include "subcommand.h"
+#include "sweep_command.h"
 
 namespace marblebot::app {
 namespace {
@@ -22,28 +26,61 @@ struct EvalLocalizationOptions {
   std::vector<std::string> overrides;
   std::string out_dir = "out/eval-localization";
   eval::LocalizationExperimentOptions experiment;
+  int jobs = 0;  // 0: the cores
   bool quiet = false;
 };
 
+// The eval as a sweep: every case and seed one `marblebot run --localization-case`.
+std::vector<eval::SweepRun> localizationRuns(const EvalLocalizationOptions& o) {
+  const eval::LocalizationExperimentOptions& e = o.experiment;
+  std::vector<eval::SweepRun> runs;
+  for (const std::string& c : e.cases) {
+    eval::SweepVariant v{c,
+                         {"--route", "none", "--localization", "pf", "--localization-case", c,
+                          "--duration", exactNumberText(eval::localizationCaseDuration(c, e))}};
+    if (c == "kidnapped")
+      v.args.insert(v.args.end(), {"--kidnap-at", exactNumberText(e.kidnap_at_s)});
+    if (!o.config_path.empty()) v.args.insert(v.args.end(), {"--config", o.config_path});
+    for (const std::string& s : o.overrides) v.args.insert(v.args.end(), {"--set", s});
+    const int seeds = c == "soak" ? 1 : e.runs;
+    for (int i = 0; i < seeds; ++i)
+      runs.push_back(eval::makeSweepRun(o.map_path, v, e.first_seed + i));
+  }
+  return runs;
+}
+
+eval::LocalizationRun readCaseRun(const std::string& dir, const eval::SweepRun& r) {
+  const std::string path = (std::filesystem::path(dir) / r.out / "localization.json").string();
+  return eval::parseLocalizationRunJson(readTextFile(path), path);
+}
+
+void printRunLine(const eval::LocalizationRun& r) {
+  std::cerr << "eval localization: " << r.case_name << " seed " << r.seed << ": rmse "
+            << eval::format("%.3f", r.pf_rmse_m) << " m, converged "
+            << eval::format("%.1f", r.converged_s) << " s, odom final "
+            << eval::format("%.2f", r.odom_final_m) << " m\n";
+}
+
 int runEvalLocalization(const EvalLocalizationOptions& o) {
   if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
+  if (o.jobs < 0) throw InputError("--jobs " + std::to_string(o.jobs) + ": expected 1 or more");
   o.experiment.validate();
-  const Config config = loadConfig(resolveDataPath(o.config_path), o.overrides);
-  const LoadedMap map = loadMapForConfig(o.map_path, config);
-  const DistanceField field(map.grid);
-  checkMapFitsRobot(map, field, config.robot.radius_m);
+  std::vector<eval::SweepRun> runs = localizationRuns(o);
+  prepareCommands(runs, "eval localization");
   const OutputDirectory out(o.out_dir, eval::localizationOutputFiles(o.experiment));
-  const auto progress = [&](const eval::LocalizationRun& r) {
-    if (o.quiet) return;
-    std::cerr << "eval localization: " << r.case_name << " seed " << r.seed << ": rmse "
-              << eval::format("%.3f", r.pf_rmse_m) << " m, converged "
-              << eval::format("%.1f", r.converged_s) << " s, odom final "
-              << eval::format("%.2f", r.odom_final_m) << " m\n";
+  writeManifest(runs, o.out_dir);
+  const auto line = [&](const eval::SweepRun& r, const eval::RunStatus& s) {
+    if (!o.quiet && s.exit_code == 0) printRunLine(readCaseRun(o.out_dir, r));
   };
-  const std::vector<eval::LocalizationRun> runs =
-      eval::runLocalizationExperiment(config, map, field, o.experiment, progress);
-  std::cout << eval::writeLocalizationOutputs(runs, o.experiment, out);
-  return 0;
+  const eval::SweepOutcome outcome =
+      executeRuns(runs, o.out_dir, o.jobs > 0 ? o.jobs : defaultJobs(), o.quiet, line);
+  std::vector<eval::LocalizationRun> results;
+  for (const eval::SweepRun& r : runs)
+    if (eval::runFinished((std::filesystem::path(o.out_dir) / r.out).string(), r.command))
+      results.push_back(readCaseRun(o.out_dir, r));
+  std::cout << eval::writeLocalizationOutputs(results, o.experiment, out);
+  writeEvalReport(o.out_dir);
+  return outcome.failed > 0 || outcome.interrupted ? 1 : 0;
 }
 
 }  // namespace
@@ -74,6 +111,7 @@ Subcommand addEvalLocalizationCommand(CLI::App& eval) {
   cmd->add_option("--kidnap-seconds", e.kidnap_seconds, "Sim seconds after the kidnapping")
       ->check(CLI::Range(1.0, 1e6))
       ->capture_default_str();
+  cmd->add_option("--jobs", o.jobs, "Runs at once, each its own process [the cores]");
   cmd->add_flag("--quiet", o.quiet, "No per-run lines on stderr");
   return {cmd, [options] { return runEvalLocalization(*options); }};
 }

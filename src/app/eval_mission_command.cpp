@@ -1,7 +1,9 @@
 // `marblebot eval mission` (issue #8): the whole mission over seeds and maps, each module on
-// and off; the experiment is eval/mission_experiment.h. Each run keeps its own outputs under
-// --out/runs/; the table goes to stdout, mission_runs.csv, mission_summary.csv and mission.png
-// to --out.
+// and off; the experiment is eval/mission_experiment.h. Since issue #15 a predefined sweep:
+// each run is `marblebot run` in its own process (--jobs at once) with its outputs under
+// --out/runs/, so it is the same run as its command made alone; the table goes to stdout,
+// mission_runs.csv, mission_summary.csv and mission.png to --out, the sweep's report to
+// --out/report/.
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -9,10 +11,11 @@
 #include "cli_common.h"
 #include "marblebot/core/error.h"
 #include "marblebot/eval/mission_experiment.h"
-#include "marblebot/map/distance_field.h"
+#include "marblebot/eval/sweep.h"
 #include "marblebot/report/output_directory.h"
-#include "marblebot/runner/run.h"
+#include "marblebot/report/run_report.h"
 #include "subcommand.h"
+#include "sweep_command.h"
 
 namespace marblebot::app {
 namespace {
@@ -24,35 +27,69 @@ struct EvalMissionOptions {
   std::string config_path;
   std::vector<std::string> overrides;
   std::string out_dir = "out-eval-mission";
+  int jobs = 0;  // 0: the cores
   bool quiet = false;
 };
+
+// The eval as a sweep: every map x variant x seed one `marblebot run`, with the ids of old
+// (runs/<map>_<variant>_<seed>).
+std::vector<eval::SweepRun> missionRuns(const EvalMissionOptions& o) {
+  std::vector<std::string> common;
+  if (!o.config_path.empty()) common.insert(common.end(), {"--config", o.config_path});
+  for (const std::string& s : o.overrides) common.insert(common.end(), {"--set", s});
+  std::vector<eval::SweepRun> runs;
+  for (const std::string& map : o.maps)
+    for (const eval::MissionVariant& v : eval::chooseMissionVariants(o.variants)) {
+      eval::SweepVariant variant{v.name, common};
+      if (!v.module.empty()) variant.args.insert(variant.args.end(), {"--" + v.module, v.mode});
+      for (int i = 0; i < o.experiment.runs; ++i)
+        runs.push_back(eval::makeSweepRun(map, variant, o.experiment.seed + i));
+    }
+  return runs;
+}
+
+// The table's rows from the runs' summaries, map by map and variant by variant as before.
+eval::MissionResults missionResults(const std::vector<eval::SweepRun>& runs,
+                                    const std::string& dir) {
+  eval::MissionResults results;
+  for (const eval::SweepRun& r : runs) {
+    const std::string path = (std::filesystem::path(dir) / r.out / "summary.json").string();
+    if (!eval::runFinished((std::filesystem::path(dir) / r.out).string(), r.command)) continue;
+    const RunSummary s = parseSummaryJson(readTextFile(path), path);
+    results.runs.push_back({r.map, r.variant, r.seed, s});
+    if (results.table.empty() || results.table.back().map != r.map ||
+        results.table.back().variant != r.variant) {
+      results.table.emplace_back();
+      results.table.back().map = r.map;
+      results.table.back().variant = r.variant;
+    }
+    results.table.back().add(s);
+  }
+  return results;
+}
 
 int runEvalMission(const EvalMissionOptions& o) {
   o.experiment.validate();
   if (o.out_dir.empty()) throw InputError("--out '': expected a folder path");
-  const std::vector<eval::MissionVariant> variants = eval::chooseMissionVariants(o.variants);
-  const Config config = loadConfig(resolveDataPath(o.config_path), o.overrides);
-  std::vector<std::unique_ptr<eval::MissionMap>> maps;
-  for (const std::string& path : o.maps) {
-    auto entry = std::make_unique<eval::MissionMap>();
-    entry->name = std::filesystem::path(path).stem().string();
-    entry->map = loadMapForConfig(path, config);
-    const DistanceField field(entry->map.grid);
-    checkMapFitsRobot(entry->map, field, config.robot.radius_m);
-    entry->start = chooseStartPose(std::nullopt, entry->map, field, config.robot.radius_m);
-    maps.push_back(std::move(entry));
-  }
+  if (o.jobs < 0) throw InputError("--jobs " + std::to_string(o.jobs) + ": expected 1 or more");
+  std::vector<eval::SweepRun> runs = missionRuns(o);
+  prepareCommands(runs, "eval mission");
   const OutputDirectory out(o.out_dir, eval::missionOutputFiles());
-  const auto run_dir = [&](const std::string& name) { return out.file("runs/" + name); };
-  const auto progress = [&](const eval::MissionRunRow& row) {
-    if (!o.quiet) std::cerr << eval::missionRunLine(row);
+  writeManifest(runs, o.out_dir);
+  const auto line = [&](const eval::SweepRun& r, const eval::RunStatus& s) {
+    if (o.quiet || s.exit_code != 0) return;
+    const std::string path = (std::filesystem::path(o.out_dir) / r.out / "summary.json").string();
+    std::cerr << eval::missionRunLine(
+        {r.map, r.variant, r.seed, parseSummaryJson(readTextFile(path), path)});
   };
-  const eval::MissionResults results = eval::runMissionExperiment(
-      config, maps, variants, o.experiment, resolveDataPath, run_dir, progress);
+  const eval::SweepOutcome outcome =
+      executeRuns(runs, o.out_dir, o.jobs > 0 ? o.jobs : defaultJobs(), o.quiet, line);
+  const eval::MissionResults results = missionResults(runs, o.out_dir);
   std::cout << eval::missionTableText(results.table);
   eval::writeMissionOutputs(results, o.experiment, out);
+  writeEvalReport(o.out_dir);
   if (!o.quiet) std::cerr << "eval mission: outputs in " << o.out_dir << "/\n";
-  return 0;
+  return outcome.failed > 0 || outcome.interrupted ? 1 : 0;
 }
 
 }  // namespace
@@ -77,6 +114,7 @@ Subcommand addEvalMissionCommand(CLI::App& eval) {
   cmd->add_option("--config", o.config_path, "YAML config over the built-in defaults");
   cmd->add_option("--set", o.overrides, "Any config value: section.key=value (repeatable)");
   cmd->add_option("--out", o.out_dir, "Output folder")->capture_default_str();
+  cmd->add_option("--jobs", o.jobs, "Runs at once, each its own process [the cores]");
   cmd->add_flag("--quiet", o.quiet, "No progress lines");
   return {cmd, [options] { return runEvalMission(*options); }};
 }

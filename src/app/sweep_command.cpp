@@ -18,6 +18,7 @@
 #include "marblebot/core/error.h"
 #include "marblebot/eval/sweep.h"
 #include "marblebot/eval/sweep_executor.h"
+#include "marblebot/eval/sweep_report.h"
 #include "marblebot/eval/sweep_slurm.h"
 #include "marblebot/report/output_directory.h"
 #include "subcommand.h"
@@ -43,28 +44,6 @@ std::string readText(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-// The runs' commands, as each run will write it, with every run's inputs checked as `run`
-// checks them: once per map and variant (the seed changes nothing that is checked).
-void prepareCommands(std::vector<eval::SweepRun>& runs, const std::string& source) {
-  std::map<std::string, Config> checked;  // map + variant -> config of its first seed
-  for (eval::SweepRun& r : runs) {
-    try {
-      const RunOptions options = parseRunArguments(r.args);
-      const std::string key = r.map + "\n" + r.variant;
-      if (!checked.count(key)) checked[key] = prepareRun(options).config;
-      Config config = checked[key];
-      config.sim.seed = r.seed;
-      r.command = runCommandLine(options, config);
-    } catch (const InputError& e) {
-      throw InputError(source + ": run " + r.id + ": " + e.what());
-    }
-  }
-}
-
-int defaultJobs() {
-  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 void printOutcome(const eval::SweepOutcome& o, const std::string& dir) {
@@ -109,21 +88,6 @@ int writeSlurmJob(const SweepOptions& o, const std::vector<eval::SweepRun>& runs
   return o.submit ? submitScript(out.file("sweep.sbatch")) : 0;
 }
 
-eval::SweepOutcome executeRuns(const std::vector<eval::SweepRun>& runs, const std::string& dir,
-                               int jobs, bool quiet) {
-  eval::SweepExecution e;
-  e.binary = eval::currentExecutable();
-  e.sweep_dir = dir;
-  e.jobs = jobs;
-  e.show_progress = !quiet && stderrIsTerminal();
-  e.on_finished = [&e](const eval::SweepRun& r, const eval::RunStatus& s) {
-    if (s.exit_code == 0) return;
-    std::cerr << (e.show_progress ? "\n" : "") << "marblebot sweep: run " << r.id
-              << " failed (exit " << s.exit_code << "): " << s.error << "\n";
-  };
-  return eval::executeSweep(runs, e);
-}
-
 int runTask(const SweepOptions& o) {
   const std::vector<eval::SweepRun> all = eval::parseManifestJson(readText(o.file), o.file);
   const auto [first, last] =
@@ -159,6 +123,53 @@ void writeManifest(const std::vector<eval::SweepRun>& runs, const std::string& d
   const OutputDirectory out(dir, {});
   out.writeText("manifest.json", eval::manifestJson(runs));
   out.writeText("manifest.csv", eval::manifestCsv(runs));
+}
+
+void prepareCommands(std::vector<eval::SweepRun>& runs, const std::string& source) {
+  std::map<std::string, Config> checked;  // map + variant -> config of its first seed
+  for (eval::SweepRun& r : runs) {
+    try {
+      const RunOptions options = parseRunArguments(r.args);
+      const std::string key = r.map + "\n" + r.variant;
+      if (!checked.count(key)) checked[key] = prepareRun(options).config;
+      Config config = checked[key];
+      config.sim.seed = r.seed;
+      r.command = runCommandLine(options, config);
+    } catch (const InputError& e) {
+      throw InputError(source + ": run " + r.id + ": " + e.what());
+    }
+  }
+}
+
+int defaultJobs() {
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+eval::SweepOutcome executeRuns(
+    const std::vector<eval::SweepRun>& runs, const std::string& dir, int jobs, bool quiet,
+    const std::function<void(const eval::SweepRun&, const eval::RunStatus&)>& on_made) {
+  eval::SweepExecution e;
+  e.binary = eval::currentExecutable();
+  e.sweep_dir = dir;
+  e.jobs = jobs;
+  e.show_progress = !quiet && stderrIsTerminal();
+  e.on_finished = [&e, &on_made](const eval::SweepRun& r, const eval::RunStatus& s) {
+    if (on_made) on_made(r, s);
+    if (s.exit_code == 0) return;
+    std::cerr << (e.show_progress ? "\n" : "") << "marblebot sweep: run " << r.id
+              << " failed (exit " << s.exit_code << "): " << s.error << "\n";
+  };
+  return eval::executeSweep(runs, e);
+}
+
+std::string readTextFile(const std::string& path) {
+  return readText(path);
+}
+
+void writeEvalReport(const std::string& dir) {
+  const std::string out_dir = (fs::path(dir) / "report").string();
+  const eval::ReportRuns runs = eval::collectReportRuns(dir, out_dir);
+  eval::writeSweepReport(runs, "", OutputDirectory(out_dir, {}));
 }
 
 Subcommand addSweepCommand(CLI::App& app) {

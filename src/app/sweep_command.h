@@ -1,13 +1,34 @@
 #pragma once
 // Shared by `sweep` and the evals that are predefined sweeps.
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "marblebot/eval/sweep.h"
+#include "marblebot/eval/sweep_executor.h"
 
 namespace marblebot::app {
 
 /// manifest.json and manifest.csv into `dir` (created if needed).
 void writeManifest(const std::vector<eval::SweepRun>& runs, const std::string& dir);
+
+/// Fills every run's command as the run will write it, checking every run's inputs as `run`
+/// does (once per map and variant); throws InputError "SOURCE: run ID: what is wrong".
+void prepareCommands(std::vector<eval::SweepRun>& runs, const std::string& source);
+
+/// Makes the runs not finished yet in `dir` with `jobs` children at once (progress on a
+/// terminal unless quiet); failures get a line on stderr, `on_made` sees every run made.
+eval::SweepOutcome executeRuns(
+    const std::vector<eval::SweepRun>& runs, const std::string& dir, int jobs, bool quiet,
+    const std::function<void(const eval::SweepRun&, const eval::RunStatus&)>& on_made = {});
+
+/// The cores of this machine (at least 1).
+int defaultJobs();
+
+/// The whole of a text file ("" when it cannot be read).
+std::string readTextFile(const std::string& path);
+
+/// `marblebot report DIR` into DIR/report/, for the evals that are predefined sweeps.
+void writeEvalReport(const std::string& dir);
 
 }  // namespace marblebot::app

@@ -344,11 +344,10 @@ std::string writeLocalizationOutputs(const std::vector<LocalizationRun>& all,
                                      const LocalizationExperimentOptions& o,
                                      const OutputDirectory& out) {
   std::string summary;
-  std::size_t next = 0;  // the runs come case by case, in the order of o.cases
   for (const std::string& c : o.cases) {
-    const std::size_t count = std::min<std::size_t>(runsOfCase(c, o), all.size() - next);
-    const std::vector<LocalizationRun> runs(all.begin() + next, all.begin() + next + count);
-    next += count;
+    std::vector<LocalizationRun> runs;
+    for (const LocalizationRun& r : all)
+      if (r.case_name == c) runs.push_back(r);
     summary += localizationCaseSummary(c, runs, o);
     writePlot(out, c, runs);
   }

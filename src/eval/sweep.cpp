@@ -224,6 +224,19 @@ SweepSpec readSweepFile(const std::string& path) {
   return parseSweepYaml(readText(path), path);
 }
 
+SweepRun makeSweepRun(const std::string& map, const SweepVariant& v, std::uint64_t seed) {
+  SweepRun r;
+  r.map = fs::path(map).stem().string();
+  r.variant = v.name;
+  r.seed = seed;
+  r.id = r.map + "_" + v.name + "_" + std::to_string(seed);
+  r.args = {"--map", map};
+  r.args.insert(r.args.end(), v.args.begin(), v.args.end());
+  r.args.insert(r.args.end(), {"--seed", std::to_string(seed)});
+  r.out = "runs/" + r.id;
+  return r;
+}
+
 std::vector<SweepRun> expandSweep(const SweepSpec& spec) {
   std::map<std::string, std::string> stems;
   std::vector<SweepRun> runs;
@@ -234,18 +247,7 @@ std::vector<SweepRun> expandSweep(const SweepSpec& spec) {
                        " have the same name '" + stem + "' (run ids would clash)");
     stems[stem] = map;
     for (const SweepVariant& v : spec.variants)
-      for (std::uint64_t seed : spec.seeds) {
-        SweepRun r;
-        r.map = stem;
-        r.variant = v.name;
-        r.seed = seed;
-        r.id = stem + "_" + v.name + "_" + std::to_string(seed);
-        r.args = {"--map", map};
-        r.args.insert(r.args.end(), v.args.begin(), v.args.end());
-        r.args.insert(r.args.end(), {"--seed", std::to_string(seed)});
-        r.out = "runs/" + r.id;
-        runs.push_back(std::move(r));
-      }
+      for (std::uint64_t seed : spec.seeds) runs.push_back(makeSweepRun(map, v, seed));
   }
   return runs;
 }

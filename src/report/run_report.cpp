@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "marblebot/core/error.h"
+
 namespace marblebot {
 namespace {
 
@@ -99,6 +101,55 @@ std::string summaryJson(const RunSummary& s) {
   for (const auto& [phase, seconds] : s.profile) profile[phase] = seconds;
   j["profile"] = profile;
   return j.dump(2) + "\n";
+}
+
+namespace {
+
+double numberOr(const nlohmann::json& j, const char* key, double missing) {
+  return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : missing;
+}
+
+void parseMarbles(const nlohmann::json& m, RunSummary& s) {
+  s.marbles_total = m.at("total").get<int>();
+  s.marbles_mapped = m.at("mapped").get<int>();
+  s.marbles_mapped_within_0_3m = m.at("mapped_within_0_3m").get<int>();
+  s.marbles_false = static_cast<int>(numberOr(m, "false_mapped", -1));
+  s.marbles_collected = m.at("collected").get<int>();
+  s.marble_position_error_m = numberOr(m, "position_error_m", -1.0);
+}
+
+}  // namespace
+
+RunSummary parseSummaryJson(const std::string& text, const std::string& source) {
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    RunSummary s;
+    s.version = j.at("version").get<std::string>();
+    s.seed = j.at("seed").get<std::uint64_t>();
+    s.map = j.at("map").get<std::string>();
+    s.command = j.value("command", std::vector<std::string>{});
+    s.sim_time_s = j.at("sim_time_s").get<double>();
+    s.wall_time_s = j.at("wall_time_s").get<double>();
+    s.real_time_factor = numberOr(j, "real_time_factor", 0.0);
+    s.ticks = j.at("ticks").get<std::uint64_t>();
+    s.collisions = j.at("collisions").get<int>();
+    s.distance_m = j.at("distance_m").get<double>();
+    s.completed = j.at("completed").get<bool>();
+    s.exit_reason = j.at("exit_reason").get<std::string>();
+    s.rooms_total = j.at("rooms").at("total").get<int>();
+    s.rooms_visited = j.at("rooms").at("visited").get<int>();
+    parseMarbles(j.at("marbles"), s);
+    const nlohmann::json& l = j.at("localization");
+    s.localization_mode = l.at("mode").get<std::string>();
+    s.localization.rmse_m = numberOr(l, "rmse_m", NAN);
+    s.localization.max_error_m = numberOr(l, "max_error_m", NAN);
+    s.localization.heading_rmse_deg = numberOr(l, "heading_rmse_deg", NAN);
+    s.localization.samples = l.at("samples").get<std::uint64_t>();
+    s.has_mission = j.contains("mission");
+    return s;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source + ": not a run summary (" + e.what() + ")");
+  }
 }
 
 std::string trajectoryCsv(const std::vector<TrajectorySample>& samples) {

@@ -61,6 +61,9 @@ struct SweepRun {
   std::string out;                   ///< its folder, relative to the sweep folder: runs/<id>
 };
 
+/// One run of map file `map` (id <stem>_<variant>_<seed>, folder runs/<id>).
+SweepRun makeSweepRun(const std::string& map, const SweepVariant& variant, std::uint64_t seed);
+
 /// Every map x variant x seed, in that order (map-major). Throws InputError when two maps
 /// have the same file stem (their ids would clash).
 std::vector<SweepRun> expandSweep(const SweepSpec& spec);

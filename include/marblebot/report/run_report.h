@@ -99,6 +99,10 @@ struct RunSummary {
 std::vector<int> matchMappedMarbles(std::vector<MarbleRecord>& marbles,
                                     const std::vector<Point2>& mapped, double gate_m);
 
+/// The figures of a summary.json the tables of eval mission use (version, seed, map,
+/// command, completed, exit_reason, times, collisions, distance, rooms, marbles, localization
+/// mode and errors); throws InputError naming `source` when it is not a summary.
+RunSummary parseSummaryJson(const std::string& text, const std::string& source);
 /// summary.json text (DESIGN.md keys). Wall-clock fields: wall_time_s, real_time_factor, profile.
 std::string summaryJson(const RunSummary& summary);
 /// trajectory.csv: t,x,y,theta,est_x,est_y,est_theta,odom_x,odom_y,odom_theta,v,omega
