@@ -8,6 +8,8 @@ the wall-clock fields (they differ between identical runs):
   - eval mission's stdout table: its last column (rtf);
   - config.yaml may gain keys (a new named config value): every line of BEFORE must appear in
     AFTER, in order, and the added lines are listed.
+Files only in AFTER that an eval made as a predefined sweep (issue #15: its manifest, logs/,
+status/, report/, and runs/ where it had none) are counted as added, not as differences.
 With --subset, only AFTER's files are compared (a partial snapshot).
 Exit 0 when everything else is identical, 1 otherwise (each difference on a line)."""
 import csv
@@ -25,6 +27,9 @@ TEXT_PATTERNS = [
     (re.compile(r"resident memory.*"), "resident memory <mb>"),
     (re.compile(r"\s+\d+\s*$", re.M), " <rtf>"),
 ]
+
+
+SWEEP_FILES = re.compile(r"^eval_[a-z]+/(manifest\.(json|csv)|(logs|status|report|runs)/.*)$")
 
 
 def files_under(root):
@@ -82,7 +87,9 @@ def main():
     subset = "--subset" in sys.argv[3:]
     problems = [] if subset else [
         f"only in {before}: {f}" for f in sorted(a - b) if not skip.search(f)]
-    problems += [f"only in {after}: {f}" for f in sorted(b - a) if not skip.search(f)]
+    added = sorted(f for f in b - a if SWEEP_FILES.match(f))
+    problems += [f"only in {after}: {f}" for f in sorted(b - a)
+                 if not skip.search(f) and not SWEEP_FILES.match(f)]
     same = 0
     added_keys = set()
     for f in sorted(a & b):
@@ -101,6 +108,9 @@ def main():
         print(p)
     for line in sorted(added_keys):
         print(f"config.yaml adds: {line.strip()}")
+    if added:
+        print(f"{len(added)} files added by evals that are sweeps (manifest, logs, status, report, "
+              "runs)")
     print(f"{same} files identical (timing fields aside), {len(problems)} differences")
     return 1 if problems else 0
 

@@ -45,16 +45,20 @@ double share(double part, double total) {
   return total > 0 ? part / total : kNaN;
 }
 
+// The mission's figures only where a mission ran (not the wander of a localization case).
 Metrics summaryMetrics(const Json& s) {
   const double marbles = numberAt(s, "marbles", "total");
-  return {{"mission_complete", s.value("exit_reason", "") == "mission_complete" ? 1.0 : 0.0},
-          {"collected_share", share(numberAt(s, "marbles", "collected"), marbles)},
-          {"mapped_0_3m_share", share(numberAt(s, "marbles", "mapped_within_0_3m"), marbles)},
-          {"marble_error_m", numberAt(s, "marbles", "position_error_m")},
-          {"collisions", numberAt(s, nullptr, "collisions")},
-          {"distance_m", numberAt(s, nullptr, "distance_m")},
-          {"sim_time_s", numberAt(s, nullptr, "sim_time_s")},
-          {"localization_rmse_m", numberAt(s, "localization", "rmse_m")}};
+  Metrics m;
+  if (s.contains("mission"))
+    m = {{"mission_complete", s.value("exit_reason", "") == "mission_complete" ? 1.0 : 0.0},
+         {"collected_share", share(numberAt(s, "marbles", "collected"), marbles)},
+         {"mapped_0_3m_share", share(numberAt(s, "marbles", "mapped_within_0_3m"), marbles)},
+         {"marble_error_m", numberAt(s, "marbles", "position_error_m")}};
+  m.insert(m.end(), {{"collisions", numberAt(s, nullptr, "collisions")},
+                     {"distance_m", numberAt(s, nullptr, "distance_m")},
+                     {"sim_time_s", numberAt(s, nullptr, "sim_time_s")},
+                     {"localization_rmse_m", numberAt(s, "localization", "rmse_m")}});
+  return m;
 }
 
 Metrics localizationMetrics(const LocalizationRun& r) {

@@ -8,3 +8,7 @@ add_dependencies(run_scenario_test marblebot)
 marblebot_test(qlearn_cli_test SOURCES qlearn_cli_test.cpp
                LIBS nlohmann_json::nlohmann_json LABELS scenario)
 add_dependencies(qlearn_cli_test marblebot)
+# sweep, report and the evals that are predefined sweeps, as a user runs them (issue #15).
+marblebot_test(sweep_scenario_test SOURCES sweep_scenario_test.cpp
+               LIBS nlohmann_json::nlohmann_json LABELS scenario)
+add_dependencies(sweep_scenario_test marblebot)
