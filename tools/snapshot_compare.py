@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
 """Compares two folders made by tools/behaviour-snapshot, file by file, byte for byte, except
 the wall-clock fields (they differ between identical runs):
-  - summary.json: wall_time_s, real_time_factor, profile;
+  - summary.json: wall_time_s, real_time_factor, profile, and command (issue #15: the argument
+    list that remakes a run; BEFORE has none, and it holds paths);
   - CSV columns wall_time_s, real_time_factor, update_mean_us_wall, rss_start_mb, rss_end_mb;
   - localization_summary.txt / eval stdout: the wall time per update, resident memory lines;
   - eval mission's stdout table: its last column (rtf);
   - config.yaml may gain keys (a new named config value): every line of BEFORE must appear in
     AFTER, in order, and the added lines are listed.
+Files only in AFTER that an eval made as a predefined sweep (issue #15: its manifest, logs/,
+status/, report/, and runs/ where it had none) are counted as added, not as differences.
 With --subset, only AFTER's files are compared (a partial snapshot).
 Exit 0 when everything else is identical, 1 otherwise (each difference on a line)."""
 import csv
@@ -16,7 +19,7 @@ import os
 import re
 import sys
 
-TIMING_KEYS = {"wall_time_s", "real_time_factor", "profile"}
+TIMING_KEYS = {"wall_time_s", "real_time_factor", "profile", "command"}
 TIMING_COLUMNS = {"wall_time_s", "real_time_factor", "update_mean_us_wall", "rss_start_mb",
                   "rss_end_mb"}
 TEXT_PATTERNS = [
@@ -24,6 +27,9 @@ TEXT_PATTERNS = [
     (re.compile(r"resident memory.*"), "resident memory <mb>"),
     (re.compile(r"\s+\d+\s*$", re.M), " <rtf>"),
 ]
+
+
+SWEEP_FILES = re.compile(r"^eval_[a-z]+/(manifest\.(json|csv)|(logs|status|report|runs)/.*)$")
 
 
 def files_under(root):
@@ -81,7 +87,9 @@ def main():
     subset = "--subset" in sys.argv[3:]
     problems = [] if subset else [
         f"only in {before}: {f}" for f in sorted(a - b) if not skip.search(f)]
-    problems += [f"only in {after}: {f}" for f in sorted(b - a) if not skip.search(f)]
+    added = sorted(f for f in b - a if SWEEP_FILES.match(f))
+    problems += [f"only in {after}: {f}" for f in sorted(b - a)
+                 if not skip.search(f) and not SWEEP_FILES.match(f)]
     same = 0
     added_keys = set()
     for f in sorted(a & b):
@@ -100,6 +108,9 @@ def main():
         print(p)
     for line in sorted(added_keys):
         print(f"config.yaml adds: {line.strip()}")
+    if added:
+        print(f"{len(added)} files added by evals that are sweeps (manifest, logs, status, report, "
+              "runs)")
     print(f"{same} files identical (timing fields aside), {len(problems)} differences")
     return 1 if problems else 0
 

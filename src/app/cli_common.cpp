@@ -74,6 +74,12 @@ std::vector<std::string> withStatus(std::vector<std::string> files) {
   return files;
 }
 
+std::string exactNumberText(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
 bool stderrIsTerminal() {
   return isatty(STDERR_FILENO) == 1;
 }

@@ -31,6 +31,8 @@ void addSeedChecks(CLI::App& app);
 
 /// `files` and status.json: the files of an experiment's output folder (eval/interruption.h).
 std::vector<std::string> withStatus(std::vector<std::string> files);
+/// The shortest text that reads back as the same double (std::to_string keeps 6 decimals).
+std::string exactNumberText(double value);
 
 /// True when stderr is a terminal (progress lines are for people, not logs).
 bool stderrIsTerminal();

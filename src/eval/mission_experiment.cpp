@@ -211,7 +211,8 @@ std::string missionRunLine(const MissionRunRow& r) {
 }
 
 std::vector<std::string> missionOutputFiles() {
-  return {"mission_runs.csv", "mission_summary.csv", "mission.png", "runs"};
+  // Not runs/: each run there is a child `marblebot run` publishing its own folder.
+  return {"mission_runs.csv", "mission_summary.csv", "mission.png"};
 }
 
 void writeMissionOutputs(const MissionResults& results, const MissionExperimentOptions& o,

@@ -83,8 +83,8 @@ void moveOver(const fs::path& from, const fs::path& to) {
 }  // namespace
 
 std::vector<std::string> runOutputFiles() {
-  return {"summary.json",    "trajectory.csv", "marbles.csv", "overview.png",
-          "groundtruth.tum", "estimate.tum",   "config.yaml", "video.mp4"};
+  return {"summary.json", "trajectory.csv", "marbles.csv", "overview.png",     "groundtruth.tum",
+          "estimate.tum", "config.yaml",    "video.mp4",   "localization.json"};
 }
 
 OutputDirectory::OutputDirectory(std::string path, std::vector<std::string> owned_files)

@@ -153,6 +153,7 @@ void writeOutputs(const RunRequest& request, const OutputDirectory& out, const E
   title << "  collected " << summary.marbles_collected << "/" << summary.marbles_total;
   overview.title = title.str();
   writeOverviewPng(overview, request.config.output.overview_max_px, out.file("overview.png"));
+  if (request.write_extra_outputs) request.write_extra_outputs(episode, out);
   summary.profile.emplace_back("output", secondsSince(t0));
   out.writeText("summary.json", summaryJson(summary));  // last: marks a finished write
 }
@@ -182,6 +183,7 @@ void summariseRun(const RunRequest& request, const Episode& episode, const RunMe
   s.version = MARBLEBOT_VERSION;
   s.seed = config.sim.seed;
   s.map = request.map->source_path;
+  s.command = request.command;
   s.sim_time_s = sim.time();
   s.ticks = sim.ticks();
   s.collisions = sim.collisionCount();
@@ -328,11 +330,13 @@ struct RunRecorders {
     live_recorder = std::make_unique<LiveViewRecorder>(*live_view, config.camera,
                                                        config.mission.video_frame_interval_s);
   }
-  void observe(Episode& episode, bool show_progress) {
+  void observe(const RunRequest& request, Episode& episode, bool show_progress) {
     episode.addObserver(trajectory);
     episode.addObserver(metrics);
     if (carmen_log) episode.addObserver(*carmen_log);
     if (live_recorder) episode.addObserver(*live_recorder);
+    // After the recorders, as a kidnapping observer (eval localization) moves the robot.
+    for (TickObserver* observer : request.observers) episode.addObserver(*observer);
     if (show_progress) episode.addObserver(progress);
   }
   /// Closes the streams; a video without a frame is not kept.
@@ -361,6 +365,7 @@ EpisodeSpec episodeSpec(const RunRequest& request) {
   spec.config = request.config;
   spec.start = request.start;
   spec.localization = request.localization;
+  spec.global_localization = request.global_localization;
   spec.vision = request.behaviour.mission && request.behaviour.options.vision;
   return spec;
 }
@@ -378,7 +383,7 @@ RunOutcome runMission(const RunRequest& request) {
   Episode episode(episodeSpec(request), [&request] { return makeBehaviour(request); });
   const auto* mission = dynamic_cast<const Mission*>(&episode.behaviour());
   recorders.addLiveView(request, out);
-  recorders.observe(episode, request.show_progress);
+  recorders.observe(request, episode, request.show_progress);
 
   const std::string exit_reason = episode.run(request.stop_requested);
 

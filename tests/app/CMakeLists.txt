@@ -13,3 +13,7 @@ find_package(ZLIB REQUIRED)
 marblebot_test(reliability_scenario_test SOURCES reliability_scenario_test.cpp
                LIBS nlohmann_json::nlohmann_json ZLIB::ZLIB LABELS scenario)
 add_dependencies(reliability_scenario_test marblebot)
+# sweep, report and the evals that are predefined sweeps, as a user runs them (issue #15).
+marblebot_test(sweep_scenario_test SOURCES sweep_scenario_test.cpp
+               LIBS nlohmann_json::nlohmann_json LABELS scenario)
+add_dependencies(sweep_scenario_test marblebot)
