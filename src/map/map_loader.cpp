@@ -57,10 +57,25 @@ std::string oneLine(std::string text) {
   throw InputError(oneLine(std::string(what) + " '" + path + "': " + problem));
 }
 
+// Shortest text that reads back as `value`, without an exponent in the range people write by
+// hand (100000 rather than 1e+05), so a message names the value as the user typed it.
 std::string formatNumber(double value) {
-  std::array<char, 64> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  std::array<char, 400> buffer{};
+  const double magnitude = std::abs(value);
+  const bool plain = magnitude == 0.0 || (magnitude >= 1e-4 && magnitude < 1e15);
+  const auto result =
+      plain ? std::to_chars(buffer.data(), buffer.data() + buffer.size(), value,
+                            std::chars_format::fixed)
+            : std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
   return std::string(buffer.data(), result.ptr);
+}
+
+// The decoder's own words for a message of ours: libpng's "libpng error: " prefix dropped.
+std::string decoderWords(std::string said) {
+  for (const std::string prefix : {"libpng error: ", "libpng warning: "})
+    for (std::size_t at = said.find(prefix); at != std::string::npos; at = said.find(prefix))
+      said.erase(at, prefix.size());
+  return said;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -273,11 +288,12 @@ cv::Mat decodeImage(const std::string& path, std::string_view what, double resol
   if (png && image.empty()) {
     fail(what, path,
          "is a damaged PNG: its image data stream could not be decoded" +
-             (decoder_said.empty() ? std::string() : " (" + decoder_said + ")"));
+             (decoder_said.empty() ? std::string() : " (" + decoderWords(decoder_said) + ")"));
   }
   if (!png && !decoder_said.empty()) {
     fail(what, path,
-         "could not be decoded (a truncated or damaged image file: " + decoder_said + ")");
+         "could not be decoded (a truncated or damaged image file: " + decoderWords(decoder_said) +
+             ")");
   }
   if (image.empty()) {
     fail(what, path,

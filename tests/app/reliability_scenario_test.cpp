@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <filesystem>
@@ -89,9 +90,16 @@ void expectOneLineBadInput(const ProcessResult& r, const std::vector<std::string
     EXPECT_EQ(r.err.find(noise), std::string::npos) << noise;
 }
 
+// A 5-second run with 3 marbles (they fit in the smallest fixture); `extra` may give its own
+// --duration or --marbles instead (an option given twice is a command-line error).
 std::vector<std::string> shortRun(const std::string& map, const std::string& out,
                                   std::vector<std::string> extra = {}) {
-  std::vector<std::string> args{"run", "--map", map, "--out", out, "--quiet", "--duration", "5"};
+  std::vector<std::string> args{"run", "--map", map, "--out", out, "--quiet"};
+  const auto given = [&](const char* flag) {
+    return std::find(extra.begin(), extra.end(), flag) != extra.end();
+  };
+  if (!given("--duration")) args.insert(args.end(), {"--duration", "5"});
+  if (!given("--marbles")) args.insert(args.end(), {"--marbles", "3"});
   args.insert(args.end(), extra.begin(), extra.end());
   return args;
 }
@@ -121,7 +129,7 @@ TEST_P(MapGeometry, IsRefusedWithTheLimitInTheMessage) {
 const MapCase kMapCases[] = {
     {"Resolution1e9",
      "resolution: 1e9\norigin: [0, 0, 0]\n",
-     {"resolution", "1e+09", "[0.005, 1]"}},
+     {"resolution", "1000000000", "[0.005, 1]"}},
     {"Resolution100", "resolution: 100\norigin: [0, 0, 0]\n", {"resolution", "100", "[0.005, 1]"}},
     {"Resolution1e3", "resolution: 1000\norigin: [0, 0, 0]\n", {"resolution", "1000"}},
     {"Resolution1e5", "resolution: 1e5\norigin: [0, 0, 0]\n", {"resolution", "100000"}},
@@ -187,12 +195,14 @@ TEST_F(Reliability, HugeConfigValuesAreOutOfRange) {
 TEST_F(Reliability, OpenLoopScriptBoundsAreChecked) {
   writeFile(tmp_ / "long.yaml", "commands:\n  - {move_m: 1, duration_s: 1e7}\n");
   writeFile(tmp_ / "late.yaml", "commands:\n  - {move_m: 1, duration_s: 2, start_s: 1e300}\n");
-  for (const char* script : {"long.yaml", "late.yaml"}) {
+  const std::pair<const char*, const char*> scripts[] = {{"long.yaml", "(0, 3600] s"},
+                                                         {"late.yaml", "86400"}};
+  for (const auto& [script, limit] : scripts) {
     SCOPED_TRACE(script);
     const ProcessResult r = marblebot(
         {"openloop", "--script", path(script), "--map", kEmptyBox, "--out", path("out"), "--quiet"},
         60s);
-    expectOneLineBadInput(r, {script, "86400"});
+    expectOneLineBadInput(r, {script, limit});
     EXPECT_FALSE(fs::exists(tmp_ / "out"));
   }
 }
@@ -217,8 +227,9 @@ class NegativeSeed : public Reliability,
 // "--seed -1" silently became 2^64 - 1 everywhere but `run`.
 TEST_P(NegativeSeed, IsRefusedByEverySubcommand) {
   std::vector<std::string> args = GetParam();
+  const std::string flag = args[args.size() - 2];  // --seed or --first-seed
   args.insert(args.end(), {"--out", path("out")});
-  expectOneLineBadInput(marblebot(args, 30s), {"--seed", "-1"});
+  expectOneLineBadInput(marblebot(args, 30s), {flag, "-1"});
   EXPECT_FALSE(fs::exists(tmp_ / "out"));
 }
 
@@ -270,7 +281,12 @@ TEST_F(Reliability, AFailingRunLeavesThePreviousOutputsUntouched) {
   for (const auto& extra : failing) {
     SCOPED_TRACE(extra[0] + " " + extra[1]);
     const ProcessResult r = marblebot(shortRun(kSmallWorld, keep.string(), extra));
-    EXPECT_EQ(r.exit_code, 2) << describe(r);
+    // Each fails for its own reason, named in the one line (not for a clash of options).
+    const std::string culprit = extra[1].find("bad.fll") != std::string::npos ? "bad.fll"
+                                : extra[0] == "--set"     ? extra[1].substr(0, extra[1].find('='))
+                                : extra[0] == "--marbles" ? "marbles"
+                                                          : extra[0];
+    expectOneLineBadInput(r, {culprit});
     EXPECT_EQ(snapshotFolder(keep), before) << "the previous outputs changed";
   }
   for (const auto& entry : fs::directory_iterator(tmp_ / "out"))

@@ -94,7 +94,7 @@ TEST(OpenLoop, BadScriptsNameFileEntryAndKey) {
   EXPECT_THAT(message("commands:\n  - {spin: 1, duration_s: 1}\n"),
               testing::HasSubstr("unknown key 'spin'"));
   EXPECT_THAT(message("commands:\n  - {move_m: 1, duration_s: -1}\n"),
-              testing::HasSubstr("expected > 0"));
+              testing::HasSubstr("duration_s -1: expected in (0, 3600] s"));
   EXPECT_THAT(message("commands: [\n"), testing::HasSubstr("bad.yaml"));
   EXPECT_THROW(loadOpenLoopScript("/nonexistent/script.yaml"), InputError);
 }
@@ -199,7 +199,7 @@ TEST(OpenLoop, ScriptTimesAndAmountsAreBounded) {
                {"{move_m: 1, duration_s: 2, start_s: 1e300}", "start_s 1e+300"},
                {"{move_m: 1, duration_s: 2, start_s: 86399}", "within 86400 s"},
                {"{move_m: 1e300, duration_s: 2}", "|amount| <= 100000"},
-               {"{turn_deg: .nan, duration_s: 2}", "amount"},
+               {"{turn_deg: .nan, duration_s: 2}", "turn_deg: expected a finite number"},
                {"{change_speed: [1, .inf, 0]}", "duration_s"}};
   for (const auto& c : cases) {
     SCOPED_TRACE(c.entry);

@@ -107,12 +107,14 @@ TEST(Config, ValidateCatchesValuesSetInCode) {
 
 // Issue #17: keys that are lists or mappings were an internal error (exit 1).
 TEST(Config, KeysThatAreNotNamesAreInputErrors) {
-  for (const char* text : {"[a]: 1\n", "{a: 1}: 2\n", "lidar:\n  [beams]: 3\n"}) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"[a]: 1\n", "line 1"}, {"{a: 1}: 2\n", "line 1"}, {"lidar:\n  [beams]: 3\n", "line 2"}};
+  for (const auto& [text, line] : cases) {
     SCOPED_TRACE(text);
     const std::string path = writeTemp("non_scalar_key.yaml", text);
     const std::string message = inputErrorOf([&] { loadConfig(path); });
     EXPECT_NE(message.find(path), std::string::npos) << message;
-    EXPECT_NE(message.find("line 1"), std::string::npos) << message;
+    EXPECT_NE(message.find(line), std::string::npos) << message;
   }
 }
 
