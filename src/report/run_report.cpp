@@ -112,6 +112,8 @@ std::string trajectoryCsvRow(const TrajectorySample& s) {
     row += ',' + fixed(p->x, 5) + ',' + fixed(p->y, 5) + ',' + fixed(p->theta, 6);
   row += ',' + fixed(s.speed_m_s, 5) + ',' + fixed(s.turn_rate_rad_s, 6) + '\n';
   return row;
+}
+
 namespace {
 
 double numberOr(const nlohmann::json& j, const char* key, double missing) {
