@@ -13,6 +13,11 @@ endif()
 option(MARBLEBOT_BUILD_TESTS "Build the test suite" ON)
 option(MARBLEBOT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(MARBLEBOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The Python module (src/python) links the static module libraries into a shared extension,
+# so every library is position-independent. -fno-semantic-interposition keeps GCC inlining
+# and calling our own functions directly as it does without -fPIC (nothing interposes them).
+option(MARBLEBOT_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -20,6 +25,9 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-semantic-interposition)
+endif()
 if(MARBLEBOT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -48,6 +56,23 @@ add_subdirectory(src/runner)
 add_subdirectory(src/eval)
 add_subdirectory(src/app)
 marblebot_enforce_robot_stack_rule(${MARBLEBOT_ROBOT_STACK})
+# The Python module: built by default when pybind11 and the Python headers are found
+# (tools/install-deps installs them); not under the sanitizers (an ASan-instrumented extension
+# needs libasan preloaded into the interpreter), where the Python tests report as skipped.
+set(MARBLEBOT_PYTHON_MODULE OFF)
+if(MARBLEBOT_BUILD_PYTHON AND NOT MARBLEBOT_SANITIZE)
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 2.10 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(MARBLEBOT_PYTHON_MODULE ON)
+    add_subdirectory(src/python)
+  else()
+    message(STATUS "marblebot: pybind11 or the Python headers not found: the Python module is "
+                   "not built (tools/install-deps installs pybind11-dev python3-dev)")
+  endif()
+endif()
 add_subdirectory(tools/mapgen)
 
 if(MARBLEBOT_BUILD_TESTS)

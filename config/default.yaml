@@ -216,3 +216,11 @@ mission:
   qlearn_clusters: 16  # --route qlearn: rooms grouped into at most this many road-map nodes
   qlearn_episodes: 200000  # --route qlearn: Q-learning training episodes
   video_frame_interval_s: 0.5  # --video and --gui: sim seconds between frames
+env:
+  decision_period_s: 0.1  # Python Env: an action is held this long (s, rounded to whole ticks, at least one)
+  time_limit_s: 600.0  # Python Env: sim time at which an episode is truncated (s)
+  marble_reward: 1.0  # Python Env: reward per marble collected
+  collision_penalty: 1.0  # Python Env: subtracted per new collision with a wall
+  time_penalty_per_s: 0.01  # Python Env: subtracted per sim second
+  terminate_on_collision: false  # Python Env: a collision ends the episode (terminated)
+  max_detections: 8  # Python Env: rows of the detections observation (nearest first)

@@ -421,6 +421,22 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "--route qlearn: Q-learning training episodes");
   v.field("video_frame_interval_s", c.mission.video_frame_interval_s, aboveUpTo(0.0, 1e4),
           "--video and --gui: sim seconds between frames");
+
+  v.section("env");
+  v.field("decision_period_s", c.env.decision_period_s, aboveUpTo(0.0, 60.0),
+          "Python Env: an action is held this long (s, rounded to whole ticks, at least one)");
+  v.field("time_limit_s", c.env.time_limit_s, aboveUpTo(0.0, 1e7),
+          "Python Env: sim time at which an episode is truncated (s)");
+  v.field("marble_reward", c.env.marble_reward, between(0.0, 1e6),
+          "Python Env: reward per marble collected");
+  v.field("collision_penalty", c.env.collision_penalty, between(0.0, 1e6),
+          "Python Env: subtracted per new collision with a wall");
+  v.field("time_penalty_per_s", c.env.time_penalty_per_s, between(0.0, 1e6),
+          "Python Env: subtracted per sim second");
+  v.field("terminate_on_collision", c.env.terminate_on_collision, anyValue(),
+          "Python Env: a collision ends the episode (terminated)");
+  v.field("max_detections", c.env.max_detections, between(0, 100),
+          "Python Env: rows of the detections observation (nearest first)");
   // ---- module sections: each module adds its section above this line ----
 }
 

@@ -1,5 +1,6 @@
 #include "marblebot/mission/behaviours.h"
 
+#include <cmath>
 #include <utility>
 
 namespace marblebot {
@@ -34,6 +35,14 @@ VelocityCommand OpenLoopBehaviour::initialCommand() const {
 
 std::optional<VelocityCommand> OpenLoopBehaviour::decide(const Perception& now) {
   return controller_.command(static_cast<std::int64_t>(now.tick));
+}
+
+bool ExternalCommandBehaviour::wantsFrame(double t_s) const {
+  return std::abs(t_s - frame_at_s_) < half_tick_s_;
+}
+
+std::optional<VelocityCommand> ExternalCommandBehaviour::decide(const Perception& /*now*/) {
+  return command_;
 }
 
 }  // namespace marblebot

@@ -142,7 +142,7 @@ Episode::Episode(const EpisodeSpec& spec, const BehaviourFactory& make_behaviour
   behaviour_ = make_behaviour();
   profile_.behaviour_setup_s = secondsSince(t0);
   MB_ASSERT(behaviour_ != nullptr, "episode without a behaviour");
-  if (spec_.vision) camera_ = std::make_unique<CameraFeed>(spec_);
+  if (spec_.vision || spec_.camera) camera_ = std::make_unique<CameraFeed>(spec_);
   record_.estimate = spec_.start;
   record_.odometry_world = spec_.start;
   record_.belief = stack_->localization.belief(spec_.start);
@@ -188,6 +188,11 @@ bool Episode::finished() const {
   return ticks() >= max_ticks_ || behaviour_->finished();
 }
 
+void Episode::setNextCommand(const VelocityCommand& command) {
+  command_ = command;
+  record_.command = command;
+}
+
 std::uint64_t Episode::ticks() const {
   return sim_->ticks();
 }
@@ -226,6 +231,10 @@ void Episode::see() {
   auto t0 = Clock::now();
   const CameraImage& frame = camera_->render(*sim_);
   profile_.camera_render_s += secondsSince(t0);
+  if (!stack_->vision) {
+    behaviour_->frameTaken(now, {});
+    return;
+  }
   t0 = Clock::now();
   MarbleVision& vision = *stack_->vision;
   if (behaviour_->trustsPose(now.belief))

@@ -2,6 +2,8 @@
 // (/work/shared/DEPENDENCIES.md), checked field by field against hand-written values.
 #include "marblebot/localization/carmen_log.h"
 
+#include "marblebot/core/error.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -71,6 +73,52 @@ TEST(CarmenLog, WholeLogHasOneLinePerRecord) {
     if (line.rfind("ROBOTLASER1 ", 0) == 0) ++laser_lines;
   EXPECT_EQ(laser_lines, 3);
   EXPECT_EQ(lines, 4);  // plus the comment header
+}
+
+TEST(CarmenLog, ReadsBackWhatItWrote) {
+  CarmenScanRecord record;
+  record.scan.ranges = {1.25, std::numeric_limits<double>::infinity(), 3.5};
+  record.scan.angle_min_rad = -1.0;
+  record.scan.angle_increment_rad = 0.75;
+  record.scan.range_max_m = 10.0;
+  record.scan.mount = {0.1, 0.0, 0.0};
+  record.scan.stamp_s = 4.5;
+  record.odometry.pose = {1.0, 2.0, 0.3};
+  record.odometry.speed_m_s = 0.5;
+  record.odometry.turn_rate_rad_s = -0.25;
+  std::ostringstream out;
+  writeCarmenLog(out, {record, record});
+  std::istringstream in(out.str());
+  const std::vector<CarmenScanRecord> back = readCarmenLog(in, "log");
+  ASSERT_EQ(back.size(), 2u);
+  const CarmenScanRecord& r = back[1];
+  ASSERT_EQ(r.scan.ranges.size(), 3u);
+  EXPECT_EQ(r.scan.ranges[0], 1.25);
+  EXPECT_TRUE(std::isinf(r.scan.ranges[1]));  // no return, written as max_range
+  EXPECT_EQ(r.scan.ranges[2], 3.5);
+  EXPECT_EQ(r.scan.angle_min_rad, -1.0);
+  EXPECT_EQ(r.scan.angle_increment_rad, 0.75);
+  EXPECT_EQ(r.scan.range_max_m, 10.0);
+  EXPECT_NEAR(r.scan.mount.x, 0.1, 1e-12);
+  EXPECT_NEAR(r.scan.mount.y, 0.0, 1e-12);
+  EXPECT_NEAR(r.scan.mount.theta, 0.0, 1e-12);
+  EXPECT_EQ(r.odometry.pose.x, 1.0);
+  EXPECT_EQ(r.odometry.pose.theta, 0.3);
+  EXPECT_EQ(r.odometry.speed_m_s, 0.5);
+  EXPECT_EQ(r.odometry.turn_rate_rad_s, -0.25);
+  EXPECT_EQ(r.scan.stamp_s, 4.5);
+}
+
+TEST(CarmenLog, ABrokenLineIsAnInputErrorNamingIt) {
+  std::istringstream truncated("# header\nROBOTLASER1 0 -1 2 1 10 0.01 0 3 1 2\n");
+  try {
+    readCarmenLog(truncated, "run.carmen");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("run.carmen:2"), std::string::npos) << e.what();
+  }
+  std::istringstream word("ROBOTLASER1 0 -1 2 1 ten 0.01 0 0 0 0 0 0 0 0 0 0 0 0 0 0 1 h 1\n");
+  EXPECT_THROW(readCarmenLog(word, "log"), InputError);
 }
 
 }  // namespace

@@ -3,3 +3,5 @@
 marblebot_test(golden_run_test SOURCES golden_run_test.cpp
   LIBS marblebot::runner marblebot::mission marblebot::map marblebot::core
        nlohmann_json::nlohmann_json)
+marblebot_test(agent_env_test SOURCES agent_env_test.cpp
+  LIBS marblebot::runner marblebot::map marblebot::core)

@@ -1,5 +1,5 @@
 #pragma once
-// CARMEN log output (ROBOTLASER1 lines), so other localization tools (e.g. MRPT's
+// CARMEN logs (ROBOTLASER1 lines), written so other localization tools (e.g. MRPT's
 // carmen2rawlog + pf-localization) can replay a marblebot run. Format as MRPT 2.5.8 reads it
 // (/work/shared/DEPENDENCIES.md, "Interchange formats"):
 //   ROBOTLASER1 <laser_type> <start_angle> <fov> <angular_res> <max_range> <accuracy>
@@ -10,6 +10,7 @@
 // is the odometry pose composed with the scanner mount. A beam with no return (+inf) or a
 // range at or beyond range_max is written as range_max, which readers take as invalid; NaN and
 // non-positive ranges are written as 0 (also invalid).
+#include <istream>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -32,5 +33,12 @@ std::string carmenRobotLaserLine(const LaserScan& scan, const OdometryReading& o
 /// Throws RunError if the stream fails.
 void writeCarmenLog(std::ostream& out, const std::vector<CarmenScanRecord>& records,
                     const std::string& hostname = "marblebot");
+
+/// Reads the ROBOTLASER1 lines of a CARMEN log (other lines and # comments are skipped): the
+/// scan (angle_min = start_angle, increment = angular_res, range_max = max_range, range_min 0,
+/// mount = odometry^-1 * laser pose, stamp = timestamp) and the odometry (pose, tv, rv). Ranges
+/// at or beyond max_range read as +inf (no return), as the writer meant them. Throws InputError
+/// naming `source`, the line number and what is wrong.
+std::vector<CarmenScanRecord> readCarmenLog(std::istream& in, const std::string& source);
 
 }  // namespace marblebot

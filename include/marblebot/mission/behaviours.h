@@ -1,8 +1,8 @@
 #pragma once
 // The behaviours that are not the mission: the reactive wander (run --route none, the
-// localization experiments), fuzzy avoidance alone (wander, the fuzzy experiments) and an
-// open-loop script (openloop, the control experiments). Each decides from what the robot
-// perceives only.
+// localization experiments), fuzzy avoidance alone (wander, the fuzzy experiments), an
+// open-loop script (openloop, the control experiments) and an external agent's commands (the
+// Python Env). Each decides from what the robot perceives only.
 #include <cstdint>
 #include <memory>
 
@@ -50,6 +50,27 @@ class OpenLoopBehaviour final : public Behaviour {
 
  private:
   OpenLoopController controller_;
+};
+
+/// An external agent's command (the Python Env: runner/agent_env.h): the command it was given,
+/// held until the next; a camera frame at the sim time asked for. The agent decides between
+/// ticks, so the env also hands the command to the episode (Episode::setNextCommand).
+class ExternalCommandBehaviour final : public Behaviour {
+ public:
+  /// Held from now on.
+  void hold(const VelocityCommand& command) { command_ = command; }
+  /// A frame is wanted at the tick ending at t_s (+- half a tick of dt_s); NaN: none.
+  void wantFrameAt(double t_s, double dt_s) {
+    frame_at_s_ = t_s;
+    half_tick_s_ = dt_s / 2;
+  }
+  bool wantsFrame(double t_s) const override;
+  std::optional<VelocityCommand> decide(const Perception& now) override;
+
+ private:
+  VelocityCommand command_;
+  double frame_at_s_ = -1.0;
+  double half_tick_s_ = 0.0;
 };
 
 }  // namespace marblebot

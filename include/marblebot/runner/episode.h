@@ -51,6 +51,9 @@ struct EpisodeSpec {
   LocalizationMode localization = LocalizationMode::kOdometry;
   bool global_localization = false;  ///< pf: start uniform over free space instead of at `start`
   bool vision = false;               ///< camera frames -> detection -> the robot's marble map
+  /// Camera frames (when the behaviour wants one) even without vision: rendered and handed to
+  /// no detector (the Python Env's camera observation). Implied by `vision`.
+  bool camera = false;
   /// Ticks at most (the time limit); 0: config.sim.duration_s / config.sim.dt_s.
   std::uint64_t max_ticks = 0;
 };
@@ -118,6 +121,10 @@ class Episode {
   const TickRecord& step();
   /// The time limit is reached or the behaviour is finished.
   bool finished() const;
+  /// Replaces the command decided in the last tick's decide phase: the next tick simulates
+  /// `command`. For a decider outside the tick (the Python Env's agent acts between ticks); the
+  /// behaviour decides again from the next tick's decide phase on.
+  void setNextCommand(const VelocityCommand& command);
 
   const EpisodeSpec& spec() const { return spec_; }
   std::uint64_t ticks() const;
@@ -137,7 +144,7 @@ class Episode {
   std::vector<Pose2> particles() const;
   /// Vision (spec.vision), else null.
   const MarbleVision* vision() const;
-  /// The last camera frame rendered (null before the first or without vision).
+  /// The last camera frame rendered (null before the first or without a camera).
   const CameraImage* lastFrame() const;
 
   // ---- the simulator: ground truth, for evaluation and reports only ----
