@@ -3,7 +3,7 @@
 # In the build tree: build/python/marblebot/ (PYTHONPATH=build/python); `cmake --install`
 # puts the package under MARBLEBOT_PYTHON_INSTALL_DIR and the maps and config it runs on
 # under share/marblebot.
-pybind11_add_module(_marblebot MODULE
+pybind11_add_module(_marblebot MODULE NO_EXTRAS
   module.cpp env_core.cpp env_bindings.cpp vector_env.cpp worker_pool.cpp stack_bindings.cpp
   perception_bindings.cpp learning_bindings.cpp)
 target_link_libraries(_marblebot PRIVATE marblebot::runner marblebot::eval marblebot::learning

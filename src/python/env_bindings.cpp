@@ -63,7 +63,7 @@ class EnvCore {
     ObservationBuffers b;
     b.camera = rgb.mutable_data();
     env_.observe(b);
-    return std::move(rgb);
+    return rgb;
   }
 
   py::object truth() const {
@@ -91,13 +91,7 @@ py::array_t<std::uint8_t> mapImage(const OccupancyGrid& grid) {
   return image;
 }
 
-}  // namespace
-
-py::array_t<std::uint8_t> mapImageOf(const OccupancyGrid& grid) {
-  return mapImage(grid);
-}
-
-void bindEnv(py::module_& m) {
+void bindEnvArgs(py::module_& m) {
   py::class_<EnvArgs>(m, "EnvArgs", "What an Env or VectorEnv is made from (see marblebot.Env)")
       .def(py::init<>())
       .def_readwrite("map_path", &EnvArgs::map_path)
@@ -109,7 +103,12 @@ void bindEnv(py::module_& m) {
       .def_readwrite("camera", &EnvArgs::camera)
       .def_readwrite("detections", &EnvArgs::detections)
       .def_readwrite("truth_in_info", &EnvArgs::truth_in_info);
+}
 
+}  // namespace
+
+void bindEnv(py::module_& m) {
+  bindEnvArgs(m);
   py::class_<EnvCore>(m, "EnvCore", "The C++ environment behind marblebot.Env")
       .def(py::init<const EnvArgs&, std::optional<std::uint64_t>>(), py::arg("args"),
            py::arg("seed") = py::none())
@@ -122,8 +121,8 @@ void bindEnv(py::module_& m) {
       .def("camera_frame", &EnvCore::cameraFrame, "The last camera frame, RGB, or None")
       .def("truth", &EnvCore::truth, "Ground truth (evaluation): {'pose', 'marbles'} or None")
       .def_property_readonly("beams", [](const EnvCore& e) { return e.env().beams(); })
-      .def_property_readonly("range_max_m",
-                             [](const EnvCore& e) { return e.env().spec().config.lidar.range_max_m; })
+      .def_property_readonly(
+          "range_max_m", [](const EnvCore& e) { return e.env().spec().config.lidar.range_max_m; })
       .def_property_readonly("action_low", [](const EnvCore& e) { return e.env().actionLow(); })
       .def_property_readonly("action_high", [](const EnvCore& e) { return e.env().actionHigh(); })
       .def_property_readonly("has_camera", [](const EnvCore& e) { return e.env().hasCamera(); })
@@ -136,14 +135,15 @@ void bindEnv(py::module_& m) {
                              })
       .def_property_readonly("camera_shape",
                              [](const EnvCore& e) {
-                               return py::make_tuple(e.env().cameraHeight(),
-                                                     e.env().cameraWidth(), 3);
+                               return py::make_tuple(e.env().cameraHeight(), e.env().cameraWidth(),
+                                                     3);
                              })
       .def_property_readonly("max_detections",
                              [](const EnvCore& e) { return e.env().maxDetections(); })
       .def_property_readonly("ticks_per_step",
                              [](const EnvCore& e) { return e.env().ticksPerStep(); })
-      .def_property_readonly("dt_s", [](const EnvCore& e) { return e.env().spec().config.sim.dt_s; })
+      .def_property_readonly("dt_s",
+                             [](const EnvCore& e) { return e.env().spec().config.sim.dt_s; })
       .def_property_readonly("done", [](const EnvCore& e) { return e.env().done(); })
       .def_property_readonly("start",
                              [](const EnvCore& e) {

@@ -20,6 +20,10 @@ ActionKind parseAction(const std::string& text) {
 LocalizationMode parseLocalization(const std::string& text) {
   if (text == "odom") return LocalizationMode::kOdometry;
   if (text == "pf") return LocalizationMode::kParticleFilter;
+  if (text == "truth")
+    throw InputError(
+        "localization 'truth' would give the agent ground truth; expected 'odom' "
+        "or 'pf' (truth_in_info=True puts the truth in info, for evaluation)");
   throw InputError("localization '" + text + "': expected 'odom' or 'pf'");
 }
 
@@ -42,6 +46,13 @@ py::array_t<T> array(std::size_t n, std::vector<py::ssize_t> shape) {
   return py::array_t<T>(shape);
 }
 
+// The buffer of an array made here (writeable by construction); data() reads no Python state,
+// so worker threads may call it without the GIL.
+template <class T>
+T* writable(const py::array_t<T>& a) {
+  return const_cast<T*>(a.data());
+}
+
 }  // namespace
 
 EnvWorld makeWorld(const EnvArgs& args) {
@@ -50,8 +61,7 @@ EnvWorld makeWorld(const EnvArgs& args) {
   spec.config = loadConfig(args.config_path, args.overrides);
   const Config& c = spec.config;
   world.map = std::make_shared<const LoadedMap>(loadMap(
-      args.map_path,
-      {c.map.resolution_m, c.map.negate, c.map.occupied_thresh, c.map.free_thresh}));
+      args.map_path, {c.map.resolution_m, c.map.negate, c.map.occupied_thresh, c.map.free_thresh}));
   spec.grid = &world.map->grid;
   spec.start = startFrom(args, *world.map, c);
   spec.action = parseAction(args.action);
@@ -96,17 +106,14 @@ ObservationArrays::ObservationArrays(const AgentEnv& env, std::size_t n)
 
 ObservationBuffers ObservationArrays::row(std::size_t i) const {
   ObservationBuffers b;
-  // mutable_data() checks writeability with the GIL; these arrays are ours and writeable.
-  b.lidar = static_cast<float*>(const_cast<void*>(lidar.data())) + i * beams;
-  b.odometry = static_cast<double*>(const_cast<void*>(odometry.data())) + i * 3;
-  b.velocity = static_cast<double*>(const_cast<void*>(velocity.data())) + i * 2;
-  if (has_estimate) b.estimate = static_cast<double*>(const_cast<void*>(estimate.data())) + i * 3;
-  if (has_camera)
-    b.camera = static_cast<std::uint8_t*>(const_cast<void*>(camera.data())) + i * camera_bytes;
+  b.lidar = writable(lidar) + i * beams;
+  b.odometry = writable(odometry) + i * 3;
+  b.velocity = writable(velocity) + i * 2;
+  if (has_estimate) b.estimate = writable(estimate) + i * 3;
+  if (has_camera) b.camera = writable(camera) + i * camera_bytes;
   if (has_detections) {
-    b.detections =
-        static_cast<float*>(const_cast<void*>(detection_rows.data())) + i * detections * 2;
-    b.detection_count = static_cast<std::int32_t*>(const_cast<void*>(detection_count.data())) + i;
+    b.detections = writable(detection_rows) + i * detections * 2;
+    b.detection_count = writable(detection_count) + i;
   }
   return b;
 }
@@ -127,7 +134,9 @@ py::dict ObservationArrays::dict() const {
 
 std::array<double, 2> actionFrom(const py::handle& action) {
   py::array a = py::array::ensure(action);
-  if (!a) throw InputError("action: expected 2 real numbers, got " + py::repr(action).cast<std::string>());
+  if (!a)
+    throw InputError("action: expected 2 real numbers, got " +
+                     py::repr(action).cast<std::string>());
   const char kind = a.dtype().kind();
   if (kind != 'f' && kind != 'i' && kind != 'u')
     throw InputError("action: expected a real dtype (float or int), got " +

@@ -22,8 +22,8 @@ namespace py = pybind11;
 /// What Env(...) and VectorEnv(...) are made from (the keyword arguments, paths resolved).
 struct EnvArgs {
   std::string map_path;
-  std::string config_path;             ///< empty: the built-in defaults
-  std::vector<std::string> overrides;  ///< "section.key=value", applied in order
+  std::string config_path;                   ///< empty: the built-in defaults
+  std::vector<std::string> overrides;        ///< "section.key=value", applied in order
   std::optional<std::vector<double>> start;  ///< x, y[, theta]; none: the map's, else the most open
   std::string action = "velocity";           ///< "velocity" | "wheels"
   std::string localization = "odom";         ///< "odom" | "pf"

@@ -1,7 +1,7 @@
 // marblebot.qlearn and marblebot.MarbleGame: the learning module on a road map (seed section
 // 6), trained in C++ against the exact optimum, or stepped from a Python agent.
-#include <pybind11/numpy.h>
 #include <pybind11/functional.h>
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include <memory>
@@ -118,7 +118,9 @@ void bindQlearnOptions(py::module_& m) {
           [](eval::QlearnOptions& o, double v) { o.learning.alpha = v; })
       .def_property(
           "alpha_schedule",
-          [](const eval::QlearnOptions& o) { return learning::scheduleName(o.learning.alpha_schedule); },
+          [](const eval::QlearnOptions& o) {
+            return learning::scheduleName(o.learning.alpha_schedule);
+          },
           [](eval::QlearnOptions& o, const std::string& v) {
             o.learning.alpha_schedule = learning::parseSchedule(v, "alpha_schedule");
           })
@@ -133,7 +135,9 @@ void bindQlearnOptions(py::module_& m) {
           [](eval::QlearnOptions& o, double v) { o.learning.epsilon = v; })
       .def_property(
           "epsilon_schedule",
-          [](const eval::QlearnOptions& o) { return learning::scheduleName(o.learning.epsilon_schedule); },
+          [](const eval::QlearnOptions& o) {
+            return learning::scheduleName(o.learning.epsilon_schedule);
+          },
           [](eval::QlearnOptions& o, const std::string& v) {
             o.learning.epsilon_schedule = learning::parseSchedule(v, "epsilon_schedule");
           })

@@ -73,9 +73,9 @@ py::dict localizeLog(const std::string& map_path, const std::string& log_path,
     const std::vector<double>& s = *start;
     if (s.size() != 3) throw InputError("start: expected (x, y, theta) in m, m, rad");
     const LocalizationConfig& l = config.localization;
-    filter.initialiseAt({s[0], s[1], s[2]},
-                        diagonalCovariance(l.initial_stddev_m, l.initial_stddev_m,
-                                           degToRad(l.initial_stddev_deg)));
+    filter.initialiseAt(
+        {s[0], s[1], s[2]},
+        diagonalCovariance(l.initial_stddev_m, l.initial_stddev_m, degToRad(l.initial_stddev_deg)));
   } else {
     filter.initialiseGlobal();
   }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <mutex>
 
 #include "env_core.h"
 #include "marblebot/core/error.h"
@@ -34,7 +35,8 @@ struct RunArgs {
 };
 
 LoadedMap loadMapFor(const std::string& path, const Config& c) {
-  return loadMap(path, {c.map.resolution_m, c.map.negate, c.map.occupied_thresh, c.map.free_thresh});
+  return loadMap(path,
+                 {c.map.resolution_m, c.map.negate, c.map.occupied_thresh, c.map.free_thresh});
 }
 
 std::optional<Pose2> poseFrom(const std::optional<std::vector<double>>& values) {
@@ -85,13 +87,17 @@ std::string runMissionJson(const RunArgs& a) {
                      {"collect", on_off(a.collect)},
                      {"behaviour", request.behaviour.mission ? "mission" : "wander (no route)"}};
   py::gil_scoped_release release;
+  // One mission at a time per process: fuzzylite's factory and OMPL's seed are process-wide
+  // (DEPENDENCIES.md; planning/path_planner.h), so concurrent runs from Python threads wait.
+  static std::mutex one_mission;
+  const std::lock_guard<std::mutex> lock(one_mission);
   return summaryJson(runMission(request).summary);
 }
 
 std::string planRoomsJson(const std::string& map_path, const std::string& config_path,
                           const std::vector<std::string>& overrides,
-                          const std::optional<std::vector<double>>& start,
-                          const std::string& route, const std::string& planner) {
+                          const std::optional<std::vector<double>>& start, const std::string& route,
+                          const std::string& planner) {
   const Config config = loadConfig(config_path, overrides);
   const LoadedMap map = loadMapFor(map_path, config);
   const RouteStrategy strategy = parseRouteStrategy(route, "route");

@@ -106,7 +106,8 @@ class VectorCore {
 
   std::vector<std::array<double, 2>> actionsFrom(const py::handle& actions) {
     py::array a = py::array::ensure(actions);
-    if (!a) throw InputError("actions: expected an array of shape (" + std::to_string(size()) + ", 2)");
+    if (!a)
+      throw InputError("actions: expected an array of shape (" + std::to_string(size()) + ", 2)");
     const char kind = a.dtype().kind();
     if (kind != 'f' && kind != 'i' && kind != 'u')
       throw InputError("actions: expected a real dtype (float or int), got " +
@@ -120,9 +121,11 @@ class VectorCore {
     for (std::size_t i = 0; i < size(); ++i) {
       out[i] = {v(i, 0), v(i, 1)};
       if (!envs_[i]->done() && (!std::isfinite(out[i][0]) || !std::isfinite(out[i][1])))
-        throw InputError("actions[" + std::to_string(i) + "] is not finite; expected two finite "
+        throw InputError("actions[" + std::to_string(i) +
+                         "] is not finite; expected two finite "
                          "numbers");
-      if (!envs_[i]->started()) throw RunError("VectorEnv.step() before reset(): call reset() first");
+      if (!envs_[i]->started())
+        throw RunError("VectorEnv.step() before reset(): call reset() first");
     }
     return out;
   }
@@ -131,7 +134,8 @@ class VectorCore {
   py::dict infos() const {
     const auto n = static_cast<py::ssize_t>(size());
     py::array_t<double> t(n), pose({n, py::ssize_t{3}});
-    py::array_t<std::int64_t> seed(n), marbles(n), collisions(n), step_marbles(n), step_collisions(n);
+    py::array_t<std::int64_t> seed(n), marbles(n), collisions(n), step_marbles(n),
+        step_collisions(n);
     py::array_t<bool> reset(n);
     for (std::size_t i = 0; i < size(); ++i) {
       const AgentEnv& e = *envs_[i];
@@ -180,10 +184,9 @@ void bindVectorEnv(py::module_& m) {
       .def_property_readonly("num_envs", &VectorCore::size)
       .def_property_readonly("threads", &VectorCore::threads)
       .def_property_readonly("beams", [](const VectorCore& v) { return v.env(0).beams(); })
-      .def_property_readonly("range_max_m",
-                             [](const VectorCore& v) {
-                               return v.env(0).spec().config.lidar.range_max_m;
-                             })
+      .def_property_readonly(
+          "range_max_m",
+          [](const VectorCore& v) { return v.env(0).spec().config.lidar.range_max_m; })
       .def_property_readonly("action_low", [](const VectorCore& v) { return v.env(0).actionLow(); })
       .def_property_readonly("action_high",
                              [](const VectorCore& v) { return v.env(0).actionHigh(); })

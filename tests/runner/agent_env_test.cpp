@@ -13,6 +13,7 @@
 #include "marblebot/map/distance_field.h"
 #include "marblebot/runner/agent_env_reference.h"
 #include "marblebot/runner/run.h"
+#include "marblebot/sim/camera.h"
 
 namespace marblebot {
 namespace {
@@ -69,7 +70,8 @@ TEST(AgentEnv, GivesThePlainEpisodesObservationsForTheSameActions) {
   AgentEnv env(f.spec());
   const std::vector<VelocityCommand> commands = actions(60);
   const Trace trace = rollout(env, 11, commands);
-  const ReferenceRollout reference = referenceRollout(f.map.grid, f.config, f.start(), 11, commands);
+  const ReferenceRollout reference =
+      referenceRollout(f.map.grid, f.config, f.start(), 11, commands);
   ASSERT_EQ(reference.lidar.size(), commands.size() + 1);
   const std::size_t beams = static_cast<std::size_t>(env.beams());
   double travelled = 0.0;

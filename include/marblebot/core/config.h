@@ -316,13 +316,13 @@ struct MissionConfig {
 /// The Python Env (issue #16; runner/agent_env.h): an external agent's action held for a
 /// decision period, its reward and when an episode ends. Units: s unless named otherwise.
 struct EnvConfig {
-  double decision_period_s = 0.1;  ///< an action is held this long (rounded to whole ticks)
-  double time_limit_s = 600.0;     ///< sim time at which an episode is truncated
-  double marble_reward = 1.0;      ///< reward per marble collected
-  double collision_penalty = 1.0;  ///< subtracted per new collision with a wall
+  double decision_period_s = 0.1;       ///< an action is held this long (rounded to whole ticks)
+  double time_limit_s = 600.0;          ///< sim time at which an episode is truncated
+  double marble_reward = 1.0;           ///< reward per marble collected
+  double collision_penalty = 1.0;       ///< subtracted per new collision with a wall
   double time_penalty_per_s = 0.01;     ///< subtracted per sim second
   bool terminate_on_collision = false;  ///< a collision ends the episode (terminated)
-  int max_detections = 8;  ///< rows of the detections observation (nearest first)
+  int max_detections = 8;               ///< rows of the detections observation (nearest first)
 };
 
 // ---- module config structs: each module adds its struct above this line ----
