@@ -66,6 +66,25 @@ class EnvCore {
     return rgb;
   }
 
+  /// Wall seconds per phase since the last reset: the simulator's (motor, physics, lidar,
+  /// odometry) and the robot stack's (localize, camera render, vision, decide).
+  py::dict profile() const {
+    py::dict out;
+    if (!env_.started()) return out;
+    const SimulatorProfile& sim = env_.episode()->simulator().profile();
+    const EpisodeProfile& episode = env_.episode()->profile();
+    out["motor_s"] = sim.motor_s;
+    out["physics_s"] = sim.physics_s;
+    out["lidar_s"] = sim.lidar_s;
+    out["odometry_s"] = sim.odometry_s;
+    out["localize_s"] = episode.localize_s;
+    out["camera_render_s"] = episode.camera_render_s;
+    out["vision_s"] = episode.vision_s;
+    out["decide_s"] = episode.decide_s;
+    out["ticks"] = sim.ticks;
+    return out;
+  }
+
   py::object truth() const {
     if (!env_.started()) return py::none();
     return truthOf(env_);
@@ -119,6 +138,7 @@ void bindEnv(py::module_& m) {
            "info)")
       .def("observation", &EnvCore::observation, "The current observation (fresh arrays)")
       .def("camera_frame", &EnvCore::cameraFrame, "The last camera frame, RGB, or None")
+      .def("profile", &EnvCore::profile, "Wall seconds per phase since the last reset")
       .def("truth", &EnvCore::truth, "Ground truth (evaluation): {'pose', 'marbles'} or None")
       .def_property_readonly("beams", [](const EnvCore& e) { return e.env().beams(); })
       .def_property_readonly(
