@@ -89,3 +89,31 @@ def test_bad_construction_and_order(smallworld):
         vec.step(np.zeros((2, 2)))
     with pytest.raises(ValueError, match="seeds"):
         vec.reset(seed=[1, 2, 3])
+
+
+def test_envs_stepped_in_python_threads_match_sequential_runs(smallworld):
+    """Env.step releases the GIL: two envs stepped from two Python threads at once give what
+    each gives alone (the episode holds no process-wide state)."""
+    import threading
+    actions = np.random.default_rng(5).uniform(-1, 1, size=(60, 2))
+
+    def trace(seed, out):
+        env = marblebot.Env(map=smallworld, seed=seed, camera=True)
+        obs, _ = env.reset()
+        rows = [obs["lidar"], obs["camera"]]
+        for a in actions:
+            obs, *_ = env.step(a)
+            rows += [obs["lidar"], obs["camera"]]
+        out[seed] = rows
+
+    alone, together = {}, {}
+    for seed in (1, 2):
+        trace(seed, alone)
+    threads = [threading.Thread(target=trace, args=(seed, together)) for seed in (1, 2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for seed in (1, 2):
+        for x, y in zip(alone[seed], together[seed]):
+            np.testing.assert_array_equal(x, y)
