@@ -32,3 +32,17 @@ def test_wall_follower_drives_without_crashing_much():
 def test_qlearning_roadmap(episodes):
     out = run_example("qlearning_roadmap.py", "--episodes", episodes)
     assert "of the optimum" in out and "the C++ trainer" in out
+
+
+def test_the_readme_example_runs():
+    with open(os.path.join(SOURCE_DIR, "README.md")) as f:
+        text = f.read()
+    block = text.split("```python\n", 1)[1].split("```", 1)[0]
+    assert "marblebot.Env(" in block and len(block.strip().splitlines()) <= 12
+    assert "camera=True)" in block
+    block = block.replace("camera=True)", "camera=True, time_limit=60)")  # 600 sim s -> 60
+    result = subprocess.run([sys.executable, "-c", block], capture_output=True, text=True,
+                            cwd=SOURCE_DIR, timeout=600)
+    assert result.returncode == 0, result.stderr
+    total, marbles, collisions = result.stdout.split()
+    assert float(total) < 0.0 or int(marbles) > 0

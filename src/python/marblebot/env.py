@@ -182,7 +182,8 @@ class Env(_EnvBase):
         return image
 
     def close(self) -> None:
-        """Releases the episode (the env can be reset again afterwards)."""
+        """Nothing to release early: the episode's memory goes with the env (Gymnasium's
+        contract asks for the method)."""
 
     @property
     def unwrapped(self) -> "Env":
