@@ -14,8 +14,7 @@ option(MARBLEBOT_BUILD_TESTS "Build the test suite" ON)
 option(MARBLEBOT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(MARBLEBOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # The Python module (src/python) links the static module libraries into a shared extension,
-# so every library is position-independent. -fno-semantic-interposition keeps GCC inlining
-# and calling our own functions directly as it does without -fPIC (nothing interposes them).
+# so every library is position-independent.
 option(MARBLEBOT_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
@@ -25,6 +24,8 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# -fPIC lets GCC assume our global functions may be interposed, which stops it inlining them;
+# nothing interposes them, so keep the code it makes without -fPIC.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-fno-semantic-interposition)
 endif()
