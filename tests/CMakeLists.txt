@@ -1,5 +1,5 @@
 # One folder per module; scenario tests run the real binary on small maps (maps/fixtures).
-foreach(module IN ITEMS core map motor sim ${MARBLEBOT_ROBOT_STACK} report runner eval app tools)
+foreach(module IN ITEMS core map motor sim ${MARBLEBOT_ROBOT_STACK} report runner eval app tools python)
   add_subdirectory(${module})
 endforeach()
 # The fuzz targets' corpora (seeds and findings, tests/fuzz/<target>/) replayed with this build;
