@@ -99,7 +99,9 @@ ControlRow runRow(const OccupancyGrid& world, const Config& base, const Config& 
   const bool nominal_ok = std::abs(on_nominal.at_end - c.amount) <= row.tolerance &&
                           std::abs(on_nominal.final - c.amount) <= row.tolerance;
   const int seeds = wheels == "ideal" ? 1 : o.seeds;
-  for (int s = 0; s < seeds; ++s) {
+  // A stop request ends the row early too (a row of 1000 seeds runs for minutes); the row then
+  // holds the seeds run so far and the experiment is marked incomplete.
+  for (int s = 0; s < seeds && !stopRequested(o.stop_requested); ++s) {
     Config config = wheels == "ideal" ? ideal : base;
     config.sim.seed = o.seed + s;
     const Achieved a = runControlProfile(world, config, profile);
@@ -113,8 +115,10 @@ ControlRow runRow(const OccupancyGrid& world, const Config& base, const Config& 
     addPass(row, p, nominal_ok);
     runs_csv << runCsvRow(row, config.sim.seed, a, p, on_nominal, nominal_ok);
   }
-  row.mean_abs_end /= row.runs;
-  row.mean_abs_final /= row.runs;
+  if (row.runs > 0) {
+    row.mean_abs_end /= row.runs;
+    row.mean_abs_final /= row.runs;
+  }
   return row;
 }
 
