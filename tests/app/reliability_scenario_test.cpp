@@ -377,11 +377,13 @@ TEST_F(Reliability, PeakMemoryDoesNotGrowWithTheDuration) {
     EXPECT_EQ(r.exit_code, 0) << describe(r);
     return r.max_rss_kb / 1024.0;
   };
-  const double short_mb = peak_mb("600"), long_mb = peak_mb("10800");
+  // Before #17 the trajectory was kept in memory and the CSV built as one string: 12-15 MB
+  // more per sim-hour, so 50 more sim-minutes cost about 10 MB; streamed, nothing grows.
+  const double short_mb = peak_mb("600"), long_mb = peak_mb("3600");
   EXPECT_GT(short_mb, 10.0) << "the measurement saw no process";
-  EXPECT_LT(long_mb - short_mb, 3 * 1.0)
-      << "peak " << short_mb << " MB after 10 sim-minutes, " << long_mb << " MB after 3 sim-hours";
-  EXPECT_GT(fs::file_size(tmp_ / "10800" / "trajectory.csv"), 5'000'000u) << "not vacuous";
+  EXPECT_LT(long_mb - short_mb, 2.0)
+      << "peak " << short_mb << " MB after 10 sim-minutes, " << long_mb << " MB after 1 sim-hour";
+  EXPECT_GT(fs::file_size(tmp_ / "3600" / "trajectory.csv"), 1'500'000u) << "not vacuous";
 }
 
 // ---------------------------------------------------------------- Ctrl-C everywhere
