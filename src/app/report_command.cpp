@@ -22,8 +22,9 @@ int runReport(const ReportOptions& o) {
   const std::string out_dir =
       o.out_dir.empty() ? (std::filesystem::path(o.dir) / "report").string() : o.out_dir;
   const eval::ReportRuns runs = eval::collectReportRuns(o.dir, out_dir);
-  const OutputDirectory out(out_dir, {});
+  OutputDirectory out(out_dir, {});
   eval::writeSweepReport(runs, o.baseline, out);
+  out.publish();
   int not_ok = 0;
   for (const eval::ReportRun& r : runs.runs) not_ok += r.status != "ok";
   if (!o.quiet)

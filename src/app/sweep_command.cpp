@@ -73,19 +73,20 @@ int submitScript(const std::string& script) {
 }
 
 int writeSlurmJob(const SweepOptions& o, const std::vector<eval::SweepRun>& runs,
-                  const std::string& dir) {
+                  const std::string& dir, OutputDirectory& out) {
   const std::string absolute_dir = fs::absolute(dir).lexically_normal().string();
   fs::create_directories(fs::path(dir) / "slurm");
   const int tasks =
       eval::slurmTaskCount(static_cast<int>(runs.size()), o.slurm_options.runs_per_task);
   const std::string name = "marblebot-" + fs::path(o.file).stem().string();
-  const OutputDirectory out(dir, {});
   out.writeText("sweep.sbatch",
                 eval::sbatchScript(name, tasks, o.slurm_options, eval::currentExecutable(),
                                    absolute_dir, fs::current_path().string()));
+  out.publish();
+  const std::string script = (fs::path(dir) / "sweep.sbatch").string();
   std::cerr << "marblebot sweep: " << runs.size() << " runs in " << tasks
-            << " array tasks: " << out.file("sweep.sbatch") << "\n";
-  return o.submit ? submitScript(out.file("sweep.sbatch")) : 0;
+            << " array tasks: " << script << "\n";
+  return o.submit ? submitScript(script) : 0;
 }
 
 int runTask(const SweepOptions& o) {
@@ -109,8 +110,14 @@ int runSweep(const SweepOptions& o) {
   const std::string dir = !o.out_dir.empty()      ? o.out_dir
                           : !spec.out_dir.empty() ? spec.out_dir
                                                   : "out/sweep-" + fs::path(o.file).stem().string();
-  writeManifest(runs, dir);
-  if (o.slurm) return writeSlurmJob(o, runs, dir);
+  // The sweep folder is locked while this sweep writes it (a second sweep into it is refused);
+  // the manifest is published at once, each run publishes its own folder as it ends.
+  std::vector<std::string> owned{"manifest.json", "manifest.csv"};
+  if (o.slurm) owned.push_back("sweep.sbatch");
+  OutputDirectory out(dir, owned);
+  writeManifest(runs, out);
+  if (o.slurm) return writeSlurmJob(o, runs, dir, out);
+  out.publish();
   const eval::SweepOutcome outcome =
       executeRuns(runs, dir, o.jobs > 0 ? o.jobs : defaultJobs(), o.quiet);
   if (!o.quiet) printOutcome(outcome, dir);
@@ -119,8 +126,7 @@ int runSweep(const SweepOptions& o) {
 
 }  // namespace
 
-void writeManifest(const std::vector<eval::SweepRun>& runs, const std::string& dir) {
-  const OutputDirectory out(dir, {});
+void writeManifest(const std::vector<eval::SweepRun>& runs, const OutputDirectory& out) {
   out.writeText("manifest.json", eval::manifestJson(runs));
   out.writeText("manifest.csv", eval::manifestCsv(runs));
 }
@@ -169,7 +175,9 @@ std::string readTextFile(const std::string& path) {
 void writeEvalReport(const std::string& dir) {
   const std::string out_dir = (fs::path(dir) / "report").string();
   const eval::ReportRuns runs = eval::collectReportRuns(dir, out_dir);
-  eval::writeSweepReport(runs, "", OutputDirectory(out_dir, {}));
+  OutputDirectory out(out_dir, {});
+  eval::writeSweepReport(runs, "", out);
+  out.publish();
 }
 
 Subcommand addSweepCommand(CLI::App& app) {

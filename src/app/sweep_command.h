@@ -6,11 +6,12 @@
 
 #include "marblebot/eval/sweep.h"
 #include "marblebot/eval/sweep_executor.h"
+#include "marblebot/report/output_directory.h"
 
 namespace marblebot::app {
 
-/// manifest.json and manifest.csv into `dir` (created if needed).
-void writeManifest(const std::vector<eval::SweepRun>& runs, const std::string& dir);
+/// manifest.json and manifest.csv into `out` (published with it).
+void writeManifest(const std::vector<eval::SweepRun>& runs, const OutputDirectory& out);
 
 /// Fills every run's command as the run will write it, checking every run's inputs as `run`
 /// does (once per map and variant); throws InputError "SOURCE: run ID: what is wrong".
