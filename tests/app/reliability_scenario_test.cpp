@@ -76,6 +76,13 @@ class Reliability : public ::testing::Test {
 
 // Exit 2, one line on stderr starting "marblebot: " that names every `names`, no crash noise,
 // nothing on stdout.
+// The binary under test is built like this test: under ASan, resident memory says little.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kUnderAddressSanitizer = true;
+#else
+constexpr bool kUnderAddressSanitizer = false;
+#endif
+
 void expectOneLineBadInput(const ProcessResult& r, const std::vector<std::string>& names) {
   SCOPED_TRACE(describe(r));
   EXPECT_FALSE(r.timed_out);
@@ -151,7 +158,8 @@ TEST_F(Reliability, HugePngIsRefusedFromItsHeader) {
   expectOneLineBadInput(r, {"huge.png", "20000 x 20000", "100000000"});
   // Refused before decoding: the decoded grey image alone would be 400 MB (no timing here:
   // the machines are shared, memory is what tells whether the pixels were read).
-  EXPECT_LT(r.max_rss_kb / 1024.0, 200.0) << "peak resident memory, MB";
+  if (!kUnderAddressSanitizer)  // ASan's shadow and quarantine make resident memory its own
+    EXPECT_LT(r.max_rss_kb / 1024.0, 200.0) << "peak resident memory, MB";
 }
 
 // A PNG whose chunks and CRCs are fine but whose compressed data is not: libpng printed two or
@@ -180,7 +188,8 @@ TEST_F(Reliability, GeodesicCellThatWouldNeedTerabytesIsRefusedUpFront) {
   const ProcessResult r =
       marblebot(shortRun(kSmallWorld, path("out"), {"--set", "rooms.geodesic_cell_m=1e-4"}), 60s);
   expectOneLineBadInput(r, {"rooms.geodesic_cell_m", "0.0001", "MB"});
-  EXPECT_LT(r.max_rss_kb / 1024.0, 500.0) << "peak resident memory, MB: allocated before refusing";
+  if (!kUnderAddressSanitizer)
+    EXPECT_LT(r.max_rss_kb / 1024.0, 500.0) << "peak resident memory, MB: allocated before refusing";
 }
 
 TEST_F(Reliability, HugeConfigValuesAreOutOfRange) {
