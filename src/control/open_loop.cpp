@@ -55,6 +55,13 @@ TimedCommand parseEntry(const YAML::Node& entry, const std::string& at, double d
   if (!entry.IsMap())
     throw InputError(at + ": expected a map such as {turn_deg: 90, duration_s: 2}");
   for (const auto& kv : entry) {
+    // A key that is a list or a map ({change_speed: 32, [, 18]} in flow style) is bad input,
+    // not a conversion error (found by tools/fuzz).
+    if (!kv.first.IsScalar())
+      throw InputError(at + ": a key is a " +
+                       std::string(kv.first.IsSequence() ? "list" : "map or null") +
+                       "; expected turn_deg, move_m, duration_s, start_s, change_direction or "
+                       "change_speed");
     const std::string key = kv.first.as<std::string>();
     static const char* known[] = {"turn_deg", "move_m",           "duration_s",
                                   "start_s",  "change_direction", "change_speed"};

@@ -96,6 +96,10 @@ TEST(OpenLoop, BadScriptsNameFileEntryAndKey) {
   EXPECT_THAT(message("commands:\n  - {move_m: 1, duration_s: -1}\n"),
               testing::HasSubstr("duration_s -1: expected in (0, 3600] s"));
   EXPECT_THAT(message("commands: [\n"), testing::HasSubstr("bad.yaml"));
+  // Found by tools/fuzz: a list as a key was a conversion error that escaped as an internal
+  // error (tests/fuzz/open_loop/list-as-key-crash).
+  EXPECT_THAT(message("commands:\n  - {change_speed:   32,[,18]}\n"),
+              testing::HasSubstr("commands[0]: a key is a list"));
   EXPECT_THROW(loadOpenLoopScript("/nonexistent/script.yaml"), InputError);
 }
 
