@@ -63,10 +63,9 @@ std::string formatNumber(double value) {
   std::array<char, 400> buffer{};
   const double magnitude = std::abs(value);
   const bool plain = magnitude == 0.0 || (magnitude >= 1e-4 && magnitude < 1e15);
-  const auto result =
-      plain ? std::to_chars(buffer.data(), buffer.data() + buffer.size(), value,
-                            std::chars_format::fixed)
-            : std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  const auto result = plain ? std::to_chars(buffer.data(), buffer.data() + buffer.size(), value,
+                                            std::chars_format::fixed)
+                            : std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
   return std::string(buffer.data(), result.ptr);
 }
 

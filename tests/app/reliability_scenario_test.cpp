@@ -189,7 +189,8 @@ TEST_F(Reliability, GeodesicCellThatWouldNeedTerabytesIsRefusedUpFront) {
       marblebot(shortRun(kSmallWorld, path("out"), {"--set", "rooms.geodesic_cell_m=1e-4"}), 60s);
   expectOneLineBadInput(r, {"rooms.geodesic_cell_m", "0.0001", "MB"});
   if (!kUnderAddressSanitizer)
-    EXPECT_LT(r.max_rss_kb / 1024.0, 500.0) << "peak resident memory, MB: allocated before refusing";
+    EXPECT_LT(r.max_rss_kb / 1024.0, 500.0)
+        << "peak resident memory, MB: allocated before refusing";
 }
 
 TEST_F(Reliability, HugeConfigValuesAreOutOfRange) {

@@ -14,8 +14,8 @@
 //
 // Metrics: of a mission, from summary.json: mission_complete (1 when the mission ended with
 // mission_complete), collected_share and mapped_0_3m_share (of the marbles), marble_error_m;
-// of every run collisions, distance_m, sim_time_s, localization_rmse_m; of a localization case, from its
-// localization.json: pf_rmse_m, pf_p95_m, pf_heading_rmse_deg, odom_final_m, converged
+// of every run collisions, distance_m, sim_time_s, localization_rmse_m; of a localization case,
+// from its localization.json: pf_rmse_m, pf_p95_m, pf_heading_rmse_deg, odom_final_m, converged
 // (global, kidnapped: 1 when converged or recovered), converged_s (when it did).
 #include <cstdint>
 #include <string>
