@@ -25,42 +25,42 @@ struct PaddedGrid {
   }
 };
 
-// Per padded row: the squared horizontal gap (cells^2) from each cell centre to the nearest
-// wall square of that row, max(0, |dx| - 1/2)^2, and that square's column (-1 if none).
-void rowGaps(const PaddedGrid& g, std::vector<double>& gap2, std::vector<std::int32_t>& col) {
-  gap2.assign(g.wall.size(), kInfinity);
-  col.assign(g.wall.size(), -1);
-  for (int y = 0; y < g.height; ++y) {
-    const std::size_t row = static_cast<std::size_t>(y) * g.width;
-    int last = -1;
-    for (int x = 0; x < g.width; ++x) {
-      if (g.wall[row + x]) last = x;
-      if (last >= 0) col[row + x] = last;
+// Per padded column: the row of the nearest wall square in that column, for every cell (-1 if
+// the column has none). Row-major sweeps down and up, one "last wall row" per column.
+std::vector<std::int32_t> nearestWallRows(const PaddedGrid& g) {
+  const std::size_t w = g.width;
+  std::vector<std::int32_t> row(g.wall.size(), -1), last(w, -1);
+  for (int y = 0; y < g.height; ++y)
+    for (std::size_t x = 0; x < w; ++x) {
+      if (g.wall[y * w + x]) last[x] = y;
+      row[y * w + x] = last[x];
     }
-    last = -1;
-    for (int x = g.width - 1; x >= 0; --x) {
-      if (g.wall[row + x]) last = x;
-      if (last >= 0 && (col[row + x] < 0 || last - x < x - col[row + x])) col[row + x] = last;
+  std::fill(last.begin(), last.end(), -1);
+  for (int y = g.height - 1; y >= 0; --y)
+    for (std::size_t x = 0; x < w; ++x) {
+      const std::size_t i = y * w + x;
+      if (g.wall[i]) last[x] = y;
+      if (last[x] >= 0 && (row[i] < 0 || last[x] - y < y - row[i])) row[i] = last[x];
     }
-    for (int x = 0; x < g.width; ++x) {
-      if (col[row + x] < 0) continue;
-      const int dx = std::abs(x - col[row + x]);
-      const double gap = dx == 0 ? 0.0 : dx - 0.5;
-      gap2[row + x] = gap * gap;
-    }
-  }
+  return row;
 }
 
-// Lower envelope of the parabolas (y - (r + shift))^2 + value[r] over the rows r with a
-// finite value, evaluated at every integer y (Felzenszwalb & Huttenlocher's 1D transform):
-// out[y] and the row of the parabola that gives it.
-void lowerEnvelope(const std::vector<double>& value, double shift, std::vector<double>& out,
-                   std::vector<int>& arg, std::vector<int>& v, std::vector<double>& z) {
+// Squared gap (cells^2) between a centre and a square `cells` apart along one axis,
+// max(0, |d| - 1/2)^2: 0 in the square itself.
+double gapSquared(int cells) {
+  if (cells == 0) return 0.0;
+  const double gap = std::abs(cells) - 0.5;
+  return gap * gap;
+}
+
+// Lower envelope of the parabolas (t - c)^2 + value[c] over the positions c with a finite
+// value (Felzenszwalb & Huttenlocher's 1D transform), evaluated half a cell between the
+// positions: at[j] = min over c of (j - 1/2 - c)^2 + value[c], j = 0 .. n, and the c giving it.
+void envelopeAtHalves(const std::vector<double>& value, std::vector<double>& at,
+                      std::vector<int>& arg, std::vector<int>& v, std::vector<double>& z) {
   const int n = static_cast<int>(value.size());
-  // Where the parabolas of rows p and q cross.
-  auto crossing = [&](int p, int q) {
-    const double pp = p + shift, pq = q + shift;
-    return ((value[q] + pq * pq) - (value[p] + pp * pp)) / (2.0 * (pq - pp));
+  auto crossing = [&](int p, int q) {  // where the parabolas of p and q cross
+    return ((value[q] + double(q) * q) - (value[p] + double(p) * p)) / (2.0 * (q - p));
   };
   v.clear();
   z.clear();
@@ -77,42 +77,41 @@ void lowerEnvelope(const std::vector<double>& value, double shift, std::vector<d
     v.push_back(q);
     z.push_back(s);
   }
-  out.assign(n, kInfinity);
-  arg.assign(n, -1);
+  at.assign(n + 1, kInfinity);
+  arg.assign(n + 1, -1);
   std::size_t k = 0;
-  for (int y = 0; y < n && !v.empty(); ++y) {
-    while (k + 1 < v.size() && z[k + 1] < y) ++k;
-    const double d = y - (v[k] + shift);
-    out[y] = d * d + value[v[k]];
-    arg[y] = v[k];
+  for (int j = 0; j <= n && !v.empty(); ++j) {
+    const double t = j - 0.5;
+    while (k + 1 < v.size() && z[k + 1] < t) ++k;
+    const double d = t - v[k];
+    at[j] = d * d + value[v[k]];
+    arg[j] = v[k];
   }
 }
 
-// Per column: the exact squared distance (cells^2) from each centre to the union of wall
-// squares, min(own row's gap, the envelopes of the rows' parabolas shifted half a cell up and
-// down), and the nearest square (padded index).
-void columnPass(const PaddedGrid& g, const std::vector<double>& gap2,
-                const std::vector<std::int32_t>& row_col, std::vector<double>& dist2,
-                std::vector<std::int32_t>& feature) {
-  dist2.assign(g.wall.size(), kInfinity);
-  feature.assign(g.wall.size(), -1);
-  std::vector<double> column(g.height), below, above;
-  std::vector<int> arg_below, arg_above, v;
+// Per row: the exact squared distance (cells^2) from each centre to the union of wall squares:
+// min over the row's columns c of max(0, |x - c| - 1/2)^2 + (column c's vertical gap)^2, which
+// is the column's own gap or the envelope half a cell to the left or right of x. Writes the
+// distance (m) and the nearest square (padded index) of the grid's own cells.
+void rowPass(const PaddedGrid& g, const std::vector<std::int32_t>& column_row, double resolution,
+             std::vector<float>& distance_m, std::vector<std::int32_t>& feature) {
+  const int cols = g.width - 2;
+  std::vector<double> line(g.width), half;
+  std::vector<int> arg, v;
   std::vector<double> z;
-  for (int x = 0; x < g.width; ++x) {
-    for (int y = 0; y < g.height; ++y) column[y] = gap2[static_cast<std::size_t>(y) * g.width + x];
-    lowerEnvelope(column, 0.5, below, arg_below, v, z);   // walls in rows above (smaller y)
-    lowerEnvelope(column, -0.5, above, arg_above, v, z);  // walls in rows below (larger y)
-    for (int y = 0; y < g.height; ++y) {
-      double best = column[y];
-      int row = y;
-      if (below[y] < best) best = below[y], row = arg_below[y];
-      if (above[y] < best) best = above[y], row = arg_above[y];
-      const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
-      dist2[i] = best;
-      if (std::isfinite(best))
-        feature[i] = static_cast<std::int32_t>(
-            row * g.width + row_col[static_cast<std::size_t>(row) * g.width + x]);
+  for (int y = 1; y + 1 < g.height; ++y) {
+    const std::size_t row = static_cast<std::size_t>(y) * g.width;
+    for (int x = 0; x < g.width; ++x)
+      line[x] = column_row[row + x] < 0 ? kInfinity : gapSquared(y - column_row[row + x]);
+    envelopeAtHalves(line, half, arg, v, z);
+    for (int x = 1; x + 1 < g.width; ++x) {
+      double best = line[x];
+      int col = x;
+      if (half[x] < best) best = half[x], col = arg[x];              // x - 1/2: walls left
+      if (half[x + 1] < best) best = half[x + 1], col = arg[x + 1];  // x + 1/2: walls right
+      const std::size_t out = static_cast<std::size_t>(y - 1) * cols + (x - 1);
+      distance_m[out] = static_cast<float>(std::sqrt(best) * resolution);
+      feature[out] = static_cast<std::int32_t>(column_row[row + col] * g.width + col);
     }
   }
 }
@@ -129,22 +128,11 @@ DistanceField::DistanceField(const OccupancyGrid& grid) {
   data->distance_m.assign(cells, 0.0F);
   data->feature.assign(cells, -1);
   if (cells > 0) {
+    // The ring of wall around the padded grid gives every row and column a wall square.
     const PaddedGrid padded(grid);
-    std::vector<double> gap2, dist2;
-    std::vector<std::int32_t> row_col, feature;
-    rowGaps(padded, gap2, row_col);
-    columnPass(padded, gap2, row_col, dist2, feature);
-    float max_distance = 0.0F;
-    for (int row = 0; row < data->rows; ++row)
-      for (int col = 0; col < data->cols; ++col) {
-        const std::size_t in = static_cast<std::size_t>(row + 1) * padded.width + col + 1;
-        const std::size_t out = static_cast<std::size_t>(row) * data->cols + col;
-        MB_ASSERT(std::isfinite(dist2[in]), "distance field: no wall found (the ring is one)");
-        data->distance_m[out] = static_cast<float>(std::sqrt(dist2[in]) * data->resolution_m);
-        data->feature[out] = feature[in];
-        max_distance = std::max(max_distance, data->distance_m[out]);
-      }
-    data->max_distance_m = max_distance;
+    rowPass(padded, nearestWallRows(padded), data->resolution_m, data->distance_m,
+            data->feature);
+    data->max_distance_m = *std::max_element(data->distance_m.begin(), data->distance_m.end());
   }
   data_ = std::move(data);
 }
