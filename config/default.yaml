@@ -167,9 +167,10 @@ rooms:
   tsp_restarts: 64  # multi-start count of tsp
   prune_redundant_nodes: true  # drop nodes whose view adds nothing to the other nodes'
 planning:
-  time_limit_s: 1.0  # wall-clock bound of one OMPL query (s)
-  simplify: true  # shortcut and reduce vertices
-  smooth: true  # B-spline smoothing where it stays valid
+  algorithm: grid  # grid (A* on the clearance lattice, pulled taut), rrt_connect or lazy_prm_star
+  grid_cell_m: 0.1  # grid: lattice spacing, rounded to whole map cells (m)
+  max_iterations: 20000  # rrt_connect / lazy_prm_star: planner iterations per query
+  simplify: true  # rrt_connect / lazy_prm_star: OMPL's shortcutting
 control:
   settle_s: 1.0  # open loop: coasting time measured after a command's end (s)
   lookahead_min_m: 0.3  # path follower: shortest look-ahead (m)

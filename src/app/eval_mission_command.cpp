@@ -37,9 +37,10 @@ int runEvalMission(const EvalMissionOptions& o) {
     auto entry = std::make_unique<eval::MissionMap>();
     entry->name = std::filesystem::path(path).stem().string();
     entry->map = loadMapForConfig(path, config);
-    const DistanceField field(entry->map.grid);
-    checkMapFitsRobot(entry->map, field, config.robot.radius_m);
-    entry->start = chooseStartPose(std::nullopt, entry->map, field, config.robot.radius_m);
+    entry->field = DistanceField(entry->map.grid);
+    checkMapFitsRobot(entry->map, entry->field, config.robot.radius_m);
+    entry->start =
+        chooseStartPose(std::nullopt, entry->map, entry->field, config.robot.radius_m);
     maps.push_back(std::move(entry));
   }
   const OutputDirectory out(o.out_dir, eval::missionOutputFiles());

@@ -70,6 +70,7 @@ int runCommand(const RunOptions& o) {
   request.start = chooseStartPose(requested_start, map, field, request.config.robot.radius_m);
 
   request.map = &map;
+  request.field = &field;
   request.out_dir = o.out_dir;
   request.localization = o.localization == "truth" ? LocalizationMode::kTruth
                          : o.localization == "pf"  ? LocalizationMode::kParticleFilter

@@ -325,10 +325,14 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "drop nodes whose view adds nothing to the other nodes'");
 
   v.section("planning");
-  v.field("time_limit_s", c.planning.time_limit_s, aboveUpTo(0.0, 600.0),
-          "wall-clock bound of one OMPL query (s)");
-  v.field("simplify", c.planning.simplify, anyValue(), "shortcut and reduce vertices");
-  v.field("smooth", c.planning.smooth, anyValue(), "B-spline smoothing where it stays valid");
+  v.field("algorithm", c.planning.algorithm, anyValue(),
+          "grid (A* on the clearance lattice, pulled taut), rrt_connect or lazy_prm_star");
+  v.field("grid_cell_m", c.planning.grid_cell_m, aboveUpTo(0.0, 10.0),
+          "grid: lattice spacing, rounded to whole map cells (m)");
+  v.field("max_iterations", c.planning.max_iterations, between(1, 100000000),
+          "rrt_connect / lazy_prm_star: planner iterations per query");
+  v.field("simplify", c.planning.simplify, anyValue(),
+          "rrt_connect / lazy_prm_star: OMPL's shortcutting");
   v.section("control");
   v.field("settle_s", c.control.settle_s, between(0.0, 10.0),
           "open loop: coasting time measured after a command's end (s)");

@@ -75,6 +75,7 @@ RunRequest missionRunRequest(const Config& base, const MissionMap& map, const Mi
   r.config.sim.seed = seed;
   r.config.avoidance.rules_file = resolve(r.config.avoidance.rules_file);
   r.map = &map.map;
+  r.field = &map.field;
   r.start = map.start;
   r.out_dir = out_dir;
   std::map<std::string, std::string> modes{{"localization", "pf"}, {"route", "tsp"},

@@ -9,11 +9,10 @@
 
 namespace marblebot::localization_detail {
 
-GlobalSearch::GlobalSearch(const OccupancyGrid& grid, const LocalizationOptions& options,
-                           const ScanFit& fit)
+GlobalSearch::GlobalSearch(const OccupancyGrid& grid, const DistanceField& distance,
+                           const LocalizationOptions& options, const ScanFit& fit)
     : options_(options), fit_(fit), resolution_(grid.resolution()) {
   if (grid.cols() == 0 || grid.rows() == 0) return;
-  const DistanceField distance(grid);
   for (int row = 0; row < grid.rows(); ++row)
     for (int col = 0; col < grid.cols(); ++col)
       if (grid.isFree({col, row}) && distance.at({col, row}) >= options_.free_space_clearance_m) {

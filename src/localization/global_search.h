@@ -18,7 +18,8 @@ class GlobalSearch {
  public:
   /// Collects the centres of the cells of `grid` with free_space_clearance_m clearance.
   /// `fit` (the scan the search scores against) must outlive this object.
-  GlobalSearch(const OccupancyGrid& grid, const LocalizationOptions& options, const ScanFit& fit);
+  GlobalSearch(const OccupancyGrid& grid, const DistanceField& field,
+               const LocalizationOptions& options, const ScanFit& fit);
 
   /// False on a map without free space of the required clearance (nothing to sample).
   bool hasFreeSpace() const { return !free_cell_centres_.empty(); }

@@ -13,9 +13,9 @@ namespace {
 // the outside as wall too.
 constexpr int kDepthPadCells = 16;
 
-// Signed distance (m) at each cell centre, rows from the bottom: > 0 free, < 0 inside walls
-// (see the header).
-std::vector<double> signedCentreDistances(const OccupancyGrid& grid) {
+}  // namespace
+
+std::vector<double> signedCentreDistances(const OccupancyGrid& grid, const DistanceField& to_wall) {
   const int cols = grid.cols(), rows = grid.rows();
   const int p = kDepthPadCells;
   const double res = grid.resolution();
@@ -25,21 +25,17 @@ std::vector<double> signedCentreDistances(const OccupancyGrid& grid) {
   for (int row = 0; row < rows; ++row)
     for (int col = 0; col < cols; ++col)
       if (grid.isFree({col, row})) inverted.set({col + p, row + p}, CellState::kOccupied);
-  const DistanceField to_wall(grid);
   const DistanceField to_free(inverted);
-  const double half_cell = 0.5 * res;
   std::vector<double> signed_distance(static_cast<std::size_t>(cols) * rows);
   for (int row = 0; row < rows; ++row) {
     const int grid_row = rows - 1 - row;  // the grid's row 0 is the top
     for (int col = 0; col < cols; ++col)
       signed_distance[static_cast<std::size_t>(row) * cols + col] =
-          grid.isFree({col, grid_row}) ? to_wall.at({col, grid_row}) - half_cell
-                                       : -(to_free.at({col + p, grid_row + p}) - half_cell);
+          grid.isFree({col, grid_row}) ? to_wall.at({col, grid_row})
+                                       : -to_free.at({col + p, grid_row + p});
   }
   return signed_distance;
 }
-
-}  // namespace
 
 double beamLogLikelihood(double d, double sigma, double z_hit, double z_rand) {
   const double a = d * d / (2.0 * sigma * sigma);
@@ -47,8 +43,8 @@ double beamLogLikelihood(double d, double sigma, double z_hit, double z_rand) {
   return std::log(z_hit * std::exp(-a) + z_rand);
 }
 
-LikelihoodField::LikelihoodField(const OccupancyGrid& grid, double sigma_hit_m, double z_hit,
-                                 double z_rand)
+LikelihoodField::LikelihoodField(const OccupancyGrid& grid, const std::vector<double>& centre,
+                                 double sigma_hit_m, double z_hit, double z_rand)
     : cols_(grid.cols()),
       rows_(grid.rows()),
       origin_x_(grid.origin().x),
@@ -66,7 +62,6 @@ LikelihoodField::LikelihoodField(const OccupancyGrid& grid, double sigma_hit_m, 
   for (int row = 0; row < rows_; ++row)
     for (int col = 0; col < cols_; ++col)
       free_[static_cast<std::size_t>(row) * cols_ + col] = grid.isFree({col, rows_ - 1 - row});
-  const std::vector<double> centre = signedCentreDistances(grid);
   const double outside = -0.5 * grid.resolution();  // beyond the grid: wall, half a cell deep
   auto at = [&](int col, int row) {
     if (col < 0 || row < 0 || col >= cols_ || row >= rows_) return outside;

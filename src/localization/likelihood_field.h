@@ -16,9 +16,9 @@
 //    so the score is continuous in the pose (not flat within a 0.05 m cell) and peaks on the wall
 //    surface, where the corners lie.
 // The distance at a corner is |mean of the signed distances at the centres of its 4 cells|: at a
-// free centre the map's distance field (centre to the nearest non-free centre) less half a cell,
-// at a non-free centre minus (the distance to the nearest free centre less half a cell). Both
-// are +-half a cell next to the boundary, so corners on a straight wall's surface get d = 0.
+// free centre the map's distance field (exact, to the nearest wall surface), at a non-free centre
+// minus the distance to the nearest free square. Both are +-half a cell next to the boundary, so
+// corners on a straight wall's surface get d = 0.
 // Cells outside the grid count as wall, half a cell deep (the simulator closes the map there).
 // Internal to the localization module.
 #include <algorithm>
@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "marblebot/map/distance_field.h"
 #include "marblebot/map/occupancy_grid.h"
 
 namespace marblebot::localization_detail {
@@ -35,9 +36,15 @@ namespace marblebot::localization_detail {
 /// the log domain when z_rand is 0, so that a far endpoint stays finite).
 double beamLogLikelihood(double d, double sigma, double z_hit, double z_rand);
 
+/// Signed distance (m) at each cell centre, rows from the bottom: > 0 free (the map's exact
+/// distance field `to_wall`), < 0 inside walls (the depth to the nearest free square).
+std::vector<double> signedCentreDistances(const OccupancyGrid& grid, const DistanceField& to_wall);
+
 class LikelihoodField {
  public:
-  LikelihoodField(const OccupancyGrid& grid, double sigma_hit_m, double z_hit, double z_rand);
+  /// `signed_centre`: signedCentreDistances(grid, field) (shared by the fields of one map).
+  LikelihoodField(const OccupancyGrid& grid, const std::vector<double>& signed_centre,
+                  double sigma_hit_m, double z_hit, double z_rand);
 
   /// Sum of the log-likelihoods of `count` beam endpoints given in the robot frame (ex, ey, m)
   /// for a robot at (x, y, theta) in the map frame. A pose whose centre is not in a free cell

@@ -102,10 +102,11 @@ const char* toString(LocalizerStatus status) {
 struct MonteCarloLocalizer::Impl {
   using Clock = std::chrono::steady_clock;
 
-  Impl(const OccupancyGrid& grid, const LocalizationOptions& o, std::uint64_t seed)
+  Impl(const OccupancyGrid& grid, const DistanceField& field, const LocalizationOptions& o,
+       std::uint64_t seed)
       : options(o),
-        fit(grid, options),
-        search(grid, options, fit),
+        fit(grid, field, options),
+        search(grid, field, options, fit),
         random(seed, "localization"),
         noise{o.alpha1, o.alpha2, o.alpha3, o.alpha4},
         particles(options) {}
@@ -357,9 +358,13 @@ struct MonteCarloLocalizer::Impl {
 };
 
 MonteCarloLocalizer::MonteCarloLocalizer(const OccupancyGrid& grid,
+                                         const LocalizationOptions& options, std::uint64_t seed)
+    : MonteCarloLocalizer(grid, DistanceField(grid), options, seed) {}
+
+MonteCarloLocalizer::MonteCarloLocalizer(const OccupancyGrid& grid, const DistanceField& field,
                                          const LocalizationOptions& options, std::uint64_t seed) {
   validateLocalizationOptions(options);
-  impl_ = std::make_unique<Impl>(grid, options, seed);
+  impl_ = std::make_unique<Impl>(grid, field, options, seed);
 }
 
 MonteCarloLocalizer::~MonteCarloLocalizer() = default;

@@ -8,10 +8,15 @@
 
 namespace marblebot::localization_detail {
 
-ScanFit::ScanFit(const OccupancyGrid& grid, const LocalizationOptions& o)
+ScanFit::ScanFit(const OccupancyGrid& grid, const DistanceField& field,
+                 const LocalizationOptions& o)
+    : ScanFit(grid, signedCentreDistances(grid, field), o) {}
+
+ScanFit::ScanFit(const OccupancyGrid& grid, const std::vector<double>& signed_centre,
+                 const LocalizationOptions& o)
     : max_beams_(o.max_beams),
-      field_(grid, o.sigma_hit_m, o.z_hit, o.z_rand),
-      wide_field_(grid, o.global_sigma_hit_m, o.z_hit, o.z_rand),
+      field_(grid, signed_centre, o.sigma_hit_m, o.z_hit, o.z_rand),
+      wide_field_(grid, signed_centre, o.global_sigma_hit_m, o.z_hit, o.z_rand),
       inlier_log_likelihood_(static_cast<float>(
           beamLogLikelihood(o.relocalize_inlier_m, o.sigma_hit_m, o.z_hit, o.z_rand))) {}
 

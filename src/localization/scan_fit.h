@@ -15,7 +15,11 @@ namespace marblebot::localization_detail {
 
 class ScanFit {
  public:
-  ScanFit(const OccupancyGrid& grid, const LocalizationOptions& options);
+  /// `field`: the map's distance field.
+  ScanFit(const OccupancyGrid& grid, const DistanceField& field,
+          const LocalizationOptions& options);
+  ScanFit(const OccupancyGrid& grid, const std::vector<double>& signed_centre,
+          const LocalizationOptions& options);
 
   /// Selects up to max_beams usable beams, evenly spread over the usable ones, as endpoints in
   /// the robot frame; returns their number. Skipped: NaN, +-inf, <= 0, below range_min, at or

@@ -1,5 +1,6 @@
 #include "marblebot/map/raster.h"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -71,6 +72,35 @@ std::optional<double> castRayOnGrid(const OccupancyGrid& grid, Point2 from, doub
     }
     if (entry_m > max_range_m) return std::nullopt;
     if (!grid.isFree(cell)) return std::max(entry_m, 0.0);
+  }
+}
+
+double segmentClearanceBound(const OccupancyGrid& grid, const DistanceField& field, Point2 a,
+                             Point2 b, double stop_below_m) {
+  if (!grid.contains(grid.worldToCell(a)) || !grid.contains(grid.worldToCell(b))) return 0.0;
+  const double length = distance(a, b);
+  CellIndex cell = grid.worldToCell(a);
+  double col = 0.0, row = 0.0;
+  grid.worldToContinuous(a, col, row);
+  const double ux = length > 0.0 ? (b.x - a.x) / length : 0.0;
+  const double uy = length > 0.0 ? (b.y - a.y) / length : 0.0;
+  AxisTraversal along_col(col, ux / grid.resolution(), cell.col);
+  AxisTraversal along_row(row, -uy / grid.resolution(), cell.row);
+  // The part of the segment in the current cell runs from `enter_m` to the next crossing.
+  auto pointAt = [&](double t) { return Point2{a.x + ux * t, a.y + uy * t}; };
+  double bound = kInfinity, enter_m = 0.0;
+  while (true) {
+    const double exit_m = std::min({along_col.nextCrossingM(), along_row.nextCrossingM(), length});
+    const Point2 centre = grid.cellCentre(cell);
+    const double reach = std::max(distance(pointAt(enter_m), centre),
+                                  distance(pointAt(exit_m), centre));
+    bound = std::min(bound, field.at(cell) - reach);
+    if (bound < stop_below_m || exit_m >= length) return bound;
+    if (along_col.nextCrossingM() <= along_row.nextCrossingM())
+      cell.col = along_col.advance();
+    else
+      cell.row = along_row.advance();
+    enter_m = exit_m;
   }
 }
 

@@ -1,6 +1,9 @@
 #include "leg_planner.h"
 
+#include "marblebot/map/raster.h"
+
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -117,7 +120,15 @@ std::optional<std::vector<Point2>> LegPlanner::planNarrow(Point2 from, Point2 to
   }
   if (!r.ok()) return std::nullopt;
   std::vector<Point2> waypoints = r.waypoints;
-  if (distance(waypoints.front(), from) > 1e-9) waypoints.insert(waypoints.begin(), from);
+  if (distance(waypoints.front(), from) > 1e-9) {
+    waypoints.insert(waypoints.begin(), from);
+    // Moving to the valid place first could double back (a loop at the leg's start): head for
+    // the next waypoint at once when that gets no closer to the walls than the robot already is.
+    const double here = std::min(clearance, field_.atWorld(from));
+    if (waypoints.size() >= 3 &&
+        segmentClearanceBound(grid_, field_, from, waypoints[2]) >= here)
+      waypoints.erase(waypoints.begin() + 1);
+  }
   return waypoints;
 }
 

@@ -7,13 +7,16 @@
 //     keep away from walls where there is room;
 //  2. the planner's own clearance, with a start or goal just inside it moved to the nearest
 //     valid place within mission.valid_place_search_m (nodes may sit at the bare minimum, and
-//     the distance field counts to cell centres, half a cell short of the obstacle's edge);
-//  3. OMPL: when it finds no path, the straight segment if that keeps the clearance;
+//     the estimate drifts); the leg then heads from the robot straight for the path's next
+//     waypoint when that gets no closer to the walls, so it does not double back;
+//  3. when the planner finds no path (OMPL's budget), the straight segment if it keeps the
+//     clearance;
 //  4. --planner straight: a blocked straight segment becomes a chain of clear straight
 //     segments through the room nodes and the room cells' centroids (StraightChainPlanner);
 //     with no such chain the goal cannot be reached this way (driving into the wall would not
 //     help).
-// OMPL's random stream is process-wide: the planners are made, and queried, in a fixed order.
+// The grid planner is deterministic per query; OMPL's planners draw from a process-wide random
+// stream, so the planners are made, and queried, in a fixed order.
 #include <memory>
 #include <optional>
 #include <vector>

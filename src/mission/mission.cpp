@@ -84,12 +84,12 @@ AvoidanceGateOptions gateOptions(const MissionSetup& s) {
 }  // namespace
 
 struct Mission::Impl {
-  Impl(const OccupancyGrid& map_grid, const MissionSetup& s, const MissionOptions& opts,
-       const Pose2& start)
+  Impl(const OccupancyGrid& map_grid, const DistanceField& map_field, const MissionSetup& s,
+       const MissionOptions& opts, const Pose2& start)
       : grid(map_grid),
         setup(s),
         options(opts),
-        field(map_grid),
+        field(map_field),
         follower(s.control, s.robot),
         ledger(s.mission.fetch_min_observations),
         gate(map_grid, gateOptions(s)),
@@ -430,7 +430,10 @@ struct Mission::Impl {
 
 Mission::Mission(const OccupancyGrid& grid, const MissionSetup& setup,
                  const MissionOptions& options, const Pose2& start_estimate)
-    : impl_(std::make_unique<Impl>(grid, setup, options, start_estimate)) {}
+    : Mission(grid, DistanceField(grid), setup, options, start_estimate) {}
+Mission::Mission(const OccupancyGrid& grid, const DistanceField& field, const MissionSetup& setup,
+                 const MissionOptions& options, const Pose2& start_estimate)
+    : impl_(std::make_unique<Impl>(grid, field, setup, options, start_estimate)) {}
 Mission::~Mission() = default;
 
 std::optional<VelocityCommand> Mission::decide(const Perception& now) {

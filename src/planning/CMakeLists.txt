@@ -8,6 +8,6 @@ if(NOT TARGET marblebot_ompl)
 endif()
 # The straight-chain planner checks its segments with rooms' segmentKeepsClearance.
 marblebot_module(planning
-  SOURCES path_planner.cpp straight_chain_planner.cpp
+  SOURCES path_planner.cpp grid_planner.cpp straight_chain_planner.cpp
   PUBLIC_DEPS marblebot::core marblebot::map
   PRIVATE_DEPS marblebot_ompl marblebot::rooms)

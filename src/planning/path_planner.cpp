@@ -1,9 +1,11 @@
-// OMPL paths on the distance field. See include/marblebot/planning/path_planner.h.
+// Paths on the distance field. See include/marblebot/planning/path_planner.h.
 #include "marblebot/planning/path_planner.h"
 
+#include <ompl/base/MotionValidator.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/prm/LazyPRMstar.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -14,7 +16,9 @@
 #include <mutex>
 #include <sstream>
 
+#include "grid_planner.h"
 #include "marblebot/core/error.h"
+#include "marblebot/map/raster.h"
 
 namespace marblebot {
 
@@ -41,12 +45,76 @@ std::vector<Point2> toPoints(const og::PathGeometric& path) {
   return points;
 }
 
+Point2 toPoint(const ob::State* state) {
+  const auto* s = state->as<ob::RealVectorStateSpace::StateType>();
+  return {s->values[0], s->values[1]};
+}
+
+// Motions checked exactly (never optimistic) with the segment bound, instead of OMPL's
+// sampling at a resolution.
+class ClearanceMotionValidator final : public ob::MotionValidator {
+ public:
+  ClearanceMotionValidator(const ob::SpaceInformationPtr& si,
+                           const planning_detail::GridPlanner& grid)
+      : ob::MotionValidator(si), grid_(grid) {}
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    const bool ok = grid_.segmentClear(toPoint(a), toPoint(b));
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+  bool checkMotion(const ob::State* a, const ob::State* b,
+                   std::pair<ob::State*, double>& last) const override {
+    if (checkMotion(a, b)) return true;
+    si_->copyState(last.first, a);  // conservative: no progress along an invalid motion
+    last.second = 0.0;
+    return false;
+  }
+
+ private:
+  const planning_detail::GridPlanner& grid_;
+};
+
+// OMPL's path simplifier with a random stream seeded per query (not the process-wide one), so
+// the shortening of a path depends on the query only.
+class SeededPathSimplifier final : public og::PathSimplifier {
+ public:
+  SeededPathSimplifier(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed)
+      : og::PathSimplifier(si) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+// An OMPL termination condition that counts its own evaluations: one per planner iteration.
+ob::PlannerTerminationCondition iterationBudget(int iterations) {
+  auto count = std::make_shared<int>(0);
+  return ob::PlannerTerminationCondition([count, iterations] { return ++*count > iterations; });
+}
+
 }  // namespace
 
 PlannerKind parsePlannerKind(const std::string& text, const std::string& flag) {
   if (text == "ompl") return PlannerKind::kOmpl;
   if (text == "straight") return PlannerKind::kStraight;
   throw InputError(flag + " " + text + ": expected ompl or straight");
+}
+
+PlanningAlgorithm parsePlanningAlgorithm(const std::string& text, const std::string& key) {
+  if (text == "grid") return PlanningAlgorithm::kGrid;
+  if (text == "rrt_connect") return PlanningAlgorithm::kRrtConnect;
+  if (text == "lazy_prm_star") return PlanningAlgorithm::kLazyPrmStar;
+  throw InputError(key + " = " + text + ": expected grid, rrt_connect or lazy_prm_star");
+}
+
+const char* planningAlgorithmName(PlanningAlgorithm algorithm) {
+  switch (algorithm) {
+    case PlanningAlgorithm::kGrid:
+      return "grid";
+    case PlanningAlgorithm::kRrtConnect:
+      return "rrt_connect";
+    case PlanningAlgorithm::kLazyPrmStar:
+      return "lazy_prm_star";
+  }
+  return "grid";
 }
 
 std::string planStatusName(PlanStatus status) {
@@ -59,6 +127,8 @@ std::string planStatusName(PlanStatus status) {
       return "invalid_goal";
     case PlanStatus::kNoPath:
       return "no_path";
+    case PlanStatus::kBudgetExhausted:
+      return "budget_exhausted";
     case PlanStatus::kStraightBlocked:
       return "straight_blocked";
   }
@@ -69,8 +139,10 @@ void PlannerOptions::validate() const {
   std::ostringstream s;
   if (!(clearance_m > 0 && clearance_m <= 10))
     s << "planner clearance " << clearance_m << " m: expected (0, 10]";
-  else if (!(time_limit_s > 0 && time_limit_s <= 600))
-    s << "planning.time_limit_s = " << time_limit_s << ": expected (0, 600]";
+  else if (!(grid_cell_m > 0 && grid_cell_m <= 10))
+    s << "planning.grid_cell_m = " << grid_cell_m << ": expected (0, 10]";
+  else if (max_iterations < 1 || max_iterations > 100000000)
+    s << "planning.max_iterations = " << max_iterations << ": expected 1 .. 1e8";
   if (!s.str().empty()) throw InputError(s.str());
 }
 
@@ -79,10 +151,11 @@ PlannerOptions plannerOptionsFromConfig(const RobotConfig& robot, const RoomsCon
                                         PlannerKind kind) {
   PlannerOptions o;
   o.kind = kind;
+  o.algorithm = parsePlanningAlgorithm(planning.algorithm);
   o.clearance_m = robot.radius_m + rooms.clearance_margin_m;
-  o.time_limit_s = planning.time_limit_s;
+  o.grid_cell_m = planning.grid_cell_m;
+  o.max_iterations = planning.max_iterations;
   o.simplify = planning.simplify;
-  o.smooth = planning.smooth;
   o.seed = seed;
   return o;
 }
@@ -114,55 +187,35 @@ double pathClearance(const DistanceField& field, const std::vector<Point2>& path
   return minimum;
 }
 
-double pathClearanceOnCells(const OccupancyGrid& grid, const DistanceField& field,
-                            const std::vector<Point2>& path) {
+double pathClearanceBound(const OccupancyGrid& grid, const DistanceField& field,
+                          const std::vector<Point2>& path) {
   if (path.empty()) return 0.0;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  double minimum = field.atWorld(path.front());
-  const double res = grid.resolution();
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    // Amanatides & Woo traversal of the cells the segment crosses.
-    const Point2 a = path[i - 1], b = path[i];
-    const double length = std::hypot(b.x - a.x, b.y - a.y);
-    CellIndex cell = grid.worldToCell(a);
-    const CellIndex last = grid.worldToCell(b);
-    minimum = std::min(minimum, field.at(last));
-    if (length == 0.0) continue;
-    double col, row;
-    grid.worldToContinuous(a, col, row);
-    const double dc = (b.x - a.x) / length / res, dr = -(b.y - a.y) / length / res;
-    const int step_c = dc > 0 ? 1 : -1, step_r = dr > 0 ? 1 : -1;
-    double next_c = dc == 0 ? kInf : ((dc > 0 ? cell.col + 1 : cell.col) - col) / dc;
-    double next_r = dr == 0 ? kInf : ((dr > 0 ? cell.row + 1 : cell.row) - row) / dr;
-    const double delta_c = dc == 0 ? kInf : std::abs(1.0 / dc);
-    const double delta_r = dr == 0 ? kInf : std::abs(1.0 / dr);
-    while (true) {
-      minimum = std::min(minimum, field.at(cell));
-      if (cell == last) break;
-      const double travelled = std::min(next_c, next_r);
-      if (travelled > length) break;
-      if (next_c < next_r) {
-        next_c += delta_c;
-        cell.col += step_c;
-      } else {
-        next_r += delta_r;
-        cell.row += step_r;
-      }
-    }
-  }
+  if (path.size() == 1) return segmentClearanceBound(grid, field, path[0], path[0]);
+  double minimum = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < path.size(); ++i)
+    minimum = std::min(minimum, segmentClearanceBound(grid, field, path[i - 1], path[i]));
   return minimum;
 }
 
 struct PathPlanner::Impl {
-  OccupancyGrid grid;
-  DistanceField field;
+  const OccupancyGrid& grid;
+  DistanceField field;  // shares the tables of the field given
   PlannerOptions options;
-  Point2 query_from{}, query_to{};
-  std::unique_ptr<og::SimpleSetup> setup;
+  planning_detail::GridPlanner lattice;
+  std::unique_ptr<og::SimpleSetup> setup;  // rrt_connect / lazy_prm_star
+  std::uint64_t queries = 0;
 
-  Impl(const OccupancyGrid& grid, const DistanceField& f, const PlannerOptions& o)
-      : grid(grid), field(f), options(o) {
-    if (options.kind != PlannerKind::kOmpl) return;
+  Impl(const OccupancyGrid& g, const DistanceField& f, const PlannerOptions& o)
+      : grid(g),
+        field(f),
+        options(o),
+        lattice(g, field, o.clearance_m,
+                std::max(1, static_cast<int>(std::lround(o.grid_cell_m / g.resolution())))) {
+    if (options.kind == PlannerKind::kOmpl && options.algorithm != PlanningAlgorithm::kGrid)
+      makeOmplSetup();
+  }
+
+  void makeOmplSetup() {
     seedOmplOnce(options.seed);
     auto space = std::make_shared<ob::RealVectorStateSpace>(2);
     ob::RealVectorBounds bounds(2);
@@ -172,33 +225,21 @@ struct PathPlanner::Impl {
     bounds.setHigh(1, grid.origin().y + grid.heightMetres());
     space->setBounds(bounds);
     setup = std::make_unique<og::SimpleSetup>(space);
-    // OMPL checks motions at sample points a quarter cell apart; the field changes by at most
-    // a cell diagonal between neighbouring cells, so asking 1.5 cells more than the clearance
-    // keeps every cell a motion crosses at the clearance (the final check is exact). Within
-    // 0.5 m of the query's ends the plain clearance applies, so that nodes close to a wall
-    // stay valid starts and goals.
     const double clearance = options.clearance_m;
-    const double inflated = clearance + 1.5 * grid.resolution();
-    setup->setStateValidityChecker([this, clearance, inflated](const ob::State* state) {
-      const auto* s = state->as<ob::RealVectorStateSpace::StateType>();
-      const Point2 p{s->values[0], s->values[1]};
-      const double d = field.atWorld(p);
-      if (d >= inflated) return true;
-      const bool near_end = std::hypot(p.x - query_from.x, p.y - query_from.y) < 0.5 ||
-                            std::hypot(p.x - query_to.x, p.y - query_to.y) < 0.5;
-      return near_end && d >= clearance;
+    setup->setStateValidityChecker([this, clearance](const ob::State* state) {
+      return field.atWorld(toPoint(state)) >= clearance;
     });
-    // Motions are checked every quarter cell.
-    const double extent = space->getMaximumExtent();
-    setup->getSpaceInformation()->setStateValidityCheckingResolution(
-        std::min(0.5, grid.resolution() / 4 / extent));
-    setup->setPlanner(std::make_shared<og::RRTConnect>(setup->getSpaceInformation()));
+    const ob::SpaceInformationPtr& si = setup->getSpaceInformation();
+    si->setMotionValidator(std::make_shared<ClearanceMotionValidator>(si, lattice));
+    if (options.algorithm == PlanningAlgorithm::kRrtConnect)
+      setup->setPlanner(std::make_shared<og::RRTConnect>(si));
+    else
+      setup->setPlanner(std::make_shared<og::LazyPRMstar>(si));
     setup->setup();
   }
 
-  bool valid(Point2 p) const { return field.atWorld(p) >= options.clearance_m; }
-  bool keepsClearance(const std::vector<Point2>& path) const {
-    return pathClearanceOnCells(grid, field, path) >= options.clearance_m;
+  bool valid(Point2 p) const {
+    return std::isfinite(p.x) && std::isfinite(p.y) && field.atWorld(p) >= options.clearance_m;
   }
 
   PlanResult finish(std::vector<Point2> points, PlanStatus status) const {
@@ -206,7 +247,15 @@ struct PathPlanner::Impl {
     r.status = status;
     r.waypoints = std::move(points);
     r.length_m = pathLength(r.waypoints);
-    r.min_clearance_m = pathClearanceOnCells(grid, field, r.waypoints);
+    r.min_clearance_m = pathClearanceBound(grid, field, r.waypoints);
+    return r;
+  }
+
+  PlanResult planGrid(Point2 from, Point2 to) const {
+    planning_detail::GridSearchStats stats;
+    std::optional<std::vector<Point2>> path = lattice.plan(from, to, &stats);
+    PlanResult r = path ? finish(std::move(*path), PlanStatus::kOk) : finish({}, PlanStatus::kNoPath);
+    r.expansions = stats.expansions;
     return r;
   }
 
@@ -214,17 +263,23 @@ struct PathPlanner::Impl {
     ob::ScopedState<ob::RealVectorStateSpace> start(setup->getStateSpace()), goal(start);
     start[0] = from.x, start[1] = from.y;
     goal[0] = to.x, goal[1] = to.y;
-    query_from = from;
-    query_to = to;
-    setup->clear();
+    if (options.algorithm == PlanningAlgorithm::kLazyPrmStar)
+      setup->getPlanner()->clearQuery();  // keeps the roadmap
+    else
+      setup->clear();
+    setup->getProblemDefinition()->clearSolutionPaths();
     setup->setStartAndGoalStates(start, goal);
-    const ob::PlannerStatus solved = setup->solve(options.time_limit_s);
-    if (solved != ob::PlannerStatus::EXACT_SOLUTION) return finish({}, PlanStatus::kNoPath);
+    // The first exact solution ends the query (LazyPRM* would go on improving it until the
+    // budget is spent; the roadmap it has grown is kept for the next query).
+    const ob::PlannerStatus solved = setup->solve(ob::plannerOrTerminationCondition(
+        iterationBudget(options.max_iterations),
+        ob::exactSolnPlannerTerminationCondition(setup->getProblemDefinition())));
+    if (solved != ob::PlannerStatus::EXACT_SOLUTION)
+      return finish({}, PlanStatus::kBudgetExhausted);
     og::PathGeometric path = setup->getSolutionPath();
-    const std::vector<Point2> raw = toPoints(path);
-    og::PathSimplifier simplifier(setup->getSpaceInformation());
     if (options.simplify) {
-      // Until nothing shortens (a few rounds; RRT-Connect's raw paths zig-zag a lot).
+      SeededPathSimplifier simplifier(setup->getSpaceInformation(),
+                                      static_cast<std::uint_fast32_t>(options.seed + queries));
       for (int round = 0; round < 5; ++round) {
         const bool a = simplifier.reduceVertices(path, 0, 0, 0.33);
         const bool b = simplifier.shortcutPath(path, 0, 0, 0.33, 0.005);
@@ -232,16 +287,7 @@ struct PathPlanner::Impl {
       }
       simplifier.collapseCloseVertices(path);
     }
-    const std::vector<Point2> simplified = toPoints(path);
-    if (options.smooth) {
-      simplifier.smoothBSpline(path, 3);
-      std::vector<Point2> smoothed = toPoints(path);
-      // Kept only if the exact check on the cells agrees.
-      if (keepsClearance(smoothed)) return finish(std::move(smoothed), PlanStatus::kOk);
-    }
-    if (keepsClearance(simplified)) return finish(simplified, PlanStatus::kOk);
-    if (keepsClearance(raw)) return finish(raw, PlanStatus::kOk);
-    return finish({}, PlanStatus::kNoPath);
+    return finish(toPoints(path), PlanStatus::kOk);
   }
 };
 
@@ -259,17 +305,18 @@ const PlannerOptions& PathPlanner::options() const {
 
 PlanResult PathPlanner::plan(Point2 from, Point2 to) {
   Impl& m = *impl_;
+  ++m.queries;
   const std::vector<Point2> straight{from, to};
   if (m.options.kind == PlannerKind::kStraight) {
     PlanResult r = m.finish(straight, PlanStatus::kOk);
     if (r.min_clearance_m < m.options.clearance_m) r.status = PlanStatus::kStraightBlocked;
     return r;
   }
-  if (!std::isfinite(from.x) || !std::isfinite(from.y) || !m.valid(from))
-    return m.finish({}, PlanStatus::kInvalidStart);
-  if (!std::isfinite(to.x) || !std::isfinite(to.y) || !m.valid(to))
-    return m.finish({}, PlanStatus::kInvalidGoal);
-  if (m.keepsClearance(straight)) return m.finish(straight, PlanStatus::kOk);
+  if (!m.valid(from)) return m.finish({}, PlanStatus::kInvalidStart);
+  if (!m.valid(to)) return m.finish({}, PlanStatus::kInvalidGoal);
+  if (m.options.algorithm == PlanningAlgorithm::kGrid) return m.planGrid(from, to);
+  if (m.lattice.segmentClear(from, to)) return m.finish(straight, PlanStatus::kOk);
+  if (!m.lattice.connected(from, to)) return m.finish({}, PlanStatus::kNoPath);
   return m.planOmpl(from, to);
 }
 

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "marblebot/core/error.h"
+#include "marblebot/map/raster.h"
 #include "marblebot/rooms/decomposition.h"
 
 namespace marblebot {
@@ -27,7 +28,7 @@ StraightChainPlanner::StraightChainPlanner(const OccupancyGrid& grid, const Dist
 }
 
 bool StraightChainPlanner::clear(Point2 a, Point2 b) const {
-  return segmentKeepsClearance(field_, a, b, 0.5 * grid_.resolution(), clearance_m_);
+  return segmentClearanceBound(grid_, field_, a, b, clearance_m_) >= clearance_m_;
 }
 
 PlanResult StraightChainPlanner::plan(Point2 from, Point2 to) const {
@@ -42,7 +43,7 @@ PlanResult StraightChainPlanner::plan(Point2 from, Point2 to) const {
   if (!valid(from)) return failed(PlanStatus::kInvalidStart);
   if (!valid(to)) return failed(PlanStatus::kInvalidGoal);
   std::vector<Point2> chain{from, to};
-  if (pathClearanceOnCells(grid_, field_, chain) < clearance_m_) {
+  if (pathClearanceBound(grid_, field_, chain) < clearance_m_) {
     // Dijkstra on the visibility graph: vertices 0..n-1, then the source and the target.
     const std::size_t n = vertices_.size(), source = n, target = n + 1, none = n + 2;
     auto position = [&](std::size_t i) { return i < n ? vertices_[i] : i == source ? from : to; };
@@ -80,7 +81,7 @@ PlanResult StraightChainPlanner::plan(Point2 from, Point2 to) const {
   PlanResult result;
   result.status = PlanStatus::kOk;
   result.length_m = pathLength(chain);
-  result.min_clearance_m = pathClearanceOnCells(grid_, field_, chain);
+  result.min_clearance_m = pathClearanceBound(grid_, field_, chain);
   result.waypoints = std::move(chain);
   return result;
 }

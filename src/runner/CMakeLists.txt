@@ -3,5 +3,5 @@
 marblebot_module(runner
   SOURCES episode.cpp observers.cpp run.cpp
   PUBLIC_DEPS marblebot::core marblebot::map marblebot::report marblebot::mission marblebot::sim
-  PRIVATE_DEPS marblebot::localization marblebot::vision)
+  PRIVATE_DEPS marblebot::localization marblebot::vision marblebot::planning)
 target_compile_definitions(marblebot_runner PRIVATE MARBLEBOT_VERSION="${PROJECT_VERSION}")

@@ -28,11 +28,12 @@ constexpr double kOdometryHeadingSdRad = 0.01;
 // that reads ground truth (and says so in summary.json).
 class PoseEstimator {
  public:
-  PoseEstimator(const EpisodeSpec& spec) : mode_(spec.localization), start_(spec.start) {
+  PoseEstimator(const EpisodeSpec& spec, const DistanceField& field)
+      : mode_(spec.localization), start_(spec.start) {
     if (mode_ != LocalizationMode::kParticleFilter) return;
     const LocalizationConfig& options = spec.config.localization;
     filter_ = std::make_unique<MonteCarloLocalizer>(
-        *spec.grid, options, deriveSeed(spec.config.sim.seed, "localization"));
+        *spec.grid, field, options, deriveSeed(spec.config.sim.seed, "localization"));
     if (spec.global_localization) {
       filter_->initialiseGlobal();
       return;
@@ -118,14 +119,14 @@ struct Episode::CameraFeed {
 // What the robot has: its localization and, with a camera, its vision (which keeps the map's
 // distance field for its veto on detections).
 struct Episode::RobotStack {
-  explicit RobotStack(const EpisodeSpec& spec) : localization(spec) {
+  RobotStack(const EpisodeSpec& spec, const DistanceField& map_field)
+      : field(map_field), localization(spec, field) {
     if (!spec.vision) return;
-    field = DistanceField(*spec.grid);
     vision =
         std::make_unique<MarbleVision>(*spec.grid, field, spec.config.camera, spec.config.vision);
   }
+  DistanceField field;  // shares the map's tables
   PoseEstimator localization;
-  DistanceField field;
   std::unique_ptr<MarbleVision> vision;
 };
 
@@ -136,8 +137,11 @@ Episode::Episode(const EpisodeSpec& spec, const BehaviourFactory& make_behaviour
   MB_ASSERT(spec_.grid != nullptr, "episode without a map");
   max_ticks_ = spec_.max_ticks > 0 ? spec_.max_ticks
                                    : ticksIn(spec_.config.sim.duration_s, spec_.config.sim.dt_s);
-  sim_ = std::make_unique<Simulator>(*spec_.grid, spec_.config, spec_.start);
-  stack_ = std::make_unique<RobotStack>(spec_);
+  // One distance field for the world and the robot stack (copies share its tables).
+  const DistanceField field = spec_.field ? *spec_.field : DistanceField(*spec_.grid);
+  spec_.field = nullptr;  // the caller's may not outlive the episode
+  sim_ = std::make_unique<Simulator>(*spec_.grid, field, spec_.config, spec_.start);
+  stack_ = std::make_unique<RobotStack>(spec_, field);
   const auto t0 = Clock::now();
   behaviour_ = make_behaviour();
   profile_.behaviour_setup_s = secondsSince(t0);

@@ -12,6 +12,7 @@
 #include "marblebot/map/raster.h"
 #include "marblebot/mission/behaviours.h"
 #include "marblebot/mission/mission.h"
+#include "marblebot/planning/path_planner.h"
 #include "marblebot/report/output_directory.h"
 #include "marblebot/report/run_video.h"
 #include "marblebot/runner/episode.h"
@@ -80,6 +81,13 @@ MissionOutputs missionOutputs(const Mission& mission, const MarbleVision* vision
   return o;
 }
 
+// Sum of the lengths of every path the mission planned and followed (m).
+double plannedLength(const Mission& mission) {
+  double length = 0.0;
+  for (const std::vector<Point2>& path : mission.pathsDriven()) length += pathLength(path);
+  return length;
+}
+
 void summariseMission(const Mission& mission, const MarbleVision* vision, const MissionOutputs& o,
                       const std::vector<MarbleRecord>& marbles, RunSummary& s) {
   s.has_mission = true;
@@ -112,7 +120,8 @@ void summariseMission(const Mission& mission, const MarbleVision* vision, const 
                {"avoidance_decisions", c.avoidance_ticks},
                {"camera_frames", c.frames},
                {"detections", detections},
-               {"detections_dropped", dropped}};
+               {"detections_dropped", dropped},
+               {"planned_length_m", plannedLength(mission)}};
   for (const MissionEvent& e : mission.events()) s.events.emplace_back(e.t_s, e.text);
 }
 
@@ -164,10 +173,10 @@ void writeOutputs(const RunRequest& request, const OutputDirectory& out, const E
 
 // The behaviour `run` drives: the mission (built from the map and the known start only), or
 // the reactive wander when no route is asked for.
-std::unique_ptr<Behaviour> makeBehaviour(const RunRequest& request) {
+std::unique_ptr<Behaviour> makeBehaviour(const RunRequest& request, const DistanceField& field) {
   const Config& config = request.config;
   if (request.behaviour.mission)
-    return std::make_unique<Mission>(request.map->grid, missionSetupFromConfig(config),
+    return std::make_unique<Mission>(request.map->grid, field, missionSetupFromConfig(config),
                                      request.behaviour.options, request.start);
   return std::make_unique<ReactiveWanderBehaviour>(config.wander, config.robot,
                                                    RandomStream(config.sim.seed, "behaviour"));
@@ -289,7 +298,9 @@ RunOutcome runMission(const RunRequest& request) {
   spec.start = request.start;
   spec.localization = request.localization;
   spec.vision = request.behaviour.mission && request.behaviour.options.vision;
-  Episode episode(spec, [&request] { return makeBehaviour(request); });
+  const DistanceField field = request.field ? *request.field : DistanceField(request.map->grid);
+  spec.field = &field;
+  Episode episode(spec, [&request, &field] { return makeBehaviour(request, field); });
   const auto* mission = dynamic_cast<const Mission*>(&episode.behaviour());
 
   TrajectoryRecorder trajectory(

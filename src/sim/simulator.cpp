@@ -113,7 +113,8 @@ class ClosestHit : public b2RayCastCallback {
 }  // namespace
 
 struct Simulator::Impl {
-  Impl(const OccupancyGrid& grid, const Config& config, const Pose2& start)
+  Impl(const OccupancyGrid& grid, const DistanceField& field, const Config& config,
+       const Pose2& start)
       : config(config),
         grid(grid),
         world(b2Vec2(0.0f, 0.0f)),
@@ -129,7 +130,6 @@ struct Simulator::Impl {
         config.lidar.box2d_ray_cast && info.wall_boxes <= config.lidar.box2d_max_wall_boxes;
     buildRobot(start);
     RandomStream marble_random(config.sim.seed, "marbles");
-    const DistanceField field(grid);
     const auto positions =
         sim::spawnMarbles(grid, field, config.marbles, config.robot.radius_m, start, marble_random);
     for (std::size_t i = 0; i < positions.size(); ++i) addMarble(static_cast<int>(i), positions[i]);
@@ -442,7 +442,10 @@ struct Simulator::Impl {
 };
 
 Simulator::Simulator(const OccupancyGrid& grid, const Config& config, const Pose2& start)
-    : impl_(std::make_unique<Impl>(grid, config, start)) {}
+    : Simulator(grid, DistanceField(grid), config, start) {}
+Simulator::Simulator(const OccupancyGrid& grid, const DistanceField& field, const Config& config,
+                     const Pose2& start)
+    : impl_(std::make_unique<Impl>(grid, field, config, start)) {}
 Simulator::~Simulator() = default;
 
 StepResult Simulator::step(const VelocityCommand& command) {

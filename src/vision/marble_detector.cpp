@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -190,8 +191,12 @@ struct MarbleDetector::Impl {
     ray = {x / n, y / n, 1.0 / n};
     return n;
   }
-  cv::Mat contrastImage(const BgrImageView& frame) const;
-  cv::Mat preprocess(const BgrImageView& frame) const;
+  /// The marble-colour contrast of each pixel; `max_level` its largest value.
+  cv::Mat contrastImage(const BgrImageView& frame, int& max_level) const;
+  /// The blurred, undistorted contrast image; none when no pixel of the frame has the marble
+  /// colour (then no candidate could pass the colour check: remapping and blurring only
+  /// average, so nothing reaches the colour level, and the frame costs one pass).
+  std::optional<cv::Mat> preprocess(const BgrImageView& frame) const;
   bool edgesWithinBound(const cv::Mat& blurred8, DetectionResult& result) const;
   double colourFraction(const cv::Mat& blurred, const cv::Vec3f& circle) const;
   void addOrMerge(const MarbleDetection& d, std::vector<MarbleDetection>& found) const;
@@ -243,7 +248,7 @@ MarbleDetector::MarbleDetector(const CameraConfig& camera, const VisionConfig& v
 
 MarbleDetector::~MarbleDetector() = default;
 
-cv::Mat MarbleDetector::Impl::contrastImage(const BgrImageView& frame) const {
+cv::Mat MarbleDetector::Impl::contrastImage(const BgrImageView& frame, int& max_level) const {
   // (p - grey) . u = p . u because the chroma direction u sums to zero, so the contrast is a
   // sum of three per-channel terms, looked up in 1/256 grey level fixed point (the rounding
   // offset is in the first table): round(gain p . u), clamped to [0, 255].
@@ -251,14 +256,17 @@ cv::Mat MarbleDetector::Impl::contrastImage(const BgrImageView& frame) const {
   const std::int32_t* lb = contrast_lut[0].data();
   const std::int32_t* lg = contrast_lut[1].data();
   const std::int32_t* lr = contrast_lut[2].data();
+  std::uint8_t highest = 0;
   for (int y = 0; y < frame.height; ++y) {
     const std::uint8_t* p = frame.data + static_cast<std::size_t>(y) * frame.width * 3;
     std::uint8_t* out = contrast.ptr<std::uint8_t>(y);
     for (int x = 0; x < frame.width; ++x, p += 3) {
       const std::int32_t value = (lb[p[0]] + lg[p[1]] + lr[p[2]]) >> 8;
       out[x] = static_cast<std::uint8_t>(std::clamp(value, 0, 255));
+      highest = std::max(highest, out[x]);
     }
   }
+  max_level = highest;
   return contrast;
 }
 
@@ -326,8 +334,10 @@ bool MarbleDetector::Impl::refine(const cv::Mat& contrast, const cv::Vec3f& circ
 }
 
 // The blurred, undistorted marble-colour contrast image Hough works on.
-cv::Mat MarbleDetector::Impl::preprocess(const BgrImageView& frame) const {
-  const cv::Mat contrast = contrastImage(frame);
+std::optional<cv::Mat> MarbleDetector::Impl::preprocess(const BgrImageView& frame) const {
+  int max_level = 0;
+  const cv::Mat contrast = contrastImage(frame, max_level);
+  if (vision.min_colour_fraction > 0.0 && max_level < 0.5f * marble_level) return std::nullopt;
   cv::Mat undistorted, blurred8;
   cv::remap(contrast, undistorted, map1, map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
   if (vision.blur_sigma_px > 0.0)
@@ -418,7 +428,9 @@ DetectionResult MarbleDetector::detect(const BgrImageView& frame) const {
     result.status = DetectionStatus::kWrongSize;
     return result;
   }
-  const cv::Mat blurred8 = m.preprocess(frame);
+  const std::optional<cv::Mat> preprocessed = m.preprocess(frame);
+  if (!preprocessed) return result;  // no pixel of the marble's colour
+  const cv::Mat& blurred8 = *preprocessed;
   if (!m.edgesWithinBound(blurred8, result)) return result;
   std::vector<cv::Vec3f> circles;
   const int method = m.vision.hough_gradient_alt ? cv::HOUGH_GRADIENT_ALT : cv::HOUGH_GRADIENT;

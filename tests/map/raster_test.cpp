@@ -319,3 +319,60 @@ TEST(DefaultStartPoseTest, NulloptWhenTheRobotFitsNowhere) {
 
 }  // namespace
 }  // namespace marblebot
+
+namespace marblebot {
+namespace {
+
+// segmentClearanceBound: never above the least exact clearance along the segment (sampled
+// densely with DistanceField::atWorld, itself exact), and at most a cell diagonal (the most a
+// cell's centre can be off the segment, twice) below it, on random maps and segments.
+TEST(SegmentClearanceBound, NeverOptimisticAndTight) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double worst_optimism = -kInf, worst_pessimism = 0.0;
+  int segments = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    OccupancyGrid grid(60, 40, 0.05, {-1.0, 2.0});
+    std::mt19937 cells(seed);
+    for (int r = 0; r < grid.rows(); ++r)
+      for (int c = 0; c < grid.cols(); ++c)
+        if (cells() % 100 < 3) grid.set({c, r}, CellState::kOccupied);
+    const DistanceField field(grid);
+    for (int k = 0; k < 200; ++k) {
+      const Point2 a{grid.origin().x + unit(rng) * grid.widthMetres(),
+                     grid.origin().y + unit(rng) * grid.heightMetres()};
+      const Point2 b{a.x + (unit(rng) - 0.5) * 1.5, a.y + (unit(rng) - 0.5) * 1.5};
+      if (!grid.contains(grid.worldToCell(b))) continue;
+      double least = kInf;
+      for (int i = 0; i <= 2000; ++i) {
+        const double t = i / 2000.0;
+        least = std::min(least, field.atWorld({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}));
+      }
+      const double bound = segmentClearanceBound(grid, field, a, b);
+      worst_optimism = std::max(worst_optimism, bound - least);
+      if (least > 0.0) worst_pessimism = std::max(worst_pessimism, least - bound);
+      ++segments;
+    }
+  }
+  EXPECT_GT(segments, 2000);
+  // Dense samples 0.75 mm apart can miss the true minimum by at most 0.4 mm.
+  EXPECT_LE(worst_optimism, 4e-4);
+  EXPECT_LE(worst_pessimism, std::sqrt(2.0) * 0.05);
+}
+
+TEST(SegmentClearanceBound, HandCase) {
+  // 1 m cells, a wall cell at (5, 5): a horizontal segment through the centres of row 3 passes
+  // 1.5 m below the wall's lower face (row 3's centre is 2 cells from row 5's, less half a cell).
+  OccupancyGrid grid(10, 10, 1.0, {0.0, 0.0});
+  grid.set({5, 5}, CellState::kOccupied);
+  const DistanceField field(grid);
+  const Point2 a = grid.cellCentre({2, 3}), b = grid.cellCentre({8, 3});
+  const double bound = segmentClearanceBound(grid, field, a, b);
+  EXPECT_LE(bound, 1.5 + 1e-12);
+  EXPECT_GE(bound, 1.0 - 1e-12);  // 1.5 less half a cell: the centre cell's portion
+  // Stops early below a threshold.
+  EXPECT_LT(segmentClearanceBound(grid, field, a, b, 5.0), 5.0);
+}
+
+}  // namespace
+}  // namespace marblebot

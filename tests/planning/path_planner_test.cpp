@@ -1,7 +1,8 @@
-// PathPlanner: every planned path between room nodes on bigworld and the maze keeps the
-// clearance, checked independently by sampling the distance field every 5 mm (and never
-// leaves the free space: also checked cell by cell on the grid); ends are the asked points;
-// straight mode reports blocked segments; bad endpoints give a status, not a crash.
+// PathPlanner, for each algorithm: every planned path between room nodes on bigworld and the
+// maze keeps the clearance, checked independently by sampling the exact distance field every
+// 5 mm; ends are the asked points; grid paths never cross themselves and are the same on every
+// query; an infeasible query is decided without a search; straight mode reports blocked
+// segments; bad endpoints give a status, not a crash.
 #include "marblebot/planning/path_planner.h"
 
 #include <gtest/gtest.h>
@@ -32,7 +33,23 @@ double denseClearance(const DistanceField& field, const std::vector<Point2>& pat
   return least;
 }
 
-void checkPairs(const std::string& map_file, int pairs) {
+/// Whether two segments cross properly (not just touch at a shared vertex).
+bool segmentsCross(Point2 a, Point2 b, Point2 c, Point2 d) {
+  auto side = [](Point2 p, Point2 q, Point2 r) {
+    return (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
+  };
+  const double d1 = side(c, d, a), d2 = side(c, d, b), d3 = side(a, b, c), d4 = side(a, b, d);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+bool crossesItself(const std::vector<Point2>& path) {
+  for (std::size_t i = 1; i < path.size(); ++i)
+    for (std::size_t j = i + 2; j < path.size(); ++j)
+      if (segmentsCross(path[i - 1], path[i], path[j - 1], path[j])) return true;
+  return false;
+}
+
+void checkPairs(const std::string& map_file, int pairs, PlanningAlgorithm algorithm) {
   const LoadedMap map = loadMap(mapPath(map_file));
   const DistanceField field(map.grid);
   const RoomsOptions rooms_options;
@@ -40,6 +57,7 @@ void checkPairs(const std::string& map_file, int pairs) {
       decomposeRooms(map.grid, field, rooms_options, Point2{map.start_pose->x, map.start_pose->y});
   PlannerOptions options;
   options.clearance_m = rooms_options.clearance();
+  options.algorithm = algorithm;
   PathPlanner planner(map.grid, field, options);
   RandomStream rng(11);
   int planned = 0, blocked_straight = 0;
@@ -57,18 +75,59 @@ void checkPairs(const std::string& map_file, int pairs) {
     EXPECT_NEAR(r.waypoints.back().y, b.y, 1e-9);
     EXPECT_GE(denseClearance(field, r.waypoints), options.clearance_m) << map_file << " pair " << k;
     EXPECT_GE(r.length_m, std::hypot(a.x - b.x, a.y - b.y) - 1e-9);
+    if (algorithm == PlanningAlgorithm::kGrid) {
+      EXPECT_FALSE(crossesItself(r.waypoints)) << map_file << " pair " << k;
+      const std::vector<Point2> again = planner.plan(a, b).waypoints;
+      ASSERT_EQ(again.size(), r.waypoints.size()) << "the same query, another path";
+      for (std::size_t i = 0; i < again.size(); ++i)
+        EXPECT_TRUE(again[i].x == r.waypoints[i].x && again[i].y == r.waypoints[i].y);
+    }
   }
   std::cout << map_file << ": " << planned << " paths planned, " << blocked_straight
             << " of them with a blocked straight segment\n";
   EXPECT_GT(blocked_straight, pairs / 4);  // the test exercises OMPL, not only the shortcut
 }
 
-TEST(PathPlanner, BigworldPathsKeepClearance) {
-  checkPairs("bigworld.yaml", 40);
+class PathPlannerAlgorithm : public ::testing::TestWithParam<PlanningAlgorithm> {};
+
+TEST_P(PathPlannerAlgorithm, BigworldPathsKeepClearance) {
+  checkPairs("bigworld.yaml", 40, GetParam());
 }
 
-TEST(PathPlanner, MazePathsKeepClearance) {
-  checkPairs("fixtures/maze.yaml", 30);
+TEST_P(PathPlannerAlgorithm, MazePathsKeepClearance) {
+  checkPairs("fixtures/maze.yaml", 30, GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(PathPlanner, PathPlannerAlgorithm,
+                         ::testing::Values(PlanningAlgorithm::kGrid, PlanningAlgorithm::kRrtConnect,
+                                           PlanningAlgorithm::kLazyPrmStar),
+                         [](const auto& info) { return planningAlgorithmName(info.param); });
+
+// Two rooms with no door: no algorithm searches, the answer is immediate and exact.
+TEST(PathPlanner, DisconnectedIsDecidedWithoutASearch) {
+  OccupancyGrid grid(80, 40, 0.1, {0.0, 0.0});
+  for (int r = 0; r < 40; ++r) grid.set({40, r}, CellState::kOccupied);  // the wall between
+  const DistanceField field(grid);
+  for (PlanningAlgorithm algorithm : {PlanningAlgorithm::kGrid, PlanningAlgorithm::kRrtConnect,
+                                      PlanningAlgorithm::kLazyPrmStar}) {
+    PlannerOptions options;
+    options.algorithm = algorithm;
+    options.max_iterations = 100000000;  // would take minutes if it ran
+    PathPlanner planner(grid, field, options);
+    const PlanResult r = planner.plan({1.0, 2.0}, {7.0, 2.0});
+    EXPECT_EQ(r.status, PlanStatus::kNoPath) << planningAlgorithmName(algorithm);
+    EXPECT_EQ(r.expansions, 0u);
+    // With a door the grid finds the way through it.
+    if (algorithm != PlanningAlgorithm::kGrid) continue;
+    OccupancyGrid door = grid;
+    for (int r2 = 18; r2 < 27; ++r2) door.set({40, r2}, CellState::kFree);  // 0.9 m
+    const DistanceField door_field(door);
+    PathPlanner through(door, door_field, options);
+    const PlanResult p = through.plan({1.0, 2.0}, {7.0, 2.0});
+    ASSERT_TRUE(p.ok());
+    EXPECT_GE(denseClearance(door_field, p.waypoints), options.clearance_m);
+    EXPECT_GT(p.expansions, 0u);
+  }
 }
 
 TEST(PathPlanner, StraightModeAndBadEndpoints) {
@@ -97,8 +156,12 @@ TEST(PathPlanner, StraightModeAndBadEndpoints) {
   EXPECT_EQ(ompl.plan({-5.0, -5.0}, a).status, PlanStatus::kInvalidStart);
   EXPECT_EQ(ompl.plan(a, {0.01, 0.01}).status, PlanStatus::kInvalidGoal);
   PlannerOptions bad;
-  bad.time_limit_s = 0;
+  bad.grid_cell_m = 0;
   EXPECT_THROW(PathPlanner(map.grid, field, bad), InputError);
+  bad = PlannerOptions{};
+  bad.max_iterations = 0;
+  EXPECT_THROW(PathPlanner(map.grid, field, bad), InputError);
+  EXPECT_THROW(parsePlanningAlgorithm("a_star"), InputError);
 }
 
 }  // namespace

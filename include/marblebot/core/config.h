@@ -240,9 +240,12 @@ struct RoomsConfig {
 
 /// Paths between nodes (issue #3): OMPL RRT-Connect, simplified and smoothed.
 struct PlanningConfig {
-  double time_limit_s = 1.0;  ///< wall-clock bound of one OMPL query (a safety net)
-  bool simplify = true;       ///< shortcut and reduce vertices
-  bool smooth = true;         ///< B-spline smoothing (kept only where it stays valid)
+  /// grid (A* on the clearance lattice, pulled taut; the default, by measurement:
+  /// docs/planning.md), rrt_connect or lazy_prm_star (OMPL, bounded by max_iterations).
+  std::string algorithm = "grid";
+  double grid_cell_m = 0.1;    ///< grid: lattice spacing, rounded to whole map cells (m)
+  int max_iterations = 20000;  ///< rrt_connect / lazy_prm_star: planner iterations per query
+  bool simplify = true;        ///< rrt_connect / lazy_prm_star: OMPL's shortcutting
 };
 
 /// Open-loop timed commands and the path follower (issue #4).

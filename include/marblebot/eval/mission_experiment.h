@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "marblebot/core/config.h"
+#include "marblebot/map/distance_field.h"
 #include "marblebot/map/occupancy_grid.h"
 #include "marblebot/report/output_directory.h"
 #include "marblebot/report/run_report.h"
@@ -40,6 +41,7 @@ struct MissionExperimentOptions {
 struct MissionMap {
   std::string name;  ///< the file stem
   LoadedMap map;
+  DistanceField field;  ///< of map.grid
   Pose2 start;
 };
 

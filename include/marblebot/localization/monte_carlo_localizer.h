@@ -77,6 +77,7 @@
 #include "marblebot/core/config.h"
 #include "marblebot/core/pose.h"
 #include "marblebot/core/sensors.h"
+#include "marblebot/map/distance_field.h"
 #include "marblebot/map/occupancy_grid.h"
 
 namespace marblebot {
@@ -145,6 +146,9 @@ class MonteCarloLocalizer {
   /// filter's own random stream. Throws InputError on invalid options.
   MonteCarloLocalizer(const OccupancyGrid& grid, const LocalizationOptions& options,
                       std::uint64_t seed);
+  /// Same, with the map's distance field already computed (`field` of `grid`).
+  MonteCarloLocalizer(const OccupancyGrid& grid, const DistanceField& field,
+                      const LocalizationOptions& options, std::uint64_t seed);
   ~MonteCarloLocalizer();
   MonteCarloLocalizer(const MonteCarloLocalizer&) = delete;
   MonteCarloLocalizer& operator=(const MonteCarloLocalizer&) = delete;

@@ -23,6 +23,7 @@
 #include "marblebot/core/config.h"
 #include "marblebot/core/pose.h"
 #include "marblebot/core/sensors.h"
+#include "marblebot/map/distance_field.h"
 #include "marblebot/map/occupancy_grid.h"
 #include "marblebot/mission/behaviour.h"
 
@@ -102,6 +103,9 @@ class Mission final : public Behaviour {
   /// the caller resolves it). Throws InputError on bad options.
   Mission(const OccupancyGrid& grid, const MissionSetup& setup, const MissionOptions& options,
           const Pose2& start_estimate);
+  /// Same, with the map's distance field already computed (`field` of `grid`).
+  Mission(const OccupancyGrid& grid, const DistanceField& field, const MissionSetup& setup,
+          const MissionOptions& options, const Pose2& start_estimate);
   ~Mission() override;
   Mission(const Mission&) = delete;
   Mission& operator=(const Mission&) = delete;

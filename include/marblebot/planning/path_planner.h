@@ -1,18 +1,25 @@
 #pragma once
-// Collision-free paths in the plane between two points, keeping a clearance from the walls.
+// Collision-free paths in the plane between two points, keeping a clearance from the wall
+// surfaces (DistanceField: exact distance to the nearest non-free square).
 //
-// Source: OMPL 1.5 (Sucan, Moll & Kavraki, "The Open Motion Planning Library", 2012):
-// RRT-Connect (Kuffner & LaValle, 2000) per query in R^2 over the map's extent, states valid
-// where the map's distance field is >= the clearance, motions checked every quarter cell;
-// the solution is simplified (vertex reduction and shortcutting) and smoothed by B-spline
-// steps (OMPL's PathSimplifier), and finally checked exactly on the distance field over every
-// grid cell the path crosses (smoothed, else simplified, else raw path: the first that passes). A
-// query whose straight segment already keeps the clearance returns that segment without planning.
-// kind kStraight keeps straight segments (comparison).
-//
-// OMPL's random numbers come from its process-wide seed (ompl::RNG::setSeed), set once from
-// PlannerOptions::seed before the first planner is made; a process that plans the same
-// queries in the same order gets the same paths.
+// Deterministic by construction (issue #14): no wall clock decides anything, and a query's
+// result depends only on the map, the clearance and the query.
+//  - Feasibility is decided exactly before any search: start and goal must lie in one connected
+//    component of the free space eroded by the clearance (the grid planner's lattice, labelled
+//    once per planner, i.e. per clearance). An infeasible query costs nothing.
+//  - algorithm grid (the default, chosen by measurement: docs/planning.md): A* on that lattice,
+//    pulled taut along straight segments (src/planning/grid_planner.h).
+//  - algorithm rrt_connect: OMPL 1.5's RRT-Connect (Kuffner & LaValle 2000; Sucan, Moll &
+//    Kavraki 2012) per query, bounded by planning.max_iterations, shortened by OMPL's
+//    PathSimplifier with a per-query seed.
+//  - algorithm lazy_prm_star: OMPL's LazyPRM* (Bohlin & Kavraki 2000; Karaman & Frazzoli 2011),
+//    one roadmap per planner grown by planning.max_iterations per query and reused.
+// OMPL's planners draw from its process-wide random stream (ompl::RNG::setSeed, set once from
+// PlannerOptions::seed): their results depend on the queries made before in the process; the
+// grid planner draws nothing.
+// Every path returned is certified: each of its segments keeps the clearance at every point
+// (segmentClearanceBound, never optimistic). kind kStraight keeps straight segments
+// (comparison).
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -29,13 +36,21 @@ enum class PlannerKind { kOmpl, kStraight };
 /// "ompl" | "straight"; throws InputError naming `flag` otherwise.
 PlannerKind parsePlannerKind(const std::string& text, const std::string& flag = "--planner");
 
+/// How a planner of kind kOmpl searches (planning.algorithm).
+enum class PlanningAlgorithm { kGrid, kRrtConnect, kLazyPrmStar };
+/// "grid" | "rrt_connect" | "lazy_prm_star"; throws InputError naming `key` otherwise.
+PlanningAlgorithm parsePlanningAlgorithm(const std::string& text,
+                                         const std::string& key = "planning.algorithm");
+const char* planningAlgorithmName(PlanningAlgorithm algorithm);
+
 struct PlannerOptions {
   PlannerKind kind = PlannerKind::kOmpl;
-  double clearance_m = 0.3;   ///< robot radius + margin: the least distance field along a path
-  double time_limit_s = 1.0;  ///< wall-clock bound of one OMPL query
-  bool simplify = true;       ///< shortcut and reduce vertices
-  bool smooth = true;         ///< B-spline smoothing where it stays valid
-  std::uint64_t seed = 1;     ///< OMPL's process-wide seed (first planner only)
+  PlanningAlgorithm algorithm = PlanningAlgorithm::kGrid;
+  double clearance_m = 0.3;     ///< robot radius + margin from the wall surfaces along a path (m)
+  double grid_cell_m = 0.1;     ///< grid: lattice spacing, rounded to whole map cells (m)
+  int max_iterations = 20000;   ///< rrt_connect / lazy_prm_star: planner iterations per query
+  bool simplify = true;         ///< rrt_connect / lazy_prm_star: OMPL's shortcutting
+  std::uint64_t seed = 1;       ///< OMPL's process-wide seed (first planner only) and per query
   void validate() const;
 };
 /// Options from the robot, rooms (clearance margin) and planning sections; `seed` is the run's.
@@ -48,7 +63,8 @@ enum class PlanStatus {
   kOk,
   kInvalidStart,    ///< `from` is outside the map or closer to a wall than the clearance
   kInvalidGoal,     ///< same for `to`
-  kNoPath,          ///< OMPL found no path within the time limit
+  kNoPath,          ///< start and goal are not connected at the clearance (decided exactly)
+  kBudgetExhausted,  ///< rrt_connect / lazy_prm_star: no path within max_iterations
   kStraightBlocked  ///< kind kStraight: the straight segment breaks the clearance (returned anyway)
 };
 std::string planStatusName(PlanStatus status);
@@ -57,11 +73,13 @@ struct PlanResult {
   PlanStatus status = PlanStatus::kNoPath;
   std::vector<Point2> waypoints;  ///< world m, from ... to; empty unless ok or kStraightBlocked
   double length_m = 0.0;
-  double min_clearance_m = 0.0;  ///< least distance field over the cells the path crosses
+  double min_clearance_m = 0.0;  ///< lower bound of the clearance along the path (m)
+  std::uint64_t expansions = 0;  ///< grid: A* expansions (work done, for the comparison)
   bool ok() const { return status == PlanStatus::kOk; }
 };
 
-/// Built once per map (keeps a copy of the distance field); plan() is not thread-safe.
+/// Built once per map and clearance (shares the distance field's tables); plan() is not
+/// thread-safe.
 class PathPlanner {
  public:
   PathPlanner(const OccupancyGrid& grid, const DistanceField& field, const PlannerOptions& options);
@@ -79,10 +97,10 @@ class PathPlanner {
 
 /// Least distance-field value (m) along a polyline, sampled every step_m and at every vertex.
 double pathClearance(const DistanceField& field, const std::vector<Point2>& path, double step_m);
-/// Least distance-field value (m) over every grid cell the polyline crosses (exact: no
-/// sampling can find less).
-double pathClearanceOnCells(const OccupancyGrid& grid, const DistanceField& field,
-                            const std::vector<Point2>& path);
+/// A lower bound (m) of the clearance at every point of a polyline (segmentClearanceBound over
+/// its segments: never optimistic, at most a cell diagonal pessimistic).
+double pathClearanceBound(const OccupancyGrid& grid, const DistanceField& field,
+                          const std::vector<Point2>& path);
 double pathLength(const std::vector<Point2>& path);
 
 }  // namespace marblebot

@@ -46,6 +46,8 @@ const char* localizationModeName(LocalizationMode mode);
 
 struct EpisodeSpec {
   const OccupancyGrid* grid = nullptr;  ///< the map: the world is built from it, the robot knows it
+  /// The map's distance field, shared by the world and the robot stack; null: computed here.
+  const DistanceField* field = nullptr;
   Config config;
   Pose2 start;  ///< true start pose; the robot is told it unless global_localization
   LocalizationMode localization = LocalizationMode::kOdometry;

@@ -29,6 +29,7 @@ struct RunRequest {
   std::string video_path;  ///< if set: map view and camera view side by side, as MP4
   bool gui = false;        ///< the same view live in a window (the app checks for a display)
   const LoadedMap* map = nullptr;
+  const DistanceField* field = nullptr;  ///< the map's distance field, if made already
   Pose2 start;
   std::string out_dir;
   LocalizationMode localization = LocalizationMode::kOdometry;

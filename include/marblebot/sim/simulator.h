@@ -16,6 +16,7 @@
 #include "marblebot/core/config.h"
 #include "marblebot/core/pose.h"
 #include "marblebot/core/sensors.h"
+#include "marblebot/map/distance_field.h"
 #include "marblebot/map/occupancy_grid.h"
 #include "marblebot/motor/dc_motor.h"
 
@@ -60,6 +61,9 @@ class Simulator {
   /// marbles are placed at random reachable places from the run seed. Throws InputError if
   /// the requested number of marbles does not fit.
   Simulator(const OccupancyGrid& grid, const Config& config, const Pose2& start);
+  /// Same, with the map's distance field already computed (`field` of `grid`).
+  Simulator(const OccupancyGrid& grid, const DistanceField& field, const Config& config,
+            const Pose2& start);
   ~Simulator();
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
