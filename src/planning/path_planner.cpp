@@ -5,6 +5,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/planners/prm/LazyPRMstar.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
@@ -51,14 +52,19 @@ Point2 toPoint(const ob::State* state) {
 }
 
 // Motions checked exactly (never optimistic) with the segment bound, instead of OMPL's
-// sampling at a resolution.
+// sampling at a resolution. A motion from or to the query's start or goal, which may sit exactly
+// at the clearance (room nodes do), where no bound can certify a segment leaving it, is
+// checked as the grid planner joins a query's end to its lattice (GridPlanner::joinClear).
 class ClearanceMotionValidator final : public ob::MotionValidator {
  public:
   ClearanceMotionValidator(const ob::SpaceInformationPtr& si,
                            const planning_detail::GridPlanner& grid)
       : ob::MotionValidator(si), grid_(grid) {}
+  void setQuery(Point2 from, Point2 to) { from_ = from, to_ = to; }
   bool checkMotion(const ob::State* a, const ob::State* b) const override {
-    const bool ok = grid_.segmentClear(toPoint(a), toPoint(b));
+    const Point2 p = toPoint(a), q = toPoint(b);
+    bool ok = grid_.segmentClear(p, q);
+    if (!ok && (isEnd(p) || isEnd(q))) ok = isEnd(p) ? grid_.joinClear(p, q) : grid_.joinClear(q, p);
     ok ? ++valid_ : ++invalid_;
     return ok;
   }
@@ -71,7 +77,11 @@ class ClearanceMotionValidator final : public ob::MotionValidator {
   }
 
  private:
+  bool isEnd(Point2 p) const {
+    return (p.x == from_.x && p.y == from_.y) || (p.x == to_.x && p.y == to_.y);
+  }
   const planning_detail::GridPlanner& grid_;
+  Point2 from_{std::nan(""), std::nan("")}, to_{std::nan(""), std::nan("")};
 };
 
 // OMPL's path simplifier with a random stream seeded per query (not the process-wide one), so
@@ -203,6 +213,7 @@ struct PathPlanner::Impl {
   PlannerOptions options;
   planning_detail::GridPlanner lattice;
   std::unique_ptr<og::SimpleSetup> setup;  // rrt_connect / lazy_prm_star
+  std::shared_ptr<ClearanceMotionValidator> motion_validator;
   std::uint64_t queries = 0;
 
   Impl(const OccupancyGrid& g, const DistanceField& f, const PlannerOptions& o)
@@ -230,11 +241,18 @@ struct PathPlanner::Impl {
       return field.atWorld(toPoint(state)) >= clearance;
     });
     const ob::SpaceInformationPtr& si = setup->getSpaceInformation();
-    si->setMotionValidator(std::make_shared<ClearanceMotionValidator>(si, lattice));
+    motion_validator = std::make_shared<ClearanceMotionValidator>(si, lattice);
+    si->setMotionValidator(motion_validator);
     if (options.algorithm == PlanningAlgorithm::kRrtConnect)
       setup->setPlanner(std::make_shared<og::RRTConnect>(si));
     else
       setup->setPlanner(std::make_shared<og::LazyPRMstar>(si));
+    // Any path satisfies the objective: LazyPRM* then returns its first solution (it adds its
+    // solution to the problem only when its loop ends, so the exact-solution condition below
+    // would never end it, and every query would spend the whole budget).
+    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+    objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
+    setup->setOptimizationObjective(objective);
     setup->setup();
   }
 
@@ -269,6 +287,7 @@ struct PathPlanner::Impl {
       setup->clear();
     setup->getProblemDefinition()->clearSolutionPaths();
     setup->setStartAndGoalStates(start, goal);
+    motion_validator->setQuery(toPoint(start.get()), toPoint(goal.get()));
     // The first exact solution ends the query (LazyPRM* would go on improving it until the
     // budget is spent; the roadmap it has grown is kept for the next query).
     const ob::PlannerStatus solved = setup->solve(ob::plannerOrTerminationCondition(

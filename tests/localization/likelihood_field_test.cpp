@@ -15,13 +15,19 @@ OccupancyGrid wallGrid() {
   return grid;
 }
 
+// The field as the localizer builds it: from the map's exact distance field.
+LikelihoodField makeField(const OccupancyGrid& grid, double sigma, double z_hit, double z_rand) {
+  const DistanceField to_wall(grid);
+  return LikelihoodField(grid, signedCentreDistances(grid, to_wall), sigma, z_hit, z_rand);
+}
+
 double expectedLog(double d, double sigma, double z_hit, double z_rand) {
   return std::log(z_hit * std::exp(-d * d / (2 * sigma * sigma)) + z_rand);
 }
 
 TEST(LikelihoodField, CellValuesAreDistanceToTheWallSurface) {
   const double sigma = 0.2, z_hit = 0.8, z_rand = 0.2;
-  const LikelihoodField field(wallGrid(), sigma, z_hit, z_rand);
+  const LikelihoodField field = makeField(wallGrid(), sigma, z_hit, z_rand);
   // Points in the middle rows (far from the grid's top and bottom edges, which count as walls
   // only 1 m away: keep |dx| < 0.9 m). The wall's surfaces are x = 3.0 and x = 3.1. Cell
   // corners (x = k * 0.1) hold the exact distance to the surface; between corners the table
@@ -46,7 +52,7 @@ TEST(LikelihoodField, CellValuesAreDistanceToTheWallSurface) {
 
 TEST(LikelihoodField, ScanScoreSumsBeamsInTheRobotFrame) {
   const double sigma = 0.2, z_hit = 0.8, z_rand = 0.2;
-  const LikelihoodField field(wallGrid(), sigma, z_hit, z_rand);
+  const LikelihoodField field = makeField(wallGrid(), sigma, z_hit, z_rand);
   // Robot at (2.0, 1.0) facing +x: a beam 1.0 m ahead ends on the wall's surface; facing +y
   // (theta = pi/2), the robot-frame point (0, -1.0) is the same world point.
   const float ex[] = {1.0F, 0.5F}, ey[] = {0.0F, 0.0F};
@@ -70,7 +76,7 @@ TEST(LikelihoodField, EndpointsInsideAThickWallScoreByTheirDepth) {
   for (int row = 0; row < 20; ++row)
     for (int col = 30; col < 36; ++col) grid.set({col, row}, CellState::kOccupied);
   const double sigma = 0.1, z_hit = 0.9, z_rand = 0.1;
-  const LikelihoodField field(grid, sigma, z_hit, z_rand);
+  const LikelihoodField field = makeField(grid, sigma, z_hit, z_rand);
   for (double depth : {0.1, 0.2})  // corners 1 and 2 cells deep
     EXPECT_NEAR(field.logLikelihoodAt(3.0 + depth, 1.0), expectedLog(depth, sigma, z_hit, z_rand),
                 1e-5)
@@ -82,7 +88,7 @@ TEST(LikelihoodField, EndpointsInsideAThickWallScoreByTheirDepth) {
 // the threshold log-likelihood of that distance (hand geometry on the thin wall at x = 3.0).
 TEST(LikelihoodField, CountsEndpointsNearAWall) {
   const double sigma = 0.2, z_hit = 0.8, z_rand = 0.2;
-  const LikelihoodField field(wallGrid(), sigma, z_hit, z_rand);
+  const LikelihoodField field = makeField(wallGrid(), sigma, z_hit, z_rand);
   const float threshold = static_cast<float>(beamLogLikelihood(0.15, sigma, z_hit, z_rand));
   // Robot at (2.0, 1.0) facing +x: endpoints at x = 3.0 (on the surface), 2.9 (0.1 m off),
   // 2.8 (0.2 m), 2.5 (0.5 m) and one beyond the grid.
@@ -95,7 +101,7 @@ TEST(LikelihoodField, CountsEndpointsNearAWall) {
 }
 
 TEST(LikelihoodField, EmptyGridScoresEverythingAsRandom) {
-  const LikelihoodField field(OccupancyGrid(), 0.1, 0.9, 0.1);
+  const LikelihoodField field = makeField(OccupancyGrid(), 0.1, 0.9, 0.1);
   const float ex[] = {1.0F}, ey[] = {0.0F};
   EXPECT_NEAR(field.scoreScan(ex, ey, 1, 0.0, 0.0, 0.0), std::log(0.1), 1e-12);
   EXPECT_FALSE(field.isFreeWorld(0.0, 0.0));

@@ -212,7 +212,9 @@ int labelAt(const FreeRegions& regions, const OccupancyGrid& grid, int col, int 
 TEST(FreeRegionsTest, DoorJoinsRoomsAtSmallClearance) {
   const OccupancyGrid grid = twoRooms(true);
   const DistanceField field(grid);
-  const FreeRegions regions = findFreeRegions(grid, field, 1.0);  // every free cell
+  // Every free cell: the field is the distance to the nearest wall surface, at least half a
+  // cell (0.5 m) at any free centre, exactly 0.5 m beside a wall and in the door.
+  const FreeRegions regions = findFreeRegions(grid, field, 0.45);
   ASSERT_EQ(regions.count, 1);
   ASSERT_EQ(regions.size.size(), 1u);
   EXPECT_EQ(regions.size[0], 77 + 42 + 1);
@@ -224,11 +226,13 @@ TEST(FreeRegionsTest, DoorJoinsRoomsAtSmallClearance) {
 }
 
 TEST(FreeRegionsTest, ClearanceClosesTheDoor) {
-  // Clearance >= 2 m keeps the cells with no non-free cell among their 8 neighbours:
-  // left cols 2..10 x rows 2..6 (45), right cols 14..17 x rows 2..6 (20); the door is out.
+  // Clearance >= 1.5 m (distance to the nearest wall surface) keeps the cells with no non-free
+  // cell among their 8 neighbours: a wall square two cells off along an axis is 1.5 m away, a
+  // diagonal neighbour sqrt(0.5^2 + 0.5^2) = 0.71 m, an orthogonal one 0.5 m. Left cols 2..10 x
+  // rows 2..6 (45), right cols 14..17 x rows 2..6 (20); the door is out.
   const OccupancyGrid grid = twoRooms(true);
   const DistanceField field(grid);
-  const FreeRegions regions = findFreeRegions(grid, field, 2.0);
+  const FreeRegions regions = findFreeRegions(grid, field, 1.5);
   ASSERT_EQ(regions.count, 2);
   EXPECT_EQ(regions.size[0], 45);
   EXPECT_EQ(regions.size[1], 20);
@@ -279,8 +283,9 @@ TEST(FreeRegionsTest, NoRegionWhenNothingIsClearEnough) {
 }
 
 TEST(DefaultStartPoseTest, MostClearCellOfTheLargestRoomWithDeterministicTie) {
-  // Left room: the largest clearance is 4 m (to rows 0 and 8) at row 4, cols 4..8 (col 8 is
-  // sqrt(17) m from the door's neighbours). The tie goes to the smallest col: (4, 4), whose
+  // Left room: the largest clearance is 3.5 m (centre to the surfaces of rows 0 and 8) at row
+  // 4, cols 4..8 (col 4 is 3.5 m from col 0's surface; col 8 is hypot(3.5, 0.5) = 3.54 m from
+  // the door's neighbours (12, 3) and (12, 5)). The tie goes to the smallest col: (4, 4), whose
   // centre is (4.5, 9 - 4 - 0.5) = (4.5, 4.5).
   const OccupancyGrid grid = twoRooms(true);
   const DistanceField field(grid);
@@ -289,12 +294,14 @@ TEST(DefaultStartPoseTest, MostClearCellOfTheLargestRoomWithDeterministicTie) {
   EXPECT_DOUBLE_EQ(start->x, 4.5);
   EXPECT_DOUBLE_EQ(start->y, 4.5);
   EXPECT_DOUBLE_EQ(start->theta, 0.0);
-  EXPECT_DOUBLE_EQ(field.atWorld({start->x, start->y}), 4.0);
+  EXPECT_NEAR(field.atWorld({start->x, start->y}), 3.5, 1e-9);
 }
 
 TEST(DefaultStartPoseTest, PicksTheLargestRegionEvenIfAnotherIsClearer) {
   // A wide-open 9 x 9 room (clearance up to 5 cells) joined to nothing, and a long 40 x 3
-  // corridor with more cells (120 > 81) but clearance 2 at most: the corridor wins.
+  // corridor with more cells (120 > 81) but clearance 1.5 m at most (its middle row, to the
+  // surfaces of rows 3 and 7): the corridor wins. The robot radius 0.45 m admits every free
+  // cell of both (each at least half a cell from a wall surface).
   OccupancyGrid grid(51, 11, 1.0, {}, CellState::kOccupied);
   for (int row = 1; row <= 9; ++row) {
     for (int col = 1; col <= 9; ++col) grid.set({col, row}, CellState::kFree);
@@ -303,9 +310,10 @@ TEST(DefaultStartPoseTest, PicksTheLargestRegionEvenIfAnotherIsClearer) {
     for (int col = 11; col <= 50; ++col) grid.set({col, row}, CellState::kFree);
   }
   const DistanceField field(grid);
-  const std::optional<Pose2> start = defaultStartPose(grid, field, 1.0);
+  const std::optional<Pose2> start = defaultStartPose(grid, field, 0.45);
   ASSERT_TRUE(start.has_value());
-  // First cell of the corridor's middle row (row 5) with clearance 2: col 12.
+  // First cell of the corridor's middle row (row 5) with clearance 1.5 m: col 12 (col 11 is
+  // 0.5 m from col 10's surface).
   const CellIndex cell = grid.worldToCell({start->x, start->y});
   EXPECT_EQ(cell, (CellIndex{12, 5}));
 }
