@@ -3,7 +3,9 @@
 marblebot_test(run_scenario_test SOURCES run_scenario_test.cpp
                LIBS marblebot_opencv nlohmann_json::nlohmann_json
                LABELS scenario)
-add_dependencies(run_scenario_test marblebot)
+add_dependencies(run_scenario_test marblebot marblebot-mapgen)
+target_compile_definitions(run_scenario_test PRIVATE
+                           MARBLEBOT_MAPGEN="$<TARGET_FILE:marblebot-mapgen>")
 # qlearn and eval qlearning run as a user would.
 marblebot_test(qlearn_cli_test SOURCES qlearn_cli_test.cpp
                LIBS nlohmann_json::nlohmann_json LABELS scenario)

@@ -285,6 +285,59 @@ TEST_F(Scenario, SameSeedGivesByteIdenticalOutputs) {
   EXPECT_EQ(readCsv(tmp_ / "a" / "marbles.csv").rows.size(), 5u);
 }
 
+// Issue #14: no wall clock decides anything. The same seed run alone and then beside processes
+// that burn every core (so that the run gets a fraction of the CPU and any time limit would cut
+// its searches short) gives every output file byte for byte, summary.json with its wall-clock
+// fields (wall_time_s, real_time_factor, profile) left out. A scan-like map from the generator
+// with its narrow doors and ragged walls, so that planning, relocalization and the clearance
+// checks are all exercised.
+TEST_F(Scenario, SameSeedBesideACpuBurnerGivesByteIdenticalOutputs) {
+  const fs::path plans = tmp_ / "plans";
+  fs::create_directories(plans);
+  {
+    std::vector<std::string> args{MARBLEBOT_MAPGEN, "office", "--seed", "3", "--size", "30x20",
+                                  "--scan", "--out", plans.string()};
+    std::string command;
+    for (const auto& a : args) command += "'" + a + "' ";
+    ASSERT_EQ(std::system((command + ">/dev/null 2>&1").c_str()), 0) << command;
+  }
+  const std::string map = (plans / "office_3_scan.yaml").string();
+  const std::vector<std::string> args{"--seed", "5", "--duration", "120", "--marbles", "6"};
+  runOk(map, tmp_ / "alone", args);
+  std::vector<pid_t> burners;
+  const unsigned cores = std::max(2u, std::thread::hardware_concurrency());
+  for (unsigned i = 0; i < 2 * cores; ++i) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      volatile std::uint64_t x = 0;
+      for (;;) x = x * 6364136223846793005ULL + 1;  // until killed
+    }
+    burners.push_back(pid);
+  }
+  runOk(map, tmp_ / "loaded", args);
+  for (pid_t pid : burners) {
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+  }
+  int compared = 0;
+  for (const auto& entry : fs::directory_iterator(tmp_ / "alone")) {
+    if (!entry.is_regular_file()) continue;
+    const std::string name = entry.path().filename().string();
+    ASSERT_TRUE(fs::exists(tmp_ / "loaded" / name)) << name;
+    ++compared;
+    if (name == "summary.json") {
+      const json a = withoutWallClock(readJson(entry.path()));
+      const json b = withoutWallClock(readJson(tmp_ / "loaded" / name));
+      EXPECT_EQ(a, b) << "diff: " << json::diff(a, b).dump();
+      EXPECT_GT(a.value("distance_m", 0.0), 5.0);  // not vacuous: the robot drove legs
+    } else {
+      EXPECT_TRUE(readFile(entry.path()) == readFile(tmp_ / "loaded" / name))
+          << name << " differs between the run alone and the run beside a CPU burner";
+    }
+  }
+  EXPECT_GE(compared, static_cast<int>(kRunFiles.size()));
+}
+
 TEST_F(Scenario, DifferentSeedGivesDifferentMarbleLayout) {
   runOk(kSmallWorld, tmp_ / "a", {"--seed", "42", "--duration", "5", "--marbles", "5"});
   runOk(kSmallWorld, tmp_ / "b", {"--seed", "43", "--duration", "5", "--marbles", "5"});
