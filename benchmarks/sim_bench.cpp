@@ -28,6 +28,7 @@ void simulatorBigworld(benchmark::State& state) {
   const int command_pattern = static_cast<int>(state.range(0));
   Config config;
   config.lidar.box2d_ray_cast = command_pattern != 2;
+  config.lidar.caster_by_cost = false;
   const LoadedMap& map = bigworld();
   Simulator sim(map.grid, config, *map.start_pose);
   ReactiveWander wander(config.wander, config.robot, RandomStream(1, "behaviour"));

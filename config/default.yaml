@@ -35,7 +35,7 @@ lidar:
   rate_hz: 10.0  # scans per sim second
   mount_x_m: 0.1  # forward offset of the scanner from the robot centre (m)
   box2d_ray_cast: true  # cast beams with Box2D (faster) instead of the equal grid traversal
-  box2d_max_wall_boxes: 3000  # more wall boxes than this: the grid traversal casts the beams (faster there)
+  caster_by_cost: true  # with box2d_ray_cast: per map, the caster with the lower estimated cost per beam
 marbles:
   count: 20  # marbles spawned
   radius_m: 0.5  # marble radius (m)

@@ -82,8 +82,8 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "forward offset of the scanner from the robot centre (m)");
   v.field("box2d_ray_cast", c.lidar.box2d_ray_cast, anyValue(),
           "cast beams with Box2D (faster) instead of the equal grid traversal");
-  v.field("box2d_max_wall_boxes", c.lidar.box2d_max_wall_boxes, between(0, 100000000),
-          "more wall boxes than this: the grid traversal casts the beams (faster there)");
+  v.field("caster_by_cost", c.lidar.caster_by_cost, anyValue(),
+          "with box2d_ray_cast: per map, the caster with the lower estimated cost per beam");
 
   v.section("marbles");
   v.field("count", c.marbles.count, between(0, 10000), "marbles spawned");

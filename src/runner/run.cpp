@@ -239,6 +239,9 @@ void summariseRun(const RunRequest& request, const Episode& episode, const RunMe
   }
   const MotorIntegratorStats& ms = sim.motorStats();
   s.world = {{"wall_boxes", sim.info().wall_boxes},
+             {"lidar_box2d_caster", sim.info().box2d_caster ? 1.0 : 0.0},
+             {"lidar_grid_cost_us_per_beam", sim.info().grid_cast_cost_us},
+             {"lidar_box2d_cost_us_per_beam", sim.info().box2d_cast_cost_us},
              {"scans", static_cast<double>(sp.scans)},
              {"motor_reinitialisations", static_cast<double>(ms.reinitialisations)},
              {"motor_internal_steps", static_cast<double>(ms.internal_steps)},

@@ -126,8 +126,11 @@ struct Simulator::Impl {
     world.SetContactListener(&contacts);
     drawRobotErrors();
     buildWalls(grid);
+    estimateCastCosts();
     use_box2d_ray_cast =
-        config.lidar.box2d_ray_cast && info.wall_boxes <= config.lidar.box2d_max_wall_boxes;
+        config.lidar.box2d_ray_cast &&
+        (!config.lidar.caster_by_cost || info.box2d_cast_cost_us <= info.grid_cast_cost_us);
+    info.box2d_caster = use_box2d_ray_cast;
     buildRobot(start);
     RandomStream marble_random(config.sim.seed, "marbles");
     const auto positions =
@@ -180,6 +183,78 @@ struct Simulator::Impl {
     addBox(origin.x - t, origin.y + h, origin.x + w + t, origin.y + h + t);
     addBox(origin.x - t, origin.y, origin.x, origin.y + h);
     addBox(origin.x + w, origin.y, origin.x + w + t, origin.y + h);
+  }
+
+  // The lidar casters' cost model (issue #14), from the map alone, so the choice is the same on
+  // every machine. Sample beams: from every free cell on a lattice of about 24 x 24 points, in
+  // 8 directions, cast on the grid to their first wall (or the range limit).
+  //  - Grid traversal: its work is the cells it crosses, (|cos| + |sin|) * length / resolution,
+  //    plus a fixed part (noise, marbles): kGridUsFixed + kGridUsPerCell * cells.
+  //  - Box2D: its tree visits the wall boxes whose (fattened, b2_aabbMargin 0.1 m) bounds the
+  //    beam's clipped segment overlaps, each at a depth of about log2(boxes): counted as the
+  //    distinct boxes within 0.1 m of the cells the beam crosses, kBox2dUsPerBoxLevel * near *
+  //    log2(boxes).
+  // Constants fitted to the mission's profile (sim_lidar / beams cast) of both casters, seed 1,
+  // 300 sim s: bigworld (255 boxes, 147 cells and 0.85 near boxes per beam; grid 0.85 us, Box2D
+  // 0.24 us per beam), generated office_1_scan (8493 boxes, 60 cells, 4.1 near; grid 0.41,
+  // Box2D 3.4) and office_5_scan (4920, 61, 3.9; grid 0.58, Box2D 3.4). The fit is rough
+  // (within a factor 2 on bigworld's Box2D), but the two casters differ by 3-8x on those maps.
+  static constexpr double kGridUsFixed = 0.10;
+  static constexpr double kGridUsPerCell = 0.0051;
+  static constexpr double kBox2dUsPerBoxLevel = 0.07;
+  void estimateCastCosts() {
+    const int cols = grid.cols(), rows = grid.rows();
+    if (cols == 0 || rows == 0) return;
+    std::vector<std::int32_t> box_of(static_cast<std::size_t>(cols) * rows, -1);
+    {
+      int id = 0;
+      for (const sim::CellRect& r : sim::mergeBlockedCells(grid)) {
+        for (int row = r.row_begin; row < r.row_end; ++row)
+          for (int col = r.col_begin; col < r.col_end; ++col)
+            box_of[static_cast<std::size_t>(row) * cols + col] = id;
+        ++id;
+      }
+    }
+    std::vector<std::uint32_t> seen(static_cast<std::size_t>(info.wall_boxes) + 1, 0);
+    std::uint32_t stamp = 0;
+    const double res = grid.resolution();
+    const int margin = static_cast<int>(std::ceil(0.1 / res));
+    const int step_col = std::max(1, cols / 24), step_row = std::max(1, rows / 24);
+    double cells = 0.0, boxes = 0.0;
+    int beams = 0;
+    for (int row = step_row / 2; row < rows; row += step_row)
+      for (int col = step_col / 2; col < cols; col += step_col) {
+        if (!grid.isFree({col, row})) continue;
+        const Point2 from = grid.cellCentre({col, row});
+        for (int k = 0; k < 8; ++k) {
+          const double angle = k * kPi / 4 + 0.1;
+          const double length =
+              castRayOnGrid(grid, from, angle, config.lidar.range_max_m).value_or(
+                  config.lidar.range_max_m);
+          cells += (std::abs(std::cos(angle)) + std::abs(std::sin(angle))) * length / res;
+          ++stamp;
+          int near = 0;
+          const int samples = static_cast<int>(length / res) + 1;
+          for (int s = 0; s <= samples; ++s) {
+            const double t = std::min(length, s * res);
+            const CellIndex c =
+                grid.worldToCell({from.x + t * std::cos(angle), from.y + t * std::sin(angle)});
+            for (int dr = -margin; dr <= margin; ++dr)
+              for (int dc = -margin; dc <= margin; ++dc) {
+                const int cc = c.col + dc, rr = c.row + dr;
+                if (cc < 0 || rr < 0 || cc >= cols || rr >= rows) continue;
+                const std::int32_t b = box_of[static_cast<std::size_t>(rr) * cols + cc];
+                if (b >= 0 && seen[b] != stamp) seen[b] = stamp, ++near;
+              }
+          }
+          boxes += near;
+          ++beams;
+        }
+      }
+    if (beams == 0) return;
+    info.grid_cast_cost_us = kGridUsFixed + kGridUsPerCell * cells / beams;
+    info.box2d_cast_cost_us =
+        kBox2dUsPerBoxLevel * boxes / beams * std::log2(std::max(2, info.wall_boxes));
   }
 
   void buildRobot(const Pose2& start) {

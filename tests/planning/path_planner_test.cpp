@@ -7,7 +7,13 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <optional>
 
 #include "marblebot/core/error.h"
 #include "marblebot/core/random.h"
@@ -102,6 +108,83 @@ INSTANTIATE_TEST_SUITE_P(PathPlanner, PathPlannerAlgorithm,
                          ::testing::Values(PlanningAlgorithm::kGrid, PlanningAlgorithm::kRrtConnect,
                                            PlanningAlgorithm::kLazyPrmStar),
                          [](const auto& info) { return planningAlgorithmName(info.param); });
+
+// Issue #14, acceptance 4 and 5: on bigworld and on a generated scan-like office plan (ragged
+// walls, clutter, narrow doors), legs planned between route nodes at the mission's clearance
+// (robot radius + margin, RoomsOptions) by the default planner never cross themselves and keep
+// that clearance from every wall surface, checked by a brute-force distance written out here:
+// from points every 5 mm along the path to every non-free square (and the outside of the grid)
+// within reach, not by the distance field.
+double bruteForceClearance(const OccupancyGrid& grid, Point2 p, double reach_m) {
+  const double res = grid.resolution();
+  const Point2 o = grid.origin();
+  const double width = grid.cols() * res, height = grid.rows() * res;
+  double best = std::min({p.x - o.x, o.x + width - p.x, p.y - o.y, o.y + height - p.y});
+  const int span = static_cast<int>(std::ceil(reach_m / res)) + 1;
+  const int pc = static_cast<int>(std::floor((p.x - o.x) / res));
+  const int pr = static_cast<int>(std::floor((p.y - o.y) / res));  // from the bottom
+  for (int r = pr - span; r <= pr + span; ++r)
+    for (int c = pc - span; c <= pc + span; ++c) {
+      if (c < 0 || r < 0 || c >= grid.cols() || r >= grid.rows()) continue;
+      if (grid.isFree({c, grid.rows() - 1 - r})) continue;
+      const double x0 = o.x + c * res, y0 = o.y + r * res;  // the square [x0, x0+res] x [y0, ...]
+      const double dx = std::max({x0 - p.x, 0.0, p.x - (x0 + res)});
+      const double dy = std::max({y0 - p.y, 0.0, p.y - (y0 + res)});
+      best = std::min(best, std::hypot(dx, dy));
+    }
+  return best;
+}
+
+void checkLegs(const std::string& map_file, int pairs) {
+  const LoadedMap map = loadMap(map_file);
+  const DistanceField field(map.grid);
+  const RoomsOptions rooms_options;
+  const Point2 start = map.start_pose ? Point2{map.start_pose->x, map.start_pose->y} : Point2{};
+  const RoomDecomposition rooms = decomposeRooms(
+      map.grid, field, rooms_options,
+      map.start_pose ? std::optional<Point2>(start) : std::nullopt);
+  ASSERT_GE(rooms.nodes.size(), 4u) << map_file;
+  PlannerOptions options;
+  options.clearance_m = rooms_options.clearance();
+  PathPlanner planner(map.grid, field, options);
+  RandomStream rng(5);
+  int planned = 0, bent = 0;
+  for (int k = 0; k < pairs; ++k) {
+    const Point2 a = rooms.nodes[rng.uniformIndex(rooms.nodes.size())].position;
+    const Point2 b = rooms.nodes[rng.uniformIndex(rooms.nodes.size())].position;
+    const PlanResult r = planner.plan(a, b);
+    if (!r.ok()) continue;  // other components: decided exactly, tested elsewhere
+    ++planned;
+    bent += r.waypoints.size() > 2;
+    EXPECT_FALSE(crossesItself(r.waypoints)) << map_file << " pair " << k;
+    double least = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 1; i < r.waypoints.size(); ++i) {
+      const Point2 p = r.waypoints[i - 1], q = r.waypoints[i];
+      const int n = std::max(1, static_cast<int>(distance(p, q) / 0.005));
+      for (int j = 0; j <= n; ++j)
+        least = std::min(least, bruteForceClearance(
+                                    map.grid, {p.x + (q.x - p.x) * j / n, p.y + (q.y - p.y) * j / n},
+                                    options.clearance_m + 0.1));
+    }
+    // The nodes themselves sit at the clearance or more; allow the float rounding of the field
+    // at an end that sits exactly on it.
+    EXPECT_GE(least, options.clearance_m - 1e-9) << map_file << " pair " << k;
+  }
+  std::cout << map_file << ": " << planned << " legs, " << bent << " around corners\n";
+  EXPECT_GT(planned, pairs / 2);
+  EXPECT_GT(bent, planned / 4);
+}
+
+TEST(PlannedLegs, KeepRadiusPlusMarginFromWallSurfacesAndNeverCrossThemselves) {
+  checkLegs(mapPath("bigworld.yaml"), 40);
+  const std::string dir = (std::filesystem::temp_directory_path() /
+                           ("marblebot-legs-" + std::to_string(::getpid()))).string();
+  const std::string command = std::string("'") + MARBLEBOT_MAPGEN + "' office --seed 7 --scan --out '" +
+                              dir + "' >/dev/null 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  checkLegs(dir + "/office_7_scan.yaml", 60);
+  std::filesystem::remove_all(dir);
+}
 
 // Two rooms with no door: no algorithm searches, the answer is immediate and exact.
 TEST(PathPlanner, DisconnectedIsDecidedWithoutASearch) {

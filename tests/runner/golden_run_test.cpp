@@ -23,8 +23,9 @@ namespace fs = std::filesystem;
 // smallworld, seed 7, 120 sim s, 5 marbles, every module on. Update on purpose only.
 // Changed on purpose by #14: the exact distance field (to wall surfaces, not cell centres)
 // moves nodes, start poses, marble spawns and the likelihood field; the grid planner replaces
-// RRT-Connect with its wall-clock limit; the leg planner drops the detour point at a leg start.
-constexpr std::uint64_t kGoldenHash = 0xc614a438759a8556ULL;
+// RRT-Connect with its wall-clock limit; the leg planner drops the detour point at a leg start;
+// summary.world reports the lidar caster cost model (smallworld keeps the Box2D caster).
+constexpr std::uint64_t kGoldenHash = 0x1b10c997a593a60eULL;
 
 std::string readFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

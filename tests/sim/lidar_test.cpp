@@ -32,6 +32,7 @@ double agreementOnMap(const std::string& relative_path, int poses, bool box2d) {
   c.lidar.rate_hz = 1.0 / c.sim.dt_s;  // a scan every tick
   c.marbles.count = 0;
   c.lidar.box2d_ray_cast = box2d;
+  c.lidar.caster_by_cost = false;  // the caster asked for, whatever the cost model says
   RandomStream random(17);
   Simulator sim(map.grid, c, *map.start_pose);
   int agree = 0, total = 0;
@@ -75,6 +76,7 @@ TEST(Lidar, GridRayCasterEqualsBox2dRayCast) {
   c.lidar.box2d_ray_cast = false;
   Config box2d = c;
   box2d.lidar.box2d_ray_cast = true;
+  box2d.lidar.caster_by_cost = false;  // Box2D whatever the cost model says
   Simulator grid_sim(map.grid, c, *map.start_pose), box2d_sim(map.grid, box2d, *map.start_pose);
   int beams = 0, equal = 0, marble_hits = 0;
   for (int tick = 0; tick < 3000; ++tick) {

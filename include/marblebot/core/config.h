@@ -64,9 +64,10 @@ struct LidarConfig {
   /// bigworld's 255 boxes); false casts them on the grid (exact traversal plus ray-sphere tests
   /// for marbles). tests/sim/lidar_test checks that the two agree.
   bool box2d_ray_cast = true;
-  /// Above this many wall boxes (cluttered or scanned maps: 12000 on a speckled bigworld) the
-  /// grid traversal is used even when box2d_ray_cast is true: there it is about 3x faster.
-  int box2d_max_wall_boxes = 3000;
+  /// With box2d_ray_cast true, choose the caster per map by a deterministic cost model (issue
+  /// #14: estimated work per beam of each caster from the map alone, constants fitted on
+  /// bigworld and generated scan plans; src/sim/simulator.cpp); false: Box2D whatever the map.
+  bool caster_by_cost = true;
 };
 
 /// Marbles: spheres resting on the floor, spawned at random reachable free places.

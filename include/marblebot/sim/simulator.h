@@ -52,6 +52,11 @@ struct SimulatorProfile {
 /// How the world was built: sizes a user may want to see.
 struct WorldInfo {
   int wall_boxes = 0;  ///< Box2D fixtures for the walls
+  /// The lidar caster's cost model (deterministic: from the map alone): estimated microseconds
+  /// per beam of each caster, and the caster used (true: Box2D).
+  double grid_cast_cost_us = 0.0;
+  double box2d_cast_cost_us = 0.0;
+  bool box2d_caster = true;
   int marbles_placed = 0;
 };
 
