@@ -1,5 +1,8 @@
 // planner_compare: the measurement that chose the default planner (issue #14, docs/planning.md).
-//   build/benchmarks/planner_compare [--pairs N] MAP.yaml...
+//   build/benchmarks/planner_compare [--pairs N] [--algorithms a,b,...] [--max-iterations N]
+//                                    MAP.yaml...
+// (--algorithms: any of grid, rrt_connect, lazy_prm_star, default all; --max-iterations: the
+// sampling planners' budget per query, default planning.max_iterations' 20000)
 // On each map: the room nodes of the mission's decomposition; N pairs of nodes drawn with a
 // fixed seed (skipping pairs whose straight segment is clear: they need no planner); each
 // algorithm plans every pair at the mission's narrow clearance (robot radius + margin) and at
@@ -65,10 +68,11 @@ std::vector<Pair> pairsOf(const LoadedMap& map, const DistanceField& field, int 
 }
 
 void measure(const LoadedMap& map, const DistanceField& field, const std::vector<Pair>& pairs,
-             double clearance, PlanningAlgorithm algorithm, Row& row) {
+             double clearance, PlanningAlgorithm algorithm, int max_iterations, Row& row) {
   PlannerOptions options;
   options.clearance_m = clearance;
   options.algorithm = algorithm;
+  options.max_iterations = max_iterations;
   PathPlanner planner(map.grid, field, options);
   for (const Pair& p : pairs) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -93,20 +97,32 @@ void measure(const LoadedMap& map, const DistanceField& field, const std::vector
 int main(int argc, char** argv) {
   using namespace marblebot;
   int pairs_per_map = 40;
+  int max_iterations = PlannerOptions().max_iterations;
   std::vector<std::string> maps;
+  std::vector<PlanningAlgorithm> algorithms = {
+      PlanningAlgorithm::kGrid, PlanningAlgorithm::kRrtConnect, PlanningAlgorithm::kLazyPrmStar};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--pairs" && i + 1 < argc)
+    if (arg == "--pairs" && i + 1 < argc) {
       pairs_per_map = std::stoi(argv[++i]);
-    else
+    } else if (arg == "--max-iterations" && i + 1 < argc) {
+      max_iterations = std::stoi(argv[++i]);
+    } else if (arg == "--algorithms" && i + 1 < argc) {
+      algorithms.clear();
+      std::string list = argv[++i];
+      for (std::size_t start = 0; start <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', start), list.size());
+        algorithms.push_back(parsePlanningAlgorithm(list.substr(start, comma - start)));
+        start = comma + 1;
+      }
+    } else {
       maps.push_back(arg);
+    }
   }
   if (maps.empty()) {
     std::fprintf(stderr, "usage: planner_compare [--pairs N] MAP.yaml...\n");
     return 2;
   }
-  const PlanningAlgorithm algorithms[] = {PlanningAlgorithm::kGrid, PlanningAlgorithm::kRrtConnect,
-                                          PlanningAlgorithm::kLazyPrmStar};
   std::map<std::string, Row> rows;
   for (const std::string& path : maps) {
     const LoadedMap map = loadMap(path);
@@ -114,7 +130,7 @@ int main(int argc, char** argv) {
     for (double margin : {0.05, 0.25}) {
       const double clearance = 0.25 + margin;
       const std::vector<Pair> pairs = pairsOf(map, field, pairs_per_map, clearance);
-      for (PlanningAlgorithm a : algorithms) measure(map, field, pairs, clearance, a, rows[planningAlgorithmName(a)]);
+      for (PlanningAlgorithm a : algorithms) measure(map, field, pairs, clearance, a, max_iterations, rows[planningAlgorithmName(a)]);
       std::fprintf(stderr, "%s clearance %.2f m: %zu pairs\n", path.c_str(), clearance, pairs.size());
     }
   }
