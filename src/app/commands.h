@@ -8,6 +8,7 @@
 
 #include "marblebot/core/config.h"
 #include "marblebot/core/pose.h"
+#include "marblebot/map/distance_field.h"
 #include "marblebot/map/occupancy_grid.h"
 #include "subcommand.h"
 
@@ -44,6 +45,7 @@ int runCommand(const RunOptions& options);
 struct PreparedRun {
   Config config;
   LoadedMap map;
+  DistanceField field;  ///< of map.grid, made once for the checks and the mission
   Pose2 start;
   std::vector<std::string> command;  ///< runCommandLine of the options
 };

@@ -83,7 +83,8 @@ PreparedRun prepareRun(const RunOptions& o) {
   PreparedRun run;
   run.config = loadConfig(resolveDataPath(o.config_path), configOverrides(o));
   run.map = loadMapForConfig(o.map_path, run.config);
-  const DistanceField field(run.map.grid);
+  run.field = DistanceField(run.map.grid);
+  const DistanceField& field = run.field;
   checkMapFitsRobot(run.map, field, run.config.robot.radius_m);
   checkMemoryBudget(run.config, run.map);
   std::optional<Pose2> requested_start;
@@ -108,6 +109,7 @@ int runCommand(const RunOptions& o) {
   request.start = prepared.start;
   request.command = prepared.command;
   request.map = &map;
+  request.field = &prepared.field;
   request.out_dir = o.out_dir;
   request.localization = o.localization == "truth" ? LocalizationMode::kTruth
                          : o.localization == "pf"  ? LocalizationMode::kParticleFilter

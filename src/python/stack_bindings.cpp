@@ -63,6 +63,7 @@ std::string runMissionJson(const RunArgs& a) {
   checkMapFitsRobot(map, field, request.config.robot.radius_m);
   request.start = chooseStartPose(poseFrom(a.start), map, field, request.config.robot.radius_m);
   request.map = &map;
+  request.field = &field;
   request.out_dir = a.out_dir;
   request.localization = localizationFrom(a.localization);
   request.carmen_log_path = a.carmen_log;

@@ -13,6 +13,7 @@
 #include "marblebot/map/raster.h"
 #include "marblebot/mission/behaviours.h"
 #include "marblebot/mission/mission.h"
+#include "marblebot/planning/path_planner.h"
 #include "marblebot/report/output_directory.h"
 #include "marblebot/report/run_video.h"
 #include "marblebot/runner/episode.h"
@@ -81,6 +82,13 @@ MissionOutputs missionOutputs(const Mission& mission, const MarbleVision* vision
   return o;
 }
 
+// Sum of the lengths of every path the mission planned and followed (m).
+double plannedLength(const Mission& mission) {
+  double length = 0.0;
+  for (const std::vector<Point2>& path : mission.pathsDriven()) length += pathLength(path);
+  return length;
+}
+
 void summariseMission(const Mission& mission, const MarbleVision* vision, const MissionOutputs& o,
                       const std::vector<MarbleRecord>& marbles, RunSummary& s) {
   s.has_mission = true;
@@ -113,7 +121,8 @@ void summariseMission(const Mission& mission, const MarbleVision* vision, const 
                {"avoidance_decisions", c.avoidance_ticks},
                {"camera_frames", c.frames},
                {"detections", detections},
-               {"detections_dropped", dropped}};
+               {"detections_dropped", dropped},
+               {"planned_length_m", plannedLength(mission)}};
   for (const MissionEvent& e : mission.events()) s.events.emplace_back(e.t_s, e.text);
 }
 
@@ -160,10 +169,10 @@ void writeOutputs(const RunRequest& request, const OutputDirectory& out, const E
 
 // The behaviour `run` drives: the mission (built from the map and the known start only), or
 // the reactive wander when no route is asked for.
-std::unique_ptr<Behaviour> makeBehaviour(const RunRequest& request) {
+std::unique_ptr<Behaviour> makeBehaviour(const RunRequest& request, const DistanceField& field) {
   const Config& config = request.config;
   if (request.behaviour.mission)
-    return std::make_unique<Mission>(request.map->grid, missionSetupFromConfig(config),
+    return std::make_unique<Mission>(request.map->grid, field, missionSetupFromConfig(config),
                                      request.behaviour.options, request.start);
   return std::make_unique<ReactiveWanderBehaviour>(config.wander, config.robot,
                                                    RandomStream(config.sim.seed, "behaviour"));
@@ -227,6 +236,9 @@ void summariseRun(const RunRequest& request, const Episode& episode, const RunMe
   }
   const MotorIntegratorStats& ms = sim.motorStats();
   s.world = {{"wall_boxes", sim.info().wall_boxes},
+             {"lidar_box2d_caster", sim.info().box2d_caster ? 1.0 : 0.0},
+             {"lidar_grid_cost_us_per_beam", sim.info().grid_cast_cost_us},
+             {"lidar_box2d_cost_us_per_beam", sim.info().box2d_cast_cost_us},
              {"scans", static_cast<double>(sp.scans)},
              {"motor_reinitialisations", static_cast<double>(ms.reinitialisations)},
              {"motor_internal_steps", static_cast<double>(ms.internal_steps)},
@@ -380,7 +392,10 @@ RunOutcome runMission(const RunRequest& request) {
   // the world is built.
   OutputDirectory out(request.out_dir, runOutputFiles());
   RunRecorders recorders(request, out);
-  Episode episode(episodeSpec(request), [&request] { return makeBehaviour(request); });
+  const DistanceField field = request.field ? *request.field : DistanceField(request.map->grid);
+  EpisodeSpec spec = episodeSpec(request);
+  spec.field = &field;
+  Episode episode(spec, [&request, &field] { return makeBehaviour(request, field); });
   const auto* mission = dynamic_cast<const Mission*>(&episode.behaviour());
   recorders.addLiveView(request, out);
   recorders.observe(request, episode, request.show_progress);

@@ -158,8 +158,9 @@ TEST_F(Reliability, HugePngIsRefusedFromItsHeader) {
   expectOneLineBadInput(r, {"huge.png", "20000 x 20000", "100000000"});
   // Refused before decoding: the decoded grey image alone would be 400 MB (no timing here:
   // the machines are shared, memory is what tells whether the pixels were read).
-  if (!kUnderAddressSanitizer)  // ASan's shadow and quarantine make resident memory its own
+  if (!kUnderAddressSanitizer) {  // ASan's shadow and quarantine make resident memory its own
     EXPECT_LT(r.max_rss_kb / 1024.0, 200.0) << "peak resident memory, MB";
+  }
 }
 
 // A PNG whose chunks and CRCs are fine but whose compressed data is not: libpng printed two or
@@ -188,9 +189,10 @@ TEST_F(Reliability, GeodesicCellThatWouldNeedTerabytesIsRefusedUpFront) {
   const ProcessResult r =
       marblebot(shortRun(kSmallWorld, path("out"), {"--set", "rooms.geodesic_cell_m=1e-4"}), 60s);
   expectOneLineBadInput(r, {"rooms.geodesic_cell_m", "0.0001", "MB"});
-  if (!kUnderAddressSanitizer)
+  if (!kUnderAddressSanitizer) {
     EXPECT_LT(r.max_rss_kb / 1024.0, 500.0)
         << "peak resident memory, MB: allocated before refusing";
+  }
 }
 
 TEST_F(Reliability, HugeConfigValuesAreOutOfRange) {

@@ -1,12 +1,19 @@
-// PathPlanner: every planned path between room nodes on bigworld and the maze keeps the
-// clearance, checked independently by sampling the distance field every 5 mm (and never
-// leaves the free space: also checked cell by cell on the grid); ends are the asked points;
-// straight mode reports blocked segments; bad endpoints give a status, not a crash.
+// PathPlanner, for each algorithm: every planned path between room nodes on bigworld and the
+// maze keeps the clearance, checked independently by sampling the exact distance field every
+// 5 mm; ends are the asked points; grid paths never cross themselves and are the same on every
+// query; an infeasible query is decided without a search; straight mode reports blocked
+// segments; bad endpoints give a status, not a crash.
 #include "marblebot/planning/path_planner.h"
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <optional>
 
 #include "marblebot/core/error.h"
 #include "marblebot/core/random.h"
@@ -32,7 +39,23 @@ double denseClearance(const DistanceField& field, const std::vector<Point2>& pat
   return least;
 }
 
-void checkPairs(const std::string& map_file, int pairs) {
+/// Whether two segments cross properly (not just touch at a shared vertex).
+bool segmentsCross(Point2 a, Point2 b, Point2 c, Point2 d) {
+  auto side = [](Point2 p, Point2 q, Point2 r) {
+    return (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
+  };
+  const double d1 = side(c, d, a), d2 = side(c, d, b), d3 = side(a, b, c), d4 = side(a, b, d);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+bool crossesItself(const std::vector<Point2>& path) {
+  for (std::size_t i = 1; i < path.size(); ++i)
+    for (std::size_t j = i + 2; j < path.size(); ++j)
+      if (segmentsCross(path[i - 1], path[i], path[j - 1], path[j])) return true;
+  return false;
+}
+
+void checkPairs(const std::string& map_file, int pairs, PlanningAlgorithm algorithm) {
   const LoadedMap map = loadMap(mapPath(map_file));
   const DistanceField field(map.grid);
   const RoomsOptions rooms_options;
@@ -40,6 +63,7 @@ void checkPairs(const std::string& map_file, int pairs) {
       decomposeRooms(map.grid, field, rooms_options, Point2{map.start_pose->x, map.start_pose->y});
   PlannerOptions options;
   options.clearance_m = rooms_options.clearance();
+  options.algorithm = algorithm;
   PathPlanner planner(map.grid, field, options);
   RandomStream rng(11);
   int planned = 0, blocked_straight = 0;
@@ -57,18 +81,136 @@ void checkPairs(const std::string& map_file, int pairs) {
     EXPECT_NEAR(r.waypoints.back().y, b.y, 1e-9);
     EXPECT_GE(denseClearance(field, r.waypoints), options.clearance_m) << map_file << " pair " << k;
     EXPECT_GE(r.length_m, std::hypot(a.x - b.x, a.y - b.y) - 1e-9);
+    if (algorithm == PlanningAlgorithm::kGrid) {
+      EXPECT_FALSE(crossesItself(r.waypoints)) << map_file << " pair " << k;
+      const std::vector<Point2> again = planner.plan(a, b).waypoints;
+      ASSERT_EQ(again.size(), r.waypoints.size()) << "the same query, another path";
+      for (std::size_t i = 0; i < again.size(); ++i)
+        EXPECT_TRUE(again[i].x == r.waypoints[i].x && again[i].y == r.waypoints[i].y);
+    }
   }
   std::cout << map_file << ": " << planned << " paths planned, " << blocked_straight
             << " of them with a blocked straight segment\n";
   EXPECT_GT(blocked_straight, pairs / 4);  // the test exercises OMPL, not only the shortcut
 }
 
-TEST(PathPlanner, BigworldPathsKeepClearance) {
-  checkPairs("bigworld.yaml", 40);
+class PathPlannerAlgorithm : public ::testing::TestWithParam<PlanningAlgorithm> {};
+
+TEST_P(PathPlannerAlgorithm, BigworldPathsKeepClearance) {
+  checkPairs("bigworld.yaml", 40, GetParam());
 }
 
-TEST(PathPlanner, MazePathsKeepClearance) {
-  checkPairs("fixtures/maze.yaml", 30);
+TEST_P(PathPlannerAlgorithm, MazePathsKeepClearance) {
+  checkPairs("fixtures/maze.yaml", 30, GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(PathPlanner, PathPlannerAlgorithm,
+                         ::testing::Values(PlanningAlgorithm::kGrid, PlanningAlgorithm::kRrtConnect,
+                                           PlanningAlgorithm::kLazyPrmStar),
+                         [](const auto& info) { return planningAlgorithmName(info.param); });
+
+// Issue #14, acceptance 4 and 5: on bigworld and on a generated scan-like office plan (ragged
+// walls, clutter, narrow doors), legs planned between route nodes at the mission's clearance
+// (robot radius + margin, RoomsOptions) by the default planner never cross themselves and keep
+// that clearance from every wall surface, checked by a brute-force distance written out here:
+// from points every 5 mm along the path to every non-free square (and the outside of the grid)
+// within reach, not by the distance field.
+double bruteForceClearance(const OccupancyGrid& grid, Point2 p, double reach_m) {
+  const double res = grid.resolution();
+  const Point2 o = grid.origin();
+  const double width = grid.cols() * res, height = grid.rows() * res;
+  double best = std::min({p.x - o.x, o.x + width - p.x, p.y - o.y, o.y + height - p.y});
+  const int span = static_cast<int>(std::ceil(reach_m / res)) + 1;
+  const int pc = static_cast<int>(std::floor((p.x - o.x) / res));
+  const int pr = static_cast<int>(std::floor((p.y - o.y) / res));  // from the bottom
+  for (int r = pr - span; r <= pr + span; ++r)
+    for (int c = pc - span; c <= pc + span; ++c) {
+      if (c < 0 || r < 0 || c >= grid.cols() || r >= grid.rows()) continue;
+      if (grid.isFree({c, grid.rows() - 1 - r})) continue;
+      const double x0 = o.x + c * res, y0 = o.y + r * res;  // the square [x0, x0+res] x [y0, ...]
+      const double dx = std::max({x0 - p.x, 0.0, p.x - (x0 + res)});
+      const double dy = std::max({y0 - p.y, 0.0, p.y - (y0 + res)});
+      best = std::min(best, std::hypot(dx, dy));
+    }
+  return best;
+}
+
+void checkLegs(const std::string& map_file, int pairs) {
+  const LoadedMap map = loadMap(map_file);
+  const DistanceField field(map.grid);
+  const RoomsOptions rooms_options;
+  const Point2 start = map.start_pose ? Point2{map.start_pose->x, map.start_pose->y} : Point2{};
+  const RoomDecomposition rooms = decomposeRooms(
+      map.grid, field, rooms_options,
+      map.start_pose ? std::optional<Point2>(start) : std::nullopt);
+  ASSERT_GE(rooms.nodes.size(), 4u) << map_file;
+  PlannerOptions options;
+  options.clearance_m = rooms_options.clearance();
+  PathPlanner planner(map.grid, field, options);
+  RandomStream rng(5);
+  int planned = 0, bent = 0;
+  for (int k = 0; k < pairs; ++k) {
+    const Point2 a = rooms.nodes[rng.uniformIndex(rooms.nodes.size())].position;
+    const Point2 b = rooms.nodes[rng.uniformIndex(rooms.nodes.size())].position;
+    const PlanResult r = planner.plan(a, b);
+    if (!r.ok()) continue;  // other components: decided exactly, tested elsewhere
+    ++planned;
+    bent += r.waypoints.size() > 2;
+    EXPECT_FALSE(crossesItself(r.waypoints)) << map_file << " pair " << k;
+    double least = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 1; i < r.waypoints.size(); ++i) {
+      const Point2 p = r.waypoints[i - 1], q = r.waypoints[i];
+      const int n = std::max(1, static_cast<int>(distance(p, q) / 0.005));
+      for (int j = 0; j <= n; ++j)
+        least = std::min(least, bruteForceClearance(
+                                    map.grid, {p.x + (q.x - p.x) * j / n, p.y + (q.y - p.y) * j / n},
+                                    options.clearance_m + 0.1));
+    }
+    // The nodes themselves sit at the clearance or more; allow the float rounding of the field
+    // at an end that sits exactly on it.
+    EXPECT_GE(least, options.clearance_m - 1e-9) << map_file << " pair " << k;
+  }
+  std::cout << map_file << ": " << planned << " legs, " << bent << " around corners\n";
+  EXPECT_GT(planned, pairs / 2);
+  EXPECT_GT(bent, planned / 4);
+}
+
+TEST(PlannedLegs, KeepRadiusPlusMarginFromWallSurfacesAndNeverCrossThemselves) {
+  checkLegs(mapPath("bigworld.yaml"), 40);
+  const std::string dir = (std::filesystem::temp_directory_path() /
+                           ("marblebot-legs-" + std::to_string(::getpid()))).string();
+  const std::string command = std::string("'") + MARBLEBOT_MAPGEN + "' office --seed 7 --scan --out '" +
+                              dir + "' >/dev/null 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  checkLegs(dir + "/office_7_scan.yaml", 60);
+  std::filesystem::remove_all(dir);
+}
+
+// Two rooms with no door: no algorithm searches, the answer is immediate and exact.
+TEST(PathPlanner, DisconnectedIsDecidedWithoutASearch) {
+  OccupancyGrid grid(80, 40, 0.1, {0.0, 0.0});
+  for (int r = 0; r < 40; ++r) grid.set({40, r}, CellState::kOccupied);  // the wall between
+  const DistanceField field(grid);
+  for (PlanningAlgorithm algorithm : {PlanningAlgorithm::kGrid, PlanningAlgorithm::kRrtConnect,
+                                      PlanningAlgorithm::kLazyPrmStar}) {
+    PlannerOptions options;
+    options.algorithm = algorithm;
+    options.max_iterations = 100000000;  // would take minutes if it ran
+    PathPlanner planner(grid, field, options);
+    const PlanResult r = planner.plan({1.0, 2.0}, {7.0, 2.0});
+    EXPECT_EQ(r.status, PlanStatus::kNoPath) << planningAlgorithmName(algorithm);
+    EXPECT_EQ(r.expansions, 0u);
+    // With a door the grid finds the way through it.
+    if (algorithm != PlanningAlgorithm::kGrid) continue;
+    OccupancyGrid door = grid;
+    for (int r2 = 18; r2 < 27; ++r2) door.set({40, r2}, CellState::kFree);  // 0.9 m
+    const DistanceField door_field(door);
+    PathPlanner through(door, door_field, options);
+    const PlanResult p = through.plan({1.0, 2.0}, {7.0, 2.0});
+    ASSERT_TRUE(p.ok());
+    EXPECT_GE(denseClearance(door_field, p.waypoints), options.clearance_m);
+    EXPECT_GT(p.expansions, 0u);
+  }
 }
 
 TEST(PathPlanner, StraightModeAndBadEndpoints) {
@@ -97,8 +239,12 @@ TEST(PathPlanner, StraightModeAndBadEndpoints) {
   EXPECT_EQ(ompl.plan({-5.0, -5.0}, a).status, PlanStatus::kInvalidStart);
   EXPECT_EQ(ompl.plan(a, {0.01, 0.01}).status, PlanStatus::kInvalidGoal);
   PlannerOptions bad;
-  bad.time_limit_s = 0;
+  bad.grid_cell_m = 0;
   EXPECT_THROW(PathPlanner(map.grid, field, bad), InputError);
+  bad = PlannerOptions{};
+  bad.max_iterations = 0;
+  EXPECT_THROW(PathPlanner(map.grid, field, bad), InputError);
+  EXPECT_THROW(parsePlanningAlgorithm("a_star"), InputError);
 }
 
 }  // namespace

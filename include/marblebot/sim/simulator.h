@@ -16,6 +16,7 @@
 #include "marblebot/core/config.h"
 #include "marblebot/core/pose.h"
 #include "marblebot/core/sensors.h"
+#include "marblebot/map/distance_field.h"
 #include "marblebot/map/occupancy_grid.h"
 #include "marblebot/motor/dc_motor.h"
 
@@ -51,6 +52,11 @@ struct SimulatorProfile {
 /// How the world was built: sizes a user may want to see.
 struct WorldInfo {
   int wall_boxes = 0;  ///< Box2D fixtures for the walls
+  /// The lidar caster's cost model (deterministic: from the map alone): estimated microseconds
+  /// per beam of each caster, and the caster used (true: Box2D).
+  double grid_cast_cost_us = 0.0;
+  double box2d_cast_cost_us = 0.0;
+  bool box2d_caster = true;
   int marbles_placed = 0;
 };
 
@@ -60,6 +66,9 @@ class Simulator {
   /// marbles are placed at random reachable places from the run seed. Throws InputError if
   /// the requested number of marbles does not fit.
   Simulator(const OccupancyGrid& grid, const Config& config, const Pose2& start);
+  /// Same, with the map's distance field already computed (`field` of `grid`).
+  Simulator(const OccupancyGrid& grid, const DistanceField& field, const Config& config,
+            const Pose2& start);
   ~Simulator();
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
