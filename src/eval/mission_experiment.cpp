@@ -1,7 +1,5 @@
 #include "marblebot/eval/mission_experiment.h"
 
-#include "marblebot/eval/interruption.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,7 +7,6 @@
 #include <sstream>
 
 #include "marblebot/core/error.h"
-#include "marblebot/mission/mission.h"
 #include "marblebot/report/charts.h"
 
 namespace marblebot::eval {
@@ -22,12 +19,6 @@ std::string fmt(double value, int digits = 3) {
   out.precision(digits);
   out << value;
   return out.str();
-}
-
-LocalizationMode localizationModeOf(const std::string& mode) {
-  return mode == "pf"      ? LocalizationMode::kParticleFilter
-         : mode == "truth" ? LocalizationMode::kTruth
-                           : LocalizationMode::kOdometry;
 }
 
 }  // namespace
@@ -69,34 +60,6 @@ void MissionExperimentOptions::validate() const {
     throw InputError("--runs " + std::to_string(runs) + ": expected 1 to 1000");
 }
 
-RunRequest missionRunRequest(const Config& base, const MissionMap& map, const MissionVariant& v,
-                             std::uint64_t seed, const std::string& out_dir,
-                             const std::function<std::string(const std::string&)>& resolve,
-                             const std::atomic<bool>* stop_requested) {
-  RunRequest r;
-  r.config = base;
-  r.config.sim.seed = seed;
-  r.config.avoidance.rules_file = resolve(r.config.avoidance.rules_file);
-  r.map = &map.map;
-  r.field = &map.field;
-  r.start = map.start;
-  r.out_dir = out_dir;
-  r.stop_requested = stop_requested;
-  std::map<std::string, std::string> modes{{"localization", "pf"}, {"route", "tsp"},
-                                           {"planner", "ompl"},    {"avoidance", "fuzzy"},
-                                           {"vision", "on"},       {"collect", "on"}};
-  if (!v.module.empty()) modes[v.module] = v.mode;
-  r.localization = localizationModeOf(modes["localization"]);
-  r.behaviour.options.route = parseRouteMode(modes["route"]);
-  r.behaviour.options.ompl = modes["planner"] == "ompl";
-  r.behaviour.options.avoidance = modes["avoidance"] == "fuzzy";
-  r.behaviour.options.vision = modes["vision"] == "on";
-  r.behaviour.options.collect = modes["collect"] == "on";
-  for (const auto& [module, mode] : modes) r.modules.emplace_back(module, mode);
-  r.modules.emplace_back("behaviour", "mission");
-  return r;
-}
-
 void MissionAggregate::add(const RunSummary& s) {
   ++runs;
   completed += s.completed;
@@ -111,38 +74,6 @@ void MissionAggregate::add(const RunSummary& s) {
   sim_time += s.sim_time_s;
   wall_time += s.wall_time_s;
   max_sim_time = std::max(max_sim_time, s.sim_time_s);
-}
-
-MissionResults runMissionExperiment(
-    const Config& config, const std::vector<std::unique_ptr<MissionMap>>& maps,
-    const std::vector<MissionVariant>& variants, const MissionExperimentOptions& o,
-    const std::function<std::string(const std::string&)>& resolve,
-    const std::function<std::string(const std::string& run_name)>& run_dir,
-    const std::function<void(const MissionRunRow&)>& progress) {
-  MissionResults results;
-  for (const auto& map : maps) {
-    for (const MissionVariant& v : variants) {
-      MissionAggregate g;
-      g.map = map->name;
-      g.variant = v.name;
-      for (int i = 0; i < o.runs; ++i) {
-        const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(i);
-        const std::string dir = run_dir(map->name + "_" + v.name + "_" + std::to_string(seed));
-        const RunOutcome outcome =
-            runMission(missionRunRequest(config, *map, v, seed, dir, resolve, o.stop_requested));
-        results.runs.push_back({map->name, v.name, seed, outcome.summary});
-        g.add(outcome.summary);
-        if (progress) progress(results.runs.back());
-        if (stopRequested(o.stop_requested)) break;
-      }
-      results.table.push_back(g);
-      if (stopRequested(o.stop_requested)) {
-        results.completed = false;
-        return results;
-      }
-    }
-  }
-  return results;
 }
 
 std::string missionRunsCsv(const std::vector<MissionRunRow>& runs) {

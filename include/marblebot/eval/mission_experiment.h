@@ -2,19 +2,14 @@
 // `marblebot eval mission` (issue #8): the whole mission over seeds and maps, with all modules
 // on and with each module off or swapped: marbles mapped (within 0.3 m) and collected, their
 // position error, collisions, distance, sim time, real-time factor. Each run keeps its own
-// outputs under runs/ of the output folder.
-//
-// Runs share one process, so OMPL's process-wide random stream (seeded once) continues from
-// run to run: a run here may take other (equally valid) paths than the same seed run alone.
-#include <atomic>
+// outputs under runs/ of the output folder. Each run is `marblebot run` in a process of its own
+// (src/app/eval_mission_command.cpp, as a sweep); this library holds the variants, the
+// aggregation and the tables.
 #include <cstdint>
-#include <functional>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include "marblebot/core/config.h"
-#include "marblebot/map/distance_field.h"
 #include "marblebot/map/occupancy_grid.h"
 #include "marblebot/report/output_directory.h"
 #include "marblebot/report/run_report.h"
@@ -35,26 +30,8 @@ std::vector<MissionVariant> chooseMissionVariants(const std::vector<std::string>
 struct MissionExperimentOptions {
   int runs = 10;           ///< seeds per map and variant
   std::uint64_t seed = 1;  ///< seed of the first run (then +1 per run)
-  /// Set by Ctrl-C: the run in progress stops at the next tick and writes its outputs marked
-  /// incomplete (as `run` does); no further run starts.
-  const std::atomic<bool>* stop_requested = nullptr;
   void validate() const;
 };
-
-/// A map of the experiment with its start pose.
-struct MissionMap {
-  std::string name;  ///< the file stem
-  LoadedMap map;
-  DistanceField field;  ///< of map.grid
-  Pose2 start;
-};
-
-/// The run request of one map, variant and seed (rules file resolved by `resolve`).
-RunRequest missionRunRequest(const Config& base, const MissionMap& map,
-                             const MissionVariant& variant, std::uint64_t seed,
-                             const std::string& out_dir,
-                             const std::function<std::string(const std::string&)>& resolve,
-                             const std::atomic<bool>* stop_requested = nullptr);
 
 struct MissionRunRow {
   std::string map, variant;
@@ -76,15 +53,6 @@ struct MissionResults {
   std::vector<MissionAggregate> table;  ///< per map and variant
   bool completed = true;                ///< false: stopped early
 };
-
-/// Every map x variant x seed; each run writes its outputs to `run_dir(map, variant, seed)`;
-/// `progress` after each run.
-MissionResults runMissionExperiment(
-    const Config& config, const std::vector<std::unique_ptr<MissionMap>>& maps,
-    const std::vector<MissionVariant>& variants, const MissionExperimentOptions& options,
-    const std::function<std::string(const std::string&)>& resolve,
-    const std::function<std::string(const std::string& run_name)>& run_dir,
-    const std::function<void(const MissionRunRow&)>& progress = {});
 
 std::string missionRunsCsv(const std::vector<MissionRunRow>& runs);
 std::string missionSummaryCsv(const std::vector<MissionAggregate>& table);
