@@ -3,7 +3,7 @@
 # (any subset of these keys) or --set section.key=value.
 sim:
   dt_s: 0.01  # fixed tick (s of sim time)
-  duration_s: 3600.0  # time limit of a run (sim s)
+  duration_s: 0.0  # time limit of a run (sim s); 0: the mission's own (mission.time_limit_factor), 3600 s without a mission
   seed: 1  # run seed; every random stream derives from it
 robot:
   radius_m: 0.25  # collision circle radius (m)
@@ -218,6 +218,7 @@ mission:
   qlearn_episodes: 200000  # --route qlearn: Q-learning training episodes
   video_frame_interval_s: 0.5  # --video and --gui: sim seconds between frames
   repeat_route: false  # soak runs: start the route again when it is done (never mission_complete)
+  time_limit_factor: 2.5  # sim.duration_s 0: the mission's time limit is this x its route's nominal time (geodesic length at half the cruise speed + a look-around per node), at least 3600 s
 env:
   decision_period_s: 0.1  # Python Env: an action is held this long (s, rounded to whole ticks, at least one)
   time_limit_s: 600.0  # Python Env: sim time at which an episode is truncated (s)

@@ -155,7 +155,9 @@ void addRunOptions(CLI::App* run, RunOptions& o) {
                   "Start pose x,y[,theta] in m, m, rad (default: the map's start, else the most "
                   "open free place)");
   run->add_option("--seed", o.seed, "Run seed (sim.seed)");  // checked by addSeedChecks
-  run->add_option("--duration", o.duration_s, "Time limit in sim seconds (sim.duration_s)");
+  run->add_option(
+      "--duration", o.duration_s,
+      "Time limit in sim seconds (sim.duration_s; 0: the mission's own, from its route)");
   run->add_option("--marbles", o.marbles, "Number of marbles (marbles.count)");
   run->add_option("--out", o.out_dir, "Output folder")->capture_default_str();
   run->add_option("--localization", o.localization,

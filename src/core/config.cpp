@@ -276,8 +276,10 @@ void checkCrossFieldRules(const Config& c, const std::string& source) {
     throw InputError(source + ": lidar.range_min_m must be below lidar.range_max_m");
   if (c.map.free_thresh >= c.map.occupied_thresh)
     throw InputError(source + ": map.free_thresh must be below map.occupied_thresh");
-  if (c.sim.duration_s < c.sim.dt_s)
-    throw InputError(source + ": sim.duration_s must be at least one tick (sim.dt_s)");
+  if (c.sim.duration_s != 0.0 && c.sim.duration_s < c.sim.dt_s)
+    throw InputError(source +
+                     ": sim.duration_s must be 0 (the mission's own limit) or at least one tick "
+                     "(sim.dt_s)");
 }
 
 }  // namespace

@@ -36,7 +36,9 @@ template <class Visitor, class ConfigT>
 void visitConfig(ConfigT& c, Visitor& v) {
   v.section("sim");
   v.field("dt_s", c.sim.dt_s, aboveUpTo(0.0, 0.1), "fixed tick (s of sim time)");
-  v.field("duration_s", c.sim.duration_s, aboveUpTo(0.0, 1e7), "time limit of a run (sim s)");
+  v.field("duration_s", c.sim.duration_s, between(0.0, 1e7),
+          "time limit of a run (sim s); 0: the mission's own (mission.time_limit_factor), "
+          "3600 s without a mission");
   v.field("seed", c.sim.seed, anyValue(), "run seed; every random stream derives from it");
 
   v.section("robot");
@@ -431,6 +433,9 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "--video and --gui: sim seconds between frames");
   v.field("repeat_route", c.mission.repeat_route, anyValue(),
           "soak runs: start the route again when it is done (never mission_complete)");
+  v.field("time_limit_factor", c.mission.time_limit_factor, between(1.0, 100.0),
+          "sim.duration_s 0: the mission's time limit is this x its route's nominal time "
+          "(geodesic length at half the cruise speed + a look-around per node), at least 3600 s");
 
   v.section("env");
   v.field("decision_period_s", c.env.decision_period_s, aboveUpTo(0.0, 60.0),

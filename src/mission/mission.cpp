@@ -103,6 +103,7 @@ struct Mission::Impl {
         grid, field, rooms, {start.x, start.y}, options.route, setup);
     route = planned.order;
     route_description = planned.description;
+    route_length_m = planned.length_m;
     if (!rooms.message.empty()) addEvent(0.0, "rooms: " + rooms.message);
     for (int id : planned.unreachable) {
       nodes[id].skipped = true;
@@ -404,6 +405,7 @@ struct Mission::Impl {
   RoomDecomposition rooms;
   std::vector<int> route;
   std::string route_description;
+  double route_length_m = 0.0;  ///< geodesic, from the start through the route (m)
   std::size_t route_index = 0;
   std::vector<NodeRecord> nodes;
   std::vector<std::vector<Point2>> outlines;
@@ -479,6 +481,16 @@ const std::vector<NodeRecord>& Mission::nodes() const {
 const std::vector<int>& Mission::routeOrder() const {
   return impl_->route;
 }
+std::optional<double> Mission::timeLimitS() const {
+  const MissionSetup& s = impl_->setup;
+  // Half the cruise speed on average: corners, fetch trips and replans (measured on bigworld
+  // and 10 generated office plans, the complete missions took 0.8-1.0 x this nominal time).
+  const double driving_s = impl_->route_length_m / (0.5 * s.control.max_speed_m_s);
+  const double look_s = degToRad(s.mission.look_turn_deg) / s.mission.look_turn_rate_rad_s;
+  const double nominal_s = driving_s + static_cast<double>(impl_->route.size()) * look_s;
+  return std::max(kDefaultTimeLimitS, s.mission.time_limit_factor * nominal_s);
+}
+
 std::string Mission::routeDescription() const {
   return impl_->route_description;
 }

@@ -27,6 +27,19 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Geodesic length (m) from the start (problem index 0) through `order` (node ids, problem
+// index id + 1).
+double routeLengthM(const RouteProblem& p, const std::vector<int>& order) {
+  double length = 0.0;
+  int here = 0;
+  for (int id : order) {
+    const double leg = p.d(here, id + 1);
+    if (std::isfinite(leg)) length += leg;
+    here = id + 1;
+  }
+  return length;
+}
+
 // Node i of the rooms is point i + 1 of the route problem (0 is the start).
 double nodeDistance(const RouteProblem& p, int a, int b) {
   return p.d(a + 1, b + 1);
@@ -216,6 +229,7 @@ MissionRoute qlearnRoute(const RouteProblem& p, const RoomDecomposition& rooms,
     }
   }
   route.description = text.str();
+  route.length_m = routeLengthM(p, route.order);
   return route;
 }
 
@@ -231,7 +245,7 @@ MissionRoute planMissionRoute(const OccupancyGrid& grid, const DistanceField& fi
   const Route route =
       planRoute(problem, mode == RouteMode::kGreedy ? RouteStrategy::kGreedy : RouteStrategy::kTsp,
                 options, random);
-  MissionRoute result{route.order, route.unreachable, {}};
+  MissionRoute result{route.order, route.unreachable, {}, routeLengthM(problem, route.order)};
   std::ostringstream text;
   text.precision(4);
   text << routeStrategyName(route.strategy) << ": " << route.order.size() << " nodes, "

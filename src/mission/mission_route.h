@@ -16,6 +16,7 @@ struct MissionRoute {
   std::vector<int> order;        ///< node ids in visiting order
   std::vector<int> unreachable;  ///< node ids the route leaves out
   std::string description;       ///< one line for the report
+  double length_m = 0.0;         ///< geodesic length from the start along `order` (m)
 };
 
 /// tsp / greedy: the rooms module's route over the geodesic distances. qlearn: the nodes are

@@ -50,6 +50,7 @@ std::string summaryJson(const RunSummary& s) {
   j["map"] = s.map;
   j["command"] = s.command;
   j["sim_time_s"] = s.sim_time_s;
+  j["time_limit_s"] = s.time_limit_s;
   j["wall_time_s"] = s.wall_time_s;
   j["real_time_factor"] = numberOrNull(s.real_time_factor);
   j["ticks"] = s.ticks;
@@ -140,6 +141,7 @@ RunSummary parseSummaryJson(const std::string& text, const std::string& source) 
     s.map = j.at("map").get<std::string>();
     s.command = j.value("command", std::vector<std::string>{});
     s.sim_time_s = j.at("sim_time_s").get<double>();
+    s.time_limit_s = numberOr(j, "time_limit_s", 0.0);
     s.wall_time_s = j.at("wall_time_s").get<double>();
     s.real_time_factor = numberOr(j, "real_time_factor", 0.0);
     s.ticks = j.at("ticks").get<std::uint64_t>();

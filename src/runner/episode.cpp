@@ -96,6 +96,11 @@ const char* localizationModeName(LocalizationMode mode) {
   return "odom";
 }
 
+double Episode::timeLimitS() const {
+  if (spec_.config.sim.duration_s > 0.0) return spec_.config.sim.duration_s;
+  return behaviour_->timeLimitS().value_or(kDefaultTimeLimitS);
+}
+
 std::uint64_t ticksIn(double duration_s, double dt_s) {
   return static_cast<std::uint64_t>(std::llround(duration_s / dt_s));
 }
@@ -135,8 +140,6 @@ Episode::Episode(const EpisodeSpec& spec, std::unique_ptr<Behaviour> behaviour)
 
 Episode::Episode(const EpisodeSpec& spec, const BehaviourFactory& make_behaviour) : spec_(spec) {
   MB_ASSERT(spec_.grid != nullptr, "episode without a map");
-  max_ticks_ = spec_.max_ticks > 0 ? spec_.max_ticks
-                                   : ticksIn(spec_.config.sim.duration_s, spec_.config.sim.dt_s);
   // One distance field for the world and the robot stack (copies share its tables).
   const DistanceField field = spec_.field ? *spec_.field : DistanceField(*spec_.grid);
   spec_.field = nullptr;  // the caller's may not outlive the episode
@@ -146,6 +149,7 @@ Episode::Episode(const EpisodeSpec& spec, const BehaviourFactory& make_behaviour
   behaviour_ = make_behaviour();
   profile_.behaviour_setup_s = secondsSince(t0);
   MB_ASSERT(behaviour_ != nullptr, "episode without a behaviour");
+  max_ticks_ = spec_.max_ticks > 0 ? spec_.max_ticks : ticksIn(timeLimitS(), spec_.config.sim.dt_s);
   if (spec_.vision || spec_.camera) camera_ = std::make_unique<CameraFeed>(spec_);
   record_.estimate = spec_.start;
   record_.odometry_world = spec_.start;

@@ -194,6 +194,7 @@ void summariseRun(const RunRequest& request, const Episode& episode, const RunMe
   s.map = request.map->source_path;
   s.command = request.command;
   s.sim_time_s = sim.time();
+  s.time_limit_s = static_cast<double>(episode.maxTicks()) * config.sim.dt_s;
   s.ticks = sim.ticks();
   s.collisions = sim.collisionCount();
   s.collision_log = metrics.collisions();

@@ -202,8 +202,8 @@ TEST_F(Scenario, SameSeedBesideACpuBurnerGivesByteIdenticalOutputs) {
   const fs::path plans = tmp_ / "plans";
   fs::create_directories(plans);
   {
-    std::vector<std::string> args{MARBLEBOT_MAPGEN, "office", "--seed", "3", "--size", "30x20",
-                                  "--scan", "--out", plans.string()};
+    std::vector<std::string> args{MARBLEBOT_MAPGEN, "office", "--seed", "3",           "--size",
+                                  "30x20",          "--scan", "--out",  plans.string()};
     std::string command;
     for (const auto& a : args) command += "'" + a + "' ";
     ASSERT_EQ(std::system((command + ">/dev/null 2>&1").c_str()), 0) << command;
@@ -424,8 +424,42 @@ TEST_F(Scenario, SimTimeEqualsDuration) {
   runOk(kEmptyBox, out, {"--duration", "12.5", "--marbles", "2"});
   const json s = readJson(out / "summary.json");
   EXPECT_DOUBLE_EQ(s.value("sim_time_s", -1.0), 12.5);
+  EXPECT_DOUBLE_EQ(s.value("time_limit_s", -1.0), 12.5) << "an explicit --duration is kept";
   EXPECT_EQ(s.value("ticks", -1), 1250);
   EXPECT_NEAR(lastTrajectoryTime(out / "trajectory.csv"), 12.5, 1e-9);
+}
+
+// sim.duration_s 0 (the default): a mission's limit is mission.time_limit_factor x its route's
+// nominal time, route length / (0.5 x control.max_speed_m_s) + nodes x look_turn / look rate,
+// and at least 3600 s. The route's nodes and geodesic length are read from summary.json.
+TEST_F(Scenario, DefaultTimeLimitIsTheMissionsOwnFromItsRoute) {
+  const auto route_of = [](const json& s, int& nodes, double& length_m) {
+    const std::string route =
+        s.at("mission").at("route").get<std::string>();  // "tsp: 4 nodes, 12.3 m ..."
+    std::istringstream in(route.substr(route.find(':') + 1));
+    std::string word;
+    in >> nodes >> word >> length_m;
+  };
+  const fs::path floor_out = tmp_ / "floor";
+  runOk(kEmptyBox, floor_out, {"--marbles", "1"});
+  const json floor = readJson(floor_out / "summary.json");
+  EXPECT_EQ(floor.value("exit_reason", ""), "mission_complete");
+  EXPECT_DOUBLE_EQ(floor.value("time_limit_s", -1.0), 3600.0) << "a small route: the 3600 s floor";
+
+  const fs::path out = tmp_ / "factor";
+  runOk(kEmptyBox, out,
+        {"--marbles", "1", "--set", "mission.time_limit_factor=90", "--set",
+         "mission.look_turn_rate_rad_s=0.1"});
+  const json s = readJson(out / "summary.json");
+  int nodes = 0;
+  double length_m = 0.0;
+  route_of(s, nodes, length_m);
+  ASSERT_GT(nodes, 0) << s.at("mission").dump();
+  const double look_s = 320.0 * M_PI / 180.0 / 0.1;  // look_turn_deg (default) / look rate
+  const double expected = 90.0 * (length_m / 0.5 + nodes * look_s);
+  ASSERT_GT(expected, 3600.0) << "the factor must lift the limit above the floor";
+  // The summary prints the route length to 4 significant digits.
+  EXPECT_NEAR(s.value("time_limit_s", -1.0), expected, 90.0 * length_m / 0.5 * 1e-3 + 1e-6);
 }
 
 TEST_F(Scenario, TruthLocalizationHasZeroError) {

@@ -26,7 +26,9 @@ namespace fs = std::filesystem;
 // moves nodes, start poses, marble spawns and the likelihood field; the grid planner replaces
 // RRT-Connect with its wall-clock limit; the leg planner drops the detour point at a leg start;
 // summary.world reports the lidar caster cost model (smallworld keeps the Box2D caster).
-constexpr std::uint64_t kGoldenHash = 0x1b10c997a593a60eULL;
+// Then summary.json gained time_limit_s (the limit in force); with that key left out of the
+// hash, the run hashed to the previous value (0x1b10c997a593a60e): nothing else changed.
+constexpr std::uint64_t kGoldenHash = 0x934338b9d9d847f2ULL;
 
 std::string readFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

@@ -8,11 +8,17 @@
 
 namespace marblebot {
 
+/// The time limit of a run that leaves it to the behaviour (sim.duration_s 0) when the
+/// behaviour names none, and the least a mission's own limit is (sim s).
+inline constexpr double kDefaultTimeLimitS = 3600.0;
+
 /// Simulation loop.
 struct SimConfig {
-  double dt_s = 0.01;          ///< fixed tick (s), sim time only
-  double duration_s = 3600.0;  ///< time limit of a run (sim s)
-  std::uint64_t seed = 1;      ///< run seed; every random stream derives from it
+  double dt_s = 0.01;  ///< fixed tick (s), sim time only
+  /// Time limit of a run (sim s). 0: the behaviour's own (a mission: mission.time_limit_factor
+  /// x its route's nominal time, at least kDefaultTimeLimitS), else kDefaultTimeLimitS.
+  double duration_s = 0.0;
+  std::uint64_t seed = 1;  ///< run seed; every random stream derives from it
 };
 
 /// Two-wheeled differential-drive robot (true geometry; odometry uses the nominal values and
@@ -318,6 +324,10 @@ struct MissionConfig {
   /// Soak runs: when the route is done, start it again instead of completing (the mission then
   /// only ends at the time limit or on Ctrl-C).
   bool repeat_route = false;
+  /// sim.duration_s 0: the mission's time limit is this x its route's nominal time (the
+  /// route's geodesic length at half the follower's cruise speed, plus a look-around per
+  /// node), at least kDefaultTimeLimitS.
+  double time_limit_factor = 2.5;
 };
 
 /// The Python Env (issue #16; runner/agent_env.h): an external agent's action held for a

@@ -49,6 +49,9 @@ class Behaviour {
   virtual bool finished() const { return false; }
   /// The episode's exit_reason when finished() ended it.
   virtual std::string finishReason() const { return "behaviour_done"; }
+  /// The time limit (sim s) the behaviour needs when the run leaves it to the behaviour
+  /// (sim.duration_s 0); nullopt: kDefaultTimeLimitS.
+  virtual std::optional<double> timeLimitS() const { return std::nullopt; }
   /// For the live view: the path being followed (world m), and a word on what it is doing.
   virtual const std::vector<Point2>* currentPath() const { return nullptr; }
   virtual std::string statusText() const { return {}; }

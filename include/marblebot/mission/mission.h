@@ -121,6 +121,10 @@ class Mission final : public Behaviour {
   void frameTaken(const Perception& now, const std::vector<MarbleDetection>& kept) override;
   bool finished() const override;
   std::string finishReason() const override { return "mission_complete"; }
+  /// mission.time_limit_factor x the route's nominal time (its geodesic length at half the
+  /// follower's cruise speed, plus a look-around per node), at least kDefaultTimeLimitS: what
+  /// the route needs, from the map and the plan only.
+  std::optional<double> timeLimitS() const override;
   const std::vector<Point2>* currentPath() const override;
   std::string statusText() const override { return missionPhaseName(phase()); }
 

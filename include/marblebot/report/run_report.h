@@ -62,6 +62,7 @@ struct RunSummary {
   /// --out): every option that changes what the run does.
   std::vector<std::string> command;
   double sim_time_s = 0.0;
+  double time_limit_s = 0.0;  ///< the limit in force (sim.duration_s, or the mission's own)
   double wall_time_s = 0.0;
   double real_time_factor = 0.0;
   std::uint64_t ticks = 0;

@@ -56,7 +56,8 @@ struct EpisodeSpec {
   /// Camera frames (when the behaviour wants one) even without vision: rendered and handed to
   /// no detector (the Python Env's camera observation). Implied by `vision`.
   bool camera = false;
-  /// Ticks at most (the time limit); 0: config.sim.duration_s / config.sim.dt_s.
+  /// Ticks at most (the time limit); 0: config.sim.duration_s / config.sim.dt_s, or when that
+  /// is 0 too, the behaviour's own time limit (Behaviour::timeLimitS).
   std::uint64_t max_ticks = 0;
 };
 
@@ -131,6 +132,9 @@ class Episode {
   const EpisodeSpec& spec() const { return spec_; }
   std::uint64_t ticks() const;
   std::uint64_t maxTicks() const { return max_ticks_; }
+  /// The time limit in force (sim s): config.sim.duration_s, or the behaviour's own when that
+  /// is 0 (EpisodeSpec::max_ticks aside).
+  double timeLimitS() const;
   const EpisodeProfile& profile() const { return profile_; }
   /// The last tick's record (the start's before the first tick).
   const TickRecord& lastTick() const { return record_; }
