@@ -181,6 +181,7 @@ control:
   corner_speed_m_s: 0.15  # path follower: speed at a corner of 90 deg or more (m/s)
   goal_tolerance_m: 0.1  # path follower: arrival distance (m)
   turn_in_place_rad: 0.5  # path follower: heading error that turns on the spot (rad)
+  sharp_turn_deg: 15.0  # path follower: a turn of at least this (within the look-ahead at cruise speed) is driven to its first vertex, not cut (deg)
   heading_gain: 2.5  # path follower: turn rate per rad of heading error on the spot (1/s)
 avoidance:
   rules_file: config/avoidance.fll  # fuzzylite FLL rule base (relative: against the data directory)

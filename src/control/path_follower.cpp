@@ -14,6 +14,10 @@ constexpr double kProgressWindowM = 2.0;
 // Corners farther ahead than this (m) do not limit the speed (at 1.2 m/s and 0.6 m/s^2 the
 // braking distance is 1.2 m).
 constexpr double kCornerHorizonM = 4.0;
+// A sharp turn's first vertex counts as reached when the progress along the path is this close
+// to it (m): the look-ahead point then moves on past it (holding it until the robot is exactly
+// there would make the pursuit circle the vertex).
+constexpr double kCornerReachedM = 0.03;
 // Slowest forward speed while following (m/s), so the goal is reached in finite time.
 constexpr double kCreepSpeedM_S = 0.05;
 
@@ -52,8 +56,11 @@ const char* followerStatusName(FollowerStatus status) {
 }
 
 PathFollower::PathFollower(const ControlConfig& control, const RobotConfig& robot)
-    : control_(control), robot_(robot) {
+    : control_(control),
+      robot_(robot),
+      turn_window_m_(control.lookahead_min_m + control.lookahead_time_s * control.max_speed_m_s) {
   requirePositive("lookahead_min_m", control.lookahead_min_m);
+  requirePositive("sharp_turn_deg", control.sharp_turn_deg);
   requirePositive("max_speed_m_s", control.max_speed_m_s);
   requirePositive("lateral_accel_m_s2", control.lateral_accel_m_s2);
   requirePositive("decel_m_s2", control.decel_m_s2);
@@ -73,6 +80,12 @@ void PathFollower::setPath(std::vector<Point2> path) {
   for (std::size_t i = 1; i < path_.size(); ++i)
     arc_[i] = arc_[i - 1] + distance(path_[i - 1], path_[i]);
   total_length_ = arc_.back();
+  turn_.assign(path_.size(), 0.0);
+  for (std::size_t i = 1; i + 1 < path_.size(); ++i) {
+    const Point2 a = path_[i - 1], b = path_[i], c = path_[i + 1];
+    if (distance(a, b) <= 0.0 || distance(b, c) <= 0.0) continue;
+    turn_[i] = angleDifference(std::atan2(c.y - b.y, c.x - b.x), std::atan2(b.y - a.y, b.x - a.x));
+  }
   progress_m_ = 0.0;
   segment_ = 0;
   status_ = FollowerStatus::kFollowing;
@@ -112,16 +125,32 @@ double PathFollower::crossTrackError(const Point2& p) const {
   return best;
 }
 
-// Speed allowed now by the corners ahead: at a vertex turning by beta the robot may pass at
-// corner_speed (beta >= 90 deg) up to max speed (beta -> 0), and it brakes at decel_m_s2.
+double PathFollower::turnFrom(std::size_t vertex) const {
+  double turn = 0.0;
+  for (std::size_t k = vertex; k + 1 < path_.size() && arc_[k] <= arc_[vertex] + turn_window_m_;
+       ++k)
+    turn += turn_[k];
+  return std::abs(turn);
+}
+
+double PathFollower::lookaheadArc(double arc_m) const {
+  const double sharp = degToRad(control_.sharp_turn_deg);
+  for (std::size_t i = segment_ + 1; i + 1 < path_.size() && arc_[i] < arc_m; ++i) {
+    if (progress_m_ >= arc_[i] - kCornerReachedM) continue;  // reached (progress only grows)
+    if (turnFrom(i) >= sharp) return arc_[i];
+  }
+  return arc_m;
+}
+
+// Speed allowed now by the corners ahead: at a vertex where the path turns by beta (over the
+// turn window) the robot may pass at corner_speed (beta >= 90 deg) up to max speed (beta -> 0),
+// and it brakes at decel_m_s2.
 double PathFollower::cornerSpeedLimit() const {
   double limit = control_.max_speed_m_s;
   for (std::size_t i = segment_ + 1; i + 1 < path_.size(); ++i) {
     const double d = arc_[i] - progress_m_;
     if (d > kCornerHorizonM) break;
-    const double in = std::atan2(path_[i].y - path_[i - 1].y, path_[i].x - path_[i - 1].x);
-    const double out = std::atan2(path_[i + 1].y - path_[i].y, path_[i + 1].x - path_[i].x);
-    const double beta = std::abs(angleDifference(out, in));
+    const double beta = turnFrom(i);
     const double share = std::clamp(1.0 - beta / (kPi / 2.0), 0.0, 1.0);
     const double v_corner =
         control_.corner_speed_m_s + (control_.max_speed_m_s - control_.corner_speed_m_s) * share;
@@ -144,7 +173,7 @@ VelocityCommand PathFollower::command(const Pose2& estimate) {
   }
   const double lookahead =
       control_.lookahead_min_m + control_.lookahead_time_s * std::abs(last_speed_);
-  const Point2 target = pointAt(progress_m_ + lookahead);
+  const Point2 target = pointAt(lookaheadArc(progress_m_ + lookahead));
   const double dx = target.x - here.x, dy = target.y - here.y;
   const double chord = std::max(std::hypot(dx, dy), 1e-6);
   const double alpha = angleDifference(std::atan2(dy, dx), estimate.theta);

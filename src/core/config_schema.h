@@ -358,6 +358,9 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "path follower: arrival distance (m)");
   v.field("turn_in_place_rad", c.control.turn_in_place_rad, aboveUpTo(0.0, 3.1416),
           "path follower: heading error that turns on the spot (rad)");
+  v.field("sharp_turn_deg", c.control.sharp_turn_deg, aboveUpTo(0.0, 180.0),
+          "path follower: a turn of at least this (within the look-ahead at cruise speed) is "
+          "driven to its first vertex, not cut (deg)");
   v.field("heading_gain", c.control.heading_gain, aboveUpTo(0.0, 100.0),
           "path follower: turn rate per rad of heading error on the spot (1/s)");
 

@@ -57,6 +57,49 @@ TEST(PathFollower, IdealUnicycleConvergesAndArrives) {
   EXPECT_LT(distance(Point2{pose.x, pose.y}, Point2{6, 4}), ControlConfig{}.goal_tolerance_m);
 }
 
+// Drives an ideal unicycle (the command applied exactly) along `path` from its start; returns how
+// close (m) the robot's centre came to `wall_corner`.
+double closestApproach(const std::vector<Point2>& path, Point2 wall_corner) {
+  PathFollower f(ControlConfig{}, RobotConfig{});
+  f.setPath(path);
+  const double start_heading = std::atan2(path[1].y - path[0].y, path[1].x - path[0].x);
+  Pose2 pose{path[0].x, path[0].y, start_heading};
+  double closest = INFINITY;
+  for (int step = 0; step < 20000 && f.status() == FollowerStatus::kFollowing; ++step) {
+    const VelocityCommand c = f.command(pose);
+    const double dt = 0.01;
+    pose.x += c.speed_m_s * std::cos(pose.theta) * dt;
+    pose.y += c.speed_m_s * std::sin(pose.theta) * dt;
+    pose.theta = normalizeAngle(pose.theta + c.turn_rate_rad_s * dt);
+    closest = std::min(closest, distance(Point2{pose.x, pose.y}, wall_corner));
+  }
+  EXPECT_EQ(f.status(), FollowerStatus::kArrived);
+  return closest;
+}
+
+// A taut path around a wall corner keeps exactly the clearance (robot radius + margin, 0.30 m)
+// from it: as one right-angle vertex whose legs both pass at the clearance, or as an arc of
+// small-angle vertices around it (a grid planner's path). Pure pursuit cuts inside a turn by a good
+// part of its look-ahead (0.3 m and more), i.e. into the wall; the follower must slow for the whole
+// turn (not for each small vertex on its own) and hold its look-ahead point at the turn, so that
+// the robot's disc (radius 0.25 m) never reaches the corner. Independent truth: the geometry of the
+// two paths.
+TEST(PathFollower, ARightAngleTurnRoundAWallCornerKeepsTheRobotOffTheCorner) {
+  const double clearance = RobotConfig{}.radius_m + RoomsConfig{}.clearance_margin_m;
+  std::vector<Point2> arc{{0, 0}, {4, 0}};
+  for (int k = 1; k <= 6; ++k) {  // 15 deg per vertex around the wall corner (4, clearance)
+    const double a = -kPi / 2 + k * kPi / 12;
+    arc.push_back({4 + clearance * std::cos(a), clearance + clearance * std::sin(a)});
+  }
+  arc.push_back({4 + clearance, 4.0});
+  const double by_arc = closestApproach(arc, {4.0, clearance});
+  // One vertex at (4 + clearance, 0): both legs pass the wall corner at exactly the clearance.
+  const double by_vertex =
+      closestApproach({{0, 0}, {4 + clearance, 0}, {4 + clearance, 4}}, {4.0, clearance});
+  EXPECT_GT(by_arc, RobotConfig{}.radius_m + 0.01) << "the turn in small vertices";
+  EXPECT_GT(by_vertex, RobotConfig{}.radius_m + 0.01) << "the turn in one vertex";
+}
+
 // ---- bigworld: grid A* through the doors, then the follower in the simulator ----
 
 // A* on 0.2 m cells over cells with clearance >= min_clearance (distance field), with a cost

@@ -28,7 +28,9 @@ namespace fs = std::filesystem;
 // summary.world reports the lidar caster cost model (smallworld keeps the Box2D caster).
 // Then summary.json gained time_limit_s (the limit in force); with that key left out of the
 // hash, the run hashed to the previous value (0x1b10c997a593a60e): nothing else changed.
-constexpr std::uint64_t kGoldenHash = 0x934338b9d9d847f2ULL;
+// Then the path follower measures turns over its look-ahead and holds the look-ahead point at a
+// sharp turn (control.sharp_turn_deg): pure pursuit had cut corners into walls.
+constexpr std::uint64_t kGoldenHash = 0x4956afa843936843ULL;
 
 std::string readFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

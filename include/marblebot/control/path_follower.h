@@ -4,7 +4,10 @@
 // that grows with speed, speed limits from the curvature, before sharp corners and before the
 // goal (v^2 = v_corner^2 + 2 a d), and a turn on the spot when the path lies far off the
 // heading. Progress along the path only moves forward, so a path that passes near itself is
-// not short-cut.
+// not short-cut. A turn is measured over the look-ahead at cruise speed, so that a planner's
+// path that turns a corner in many small vertices slows the robot as one corner does; the
+// look-ahead point is held at the first vertex of a sharp turn (control.sharp_turn_deg) until
+// the robot is there, so pure pursuit does not cut inside it.
 #include <vector>
 
 #include "marblebot/core/config.h"
@@ -43,10 +46,17 @@ class PathFollower {
   Point2 pointAt(double arc_m) const;
   void updateProgress(const Point2& p);
   double cornerSpeedLimit() const;
+  /// Heading change (rad, absolute) of the path over [arc_[i], arc_[i] + turn window].
+  double turnFrom(std::size_t vertex) const;
+  /// Where the look-ahead point goes (arc length): `arc_m`, or the first vertex of a sharp
+  /// turn before it that the progress has not reached yet.
+  double lookaheadArc(double arc_m) const;
   ControlConfig control_;
   RobotConfig robot_;
   std::vector<Point2> path_;
-  std::vector<double> arc_;  ///< arc length at each vertex
+  std::vector<double> arc_;     ///< arc length at each vertex
+  std::vector<double> turn_;    ///< signed heading change at each vertex (rad; 0 at the ends)
+  double turn_window_m_ = 0.0;  ///< look-ahead at cruise speed: turns are summed over this
   double total_length_ = 0.0;
   double progress_m_ = 0.0;
   std::size_t segment_ = 0;

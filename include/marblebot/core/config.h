@@ -267,6 +267,10 @@ struct ControlConfig {
   double goal_tolerance_m = 0.1;    ///< arrived when this close to the last point
   double turn_in_place_rad = 0.5;   ///< heading error above which it turns on the spot
   double heading_gain = 2.5;        ///< turn rate per rad of heading error when turning in place
+  /// A turn of at least this much (deg; summed over the vertices within the look-ahead at
+  /// cruise speed) is driven to its first vertex before the robot turns: pure pursuit would
+  /// cut inside it by a good part of the look-ahead, and paths run at the least clearance there.
+  double sharp_turn_deg = 15.0;
 };
 
 /// Fuzzy obstacle avoidance (issue #4): rules in an FLL file, plus the escape state.
