@@ -8,9 +8,9 @@
 namespace marblebot::app {
 
 Commands::Commands(CLI::App& app) {
-  for (auto add :
-       {addRunCommand, addRoomsCommand, addOpenloopCommand, addWanderCommand, addQlearnCommand,
-        addCameraCommand, addCalibrateCommand, addSweepCommand, addReportCommand})
+  for (auto add : {addRunCommand, addRoomsCommand, addOpenloopCommand, addWanderCommand,
+                   addQlearnCommand, addCameraCommand, addCalibrateCommand, addSweepCommand,
+                   addReportCommand, addLocalizeCommand})
     subcommands_.push_back(add(app));
   CLI::App* eval =
       app.add_subcommand("eval", "The seed's experiments over seeds: tables, CSV, plots");

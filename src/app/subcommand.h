@@ -24,6 +24,7 @@ Subcommand addCameraCommand(CLI::App& app);     // issue #7
 Subcommand addCalibrateCommand(CLI::App& app);  // issue #7
 Subcommand addSweepCommand(CLI::App& app);      // issue #15
 Subcommand addReportCommand(CLI::App& app);     // issue #15
+Subcommand addLocalizeCommand(CLI::App& app);   // issue #19
 
 // `marblebot eval NAME`: one function per experiment, given the `eval` subcommand.
 Subcommand addEvalStrategyCommand(CLI::App& eval);      // issue #3

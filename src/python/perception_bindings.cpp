@@ -8,6 +8,7 @@
 #include "env_core.h"
 #include "marblebot/core/error.h"
 #include "marblebot/localization/carmen_log.h"
+#include "marblebot/localization/log_replay.h"
 #include "marblebot/localization/monte_carlo_localizer.h"
 #include "marblebot/vision/marble_detector.h"
 
@@ -68,33 +69,28 @@ py::dict localizeLog(const std::string& map_path, const std::string& log_path,
   std::ifstream in(log_path);
   if (!in) throw InputError(log_path + ": cannot open the CARMEN log");
   const std::vector<CarmenScanRecord> records = readCarmenLog(in, log_path);
-  MonteCarloLocalizer filter(map.grid, config.localization, seed);
+  std::optional<Pose2> initial;
   if (start) {
     const std::vector<double>& s = *start;
     if (s.size() != 3) throw InputError("start: expected (x, y, theta) in m, m, rad");
-    const LocalizationConfig& l = config.localization;
-    filter.initialiseAt(
-        {s[0], s[1], s[2]},
-        diagonalCovariance(l.initial_stddev_m, l.initial_stddev_m, degToRad(l.initial_stddev_deg)));
-  } else {
-    filter.initialiseGlobal();
+    initial = Pose2{s[0], s[1], s[2]};
+  }
+  LogReplay replay;
+  {
+    py::gil_scoped_release release;
+    replay = replayLog(map.grid, config.localization, records, initial, seed);
   }
   const auto n = static_cast<py::ssize_t>(records.size());
   py::array_t<double> t(n), estimate({n, py::ssize_t{3}}), odometry({n, py::ssize_t{3}});
   std::vector<std::string> status(records.size());
-  {
-    py::gil_scoped_release release;
-    for (std::size_t i = 0; i < records.size(); ++i) {
-      filter.addOdometry(records[i].odometry);
-      filter.addScan(records[i].scan);
-      const Pose2 e = filter.estimate(), o = records[i].odometry.pose;
-      double* row = estimate.mutable_data(static_cast<py::ssize_t>(i), 0);
-      row[0] = e.x, row[1] = e.y, row[2] = e.theta;
-      row = odometry.mutable_data(static_cast<py::ssize_t>(i), 0);
-      row[0] = o.x, row[1] = o.y, row[2] = o.theta;
-      *t.mutable_data(static_cast<py::ssize_t>(i)) = records[i].scan.stamp_s;
-      status[i] = toString(filter.status());
-    }
+  for (std::size_t i = 0; i < replay.steps.size(); ++i) {
+    const LogReplayStep& step = replay.steps[i];
+    double* row = estimate.mutable_data(static_cast<py::ssize_t>(i), 0);
+    row[0] = step.estimate.x, row[1] = step.estimate.y, row[2] = step.estimate.theta;
+    row = odometry.mutable_data(static_cast<py::ssize_t>(i), 0);
+    row[0] = step.odometry.x, row[1] = step.odometry.y, row[2] = step.odometry.theta;
+    *t.mutable_data(static_cast<py::ssize_t>(i)) = step.t_s;
+    status[i] = toString(step.status);
   }
   py::dict out;
   out["t_s"] = t;
@@ -102,7 +98,7 @@ py::dict localizeLog(const std::string& map_path, const std::string& log_path,
   out["odometry"] = odometry;
   out["status"] = status;
   out["scans"] = records.size();
-  out["updates"] = filter.summary().updates;
+  out["updates"] = replay.summary.updates;
   return out;
 }
 

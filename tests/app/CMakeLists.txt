@@ -19,3 +19,7 @@ add_dependencies(reliability_scenario_test marblebot)
 marblebot_test(sweep_scenario_test SOURCES sweep_scenario_test.cpp
                LIBS nlohmann_json::nlohmann_json LABELS scenario)
 add_dependencies(sweep_scenario_test marblebot)
+# localize: a run's CARMEN log through the particle filter again (issue #19, item 3).
+marblebot_test(localize_scenario_test SOURCES localize_scenario_test.cpp
+               LIBS nlohmann_json::nlohmann_json LABELS scenario)
+add_dependencies(localize_scenario_test marblebot)

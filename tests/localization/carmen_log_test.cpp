@@ -121,5 +121,57 @@ TEST(CarmenLog, ABrokenLineIsAnInputErrorNamingIt) {
   EXPECT_THROW(readCarmenLog(word, "log"), InputError);
 }
 
+// Errors name the line: a count that does not match the ranges after it (fields left over), and
+// a field that is not a finite number (a writer's NaN).
+TEST(CarmenLog, AWrongCountOrANanNamesTheLine) {
+  const auto message = [](const std::string& log) {
+    std::istringstream in(log);
+    try {
+      readCarmenLog(in, "x.log");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // 2 beams declared, 3 given: the fields after them are read one place late.
+  const std::string count =
+      "ROBOTLASER1 0 -1 2 1 10 0.01 0 2 2.5 2.5 2.5 0 0 0 0 0 0 0 0 0 0 0 0 5 h 5";
+  EXPECT_NE(message("#\n" + count + "\n").find("x.log:2: "), std::string::npos) << message(count);
+  const std::string extra =
+      "ROBOTLASER1 0 -1 2 1 10 0.01 0 2 2.5 2.5 0 0 0 0 0 0 0 0 0 0 0 0 5 h 5 7";
+  EXPECT_NE(message(extra).find("x.log:1: fields left over"), std::string::npos) << message(extra);
+  const std::string nan = "ROBOTLASER1 0 -1 2 1 10 0.01 0 2 1 nan 0 0 0 0 0 0 0 0 0 0 0 0 5 h 5";
+  EXPECT_NE(message(nan).find("x.log:1: a range 'nan' is not a finite number"), std::string::npos)
+      << message(nan);
+  EXPECT_NE(message("FLASER 3 1 2\n").find("x.log:1: the line ends before a range"),
+            std::string::npos);
+}
+
+// FLASER (the classic datasets' front laser): n beams from -fov/2 to +fov/2, ends included, the
+// scanner mount from the laser pose and the odometry pose; TRUEPOS gives the scans after it their
+// reference pose. Hand-computed: 181 beams over 180 deg are 1 deg apart from -90 deg; laser pose
+// (1.1, 2, 0) with odometry (1, 2, 0) is a mount 0.1 m ahead.
+TEST(CarmenLog, FrontLaserAndTruePosLines) {
+  std::string flaser = "FLASER 181";
+  for (int i = 0; i < 181; ++i) flaser += i == 90 ? " 90" : " 2.5";
+  flaser += " 1.1 2 0 1 2 0 12.5 host 12.5";
+  std::istringstream in("TRUEPOS 5 6 0.5 1 2 0 12.4 host 12.4\n" + flaser + "\n");
+  const std::vector<CarmenScanRecord> records = readCarmenLog(in, "x.log", {kPi, 80.0});
+  ASSERT_EQ(records.size(), 1u);
+  const CarmenScanRecord& r = records[0];
+  EXPECT_DOUBLE_EQ(r.scan.angle_min_rad, -kPi / 2);
+  EXPECT_DOUBLE_EQ(r.scan.angle_increment_rad, kPi / 180);
+  ASSERT_EQ(r.scan.ranges.size(), 181u);
+  EXPECT_EQ(r.scan.ranges[0], 2.5);
+  EXPECT_TRUE(std::isinf(r.scan.ranges[90])) << "90 m is beyond the 80 m range: no return";
+  EXPECT_NEAR(r.scan.mount.x, 0.1, 1e-12);
+  EXPECT_NEAR(r.scan.mount.y, 0.0, 1e-12);
+  EXPECT_EQ(r.odometry.pose.x, 1.0);
+  EXPECT_EQ(r.scan.stamp_s, 12.5);
+  ASSERT_TRUE(r.truth.has_value());
+  EXPECT_EQ(r.truth->x, 5.0);
+  EXPECT_EQ(r.truth->theta, 0.5);
+}
+
 }  // namespace
 }  // namespace marblebot

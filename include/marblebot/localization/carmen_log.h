@@ -11,6 +11,7 @@
 // range at or beyond range_max is written as range_max, which readers take as invalid; NaN and
 // non-positive ranges are written as 0 (also invalid).
 #include <istream>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -23,6 +24,16 @@ namespace marblebot {
 struct CarmenScanRecord {
   LaserScan scan;
   OdometryReading odometry;
+  /// The reference pose (map frame) of the log's last TRUEPOS line before the scan, if any.
+  std::optional<Pose2> truth;
+};
+
+/// How the old-style FLASER lines (no scanner geometry of their own) are read: their beams
+/// span `fov_rad` from -fov/2 to +fov/2, ends included (CARMEN's front laser: 180 deg), and
+/// ranges at or beyond `max_range_m` are no return.
+struct FlaserGeometry {
+  double fov_rad = 3.14159265358979323846;
+  double max_range_m = 80.0;
 };
 
 /// One ROBOTLASER1 line (no newline). Metres, radians, seconds.
@@ -34,11 +45,20 @@ std::string carmenRobotLaserLine(const LaserScan& scan, const OdometryReading& o
 void writeCarmenLog(std::ostream& out, const std::vector<CarmenScanRecord>& records,
                     const std::string& hostname = "marblebot");
 
-/// Reads the ROBOTLASER1 lines of a CARMEN log (other lines and # comments are skipped): the
-/// scan (angle_min = start_angle, increment = angular_res, range_max = max_range, range_min 0,
-/// mount = odometry^-1 * laser pose, stamp = timestamp) and the odometry (pose, tv, rv). Ranges
-/// at or beyond max_range read as +inf (no return), as the writer meant them. Throws InputError
-/// naming `source`, the line number and what is wrong.
-std::vector<CarmenScanRecord> readCarmenLog(std::istream& in, const std::string& source);
+/// Reads the scans of a CARMEN log, as the classic public 2D datasets and marblebot write them
+/// (other lines and # comments are skipped):
+/// - ROBOTLASER1: the scan (angle_min = start_angle, increment = angular_res, range_max =
+///   max_range, range_min 0, mount = odometry^-1 * laser pose, stamp = timestamp) and the
+///   odometry (pose, tv, rv);
+/// - FLASER num r1..rn x y theta odom_x odom_y odom_theta timestamp host logger_timestamp: the
+///   same, with the beam geometry of `flaser` and no speeds;
+/// - TRUEPOS true_x true_y true_theta odom_x odom_y odom_theta timestamp host logger_timestamp:
+///   the reference pose of the scans that follow it.
+/// Ranges at or beyond max_range read as +inf (no return), as the writers meant them. A field
+/// that is not a finite number, a line that ends early or has fields left over (a beam count
+/// that does not match the ranges) throws InputError naming `source`, the line number and what
+/// is wrong.
+std::vector<CarmenScanRecord> readCarmenLog(std::istream& in, const std::string& source,
+                                            const FlaserGeometry& flaser = {});
 
 }  // namespace marblebot
