@@ -2,6 +2,7 @@
 // Starting the real marblebot binary from a test: a child process with stdout and stderr in
 // files, stdin from /dev/null, a working folder, signals and a timeout.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -11,9 +12,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace marblebot_test {
@@ -138,5 +141,39 @@ inline std::string describe(const ProcessResult& r) {
        << r.err;
   return text.str();
 }
+
+/// A fixture for the scenario tests: a fresh folder under the system's temporary folder for each
+/// test (kept, and named on stderr, when the test failed), and the binary run in it.
+class ChildProcessTest : public ::testing::Test {
+ protected:
+  /// `tag` names the folders: marblebot-<tag>-XXXXXX.
+  explicit ChildProcessTest(std::string tag) : tag_(std::move(tag)) {}
+  void SetUp() override {
+    std::string pattern = (fs::temp_directory_path() / ("marblebot-" + tag_ + "-XXXXXX")).string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    tmp_ = pattern;
+  }
+  void TearDown() override {
+    if (HasFailure()) {
+      std::cerr << "(kept " << tmp_ << " for inspection)\n";
+      return;
+    }
+    std::error_code ignored;
+    fs::remove_all(tmp_, ignored);
+  }
+  /// `marblebot ARGS...` in the test's folder, waited for at most `timeout`.
+  ProcessResult marblebot(const std::vector<std::string>& args,
+                          std::chrono::milliseconds timeout = 60s) {
+    Child child(args, tmp_);
+    EXPECT_TRUE(child.started());
+    return child.wait(timeout);
+  }
+  std::string path(const std::string& name) const { return (tmp_ / name).string(); }
+
+  fs::path tmp_;
+
+ private:
+  std::string tag_;
+};
 
 }  // namespace marblebot_test

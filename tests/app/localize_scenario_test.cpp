@@ -16,7 +16,6 @@
 namespace {
 
 namespace fs = std::filesystem;
-using marblebot_test::Child;
 using marblebot_test::describe;
 using marblebot_test::ProcessResult;
 using marblebot_test::readFile;
@@ -26,26 +25,9 @@ using namespace std::chrono_literals;
 
 const std::string kSmallWorld = std::string(MARBLEBOT_SOURCE_DIR) + "/maps/smallworld.yaml";
 
-class Localize : public ::testing::Test {
+class Localize : public marblebot_test::ChildProcessTest {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "marblebot-localize-XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    tmp_ = pattern;
-  }
-  void TearDown() override {
-    if (HasFailure()) {
-      std::cerr << "(kept " << tmp_ << " for inspection)\n";
-      return;
-    }
-    std::error_code ignored;
-    fs::remove_all(tmp_, ignored);
-  }
-  ProcessResult marblebot(const std::vector<std::string>& args) {
-    Child child(args, tmp_);
-    EXPECT_TRUE(child.started());
-    return child.wait(120s);
-  }
+  Localize() : ChildProcessTest("localize") {}
   // A 60 s mission on smallworld, seed 5, with the particle filter and a CARMEN log.
   json recordRun() {
     const ProcessResult r =
@@ -54,13 +36,11 @@ class Localize : public ::testing::Test {
     EXPECT_EQ(r.exit_code, 0) << describe(r);
     return json::parse(readFile(tmp_ / "run" / "summary.json"));
   }
-  std::string path(const std::string& name) const { return (tmp_ / name).string(); }
   std::string startOf(const json& summary) const {
     const json& s = summary.at("start");
     return std::to_string(s[0].get<double>()) + "," + std::to_string(s[1].get<double>()) + "," +
            std::to_string(s[2].get<double>());
   }
-  fs::path tmp_;
 };
 
 TEST_F(Localize, ARunsOwnLogWithItsSeedReproducesItsFilterEstimate) {

@@ -43,35 +43,15 @@ const std::vector<std::string> kRunFiles = {"summary.json", "trajectory.csv",  "
                                             "overview.png", "groundtruth.tum", "estimate.tum",
                                             "config.yaml"};
 
-class Reliability : public ::testing::Test {
+class Reliability : public marblebot_test::ChildProcessTest {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "marblebot-reliability-XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    tmp_ = pattern;
-  }
-  void TearDown() override {
-    if (HasFailure()) {
-      std::cerr << "(kept " << tmp_ << " for inspection)\n";
-      return;
-    }
-    std::error_code ignored;
-    fs::remove_all(tmp_, ignored);
-  }
-  ProcessResult marblebot(const std::vector<std::string>& args,
-                          std::chrono::milliseconds timeout = 60s) {
-    Child child(args, tmp_);
-    EXPECT_TRUE(child.started());
-    return child.wait(timeout);
-  }
-  std::string path(const std::string& name) const { return (tmp_ / name).string(); }
+  Reliability() : ChildProcessTest("reliability") {}
   /// A map YAML beside a copy of the empty box image, with `keys` after `image:`.
   std::string mapYaml(const std::string& name, const std::string& keys) {
     fs::copy_file(kEmptyBoxPng, tmp_ / (name + ".png"), fs::copy_options::overwrite_existing);
     writeFile(tmp_ / (name + ".yaml"), "image: " + name + ".png\n" + keys);
     return path(name + ".yaml");
   }
-  fs::path tmp_;
 };
 
 // Exit 2, one line on stderr starting "marblebot: " that names every `names`, no crash noise,

@@ -134,28 +134,9 @@ json withoutWallClock(json j) {
 
 // ---------------------------------------------------------------- fixture
 
-class Scenario : public ::testing::Test {
+class Scenario : public marblebot_test::ChildProcessTest {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "marblebot-scenario-XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    tmp_ = pattern;
-  }
-  void TearDown() override {
-    if (HasFailure()) {
-      std::cerr << "(kept " << tmp_ << " for inspection)\n";
-      return;
-    }
-    std::error_code ignored;
-    fs::remove_all(tmp_, ignored);
-  }
-
-  ProcessResult marblebot(const std::vector<std::string>& args,
-                          std::chrono::milliseconds timeout = 60s) {
-    Child child(args, tmp_);
-    EXPECT_TRUE(child.started());
-    return child.wait(timeout);
-  }
+  Scenario() : ChildProcessTest("scenario") {}
 
   /// `marblebot run --map MAP --out OUT --quiet EXTRA...`; expects exit 0.
   ProcessResult runOk(const std::string& map, const fs::path& out,
@@ -166,8 +147,6 @@ class Scenario : public ::testing::Test {
     EXPECT_EQ(r.exit_code, 0) << describe(r);
     return r;
   }
-
-  fs::path tmp_;
 };
 
 // ---------------------------------------------------------------- 1. determinism
