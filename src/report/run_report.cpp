@@ -97,6 +97,9 @@ std::string summaryJson(const RunSummary& s) {
     for (const auto& [t, text] : s.events) events.push_back({{"t_s", t}, {"event", text}});
     mission["events"] = events;
     j["mission"] = mission;
+    nlohmann::ordered_json efficiency = nlohmann::ordered_json::object();
+    for (const auto& [name, value] : s.efficiency) efficiency[name] = numberOrNull(value);
+    j["efficiency"] = efficiency;
   }
   nlohmann::ordered_json profile = nlohmann::ordered_json::object();
   for (const auto& [phase, seconds] : s.profile) profile[phase] = seconds;

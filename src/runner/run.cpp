@@ -18,6 +18,7 @@
 #include "marblebot/report/run_video.h"
 #include "marblebot/runner/episode.h"
 #include "marblebot/runner/observers.h"
+#include "marblebot/runner/oracle_tour.h"
 #include "marblebot/vision/marble_vision.h"
 
 #ifndef MARBLEBOT_VERSION
@@ -126,6 +127,20 @@ void summariseMission(const Mission& mission, const MarbleVision* vision, const 
   for (const MissionEvent& e : mission.events()) s.events.emplace_back(e.t_s, e.text);
 }
 
+// The run against the oracle that knew where the marbles were (evaluation: ground truth).
+std::vector<std::pair<std::string, double>> missionEfficiency(
+    const RunRequest& request, const std::vector<MarbleRecord>& marbles, const RunSummary& s) {
+  const Config& c = request.config;
+  const DistanceField field = request.field ? *request.field : DistanceField(request.map->grid);
+  std::vector<Point2> positions;
+  for (const MarbleRecord& m : marbles) positions.push_back(m.truth);
+  const OracleTour oracle =
+      oracleTour(request.map->grid, field, {request.start.x, request.start.y}, positions,
+                 c.robot.radius_m + c.rooms.clearance_margin_m,
+                 c.robot.radius_m + c.marbles.radius_m, c.rooms.geodesic_cell_m, c.sim.seed);
+  return efficiencyFigures(oracle, c.control.max_speed_m_s, s.distance_m, s.sim_time_s, marbles);
+}
+
 void writeOutputs(const RunRequest& request, const OutputDirectory& out, const Episode& episode,
                   const Mission* mission, const OverviewPath& path, RunSummary& summary) {
   const auto t0 = Clock::now();
@@ -135,6 +150,7 @@ void writeOutputs(const RunRequest& request, const OutputDirectory& out, const E
   if (mission) {
     plan = missionOutputs(*mission, episode.vision(), request.start, marbles);
     summariseMission(*mission, episode.vision(), plan, marbles, summary);
+    summary.efficiency = missionEfficiency(request, marbles, summary);
   }
   out.writeText("config.yaml", configToYaml(request.config));
   out.writeText("marbles.csv", marblesCsv(marbles));

@@ -81,6 +81,10 @@ bool parseNumber(const std::string& text, double& value) {
   return end == text.c_str() + text.size() && std::isfinite(value);
 }
 
+struct Point2D {
+  double x = 0.0, y = 0.0;
+};
+
 struct Csv {
   std::string header;
   std::vector<std::vector<std::string>> rows;
@@ -411,6 +415,61 @@ TEST_F(Scenario, SimTimeEqualsDuration) {
 // sim.duration_s 0 (the default): a mission's limit is mission.time_limit_factor x its route's
 // nominal time, route length / (0.5 x control.max_speed_m_s) + nodes x look_turn / look rate,
 // and at least 3600 s. The route's nodes and geodesic length are read from summary.json.
+// The oracle (issue #18): the shortest open tour from the start that touches every marble (the
+// robot's centre within robot radius + marble radius of it). In the empty box every place at
+// the clearance is joined by a straight line, so an independent computation is exact enough:
+// every visiting order, and along each order the best touching places on a 2 cm lattice of each
+// marble's touching disc (dynamic programming), with straight legs. The oracle's geodesics run
+// on a 0.2 m grid (measured: 10.00 m against 9.53 m here, 5% longer on these short legs) and its
+// places are refined by a heuristic: within 6% of this, and not below it by more than the
+// lattice's error.
+TEST_F(Scenario, OracleTourTouchesEveryMarbleAlmostAsShortAsAnExactStraightLineTour) {
+  const fs::path out = tmp_ / "oracle";
+  runOk(kEmptyBox, out, {"--marbles", "3"});
+  const json s = readJson(out / "summary.json");
+  ASSERT_TRUE(s.contains("efficiency")) << s.dump();
+  const double oracle = s["efficiency"].value("oracle_tour_m", -1.0);
+  std::vector<Point2D> marbles;
+  for (const auto& row : readCsv(out / "marbles.csv").rows)
+    marbles.push_back({std::stod(row[1]), std::stod(row[2])});
+  ASSERT_EQ(marbles.size(), 3u);
+  const Point2D start{s["start"][0].get<double>(), s["start"][1].get<double>()};
+  const double touch = 0.25 + 0.5, clearance = 0.30;  // robot and marble radii; radius + margin
+  // empty_box: free [0.2, 9.8] x [0.2, 7.8] m (10 x 8 m, 0.2 m walls); places keep the clearance.
+  const auto fits = [&](Point2D p) {
+    return p.x >= 0.2 + clearance && p.x <= 9.8 - clearance && p.y >= 0.2 + clearance &&
+           p.y <= 7.8 - clearance;
+  };
+  std::vector<std::vector<Point2D>> discs(3);
+  for (int k = 0; k < 3; ++k)
+    for (double dx = -touch; dx <= touch; dx += 0.02)
+      for (double dy = -touch; dy <= touch; dy += 0.02) {
+        const Point2D p{marbles[k].x + dx, marbles[k].y + dy};
+        if (std::hypot(dx, dy) <= touch && fits(p)) discs[k].push_back(p);
+      }
+  std::vector<int> order{0, 1, 2};
+  double best = INFINITY;
+  do {
+    std::vector<double> cost;  // best tour length ending at each place of the current marble
+    std::vector<Point2D> places{start};
+    std::vector<double> previous{0.0};
+    for (int k : order) {
+      cost.assign(discs[k].size(), INFINITY);
+      for (std::size_t j = 0; j < discs[k].size(); ++j)
+        for (std::size_t i = 0; i < places.size(); ++i)
+          cost[j] = std::min(cost[j], previous[i] + std::hypot(discs[k][j].x - places[i].x,
+                                                               discs[k][j].y - places[i].y));
+      places = discs[k];
+      previous = cost;
+    }
+    best = std::min(best, *std::min_element(previous.begin(), previous.end()));
+  } while (std::next_permutation(order.begin(), order.end()));
+  EXPECT_LT(oracle, 1.06 * best) << "exact straight-line tour " << best << " m";
+  EXPECT_GT(oracle, best - 0.05) << "exact straight-line tour " << best << " m";
+  EXPECT_NEAR(s["efficiency"].value("distance_over_oracle", -1.0),
+              s.value("distance_m", 0.0) / oracle, 1e-9);
+}
+
 TEST_F(Scenario, DefaultTimeLimitIsTheMissionsOwnFromItsRoute) {
   const auto route_of = [](const json& s, int& nodes, double& length_m) {
     const std::string route =

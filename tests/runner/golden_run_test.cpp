@@ -30,7 +30,9 @@ namespace fs = std::filesystem;
 // hash, the run hashed to the previous value (0x1b10c997a593a60e): nothing else changed.
 // Then the path follower measures turns over its look-ahead and holds the look-ahead point at a
 // sharp turn (control.sharp_turn_deg): pure pursuit had cut corners into walls.
-constexpr std::uint64_t kGoldenHash = 0x4956afa843936843ULL;
+// Then summary.json gained "efficiency" (the oracle tour, evaluation only): nothing the run does
+// changed (trajectory.csv and marbles.csv as before).
+constexpr std::uint64_t kGoldenHash = 0x7e65b7c6062ed7a5ULL;
 
 std::string readFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

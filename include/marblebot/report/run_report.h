@@ -92,6 +92,8 @@ struct RunSummary {
   std::string mission_phase;                            ///< phase at the end
   std::vector<std::pair<std::string, double>> mission;  ///< mission counters
   std::vector<std::pair<double, std::string>> events;   ///< (sim s, what the mission decided)
+  /// Against the oracle tour (runner/oracle_tour.h), missions only; NaN: not defined.
+  std::vector<std::pair<std::string, double>> efficiency;
   std::vector<std::pair<double, Point2>>
       collision_log;  ///< (sim s, true robot centre) per collision
 };
