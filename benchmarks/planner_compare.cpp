@@ -130,18 +130,22 @@ int main(int argc, char** argv) {
     for (double margin : {0.05, 0.25}) {
       const double clearance = 0.25 + margin;
       const std::vector<Pair> pairs = pairsOf(map, field, pairs_per_map, clearance);
-      for (PlanningAlgorithm a : algorithms) measure(map, field, pairs, clearance, a, max_iterations, rows[planningAlgorithmName(a)]);
-      std::fprintf(stderr, "%s clearance %.2f m: %zu pairs\n", path.c_str(), clearance, pairs.size());
+      for (PlanningAlgorithm a : algorithms)
+        measure(map, field, pairs, clearance, a, max_iterations, rows[planningAlgorithmName(a)]);
+      std::fprintf(stderr, "%s clearance %.2f m: %zu pairs\n", path.c_str(), clearance,
+                   pairs.size());
     }
   }
-  std::printf("| algorithm | queries | time per query median / p95 / max (ms) | length / grid optimum median / max | failures | infeasible answered |\n");
+  std::printf(
+      "| algorithm | queries | time per query median / p95 / max (ms) | length / grid optimum "
+      "median / max | failures | infeasible answered |\n");
   std::printf("| --- | --- | --- | --- | --- | --- |\n");
   for (PlanningAlgorithm a : algorithms) {
     const Row& r = rows[planningAlgorithmName(a)];
-    std::printf("| %s | %d | %.2f / %.2f / %.2f | %.3f / %.3f | %d | %d |\n", planningAlgorithmName(a),
-                r.queries, percentileOf(r.times_ms, 0.5), percentileOf(r.times_ms, 0.95),
-                percentileOf(r.times_ms, 1.0), percentileOf(r.ratios, 0.5),
-                percentileOf(r.ratios, 1.0), r.failures, r.infeasible);
+    std::printf("| %s | %d | %.2f / %.2f / %.2f | %.3f / %.3f | %d | %d |\n",
+                planningAlgorithmName(a), r.queries, percentileOf(r.times_ms, 0.5),
+                percentileOf(r.times_ms, 0.95), percentileOf(r.times_ms, 1.0),
+                percentileOf(r.ratios, 0.5), percentileOf(r.ratios, 1.0), r.failures, r.infeasible);
   }
   return 0;
 }

@@ -130,8 +130,7 @@ DistanceField::DistanceField(const OccupancyGrid& grid) {
   if (cells > 0) {
     // The ring of wall around the padded grid gives every row and column a wall square.
     const PaddedGrid padded(grid);
-    rowPass(padded, nearestWallRows(padded), data->resolution_m, data->distance_m,
-            data->feature);
+    rowPass(padded, nearestWallRows(padded), data->resolution_m, data->distance_m, data->feature);
     data->max_distance_m = *std::max_element(data->distance_m.begin(), data->distance_m.end());
   }
   data_ = std::move(data);

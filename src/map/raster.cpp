@@ -92,8 +92,8 @@ double segmentClearanceBound(const OccupancyGrid& grid, const DistanceField& fie
   while (true) {
     const double exit_m = std::min({along_col.nextCrossingM(), along_row.nextCrossingM(), length});
     const Point2 centre = grid.cellCentre(cell);
-    const double reach = std::max(distance(pointAt(enter_m), centre),
-                                  distance(pointAt(exit_m), centre));
+    const double reach =
+        std::max(distance(pointAt(enter_m), centre), distance(pointAt(exit_m), centre));
     bound = std::min(bound, field.at(cell) - reach);
     if (bound < stop_below_m || exit_m >= length) return bound;
     if (along_col.nextCrossingM() <= along_row.nextCrossingM())

@@ -2,8 +2,8 @@
 
 #include "marblebot/map/raster.h"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -125,8 +125,7 @@ std::optional<std::vector<Point2>> LegPlanner::planNarrow(Point2 from, Point2 to
     // Moving to the valid place first could double back (a loop at the leg's start): head for
     // the next waypoint at once when that gets no closer to the walls than the robot already is.
     const double here = std::min(clearance, field_.atWorld(from));
-    if (waypoints.size() >= 3 &&
-        segmentClearanceBound(grid_, field_, from, waypoints[2]) >= here)
+    if (waypoints.size() >= 3 && segmentClearanceBound(grid_, field_, from, waypoints[2]) >= here)
       waypoints.erase(waypoints.begin() + 1);
   }
   return waypoints;

@@ -104,7 +104,8 @@ std::vector<GridPlanner::Entry> GridPlanner::entries(Point2 p) const {
     for (int i = i0 - kEntryReach; i <= i0 + kEntryReach; ++i) {
       if (i < 0 || j < 0 || i >= cols_ || j >= rows_) continue;
       const int q = j * cols_ + i;
-      if (level_[q] > 0 && joinClear(p, position(q))) found.push_back({q, distance(p, position(q))});
+      if (level_[q] > 0 && joinClear(p, position(q)))
+        found.push_back({q, distance(p, position(q))});
     }
   return found;
 }
@@ -116,7 +117,7 @@ std::optional<std::vector<int>> GridPlanner::search(const std::vector<Entry>& so
                                                     const std::vector<Entry>& targets, Point2 goal,
                                                     GridSearchStats* stats) const {
   const int goal_node = static_cast<int>(level_.size());  // virtual: reached from a target
-  if (++query_ == 0) {  // the stamps wrapped around: start afresh
+  if (++query_ == 0) {                                    // the stamps wrapped around: start afresh
     std::fill(seen_.begin(), seen_.end(), 0);
     std::fill(closed_.begin(), closed_.end(), 0);
     query_ = 1;
@@ -145,7 +146,8 @@ std::optional<std::vector<int>> GridPlanner::search(const std::vector<Entry>& so
     for (int dj = -1; dj <= 1; ++dj)
       for (int di = -1; di <= 1; ++di) {
         if ((di == 0 && dj == 0) || !edgeValid(u, di, dj)) continue;
-        push((u / cols_ + dj) * cols_ + u % cols_ + di, g_[u] + (di && dj ? diagonal : spacing_m_), u);
+        push((u / cols_ + dj) * cols_ + u % cols_ + di, g_[u] + (di && dj ? diagonal : spacing_m_),
+             u);
       }
   }
   if (closed_[goal_node] != query_) return std::nullopt;

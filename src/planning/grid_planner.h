@@ -78,8 +78,8 @@ class GridPlanner {
   const DistanceField& field_;
   double clearance_m_;
   int stride_;
-  int cols_ = 0, rows_ = 0;      ///< lattice size
-  double spacing_m_ = 0.0;       ///< between lattice points
+  int cols_ = 0, rows_ = 0;              ///< lattice size
+  double spacing_m_ = 0.0;               ///< between lattice points
   std::vector<std::uint8_t> level_;      ///< 0: none, 1: orthogonal edges, 2: diagonal too
   std::vector<std::int32_t> component_;  ///< -1 for points with no edge
   // Search workspace, reused across queries (a query's entries carry its stamp).

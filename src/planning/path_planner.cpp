@@ -2,10 +2,10 @@
 #include "marblebot/planning/path_planner.h"
 
 #include <ompl/base/MotionValidator.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
-#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/planners/prm/LazyPRMstar.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
@@ -64,7 +64,8 @@ class ClearanceMotionValidator final : public ob::MotionValidator {
   bool checkMotion(const ob::State* a, const ob::State* b) const override {
     const Point2 p = toPoint(a), q = toPoint(b);
     bool ok = grid_.segmentClear(p, q);
-    if (!ok && (isEnd(p) || isEnd(q))) ok = isEnd(p) ? grid_.joinClear(p, q) : grid_.joinClear(q, p);
+    if (!ok && (isEnd(p) || isEnd(q)))
+      ok = isEnd(p) ? grid_.joinClear(p, q) : grid_.joinClear(q, p);
     ok ? ++valid_ : ++invalid_;
     return ok;
   }
@@ -272,7 +273,8 @@ struct PathPlanner::Impl {
   PlanResult planGrid(Point2 from, Point2 to) const {
     planning_detail::GridSearchStats stats;
     std::optional<std::vector<Point2>> path = lattice.plan(from, to, &stats);
-    PlanResult r = path ? finish(std::move(*path), PlanStatus::kOk) : finish({}, PlanStatus::kNoPath);
+    PlanResult r =
+        path ? finish(std::move(*path), PlanStatus::kOk) : finish({}, PlanStatus::kNoPath);
     r.expansions = stats.expansions;
     return r;
   }

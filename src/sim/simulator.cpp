@@ -228,9 +228,8 @@ struct Simulator::Impl {
         const Point2 from = grid.cellCentre({col, row});
         for (int k = 0; k < 8; ++k) {
           const double angle = k * kPi / 4 + 0.1;
-          const double length =
-              castRayOnGrid(grid, from, angle, config.lidar.range_max_m).value_or(
-                  config.lidar.range_max_m);
+          const double length = castRayOnGrid(grid, from, angle, config.lidar.range_max_m)
+                                    .value_or(config.lidar.range_max_m);
           cells += (std::abs(std::cos(angle)) + std::abs(std::sin(angle))) * length / res;
           ++stamp;
           int near = 0;

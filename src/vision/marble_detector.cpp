@@ -5,9 +5,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <optional>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "marblebot/core/error.h"

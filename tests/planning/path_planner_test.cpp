@@ -141,8 +141,7 @@ void checkLegs(const std::string& map_file, int pairs) {
   const RoomsOptions rooms_options;
   const Point2 start = map.start_pose ? Point2{map.start_pose->x, map.start_pose->y} : Point2{};
   const RoomDecomposition rooms = decomposeRooms(
-      map.grid, field, rooms_options,
-      map.start_pose ? std::optional<Point2>(start) : std::nullopt);
+      map.grid, field, rooms_options, map.start_pose ? std::optional<Point2>(start) : std::nullopt);
   ASSERT_GE(rooms.nodes.size(), 4u) << map_file;
   PlannerOptions options;
   options.clearance_m = rooms_options.clearance();
@@ -162,9 +161,10 @@ void checkLegs(const std::string& map_file, int pairs) {
       const Point2 p = r.waypoints[i - 1], q = r.waypoints[i];
       const int n = std::max(1, static_cast<int>(distance(p, q) / 0.005));
       for (int j = 0; j <= n; ++j)
-        least = std::min(least, bruteForceClearance(
-                                    map.grid, {p.x + (q.x - p.x) * j / n, p.y + (q.y - p.y) * j / n},
-                                    options.clearance_m + 0.1));
+        least = std::min(
+            least,
+            bruteForceClearance(map.grid, {p.x + (q.x - p.x) * j / n, p.y + (q.y - p.y) * j / n},
+                                options.clearance_m + 0.1));
     }
     // The nodes themselves sit at the clearance or more; allow the float rounding of the field
     // at an end that sits exactly on it.
@@ -177,10 +177,11 @@ void checkLegs(const std::string& map_file, int pairs) {
 
 TEST(PlannedLegs, KeepRadiusPlusMarginFromWallSurfacesAndNeverCrossThemselves) {
   checkLegs(mapPath("bigworld.yaml"), 40);
-  const std::string dir = (std::filesystem::temp_directory_path() /
-                           ("marblebot-legs-" + std::to_string(::getpid()))).string();
-  const std::string command = std::string("'") + MARBLEBOT_MAPGEN + "' office --seed 7 --scan --out '" +
-                              dir + "' >/dev/null 2>&1";
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("marblebot-legs-" + std::to_string(::getpid())))
+          .string();
+  const std::string command = std::string("'") + MARBLEBOT_MAPGEN +
+                              "' office --seed 7 --scan --out '" + dir + "' >/dev/null 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   checkLegs(dir + "/office_7_scan.yaml", 60);
   std::filesystem::remove_all(dir);

@@ -21,8 +21,8 @@ std::optional<double> castRayOnGrid(const OccupancyGrid& grid, Point2 from, doub
 /// DistanceField::atWorld) over every point of the segment a-b: for each cell the segment
 /// crosses (exact traversal), the centre's clearance minus the farthest the crossing portion
 /// gets from that centre (the field is 1-Lipschitz), so it is never optimistic and at most a
-/// cell diagonal pessimistic (typically a fraction of a cell). Stops early, returning a value below `stop_below_m`, as soon
-/// as the bound drops under it. 0 when a or b is outside the grid.
+/// cell diagonal pessimistic (typically a fraction of a cell). Stops early, returning a value below
+/// `stop_below_m`, as soon as the bound drops under it. 0 when a or b is outside the grid.
 double segmentClearanceBound(const OccupancyGrid& grid, const DistanceField& field, Point2 a,
                              Point2 b, double stop_below_m = -1.0);
 

@@ -46,11 +46,11 @@ const char* planningAlgorithmName(PlanningAlgorithm algorithm);
 struct PlannerOptions {
   PlannerKind kind = PlannerKind::kOmpl;
   PlanningAlgorithm algorithm = PlanningAlgorithm::kGrid;
-  double clearance_m = 0.3;     ///< robot radius + margin from the wall surfaces along a path (m)
-  double grid_cell_m = 0.1;     ///< grid: lattice spacing, rounded to whole map cells (m)
-  int max_iterations = 20000;   ///< rrt_connect / lazy_prm_star: planner iterations per query
-  bool simplify = true;         ///< rrt_connect / lazy_prm_star: OMPL's shortcutting
-  std::uint64_t seed = 1;       ///< OMPL's process-wide seed (first planner only) and per query
+  double clearance_m = 0.3;    ///< robot radius + margin from the wall surfaces along a path (m)
+  double grid_cell_m = 0.1;    ///< grid: lattice spacing, rounded to whole map cells (m)
+  int max_iterations = 20000;  ///< rrt_connect / lazy_prm_star: planner iterations per query
+  bool simplify = true;        ///< rrt_connect / lazy_prm_star: OMPL's shortcutting
+  std::uint64_t seed = 1;      ///< OMPL's process-wide seed (first planner only) and per query
   void validate() const;
 };
 /// Options from the robot, rooms (clearance margin) and planning sections; `seed` is the run's.
@@ -61,9 +61,9 @@ PlannerOptions plannerOptionsFromConfig(const Config& config, PlannerKind kind);
 
 enum class PlanStatus {
   kOk,
-  kInvalidStart,    ///< `from` is outside the map or closer to a wall than the clearance
-  kInvalidGoal,     ///< same for `to`
-  kNoPath,          ///< start and goal are not connected at the clearance (decided exactly)
+  kInvalidStart,     ///< `from` is outside the map or closer to a wall than the clearance
+  kInvalidGoal,      ///< same for `to`
+  kNoPath,           ///< start and goal are not connected at the clearance (decided exactly)
   kBudgetExhausted,  ///< rrt_connect / lazy_prm_star: no path within max_iterations
   kStraightBlocked  ///< kind kStraight: the straight segment breaks the clearance (returned anyway)
 };
