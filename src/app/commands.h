@@ -22,6 +22,7 @@ struct RunOptions {
   std::optional<unsigned long long> seed;
   std::optional<double> duration_s;
   std::optional<int> marbles;
+  bool marbles_known = false;  ///< --marbles-known: mission.marbles_known=true
   std::string out_dir = "out";
   std::string localization = "pf";
   std::string route = "tsp";

@@ -37,11 +37,15 @@ std::string exactText(double value) {
   return std::string(buffer, result.ptr);
 }
 
+// --marbles-known as the config value it sets (so the recorded command keeps option-value pairs).
+const char* const kMarblesKnown = "mission.marbles_known=true";
+
 std::vector<std::string> configOverrides(const RunOptions& o) {
   std::vector<std::string> overrides = o.overrides;
   if (o.seed) overrides.push_back("sim.seed=" + std::to_string(*o.seed));
   if (o.duration_s) overrides.push_back("sim.duration_s=" + exactText(*o.duration_s));
   if (o.marbles) overrides.push_back("marbles.count=" + std::to_string(*o.marbles));
+  if (o.marbles_known) overrides.push_back(kMarblesKnown);
   return overrides;
 }
 
@@ -75,6 +79,7 @@ std::vector<std::string> runCommandLine(const RunOptions& o, const Config& confi
     args.insert(args.end(), {"--localization-case", o.localization_case});
   if (o.kidnap_at_s) args.insert(args.end(), {"--kidnap-at", exactText(*o.kidnap_at_s)});
   for (const std::string& assignment : o.overrides) args.insert(args.end(), {"--set", assignment});
+  if (o.marbles_known) args.insert(args.end(), {"--set", kMarblesKnown});
   return args;
 }
 
@@ -159,6 +164,9 @@ void addRunOptions(CLI::App* run, RunOptions& o) {
       "--duration", o.duration_s,
       "Time limit in sim seconds (sim.duration_s; 0: the mission's own, from its route)");
   run->add_option("--marbles", o.marbles, "Number of marbles (marbles.count)");
+  run->add_flag("--marbles-known", o.marbles_known,
+                "Tell the robot how many marbles there are: the mission ends when all are "
+                "collected (mission.marbles_known)");
   run->add_option("--out", o.out_dir, "Output folder")->capture_default_str();
   run->add_option("--localization", o.localization,
                   "pf (particle filter) | odom (wheel odometry) | truth (ground truth, for "

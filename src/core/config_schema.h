@@ -439,6 +439,21 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.field("time_limit_factor", c.mission.time_limit_factor, between(1.0, 100.0),
           "sim.duration_s 0: the mission's time limit is this x its route's nominal time "
           "(geodesic length at half the cruise speed + a look-around per node), at least 3600 s");
+  v.field("view_turns", c.mission.view_turns, anyValue(),
+          "at a node turn only as far as the places in view no frame has covered require, not "
+          "look_turn_deg");
+  v.field("skip_seen_nodes", c.mission.skip_seen_nodes, anyValue(),
+          "pass over a route node whose view holds nothing unseen");
+  v.field("fetch_on_the_way", c.mission.fetch_on_the_way, anyValue(),
+          "fetch a mapped marble where it costs least in the rest of the route, not after "
+          "look-arounds within fetch_radius_m");
+  v.field("marbles_known", c.mission.marbles_known, anyValue(),
+          "the robot is told marbles.count: the mission ends when that many are collected");
+  v.field("view_fov_margin_deg", c.mission.view_fov_margin_deg, between(0.0, 45.0),
+          "view_turns: the camera field's edges count this much less (deg)");
+  v.field("view_min_unseen_m2", c.mission.view_min_unseen_m2, between(0.0, 100.0),
+          "view_turns, skip_seen_nodes: unseen area of a 5-degree bearing bin worth turning or "
+          "driving for (m^2)");
 
   v.section("env");
   v.field("decision_period_s", c.env.decision_period_s, aboveUpTo(0.0, 60.0),

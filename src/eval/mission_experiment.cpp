@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "marblebot/core/error.h"
+#include "marblebot/eval/statistics.h"
 #include "marblebot/report/charts.h"
 
 namespace marblebot::eval {
@@ -74,6 +75,11 @@ void MissionAggregate::add(const RunSummary& s) {
   sim_time += s.sim_time_s;
   wall_time += s.wall_time_s;
   max_sim_time = std::max(max_sim_time, s.sim_time_s);
+  sim_times.push_back(s.sim_time_s);
+  distance_over_oracle.push_back(efficiencyFigure(s, "distance_over_oracle"));
+  time_over_oracle.push_back(efficiencyFigure(s, "time_over_oracle"));
+  spl.push_back(efficiencyFigure(s, "spl"));
+  last_marble_s.push_back(efficiencyFigure(s, "last_marble_s"));
 }
 
 std::string missionRunsCsv(const std::vector<MissionRunRow>& runs) {
@@ -81,7 +87,8 @@ std::string missionRunsCsv(const std::vector<MissionRunRow>& runs) {
   out << "map,variant,seed,completed,exit_reason,sim_time_s,wall_time_s,real_time_factor,"
          "collisions,distance_m,rooms_total,rooms_visited,marbles_total,marbles_mapped,"
          "marbles_mapped_within_0_3m,marbles_false,marbles_collected,position_error_m,"
-         "localization_rmse_m\n";
+         "localization_rmse_m,oracle_tour_m,oracle_time_s,distance_over_oracle,"
+         "time_over_oracle,spl,first_marble_s,median_marble_s,last_marble_s\n";
   for (const MissionRunRow& r : runs) {
     const RunSummary& s = r.summary;
     out << r.map << ',' << r.variant << ',' << r.seed << ',' << (s.completed ? 1 : 0) << ','
@@ -92,7 +99,12 @@ std::string missionRunsCsv(const std::vector<MissionRunRow>& runs) {
         << (s.marbles_false < 0 ? "" : std::to_string(s.marbles_false)) << ','
         << s.marbles_collected << ','
         << (s.marble_position_error_m < 0 ? "" : fmt(s.marble_position_error_m, 4)) << ','
-        << fmt(s.localization.rmse_m, 4) << '\n';
+        << fmt(s.localization.rmse_m, 4);
+    for (const char* figure : {"oracle_tour_m", "oracle_time_s", "distance_over_oracle",
+                               "time_over_oracle", "spl", "first_marble_s", "median_marble_s",
+                               "last_marble_s"})
+      out << ',' << fmt(efficiencyFigure(s, figure), 3);
+    out << '\n';
   }
   return out.str();
 }
@@ -100,17 +112,19 @@ std::string missionRunsCsv(const std::vector<MissionRunRow>& runs) {
 std::string missionTableText(const std::vector<MissionAggregate>& table) {
   std::string text =
       "map        variant              runs  done  mapped<=0.3m  collected  err_m  "
-      "collisions  distance_m  sim_s(max)      rtf\n";
+      "collisions  distance_m  sim_s(max)  median_s  d/oracle  t/oracle   spl      rtf\n";
   for (const MissionAggregate& g : table) {
     char line[320];
     std::snprintf(
         line, sizeof line,
-        "%-10s %-20s %4d  %4d  %11.1f%%  %8.1f%%  %5s  %10d  %10.0f  %5.0f(%4.0f)  %7.0f\n",
+        "%-10s %-20s %4d  %4d  %11.1f%%  %8.1f%%  %5s  %10d  %10.0f  %5.0f(%4.0f)  %8.0f  %8s  "
+        "%8s  %5s  %7.0f\n",
         g.map.c_str(), g.variant.c_str(), g.runs, g.mission_complete,
         100 * g.mapped_03 / std::max(1.0, g.marbles), 100 * g.collected / std::max(1.0, g.marbles),
         g.error_runs ? fmt(g.error_sum / g.error_runs, 3).c_str() : "-", g.collisions,
-        g.distance / g.runs, g.sim_time / g.runs, g.max_sim_time,
-        g.wall_time > 0 ? g.sim_time / g.wall_time : 0.0);
+        g.distance / g.runs, g.sim_time / g.runs, g.max_sim_time, median(g.sim_times),
+        fmt(median(g.distance_over_oracle), 2).c_str(), fmt(median(g.time_over_oracle), 2).c_str(),
+        fmt(median(g.spl), 2).c_str(), g.wall_time > 0 ? g.sim_time / g.wall_time : 0.0);
     text += line;
   }
   return text;
@@ -120,7 +134,8 @@ std::string missionSummaryCsv(const std::vector<MissionAggregate>& table) {
   std::ostringstream out;
   out << "map,variant,runs,completed,mission_complete,marbles,mapped_within_0_3m_share,"
          "collected_share,position_error_m,collisions,runs_with_collision,distance_m_mean,"
-         "sim_time_s_mean,sim_time_s_max,real_time_factor\n";
+         "sim_time_s_mean,sim_time_s_max,real_time_factor,sim_time_s_median,"
+         "distance_over_oracle_median,time_over_oracle_median,spl_median,last_marble_s_median\n";
   for (const MissionAggregate& g : table)
     out << g.map << ',' << g.variant << ',' << g.runs << ',' << g.completed << ','
         << g.mission_complete << ',' << g.marbles << ',' << fmt(g.mapped_03 / g.marbles, 4) << ','
@@ -128,7 +143,10 @@ std::string missionSummaryCsv(const std::vector<MissionAggregate>& table) {
         << (g.error_runs ? fmt(g.error_sum / g.error_runs, 4) : "") << ',' << g.collisions << ','
         << g.runs_with_collision << ',' << fmt(g.distance / g.runs, 2) << ','
         << fmt(g.sim_time / g.runs, 2) << ',' << fmt(g.max_sim_time, 2) << ','
-        << fmt(g.wall_time > 0 ? g.sim_time / g.wall_time : 0.0, 1) << '\n';
+        << fmt(g.wall_time > 0 ? g.sim_time / g.wall_time : 0.0, 1) << ','
+        << fmt(median(g.sim_times), 2) << ',' << fmt(median(g.distance_over_oracle), 3) << ','
+        << fmt(median(g.time_over_oracle), 3) << ',' << fmt(median(g.spl), 3) << ','
+        << fmt(median(g.last_marble_s), 2) << '\n';
   return out.str();
 }
 
@@ -138,7 +156,8 @@ std::string missionRunLine(const MissionRunRow& r) {
   line << "eval mission: " << r.map << " " << r.variant << " seed " << r.seed << ": "
        << s.marbles_mapped_within_0_3m << "/" << s.marbles_total << " mapped, "
        << s.marbles_collected << " collected, " << s.collisions << " collisions, "
-       << fmt(s.sim_time_s, 0) << " sim s, " << fmt(s.real_time_factor, 0) << "x\n";
+       << fmt(s.sim_time_s, 0) << " sim s, " << fmt(efficiencyFigure(s, "distance_over_oracle"), 2)
+       << "x the oracle's distance, " << fmt(s.real_time_factor, 0) << "x\n";
   return line.str();
 }
 

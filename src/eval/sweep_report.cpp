@@ -53,7 +53,12 @@ Metrics summaryMetrics(const Json& s) {
     m = {{"mission_complete", s.value("exit_reason", "") == "mission_complete" ? 1.0 : 0.0},
          {"collected_share", share(numberAt(s, "marbles", "collected"), marbles)},
          {"mapped_0_3m_share", share(numberAt(s, "marbles", "mapped_within_0_3m"), marbles)},
-         {"marble_error_m", numberAt(s, "marbles", "position_error_m")}};
+         {"marble_error_m", numberAt(s, "marbles", "position_error_m")},
+         // Against the oracle tour (issue #18), from ground truth by evaluation.
+         {"distance_over_oracle", numberAt(s, "efficiency", "distance_over_oracle")},
+         {"time_over_oracle", numberAt(s, "efficiency", "time_over_oracle")},
+         {"spl", numberAt(s, "efficiency", "spl")},
+         {"last_marble_s", numberAt(s, "efficiency", "last_marble_s")}};
   m.insert(m.end(), {{"collisions", numberAt(s, nullptr, "collisions")},
                      {"distance_m", numberAt(s, nullptr, "distance_m")},
                      {"sim_time_s", numberAt(s, nullptr, "sim_time_s")},

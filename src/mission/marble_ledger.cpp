@@ -23,13 +23,23 @@ int MarbleLedger::nearestFetchable(const std::vector<MappedMarble>& mapped, Poin
   int best = -1;
   double best_d = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < mapped.size(); ++i) {
-    if (task(i) != MarbleTask::kPending) continue;
-    if (mapped[i].observations < fetch_min_observations_) continue;
+    if (!isFetchable(mapped, i)) continue;
     const double d = std::hypot(mapped[i].position.x - at.x, mapped[i].position.y - at.y);
     if (!anywhere && d > radius_m) continue;
     if (d < best_d) best_d = d, best = static_cast<int>(i);
   }
   return best;
+}
+
+std::vector<int> MarbleLedger::fetchable(const std::vector<MappedMarble>& mapped) const {
+  std::vector<int> worth;
+  for (std::size_t i = 0; i < mapped.size(); ++i)
+    if (isFetchable(mapped, i)) worth.push_back(static_cast<int>(i));
+  return worth;
+}
+
+bool MarbleLedger::isFetchable(const std::vector<MappedMarble>& mapped, std::size_t i) const {
+  return task(i) == MarbleTask::kPending && mapped[i].observations >= fetch_min_observations_;
 }
 
 int MarbleLedger::collectorMatch(const std::vector<MappedMarble>& mapped, Point2 at,

@@ -29,6 +29,8 @@ class MarbleLedger {
   /// within radius_m unless `anywhere`; -1 when none.
   int nearestFetchable(const std::vector<MappedMarble>& mapped, Point2 at, double radius_m,
                        bool anywhere) const;
+  /// The pending marbles seen at least fetch_min_observations times, in map order.
+  std::vector<int> fetchable(const std::vector<MappedMarble>& mapped) const;
   /// The pending marble nearest `at` closer than reach_m (the collector's report); -1 if none.
   int collectorMatch(const std::vector<MappedMarble>& mapped, Point2 at, double reach_m) const;
   /// Positions of the pending marbles (world m), in map order.
@@ -42,6 +44,7 @@ class MarbleLedger {
   std::vector<int> reopenSeenAgain(const std::vector<MappedMarble>& mapped);
 
  private:
+  bool isFetchable(const std::vector<MappedMarble>& mapped, std::size_t marble) const;
   int fetch_min_observations_;
   std::vector<MarbleTask> tasks_;
   std::vector<int> done_observations_;  // per marble: its observations when counted done

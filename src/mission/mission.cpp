@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
+#include <optional>
 #include <sstream>
 
 #include "camera_schedule.h"
@@ -19,8 +21,10 @@
 #include "marblebot/core/error.h"
 #include "marblebot/map/distance_field.h"
 #include "marblebot/rooms/decomposition.h"
+#include "marblebot/rooms/route.h"
 #include "marblebot/vision/marble_map.h"
 #include "mission_route.h"
+#include "view_coverage.h"
 
 namespace marblebot {
 
@@ -53,6 +57,7 @@ MissionSetup missionSetupFromConfig(const Config& config) {
   s.camera = config.camera;
   s.vision = config.vision;
   s.seed = config.sim.seed;
+  s.known_marbles = config.mission.marbles_known ? config.marbles.count : 0;
   return s;
 }
 
@@ -62,6 +67,8 @@ using mission_detail::CameraSchedule;
 using mission_detail::Leg;
 using mission_detail::LegPlanner;
 using mission_detail::MarbleLedger;
+using mission_detail::ViewCoverage;
+using mission_detail::ViewFrom;
 
 std::string pointText(Point2 p) {
   std::ostringstream out;
@@ -78,6 +85,17 @@ AvoidanceGateOptions gateOptions(const MissionSetup& s) {
   o.engage_range_m = s.mission.avoidance_engage_m;
   o.unexplained_margin_m = s.mission.avoidance_unexplained_m;
   o.mask_radius_m = s.vision.marble_radius_m + s.mission.marble_mask_margin_m;
+  return o;
+}
+
+// The camera's coverage as the rooms module assumed it (its range), with the field's edges
+// narrowed by the margin a marble's width needs to be detected whole.
+mission_detail::ViewCoverageOptions viewCoverageOptions(const MissionSetup& s) {
+  mission_detail::ViewCoverageOptions o;
+  o.range_m = s.rooms.coverage_range_m;
+  o.half_fov_rad = std::max(0.0, 0.5 * s.camera.hfov_rad - degToRad(s.mission.view_fov_margin_deg));
+  o.marble_radius_m = s.vision.marble_radius_m;
+  o.min_unseen_m2 = s.mission.view_min_unseen_m2;
   return o;
 }
 
@@ -104,6 +122,7 @@ struct Mission::Impl {
     route = planned.order;
     route_description = planned.description;
     route_length_m = planned.length_m;
+    route_legs_m = planned.leg_m;
     if (!rooms.message.empty()) addEvent(0.0, "rooms: " + rooms.message);
     for (int id : planned.unreachable) {
       nodes[id].skipped = true;
@@ -115,6 +134,12 @@ struct Mission::Impl {
                                         mission_detail::legPlannerOptions(setup, options.ompl));
     if (options.avoidance)
       avoidance = std::make_unique<FuzzyAvoidance>(setup.avoidance, setup.robot);
+    if (options.vision && (rules().view_turns || rules().skip_seen_nodes))
+      coverage = std::make_unique<ViewCoverage>(grid, field, viewCoverageOptions(setup));
+    if (options.collect && rules().fetch_on_the_way)
+      geodesic = std::make_unique<GeodesicGrid>(
+          grid, field, routeOptionsFromConfig(setup.robot, setup.rooms).clearance_m,
+          setup.rooms.geodesic_cell_m);
   }
 
   void addEvent(double t, std::string text) { events.push_back({t, std::move(text)}); }
@@ -175,11 +200,15 @@ struct Mission::Impl {
   // The next thing to do: a marble worth fetching near here, else the next node, else the
   // marbles left anywhere, else done.
   void advance(double t, const PoseBelief& belief) {
+    const Point2 here{belief.pose.x, belief.pose.y};
+    passOverSeenNodes(t);
     const bool route_done = route_index >= route.size();
     if (options.collect && marble_map) {
       const int marble =
-          ledger.nearestFetchable(marble_map->marbles(), {belief.pose.x, belief.pose.y},
-                                  rules().fetch_radius_m, route_done);
+          geodesic && !route_done
+              ? marbleToFetchNow(here, std::nullopt)
+              : ledger.nearestFetchable(marble_map->marbles(), here, rules().fetch_radius_m,
+                                        route_done);
       if (marble >= 0) {
         startGoal(t, belief, GoalKind::kMarble, marble, marble_map->marbles()[marble].position);
         return;
@@ -193,13 +222,59 @@ struct Mission::Impl {
     }
     if (!route_done) {
       const int id = route[route_index];
-      startGoal(t, belief, GoalKind::kNode, id, legs->lookoutPoint(nodes[id].position));
+      startGoal(t, belief, GoalKind::kNode, id, lookout(id));
       return;
     }
     if (phase != MissionPhase::kDone) {
       setPhase(t, MissionPhase::kDone);
       addEvent(t, "route done and no mapped marble left to fetch: mission complete");
     }
+  }
+
+  Point2 lookout(int node) {
+    if (lookouts.empty()) lookouts.resize(nodes.size());
+    if (!lookouts[node]) lookouts[node] = legs->lookoutPoint(nodes[node].position);
+    return *lookouts[node];
+  }
+
+  // mission.skip_seen_nodes: the next route nodes whose view holds nothing unseen are passed.
+  void passOverSeenNodes(double t) {
+    if (!coverage || !rules().skip_seen_nodes) return;
+    while (route_index < route.size()) {
+      const int id = route[route_index];
+      if (!coverage->unseenBearings(coverage->viewFrom(lookout(id))).empty()) return;
+      nodes[id].passed = true;
+      ++counters.nodes_passed;
+      ++route_index;
+      addEvent(t, "node " + std::to_string(id) + " at " + pointText(nodes[id].position) +
+                      ": everything in its view already seen: passed over");
+    }
+  }
+
+  // mission.fetch_on_the_way: of the marbles worth fetching, those whose cheapest place in the
+  // rest of the route (geodesic detour: before the next node, between two later nodes, or
+  // after the last) is before the next node; the cheapest of them, -1 if none. here_to_next_m:
+  // the way to the next node when known (the path being followed), else its geodesic.
+  int marbleToFetchNow(Point2 here, std::optional<double> here_to_next_m) {
+    const std::vector<MappedMarble>& mapped = marble_map->marbles();
+    const std::vector<int> candidates = ledger.fetchable(mapped);
+    if (candidates.empty() || route_index >= route.size()) return -1;
+    std::vector<Point2> stops{here};
+    for (std::size_t k = route_index; k < route.size(); ++k) stops.push_back(lookout(route[k]));
+    const double here_next =
+        here_to_next_m ? *here_to_next_m : geodesic->distancesFrom(here, {stops[1]})[0];
+    int best = -1;
+    double best_detour = std::numeric_limits<double>::infinity();
+    for (int m : candidates) {
+      const std::vector<double> d = geodesic->distancesFrom(mapped[m].position, stops);
+      if (!std::isfinite(d[0]) || !std::isfinite(d[1])) continue;  // left for the route's end
+      const double now = d[0] + d[1] - (std::isfinite(here_next) ? here_next : d[0] + d[1]);
+      double later = d.back();  // after the last node
+      for (std::size_t k = 2; k < stops.size(); ++k)
+        later = std::min(later, d[k - 1] + d[k] - route_legs_m[route_index + k - 1]);
+      if (now <= later && now < best_detour) best = m, best_detour = now;
+    }
+    return best;
   }
 
   void setPhase(double t, MissionPhase next) {
@@ -291,9 +366,43 @@ struct Mission::Impl {
   }
 
   VelocityCommand lookAround(double t, const PoseBelief& belief) {
-    look_turned += std::abs(angleDifference(belief.pose.theta, last_heading));
+    const double step = angleDifference(belief.pose.theta, last_heading);
     last_heading = belief.pose.theta;
+    look_turned += std::abs(step);
+    if (look_view) return viewTurn(t, belief, step);
     if (look_turned < degToRad(rules().look_turn_deg)) return {0.0, rules().look_turn_rate_rad_s};
+    advance(t, belief);
+    return {};
+  }
+
+  // The unseen places of the node's view as turns from the heading `theta`.
+  mission_detail::CoveringTurn planViewTurn(double theta) const {
+    std::vector<double> relative = coverage->unseenBearings(*look_view);
+    for (double& bearing : relative) bearing = angleDifference(bearing, theta);
+    return mission_detail::smallestCoveringTurn(relative, viewCoverageOptions(setup).half_fov_rad);
+  }
+
+  // mission.view_turns: turn the planned parts, replanned after each frame (what it covered
+  // needs no turn); done when nothing is left, or after a whole turn (the coverage is then no
+  // better from here).
+  VelocityCommand viewTurn(double t, const PoseBelief& belief, double step) {
+    if (look_replan) {
+      look_plan = planViewTurn(belief.pose.theta);
+      look_part = 0;
+      look_part_turned = 0.0;
+      look_replan = false;
+    } else {
+      const double part = look_part == 0 ? look_plan.first_rad : look_plan.second_rad;
+      look_part_turned += part >= 0 ? step : -step;
+    }
+    if (look_part == 0 && look_part_turned >= std::abs(look_plan.first_rad) &&
+        look_plan.second_rad != 0.0)
+      look_part = 1, look_part_turned = 0.0;
+    const double part = look_part == 0 ? look_plan.first_rad : look_plan.second_rad;
+    const bool done = part == 0.0 || look_part_turned >= std::abs(part) ||
+                      look_turned >= 2.0 * kPi + setup.camera.hfov_rad;
+    if (!done) return {0.0, std::copysign(rules().look_turn_rate_rad_s, part)};
+    look_view.reset();
     advance(t, belief);
     return {};
   }
@@ -303,7 +412,18 @@ struct Mission::Impl {
       nodes[goal_id].visited = true;
       ++route_index;
       goal_kind = GoalKind::kNone;
-      if (rules().look_turn_deg > 0) {
+      if (coverage && rules().view_turns) {
+        look_view = coverage->viewFrom({belief.pose.x, belief.pose.y});
+        look_turned = 0.0;
+        last_heading = belief.pose.theta;
+        look_replan = true;
+        if (planViewTurn(belief.pose.theta).totalRad() > 0.0) {
+          setPhase(t, MissionPhase::kLookAround);
+          return;
+        }
+        look_view.reset();
+        ++counters.view_turns_skipped;
+      } else if (rules().look_turn_deg > 0) {
         look_turned = 0.0;
         last_heading = belief.pose.theta;
         setPhase(t, MissionPhase::kLookAround);
@@ -311,10 +431,15 @@ struct Mission::Impl {
       }
     } else if (goal_kind == GoalKind::kMarble) {
       ledger.markDone(marble_map->marbles(), goal_id);
-      ++counters.fetched_marbles;
+      countFetched();
       goal_kind = GoalKind::kNone;
     }
     advance(t, belief);
+  }
+
+  void countFetched() {
+    ++counters.fetched_marbles;
+    if (route_index < route.size()) ++counters.fetched_on_the_way;
   }
 
   bool stuck(double t, const Pose2& pose) {
@@ -331,6 +456,16 @@ struct Mission::Impl {
       return {};
     }
     const Point2 here{belief.pose.x, belief.pose.y};
+    if (reconsider_fetch && goal_kind == GoalKind::kNode) {
+      reconsider_fetch = false;
+      const int marble = marbleToFetchNow(here, follower.remainingDistance());
+      if (marble >= 0) {
+        addEvent(t, "marble at " + pointText(marble_map->marbles()[marble].position) +
+                        " mapped on the way: fetching it before node " + std::to_string(goal_id));
+        startGoal(t, belief, GoalKind::kMarble, marble, marble_map->marbles()[marble].position);
+        return {};
+      }
+    }
     const bool at_marble =
         goal_kind == GoalKind::kMarble && distance(here, goal_point) < rules().fetch_reach_m;
     VelocityCommand command = follower.command(belief.pose);
@@ -367,8 +502,14 @@ struct Mission::Impl {
 
   // ---- sensors ----
 
-  void collectorTriggered(const PoseBelief& belief) {
+  void collectorTriggered(double t, const PoseBelief& belief) {
     ++counters.collector_triggers;
+    if (setup.known_marbles > 0 && counters.collector_triggers >= setup.known_marbles &&
+        phase != MissionPhase::kDone) {
+      setPhase(t, MissionPhase::kDone);
+      addEvent(t, "all " + std::to_string(setup.known_marbles) +
+                      " marbles the robot was told of collected: mission complete");
+    }
     if (!marble_map) return;
     const std::vector<MappedMarble>& mapped = marble_map->marbles();
     // Touching means centres robot_r + marble_r apart; marbles' centres are far further apart
@@ -379,19 +520,28 @@ struct Mission::Impl {
     if (best < 0) return;
     ledger.markDone(mapped, best);
     if (goal_kind == GoalKind::kMarble && goal_id == best) {
-      ++counters.fetched_marbles;
+      countFetched();
       goal_kind = GoalKind::kNone;  // drive() moves on at the next decision
     }
   }
 
   // A marble counted collected (by the collector near it, or by reaching it) that the camera
   // keeps seeing is still there: fetch it again.
-  void frameTaken(double t, const std::vector<MarbleDetection>& kept) {
+  void frameTaken(double t, const PoseBelief& belief, const std::vector<MarbleDetection>& kept) {
     camera.frameTaken(t, phase);
     ++counters.frames;
     if (!marble_map) return;
+    if (coverage && !isLost(belief)) {
+      coverage->markFrame(belief.pose.compose({setup.camera.mount_x_m, 0.0, 0.0}));
+      look_replan = look_view.has_value();
+    }
     const std::vector<MappedMarble>& mapped = marble_map->marbles();
     ledger.track(mapped);
+    if (geodesic) {
+      const std::size_t fetchable = ledger.fetchable(mapped).size();
+      if (fetchable > fetchable_count) reconsider_fetch = true;
+      fetchable_count = fetchable;
+    }
     if (kept.empty()) return;
     for (int i : ledger.reopenSeenAgain(mapped))
       addEvent(t, "marble at " + pointText(mapped[i].position) +
@@ -406,6 +556,8 @@ struct Mission::Impl {
   std::vector<int> route;
   std::string route_description;
   double route_length_m = 0.0;  ///< geodesic, from the start through the route (m)
+  std::vector<double> route_legs_m;          ///< geodesic, per leg of the route (m)
+  std::vector<std::optional<Point2>> lookouts;  ///< per node, once asked for
   std::size_t route_index = 0;
   std::vector<NodeRecord> nodes;
   std::vector<std::vector<Point2>> outlines;
@@ -417,6 +569,8 @@ struct Mission::Impl {
   CameraSchedule camera;
   std::unique_ptr<LegPlanner> legs;
   std::unique_ptr<FuzzyAvoidance> avoidance;
+  std::unique_ptr<ViewCoverage> coverage;  ///< view_turns, skip_seen_nodes
+  std::unique_ptr<GeodesicGrid> geodesic;  ///< fetch_on_the_way: detours' lengths
   const MarbleMap* marble_map = nullptr;  // the robot's marble map (from each Perception)
 
   bool started = false;
@@ -427,6 +581,13 @@ struct Mission::Impl {
   Point2 goal_point{};
   int goal_attempts = 0;
   double look_turned = 0.0, last_heading = 0.0;
+  std::optional<ViewFrom> look_view;  ///< view_turns: the node's view while turning there
+  mission_detail::CoveringTurn look_plan;
+  int look_part = 0;  ///< 0: look_plan's first part, 1: its second
+  double look_part_turned = 0.0;
+  bool look_replan = false;
+  bool reconsider_fetch = false;  ///< fetch_on_the_way: a new marble is worth fetching
+  std::size_t fetchable_count = 0;
   double backoff_until = 0.0;
   double backoff_heading = 0.0;
   double relocalize_since = 0.0;
@@ -451,7 +612,7 @@ std::optional<VelocityCommand> Mission::decide(const Perception& now) {
 }
 void Mission::collectorTriggered(const Perception& now) {
   impl_->marble_map = now.marbles;
-  impl_->collectorTriggered(now.belief);
+  impl_->collectorTriggered(now.t_s, now.belief);
 }
 bool Mission::wantsFrame(double t_s) const {
   return impl_->camera.wantsFrame(t_s, impl_->phase);
@@ -461,7 +622,7 @@ bool Mission::trustsPose(const PoseBelief& belief) const {
 }
 void Mission::frameTaken(const Perception& now, const std::vector<MarbleDetection>& kept) {
   impl_->marble_map = now.marbles;
-  impl_->frameTaken(now.t_s, kept);
+  impl_->frameTaken(now.t_s, now.belief, kept);
 }
 bool Mission::finished() const {
   return impl_->phase == MissionPhase::kDone;
@@ -504,6 +665,9 @@ const std::vector<Point2>* Mission::currentPath() const {
   const MissionPhase p = impl_->phase;
   const bool following = p == MissionPhase::kDriveToNode || p == MissionPhase::kFetchMarble;
   return following ? &impl_->follower.path() : nullptr;
+}
+double Mission::viewCoveredShare() const {
+  return impl_->coverage ? impl_->coverage->coveredShare() : std::nan("");
 }
 double Mission::planningSeconds() const {
   return impl_->legs->planningSeconds();

@@ -40,6 +40,16 @@ double routeLengthM(const RouteProblem& p, const std::vector<int>& order) {
   return length;
 }
 
+std::vector<double> routeLegsM(const RouteProblem& p, const std::vector<int>& order) {
+  std::vector<double> legs;
+  int here = 0;
+  for (int id : order) {
+    legs.push_back(p.d(here, id + 1));
+    here = id + 1;
+  }
+  return legs;
+}
+
 // Node i of the rooms is point i + 1 of the route problem (0 is the start).
 double nodeDistance(const RouteProblem& p, int a, int b) {
   return p.d(a + 1, b + 1);
@@ -230,6 +240,7 @@ MissionRoute qlearnRoute(const RouteProblem& p, const RoomDecomposition& rooms,
   }
   route.description = text.str();
   route.length_m = routeLengthM(p, route.order);
+  route.leg_m = routeLegsM(p, route.order);
   return route;
 }
 
@@ -245,7 +256,8 @@ MissionRoute planMissionRoute(const OccupancyGrid& grid, const DistanceField& fi
   const Route route =
       planRoute(problem, mode == RouteMode::kGreedy ? RouteStrategy::kGreedy : RouteStrategy::kTsp,
                 options, random);
-  MissionRoute result{route.order, route.unreachable, {}, routeLengthM(problem, route.order)};
+  MissionRoute result{route.order, route.unreachable, {}, routeLengthM(problem, route.order),
+                      routeLegsM(problem, route.order)};
   std::ostringstream text;
   text.precision(4);
   text << routeStrategyName(route.strategy) << ": " << route.order.size() << " nodes, "

@@ -17,6 +17,9 @@ struct MissionRoute {
   std::vector<int> unreachable;  ///< node ids the route leaves out
   std::string description;       ///< one line for the report
   double length_m = 0.0;         ///< geodesic length from the start along `order` (m)
+  /// Geodesic length of each leg (m): leg_m[0] from the start to order[0], leg_m[k] from
+  /// order[k - 1] to order[k]; +infinity where unreachable.
+  std::vector<double> leg_m;
 };
 
 /// tsp / greedy: the rooms module's route over the geodesic distances. qlearn: the nodes are

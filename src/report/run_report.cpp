@@ -135,6 +135,12 @@ void parseMarbles(const nlohmann::json& m, RunSummary& s) {
 
 }  // namespace
 
+double efficiencyFigure(const RunSummary& summary, const std::string& name) {
+  for (const auto& [figure, value] : summary.efficiency)
+    if (figure == name) return value;
+  return NAN;
+}
+
 RunSummary parseSummaryJson(const std::string& text, const std::string& source) {
   try {
     const nlohmann::json j = nlohmann::json::parse(text);
@@ -162,6 +168,9 @@ RunSummary parseSummaryJson(const std::string& text, const std::string& source) 
     s.localization.heading_rmse_deg = numberOr(l, "heading_rmse_deg", NAN);
     s.localization.samples = l.at("samples").get<std::uint64_t>();
     s.has_mission = j.contains("mission");
+    if (j.contains("efficiency"))
+      for (const auto& [name, value] : j.at("efficiency").items())
+        s.efficiency.emplace_back(name, value.is_number() ? value.get<double>() : NAN);
     return s;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source + ": not a run summary (" + e.what() + ")");

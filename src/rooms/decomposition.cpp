@@ -11,7 +11,7 @@
 
 #include "marblebot/core/error.h"
 #include "marblebot/map/raster.h"
-#include "visibility.h"
+#include "marblebot/rooms/visibility.h"
 
 namespace marblebot {
 namespace {

@@ -1,4 +1,4 @@
-#include "visibility.h"
+#include "marblebot/rooms/visibility.h"
 
 #include <algorithm>
 #include <cmath>
@@ -20,6 +20,18 @@ std::vector<std::uint32_t> VisibilityMap::visibleFrom(Point2 p) {
   const CellIndex c = grid_.worldToCell(p);
   if (!grid_.isFree(c)) return cells;
   for (int i = 0; i < ray_count_; ++i) castRay(p, 2.0 * kPi * i / ray_count_, cells);
+  return cells;
+}
+
+std::vector<std::uint32_t> VisibilityMap::visibleInFan(Point2 p, double heading_rad,
+                                                      double half_angle_rad) {
+  std::vector<std::uint32_t> cells;
+  ++query_;
+  if (!grid_.isFree(grid_.worldToCell(p))) return cells;
+  const double width = 2.0 * std::clamp(half_angle_rad, 0.0, kPi);
+  const int rays = 1 + static_cast<int>(std::ceil(ray_count_ * width / (2.0 * kPi)));
+  for (int i = 0; i <= rays; ++i)
+    castRay(p, heading_rad - 0.5 * width + width * i / rays, cells);
   return cells;
 }
 

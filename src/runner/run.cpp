@@ -91,7 +91,8 @@ double plannedLength(const Mission& mission) {
 }
 
 void summariseMission(const Mission& mission, const MarbleVision* vision, const MissionOutputs& o,
-                      const std::vector<MarbleRecord>& marbles, RunSummary& s) {
+                      const std::vector<MarbleRecord>& marbles, const Config& config,
+                      RunSummary& s) {
   s.has_mission = true;
   s.route = mission.routeDescription();
   s.mission_phase = missionPhaseName(mission.phase());
@@ -124,6 +125,13 @@ void summariseMission(const Mission& mission, const MarbleVision* vision, const 
                {"detections", detections},
                {"detections_dropped", dropped},
                {"planned_length_m", plannedLength(mission)}};
+  // Issue #18's strategies' counters, where they are on (the summary is otherwise as before).
+  const MissionConfig& rules = config.mission;
+  if (rules.skip_seen_nodes) s.mission.emplace_back("nodes_passed_seen", c.nodes_passed);
+  if (rules.view_turns) s.mission.emplace_back("view_turns_not_needed", c.view_turns_skipped);
+  if (rules.view_turns || rules.skip_seen_nodes)
+    s.mission.emplace_back("view_covered_share", mission.viewCoveredShare());
+  if (rules.fetch_on_the_way) s.mission.emplace_back("fetched_on_the_way", c.fetched_on_the_way);
   for (const MissionEvent& e : mission.events()) s.events.emplace_back(e.t_s, e.text);
 }
 
@@ -149,7 +157,7 @@ void writeOutputs(const RunRequest& request, const OutputDirectory& out, const E
   MissionOutputs plan;
   if (mission) {
     plan = missionOutputs(*mission, episode.vision(), request.start, marbles);
-    summariseMission(*mission, episode.vision(), plan, marbles, summary);
+    summariseMission(*mission, episode.vision(), plan, marbles, request.config, summary);
     summary.efficiency = missionEfficiency(request, marbles, summary);
   }
   out.writeText("config.yaml", configToYaml(request.config));

@@ -3,3 +3,7 @@
 marblebot_test(wander_test SOURCES wander_test.cpp LIBS marblebot::mission)
 marblebot_test(mission_test SOURCES mission_test.cpp
   LIBS marblebot::mission marblebot::vision marblebot::map)
+# The view coverage is private to the mission library: the test reaches its header directly.
+marblebot_test(view_coverage_test SOURCES view_coverage_test.cpp
+  LIBS marblebot::mission marblebot::map marblebot::rooms)
+target_include_directories(view_coverage_test PRIVATE ${PROJECT_SOURCE_DIR}/src/mission)

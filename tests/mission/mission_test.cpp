@@ -393,5 +393,154 @@ TEST(Mission, AvoidanceTakesOverOnlyForWhatTheMapDoesNotExplain) {
   EXPECT_EQ(h.mission.counters().avoidance_ticks, 1);
 }
 
+
+// ---- issue #18's strategies ----
+
+MissionSetup setupWith(void (*change)(MissionConfig&)) {
+  MissionSetup s = setup();
+  change(s.mission);
+  return s;
+}
+
+TEST(Mission, WithTheMarblesKnownTheLastCollectorReportEndsTheMission) {
+  MissionSetup s = setup();
+  s.known_marbles = 2;
+  Harness h(straightOnly(), s);
+  h.decide();
+  h.collector();
+  EXPECT_FALSE(h.mission.finished());
+  h.collector();
+  EXPECT_TRUE(h.mission.finished());
+  EXPECT_TRUE(hasEvent(h.mission, "all 2 marbles the robot was told of collected"));
+  EXPECT_FALSE(h.mission.nodes()[h.mission.routeOrder()[0]].visited);  // the route was not done
+}
+
+TEST(Mission, TheMarblesCountIsOnlyToldWhenTheConfigSaysSo) {
+  Config config;
+  config.marbles.count = 7;
+  EXPECT_EQ(missionSetupFromConfig(config).known_marbles, 0);
+  config.mission.marbles_known = true;
+  EXPECT_EQ(missionSetupFromConfig(config).known_marbles, 7);
+}
+
+// Frames from the start (1, 1) looking 0, 45 and 90 deg: with a 25-deg half field (30 less the
+// 5-deg margin) and 8 m of range they cover every place of the 8 x 6 m room but slivers behind
+// the start, under 0.25 m^2 per 5-deg bin (too small to turn for).
+void seeTheRoomFromTheStart(Harness& h) {
+  for (double heading : {0.0, kPi / 4, kPi / 2}) {
+    h.pose.theta = heading;
+    h.frame({});
+  }
+  h.pose.theta = 0.0;
+}
+
+TEST(Mission, ANodeWhoseViewWasAllSeenIsPassedOver) {
+  Harness h(straightOnly(), setupWith([](MissionConfig& m) { m.skip_seen_nodes = true; }));
+  seeTheRoomFromTheStart(h);
+  h.decide();
+  EXPECT_TRUE(h.mission.finished());
+  EXPECT_EQ(h.mission.counters().plans, 0);
+  EXPECT_EQ(h.mission.counters().nodes_passed, 1);
+  EXPECT_TRUE(h.mission.nodes()[h.mission.routeOrder()[0]].passed);
+  EXPECT_TRUE(hasEvent(h.mission, "everything in its view already seen: passed over"));
+}
+
+TEST(Mission, WithoutFramesTheNodeIsStillVisited) {
+  Harness h(straightOnly(), setupWith([](MissionConfig& m) { m.skip_seen_nodes = true; }));
+  h.decide();
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+  EXPECT_EQ(h.mission.counters().nodes_passed, 0);
+}
+
+// Turns the estimate by step_rad per decision the way the mission commands, with a camera
+// frame each decision, while the look-around lasts; returns the total turn (rad).
+double viewTurn(Harness& h, double step_rad = 0.2) {
+  double turned = 0.0;
+  for (int k = 0; k < 1000 && h.mission.phase() == MissionPhase::kLookAround; ++k) {
+    h.frame({});
+    const VelocityCommand c = h.decide();
+    if (h.mission.phase() != MissionPhase::kLookAround) break;
+    EXPECT_EQ(c.speed_m_s, 0.0);
+    EXPECT_EQ(std::abs(c.turn_rate_rad_s), h.config.mission.look_turn_rate_rad_s);
+    h.pose.theta = normalizeAngle(h.pose.theta + std::copysign(step_rad, c.turn_rate_rad_s));
+    turned += step_rad;
+  }
+  return turned;
+}
+
+TEST(Mission, AtANodeWhoseViewWasSeenThereIsNoTurn) {
+  Harness h(straightOnly(), setupWith([](MissionConfig& m) { m.view_turns = true; }));
+  seeTheRoomFromTheStart(h);
+  h.decide();
+  h.followPath(MissionPhase::kDriveToNode);
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kDone);
+  EXPECT_EQ(h.mission.counters().view_turns_skipped, 1);
+  EXPECT_TRUE(h.mission.nodes()[h.mission.routeOrder()[0]].visited);
+}
+
+TEST(Mission, AtANodeNothingSeenNeedsAWholeTurnLessTheCameraField) {
+  Harness h(straightOnly(), setupWith([](MissionConfig& m) { m.view_turns = true; }));
+  h.decide();
+  h.followPath(MissionPhase::kDriveToNode);
+  ASSERT_EQ(h.mission.phase(), MissionPhase::kLookAround);
+  // 360 deg less the field narrowed by its margins (50 deg): 310 deg, in 0.2 rad steps; the
+  // old look-around turns 320.
+  const double turned = viewTurn(h);
+  EXPECT_GE(turned, degToRad(300.0));
+  EXPECT_LE(turned, degToRad(310.0) + 0.2);
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kDone);
+}
+
+TEST(Mission, AtANodeHalfSeenTheTurnCoversOnlyTheRest) {
+  Harness h(straightOnly(), setupWith([](MissionConfig& m) { m.view_turns = true; }));
+  h.decide();
+  h.followPath(MissionPhase::kDriveToNode);
+  ASSERT_EQ(h.mission.phase(), MissionPhase::kLookAround);
+  // Frames from the node itself over the half of the turn to the left of the heading.
+  const double start = h.pose.theta;
+  for (double a = 0.0; a <= kPi; a += kPi / 8) {
+    h.pose.theta = normalizeAngle(start + a);
+    h.frame({});
+  }
+  h.pose.theta = start;
+  const double turned = viewTurn(h);
+  EXPECT_GT(turned, degToRad(100.0));
+  EXPECT_LT(turned, degToRad(170.0));
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kDone);
+}
+
+TEST(Mission, AMarbleMappedBesideTheLegIsFetchedAtOnceAndOneBeyondTheNodeAfterIt) {
+  MissionSetup s = setupWith([](MissionConfig& m) { m.fetch_on_the_way = true; });
+  {
+    Harness h(straightOnly(), s);
+    h.decide();
+    ASSERT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+    const Point2 beside{2.0, 1.6};
+    h.frame({beside});
+    h.frame({beside});
+    h.decide();
+    ASSERT_EQ(h.mission.phase(), MissionPhase::kFetchMarble);
+    EXPECT_NEAR(h.goal().x, beside.x, 0.05);
+    EXPECT_TRUE(hasEvent(h.mission, "mapped on the way: fetching it before node"));
+    h.followPath(MissionPhase::kFetchMarble);
+    EXPECT_EQ(h.mission.counters().fetched_on_the_way, 1);
+    EXPECT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);  // back to the node
+  }
+  {
+    Harness h(straightOnly(), s);
+    h.decide();
+    const Point2 node = h.goal();
+    const Point2 beyond{node.x + 2.5, node.y + 1.5};
+    h.frame({beyond});
+    h.frame({beyond});
+    h.decide();
+    EXPECT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+    h.followPath(MissionPhase::kDriveToNode);
+    h.lookAround();
+    ASSERT_EQ(h.mission.phase(), MissionPhase::kFetchMarble);  // the route done: now
+    EXPECT_NEAR(h.goal().x, beyond.x, 0.05);
+  }
+}
+
 }  // namespace
 }  // namespace marblebot

@@ -332,6 +332,24 @@ struct MissionConfig {
   /// route's geodesic length at half the follower's cruise speed, plus a look-around per
   /// node), at least kDefaultTimeLimitS.
   double time_limit_factor = 2.5;
+  // Issue #18's strategy changes, each on its own so `eval mission` can show its gain (false:
+  // the strategy before it).
+  /// At a node, turn only as far as the places in view that no camera frame has covered yet
+  /// require (within rooms.coverage_range_m, the camera's field less view_fov_margin_deg),
+  /// instead of look_turn_deg whatever was seen.
+  bool view_turns = false;
+  /// Pass over a route node whose view holds nothing unseen, instead of driving there.
+  bool skip_seen_nodes = false;
+  /// A mapped marble is fetched where it costs least in the rest of the route (at once when
+  /// that is cheapest), instead of after each look-around when within fetch_radius_m.
+  bool fetch_on_the_way = false;
+  /// The robot is told how many marbles there are (marbles.count): the mission ends when the
+  /// collector has reported that many (else when the route is done).
+  bool marbles_known = false;
+  double view_fov_margin_deg = 5.0;  ///< view_turns: the field's edges count this much less
+  /// view_turns / skip_seen_nodes: unseen places of a 5-degree bearing bin worth turning or
+  /// driving for (m^2); less is the rays' aliasing or slivers.
+  double view_min_unseen_m2 = 0.25;
 };
 
 /// The Python Env (issue #16; runner/agent_env.h): an external agent's action held for a

@@ -4,7 +4,8 @@
 // position error, collisions, distance, sim time, real-time factor. Each run keeps its own
 // outputs under runs/ of the output folder. Each run is `marblebot run` in a process of its own
 // (src/app/eval_mission_command.cpp, as a sweep); this library holds the variants, the
-// aggregation and the tables.
+// aggregation and the tables. Issue #18: each run's efficiency against the oracle tour
+// (summary.json's efficiency section, from ground truth by evaluation), per run and as medians.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -45,6 +46,9 @@ struct MissionAggregate {
   double marbles = 0, mapped_03 = 0, collected = 0, error_sum = 0;
   int error_runs = 0;
   double distance = 0, sim_time = 0, wall_time = 0, max_sim_time = 0;
+  /// Per run, for the medians: sim time, and the efficiency against the oracle tour (NaN
+  /// where a run's summary has none).
+  std::vector<double> sim_times, distance_over_oracle, time_over_oracle, spl, last_marble_s;
   void add(const RunSummary& s);
 };
 

@@ -40,6 +40,9 @@ double studentTQuantile(double p, double dof);
 
 /// Mean, standard deviation and the t interval at `confidence` (in (0, 1)) of the finite values.
 SampleStatistics describeSample(const std::vector<double>& values, double confidence = 0.95);
+/// The median of the finite values (the mean of the middle two for an even count); NaN when
+/// there are none.
+double median(std::vector<double> values);
 /// The same of the differences a[i] - b[i] over the pairs where both are finite; a and b must
 /// have the same length (pairs by index: the same map and seed).
 SampleStatistics pairedDifference(const std::vector<double>& a, const std::vector<double>& b,

@@ -9,6 +9,11 @@
 // taking over when the lidar sees something close ahead; at each node the robot turns on the
 // spot while the camera looks around. Marbles seen are mapped (vision); after each look-around
 // the robot fetches the mapped marbles near it, and the rest when the route is done.
+// Issue #18's strategy changes, each a mission config key: turn at a node only as far as the
+// unseen part of its view requires (view_turns), pass over nodes with nothing unseen in view
+// (skip_seen_nodes), fetch each marble where it costs least in the rest of the route
+// (fetch_on_the_way), and stop once the marbles the robot was told of are collected
+// (marbles_known).
 // Failures are handled, never fatal: an unreachable goal is skipped after max_attempts plans,
 // a lost estimate stops the robot to relocalize, a stuck robot backs off and replans, an OMPL
 // failure falls back to the straight segment when it keeps the clearance. Every such decision
@@ -62,6 +67,7 @@ struct NodeRecord {
   Point2 position;
   bool visited = false;  ///< reached and looked around
   bool skipped = false;  ///< given up (unreachable)
+  bool passed = false;   ///< passed over: its view was already seen (mission.skip_seen_nodes)
 };
 
 /// Counters for the report.
@@ -78,6 +84,9 @@ struct MissionCounters {
   int avoidance_ticks = 0;  ///< decisions where fuzzy avoidance shaped the command
   int decisions = 0;
   int frames = 0;  ///< camera frames taken (vision counts the detections)
+  int nodes_passed = 0;        ///< mission.skip_seen_nodes: nodes with nothing unseen in view
+  int view_turns_skipped = 0;  ///< mission.view_turns: nodes reached with nothing to turn for
+  int fetched_on_the_way = 0;  ///< mission.fetch_on_the_way: marbles fetched before the route's end
 };
 
 /// The config sections the mission reads: none of the simulator's truth-side ones (sim,
@@ -92,6 +101,9 @@ struct MissionSetup {
   CameraConfig camera;     ///< the camera's frame rate bounds the mission's
   VisionConfig vision;     ///< the marble radius (collector match, lidar mask)
   std::uint64_t seed = 1;  ///< the run's seed: route and Q-learning streams, OMPL's seed
+  /// With mission.marbles_known, the number of marbles the robot is told of (marbles.count);
+  /// 0: not told.
+  int known_marbles = 0;
 };
 MissionSetup missionSetupFromConfig(const Config& config);
 
@@ -139,6 +151,9 @@ class Mission final : public Behaviour {
   const std::vector<std::vector<Point2>>& roomOutlines() const;
   /// Every path the mission planned and followed, in order (world m).
   const std::vector<std::vector<Point2>>& pathsDriven() const;
+  /// Share of the places a marble fits that the camera covered (mission.view_turns or
+  /// skip_seen_nodes; NaN without them).
+  double viewCoveredShare() const;
   /// Wall seconds spent planning (profile).
   double planningSeconds() const;
 

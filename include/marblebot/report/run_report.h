@@ -98,6 +98,9 @@ struct RunSummary {
       collision_log;  ///< (sim s, true robot centre) per collision
 };
 
+/// One figure of a summary's efficiency section by name; NaN when absent or not defined.
+double efficiencyFigure(const RunSummary& summary, const std::string& name);
+
 /// Matches mapped marbles to true ones: repeatedly the closest remaining (mapped, true) pair
 /// within gate_m. Fills mapped / mapped_position / error_m of `marbles`; returns the indices of
 /// the mapped positions that matched nothing (false marbles).

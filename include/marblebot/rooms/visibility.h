@@ -3,7 +3,8 @@
 // of rays from each viewpoint, each traversed cell by cell (Amanatides & Woo, 1987) up to the
 // range or the first cell that is not free. Rays are spaced so that neighbouring rays are at
 // most half a cell apart at full range, so every cell in view is crossed by a ray. A cell
-// counts as in range when its centre is within range_m of the viewpoint.
+// counts as in range when its centre is within range_m of the viewpoint. The rooms place their
+// nodes with it; the mission (issue #18) asks it what one camera frame saw, a fan of rays.
 #include <cstdint>
 #include <vector>
 
@@ -16,6 +17,9 @@ class VisibilityMap {
   VisibilityMap(const OccupancyGrid& grid, double range_m);
   /// Row-major indices of the free cells seen from `p` (world m), each once.
   std::vector<std::uint32_t> visibleFrom(Point2 p);
+  /// The same within the fan of half-width half_angle_rad about heading_rad (world frame, rad,
+  /// counter-clockwise), with the rays as dense as visibleFrom's.
+  std::vector<std::uint32_t> visibleInFan(Point2 p, double heading_rad, double half_angle_rad);
   /// Adds / removes a viewpoint's cells (as returned by visibleFrom) to the view counts.
   void add(const std::vector<std::uint32_t>& cells);
   void remove(const std::vector<std::uint32_t>& cells);

@@ -1,0 +1,104 @@
+#include "view_coverage.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace marblebot::mission_detail {
+
+double CoveringTurn::totalRad() const {
+  return std::abs(first_rad) + std::abs(second_rad);
+}
+
+CoveringTurn smallestCoveringTurn(const std::vector<double>& relative_bearings_rad,
+                                  double half_fov_rad) {
+  constexpr double kTwoPi = 2.0 * kPi;
+  // Counter-clockwise angle from the heading, [0, 2 pi), of each bearing not in view now.
+  std::vector<double> ccw;
+  for (double bearing : relative_bearings_rad) {
+    double a = std::fmod(bearing, kTwoPi);
+    if (a < 0.0) a += kTwoPi;
+    if (a > half_fov_rad && kTwoPi - a > half_fov_rad) ccw.push_back(a);
+  }
+  if (ccw.empty()) return {};
+  std::sort(ccw.begin(), ccw.end());
+  // The k nearest counter-clockwise are reached turning left by L, the rest turning right by R;
+  // both sides: the shorter first and back (2 min + max). k runs over every split.
+  const std::size_t n = ccw.size();
+  CoveringTurn best;
+  double best_total = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k <= n; ++k) {
+    const double left = k > 0 ? ccw[k - 1] - half_fov_rad : 0.0;
+    const double right = k < n ? kTwoPi - ccw[k] - half_fov_rad : 0.0;
+    CoveringTurn turn;
+    if (left <= 0.0)
+      turn = {-right, 0.0};
+    else if (right <= 0.0)
+      turn = {left, 0.0};
+    else if (left <= right)
+      turn = {left, -(left + right)};
+    else
+      turn = {-right, right + left};
+    if (turn.totalRad() < best_total) best_total = turn.totalRad(), best = turn;
+  }
+  return best;
+}
+
+ViewCoverage::ViewCoverage(const OccupancyGrid& grid, const DistanceField& field,
+                           const ViewCoverageOptions& options)
+    : grid_(grid),
+      options_(options),
+      rays_(grid, options.range_m),
+      place_(static_cast<std::size_t>(grid.cols()) * grid.rows(), 0),
+      covered_(place_.size(), 0) {
+  for (int row = 0; row < grid.rows(); ++row)
+    for (int col = 0; col < grid.cols(); ++col) {
+      const CellIndex c{col, row};
+      if (!grid.isFree(c) || field.at(c) < options.marble_radius_m) continue;
+      place_[static_cast<std::size_t>(row) * grid.cols() + col] = 1;
+      ++places_;
+    }
+}
+
+void ViewCoverage::markFrame(const Pose2& camera_pose) {
+  for (std::uint32_t i :
+       rays_.visibleInFan({camera_pose.x, camera_pose.y}, camera_pose.theta, options_.half_fov_rad))
+    if (place_[i] && !covered_[i]) covered_[i] = 1, ++covered_places_;
+}
+
+ViewFrom ViewCoverage::viewFrom(Point2 p) {
+  ViewFrom view;
+  view.point = p;
+  const int cols = grid_.cols();
+  for (std::uint32_t i : rays_.visibleFrom(p)) {
+    if (!place_[i]) continue;
+    const Point2 centre = grid_.cellCentre({static_cast<int>(i % cols), static_cast<int>(i / cols)});
+    view.places.push_back(i);
+    view.bearings_rad.push_back(static_cast<float>(std::atan2(centre.y - p.y, centre.x - p.x)));
+  }
+  return view;
+}
+
+std::vector<double> ViewCoverage::unseenBearings(const ViewFrom& view) const {
+  const int bins = std::max(1, static_cast<int>(std::ceil(2.0 * kPi / options_.bin_rad)));
+  const auto binOf = [&](double bearing) {
+    const int b = static_cast<int>(std::floor((bearing + kPi) / (2.0 * kPi) * bins));
+    return std::clamp(b, 0, bins - 1);
+  };
+  const double cell_area = grid_.resolution() * grid_.resolution();
+  std::vector<double> unseen_area(bins, 0.0);
+  for (std::size_t k = 0; k < view.places.size(); ++k)
+    if (!covered_[view.places[k]]) unseen_area[binOf(view.bearings_rad[k])] += cell_area;
+  std::vector<double> bearings;
+  for (std::size_t k = 0; k < view.places.size(); ++k)
+    if (!covered_[view.places[k]] &&
+        unseen_area[binOf(view.bearings_rad[k])] >= options_.min_unseen_m2)
+      bearings.push_back(view.bearings_rad[k]);
+  return bearings;
+}
+
+double ViewCoverage::coveredShare() const {
+  return places_ > 0 ? static_cast<double>(covered_places_) / places_ : 0.0;
+}
+
+}  // namespace marblebot::mission_detail
