@@ -220,6 +220,14 @@ mission:
   video_frame_interval_s: 0.5  # --video and --gui: sim seconds between frames
   repeat_route: false  # soak runs: start the route again when it is done (never mission_complete)
   time_limit_factor: 2.5  # sim.duration_s 0: the mission's time limit is this x its route's nominal time (geodesic length at half the cruise speed + a look-around per node), at least 3600 s
+  view_turns: false  # at a node turn only as far as the places in view no frame has covered require, not look_turn_deg
+  skip_seen_nodes: false  # pass over a route node whose view holds nothing unseen
+  fetch_on_the_way: false  # fetch a mapped marble where it costs least in the rest of the route, not after look-arounds within fetch_radius_m
+  marbles_known: false  # the robot is told marbles.count: the mission ends when that many are collected
+  fetch_min_observations_at_end: 2  # when the route is done, pending marbles seen at least this often are fetched too
+  view_fov_margin_deg: 5.0  # view_turns: the camera field's edges count this much less (deg)
+  view_frame_range_m: 12.0  # view_turns, skip_seen_nodes: a frame covers places up to this far (m; at least rooms.coverage_range_m)
+  view_min_unseen_m2: 0.25  # view_turns, skip_seen_nodes: unseen area of a 5-degree bearing bin worth turning or driving for (m^2)
 env:
   decision_period_s: 0.1  # Python Env: an action is held this long (s, rounded to whole ticks, at least one)
   time_limit_s: 600.0  # Python Env: sim time at which an episode is truncated (s)

@@ -42,7 +42,7 @@ std::vector<eval::SweepRun> missionRuns(const EvalMissionOptions& o) {
   for (const std::string& map : o.maps)
     for (const eval::MissionVariant& v : eval::chooseMissionVariants(o.variants)) {
       eval::SweepVariant variant{v.name, common};
-      if (!v.module.empty()) variant.args.insert(variant.args.end(), {"--" + v.module, v.mode});
+      variant.args.insert(variant.args.end(), v.args.begin(), v.args.end());
       for (int i = 0; i < o.experiment.runs; ++i)
         runs.push_back(eval::makeSweepRun(map, variant, o.experiment.seed + i));
     }

@@ -449,8 +449,14 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "look-arounds within fetch_radius_m");
   v.field("marbles_known", c.mission.marbles_known, anyValue(),
           "the robot is told marbles.count: the mission ends when that many are collected");
+  v.field("fetch_min_observations_at_end", c.mission.fetch_min_observations_at_end,
+          between(1, 1000),
+          "when the route is done, pending marbles seen at least this often are fetched too");
   v.field("view_fov_margin_deg", c.mission.view_fov_margin_deg, between(0.0, 45.0),
           "view_turns: the camera field's edges count this much less (deg)");
+  v.field("view_frame_range_m", c.mission.view_frame_range_m, between(0.0, 100.0),
+          "view_turns, skip_seen_nodes: a frame covers places up to this far (m; at least "
+          "rooms.coverage_range_m)");
   v.field("view_min_unseen_m2", c.mission.view_min_unseen_m2, between(0.0, 100.0),
           "view_turns, skip_seen_nodes: unseen area of a 5-degree bearing bin worth turning or "
           "driving for (m^2)");

@@ -25,16 +25,37 @@ std::string fmt(double value, int digits = 3) {
 }  // namespace
 
 const std::vector<MissionVariant>& knownMissionVariants() {
+  const auto set = [](std::initializer_list<const char*> assignments) {
+    std::vector<std::string> args;
+    for (const char* a : assignments) args.insert(args.end(), {"--set", a});
+    return args;
+  };
+  // Issue #18's strategy changes all on (each alone is a variant of its own).
+  const std::vector<std::string> issue18 =
+      set({"mission.view_turns=true", "mission.skip_seen_nodes=true",
+           "mission.fetch_on_the_way=true", "mission.look_turn_rate_rad_s=1.6",
+           "mission.frame_rate_turning_hz=5", "mission.fetch_min_observations_at_end=1"});
+  std::vector<std::string> issue18_known = issue18;
+  issue18_known.insert(issue18_known.end(), {"--set", "mission.marbles_known=true"});
   static const std::vector<MissionVariant> kVariants = {
-      {"all-on", "", ""},
-      {"localization-odom", "localization", "odom"},
-      {"localization-truth", "localization", "truth"},
-      {"route-greedy", "route", "greedy"},
-      {"route-qlearn", "route", "qlearn"},
-      {"planner-straight", "planner", "straight"},
-      {"avoidance-off", "avoidance", "off"},
-      {"vision-off", "vision", "off"},
-      {"collect-off", "collect", "off"},
+      {"all-on", {}},
+      {"localization-odom", {"--localization", "odom"}},
+      {"localization-truth", {"--localization", "truth"}},
+      {"route-greedy", {"--route", "greedy"}},
+      {"route-qlearn", {"--route", "qlearn"}},
+      {"planner-straight", {"--planner", "straight"}},
+      {"avoidance-off", {"--avoidance", "off"}},
+      {"vision-off", {"--vision", "off"}},
+      {"collect-off", {"--collect", "off"}},
+      {"marbles-known", set({"mission.marbles_known=true"})},
+      {"view-turns", set({"mission.view_turns=true"})},
+      {"skip-seen-nodes", set({"mission.skip_seen_nodes=true"})},
+      {"fetch-on-the-way", set({"mission.fetch_on_the_way=true"})},
+      {"fast-look-turns",
+       set({"mission.look_turn_rate_rad_s=1.6", "mission.frame_rate_turning_hz=5"})},
+      {"fetch-once-seen", set({"mission.fetch_min_observations_at_end=1"})},
+      {"issue-18", issue18},
+      {"issue-18-known", issue18_known},
   };
   return kVariants;
 }

@@ -110,10 +110,7 @@ class SweepReader {
 std::vector<std::string> knownVariantArgs(const std::string& name, const SweepReader& reader,
                                           const std::string& where) {
   for (const MissionVariant& v : knownMissionVariants())
-    if (v.name == name) {
-      if (v.module.empty()) return {};
-      return {"--" + v.module, v.mode};
-    }
+    if (v.name == name) return v.args;
   std::string known;
   for (const MissionVariant& v : knownMissionVariants())
     known += (known.empty() ? "" : ", ") + v.name;

@@ -31,6 +31,18 @@ int MarbleLedger::nearestFetchable(const std::vector<MappedMarble>& mapped, Poin
   return best;
 }
 
+int MarbleLedger::nearestSeen(const std::vector<MappedMarble>& mapped, Point2 at,
+                              int min_observations) const {
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < mapped.size(); ++i) {
+    if (task(i) != MarbleTask::kPending || mapped[i].observations < min_observations) continue;
+    const double d = std::hypot(mapped[i].position.x - at.x, mapped[i].position.y - at.y);
+    if (d < best_d) best_d = d, best = static_cast<int>(i);
+  }
+  return best;
+}
+
 std::vector<int> MarbleLedger::fetchable(const std::vector<MappedMarble>& mapped) const {
   std::vector<int> worth;
   for (std::size_t i = 0; i < mapped.size(); ++i)

@@ -29,6 +29,8 @@ class MarbleLedger {
   /// within radius_m unless `anywhere`; -1 when none.
   int nearestFetchable(const std::vector<MappedMarble>& mapped, Point2 at, double radius_m,
                        bool anywhere) const;
+  /// The pending marble seen at least min_observations times nearest `at`; -1 when none.
+  int nearestSeen(const std::vector<MappedMarble>& mapped, Point2 at, int min_observations) const;
   /// The pending marbles seen at least fetch_min_observations times, in map order.
   std::vector<int> fetchable(const std::vector<MappedMarble>& mapped) const;
   /// The pending marble nearest `at` closer than reach_m (the collector's report); -1 if none.

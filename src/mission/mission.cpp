@@ -93,6 +93,7 @@ AvoidanceGateOptions gateOptions(const MissionSetup& s) {
 mission_detail::ViewCoverageOptions viewCoverageOptions(const MissionSetup& s) {
   mission_detail::ViewCoverageOptions o;
   o.range_m = s.rooms.coverage_range_m;
+  o.frame_range_m = std::max(s.rooms.coverage_range_m, s.mission.view_frame_range_m);
   o.half_fov_rad = std::max(0.0, 0.5 * s.camera.hfov_rad - degToRad(s.mission.view_fov_margin_deg));
   o.marble_radius_m = s.vision.marble_radius_m;
   o.min_unseen_m2 = s.mission.view_min_unseen_m2;
@@ -204,11 +205,15 @@ struct Mission::Impl {
     passOverSeenNodes(t);
     const bool route_done = route_index >= route.size();
     if (options.collect && marble_map) {
-      const int marble =
-          geodesic && !route_done
-              ? marbleToFetchNow(here, std::nullopt)
-              : ledger.nearestFetchable(marble_map->marbles(), here, rules().fetch_radius_m,
-                                        route_done);
+      int marble = geodesic && !route_done
+                       ? marbleToFetchNow(here, std::nullopt)
+                       : ledger.nearestFetchable(marble_map->marbles(), here,
+                                                 rules().fetch_radius_m, route_done);
+      // The route done, a marble seen fewer times is worth the trip too: close by, the camera
+      // sees it again (or the trip shows nothing there).
+      if (marble < 0 && route_done)
+        marble =
+            ledger.nearestSeen(marble_map->marbles(), here, rules().fetch_min_observations_at_end);
       if (marble >= 0) {
         startGoal(t, belief, GoalKind::kMarble, marble, marble_map->marbles()[marble].position);
         return;
@@ -240,15 +245,27 @@ struct Mission::Impl {
   // mission.skip_seen_nodes: the next route nodes whose view holds nothing unseen are passed.
   void passOverSeenNodes(double t) {
     if (!coverage || !rules().skip_seen_nodes) return;
-    while (route_index < route.size()) {
-      const int id = route[route_index];
-      if (!coverage->unseenBearings(coverage->viewFrom(lookout(id))).empty()) return;
-      nodes[id].passed = true;
-      ++counters.nodes_passed;
+    while (route_index < route.size() && nodeViewSeen(route[route_index])) {
+      passOver(t, route[route_index], "already seen");
       ++route_index;
-      addEvent(t, "node " + std::to_string(id) + " at " + pointText(nodes[id].position) +
-                      ": everything in its view already seen: passed over");
     }
+  }
+
+  // Whether nothing unseen is left in the view from a node's look-out point (the view is kept
+  // for the node being driven to, whose coverage is asked after every frame).
+  bool nodeViewSeen(int node) {
+    if (!goal_view || goal_view_node != node) {
+      goal_view = coverage->viewFrom(lookout(node));
+      goal_view_node = node;
+    }
+    return coverage->unseenBearings(*goal_view).empty();
+  }
+
+  void passOver(double t, int node, const std::string& when) {
+    nodes[node].passed = true;
+    ++counters.nodes_passed;
+    addEvent(t, "node " + std::to_string(node) + " at " + pointText(nodes[node].position) +
+                    ": everything in its view " + when + ": passed over");
   }
 
   // mission.fetch_on_the_way: of the marbles worth fetching, those whose cheapest place in the
@@ -375,11 +392,19 @@ struct Mission::Impl {
     return {};
   }
 
-  // The unseen places of the node's view as turns from the heading `theta`.
-  mission_detail::CoveringTurn planViewTurn(double theta) const {
+  // The unseen places of the node's view as turns from the heading `theta`, ending as near
+  // the way to the next node as the turn allows.
+  mission_detail::CoveringTurn planViewTurn(double theta) {
     std::vector<double> relative = coverage->unseenBearings(*look_view);
     for (double& bearing : relative) bearing = angleDifference(bearing, theta);
-    return mission_detail::smallestCoveringTurn(relative, viewCoverageOptions(setup).half_fov_rad);
+    std::optional<double> next;
+    if (route_index < route.size()) {
+      const Point2 to = lookout(route[route_index]);
+      next = angleDifference(std::atan2(to.y - look_view->point.y, to.x - look_view->point.x), theta);
+    }
+    return mission_detail::smallestCoveringTurn(
+        relative, viewCoverageOptions(setup).half_fov_rad, next,
+        rules().look_turn_rate_rad_s / setup.robot.max_turn_rate_rad_s);
   }
 
   // mission.view_turns: turn the planned parts, replanned after each frame (what it covered
@@ -456,6 +481,16 @@ struct Mission::Impl {
       return {};
     }
     const Point2 here{belief.pose.x, belief.pose.y};
+    if (view_changed && goal_kind == GoalKind::kNode && rules().skip_seen_nodes) {
+      view_changed = false;
+      if (nodeViewSeen(goal_id)) {  // seen on the way: the rest of the leg is not needed
+        passOver(t, goal_id, "seen on the way");
+        ++route_index;
+        goal_kind = GoalKind::kNone;
+        advance(t, belief);
+        return {};
+      }
+    }
     if (reconsider_fetch && goal_kind == GoalKind::kNode) {
       reconsider_fetch = false;
       const int marble = marbleToFetchNow(here, follower.remainingDistance());
@@ -532,8 +567,10 @@ struct Mission::Impl {
     ++counters.frames;
     if (!marble_map) return;
     if (coverage && !isLost(belief)) {
-      coverage->markFrame(belief.pose.compose({setup.camera.mount_x_m, 0.0, 0.0}));
+      coverage->markFrame(belief.pose.compose({setup.camera.mount_x_m, 0.0, 0.0}),
+                          ledger.pendingPositions(marble_map->marbles()));
       look_replan = look_view.has_value();
+      view_changed = true;
     }
     const std::vector<MappedMarble>& mapped = marble_map->marbles();
     ledger.track(mapped);
@@ -587,6 +624,9 @@ struct Mission::Impl {
   double look_part_turned = 0.0;
   bool look_replan = false;
   bool reconsider_fetch = false;  ///< fetch_on_the_way: a new marble is worth fetching
+  bool view_changed = false;      ///< a frame was added to the coverage since the last check
+  std::optional<ViewFrom> goal_view;  ///< skip_seen_nodes: the view from goal_view_node
+  int goal_view_node = -1;
   std::size_t fetchable_count = 0;
   double backoff_until = 0.0;
   double backoff_heading = 0.0;

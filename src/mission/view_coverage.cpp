@@ -11,7 +11,8 @@ double CoveringTurn::totalRad() const {
 }
 
 CoveringTurn smallestCoveringTurn(const std::vector<double>& relative_bearings_rad,
-                                  double half_fov_rad) {
+                                  double half_fov_rad, std::optional<double> next_heading_rad,
+                                  double next_turn_weight) {
   constexpr double kTwoPi = 2.0 * kPi;
   // Counter-clockwise angle from the heading, [0, 2 pi), of each bearing not in view now.
   std::vector<double> ccw;
@@ -22,24 +23,30 @@ CoveringTurn smallestCoveringTurn(const std::vector<double>& relative_bearings_r
   }
   if (ccw.empty()) return {};
   std::sort(ccw.begin(), ccw.end());
-  // The k nearest counter-clockwise are reached turning left by L, the rest turning right by R;
-  // both sides: the shorter first and back (2 min + max). k runs over every split.
-  const std::size_t n = ccw.size();
+  // The cost of a plan: its turn, and the turn from where it ends to the next heading.
   CoveringTurn best;
-  double best_total = std::numeric_limits<double>::infinity();
+  double best_cost = std::numeric_limits<double>::infinity();
+  const auto consider = [&](const CoveringTurn& turn) {
+    double cost = turn.totalRad();
+    if (next_heading_rad)
+      cost += next_turn_weight *
+              std::abs(angleDifference(*next_heading_rad, turn.first_rad + turn.second_rad));
+    if (cost < best_cost) best_cost = cost, best = turn;
+  };
+  // The k nearest counter-clockwise are reached turning left by L, the rest turning right by R;
+  // both sides: one first and back past the start to the other. k runs over every split.
+  const std::size_t n = ccw.size();
   for (std::size_t k = 0; k <= n; ++k) {
     const double left = k > 0 ? ccw[k - 1] - half_fov_rad : 0.0;
     const double right = k < n ? kTwoPi - ccw[k] - half_fov_rad : 0.0;
-    CoveringTurn turn;
-    if (left <= 0.0)
-      turn = {-right, 0.0};
-    else if (right <= 0.0)
-      turn = {left, 0.0};
-    else if (left <= right)
-      turn = {left, -(left + right)};
-    else
-      turn = {-right, right + left};
-    if (turn.totalRad() < best_total) best_total = turn.totalRad(), best = turn;
+    if (left <= 0.0) {
+      consider({-right, 0.0});
+    } else if (right <= 0.0) {
+      consider({left, 0.0});
+    } else {
+      consider({left, -(left + right)});
+      consider({-right, right + left});
+    }
   }
   return best;
 }
@@ -48,7 +55,8 @@ ViewCoverage::ViewCoverage(const OccupancyGrid& grid, const DistanceField& field
                            const ViewCoverageOptions& options)
     : grid_(grid),
       options_(options),
-      rays_(grid, options.range_m),
+      view_rays_(grid, options.range_m),
+      frame_rays_(grid, options.frame_range_m),
       place_(static_cast<std::size_t>(grid.cols()) * grid.rows(), 0),
       covered_(place_.size(), 0) {
   for (int row = 0; row < grid.rows(); ++row)
@@ -60,9 +68,33 @@ ViewCoverage::ViewCoverage(const OccupancyGrid& grid, const DistanceField& field
     }
 }
 
-void ViewCoverage::markFrame(const Pose2& camera_pose) {
-  for (std::uint32_t i :
-       rays_.visibleInFan({camera_pose.x, camera_pose.y}, camera_pose.theta, options_.half_fov_rad))
+void ViewCoverage::markFrame(const Pose2& camera_pose, const std::vector<Point2>& marbles) {
+  // Each marble in the field hides the angle its disc spans, beyond its near surface.
+  struct Shadow {
+    double bearing_rad, half_width_rad, range_m;
+  };
+  std::vector<Shadow> shadows;
+  for (Point2 m : marbles) {
+    const double dx = m.x - camera_pose.x, dy = m.y - camera_pose.y;
+    const double d = std::hypot(dx, dy);
+    if (d > options_.frame_range_m + options_.marble_radius_m) continue;
+    if (d <= options_.marble_radius_m) {
+      shadows.push_back({0.0, kPi, 0.0});  // the camera is at the marble: it sees nothing
+      continue;
+    }
+    shadows.push_back({std::atan2(dy, dx), std::asin(options_.marble_radius_m / d),
+                       d - options_.marble_radius_m});
+  }
+  const auto ray_range = [&](double angle) {
+    double range = options_.frame_range_m;
+    for (const Shadow& s : shadows)
+      if (std::abs(angleDifference(angle, s.bearing_rad)) <= s.half_width_rad)
+        range = std::min(range, s.range_m);
+    return range;
+  };
+  for (std::uint32_t i : frame_rays_.visibleInFan({camera_pose.x, camera_pose.y},
+                                                  camera_pose.theta, options_.half_fov_rad,
+                                                  ray_range))
     if (place_[i] && !covered_[i]) covered_[i] = 1, ++covered_places_;
 }
 
@@ -70,7 +102,7 @@ ViewFrom ViewCoverage::viewFrom(Point2 p) {
   ViewFrom view;
   view.point = p;
   const int cols = grid_.cols();
-  for (std::uint32_t i : rays_.visibleFrom(p)) {
+  for (std::uint32_t i : view_rays_.visibleFrom(p)) {
     if (!place_[i]) continue;
     const Point2 centre = grid_.cellCentre({static_cast<int>(i % cols), static_cast<int>(i / cols)});
     view.places.push_back(i);

@@ -8,6 +8,7 @@
 // smallestCoveringTurn gives the least turn on the spot that brings them before the camera.
 // Robot stack only: the map and the pose estimate, never where the marbles are.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "marblebot/core/pose.h"
@@ -18,7 +19,9 @@
 namespace marblebot::mission_detail {
 
 struct ViewCoverageOptions {
-  double range_m = 8.0;          ///< the camera's useful range (rooms.coverage_range_m; m)
+  double range_m = 8.0;  ///< a view point's places are this close (rooms.coverage_range_m; m)
+  /// A frame covers places up to this far (the detector's range, vision.max_range_m; m).
+  double frame_range_m = 12.0;
   double half_fov_rad = 0.44;    ///< half the camera's field, less a margin for a marble's width
   double marble_radius_m = 0.5;  ///< places are at least this far from walls (m)
   /// Unseen places of a bearing bin worth turning for: at least this area (m^2); fewer are
@@ -37,10 +40,14 @@ struct CoveringTurn {
 
 /// The least total turn that brings every bearing (rad, relative to the current heading,
 /// counter-clockwise) within half_fov_rad of the camera's axis at some moment, among turning
-/// one way only and turning one way then back past the start the other way (the shorter side
-/// first). Bearings within half_fov_rad of the heading need no turn.
+/// one way only and turning one way then back past the start the other way. Bearings within
+/// half_fov_rad of the heading need no turn. With a next heading (relative, rad) the turn
+/// after it, to that heading, counts too, at next_turn_weight per rad (the follower turns
+/// faster than the look-around).
 CoveringTurn smallestCoveringTurn(const std::vector<double>& relative_bearings_rad,
-                                  double half_fov_rad);
+                                  double half_fov_rad,
+                                  std::optional<double> next_heading_rad = std::nullopt,
+                                  double next_turn_weight = 1.0);
 
 /// The places in view from one point, with their bearings (world frame, rad).
 struct ViewFrom {
@@ -54,8 +61,9 @@ class ViewCoverage {
   ViewCoverage(const OccupancyGrid& grid, const DistanceField& field,
                const ViewCoverageOptions& options);
 
-  /// A camera frame from camera_pose (world frame) covered what its field shows.
-  void markFrame(const Pose2& camera_pose);
+  /// A camera frame from camera_pose (world frame) covered what its field shows, but for what
+  /// the marbles at `marbles` (world m, those still in the world) hide behind them.
+  void markFrame(const Pose2& camera_pose, const std::vector<Point2>& marbles = {});
   /// The places in view from `p` (360 degrees, within range).
   ViewFrom viewFrom(Point2 p);
   /// The bearings (world frame, rad) of the unseen places of `view` in the bearing bins whose
@@ -67,7 +75,7 @@ class ViewCoverage {
  private:
   const OccupancyGrid& grid_;
   ViewCoverageOptions options_;
-  VisibilityMap rays_;
+  VisibilityMap view_rays_, frame_rays_;
   std::vector<std::uint8_t> place_;    ///< per map cell: a marble's centre fits there
   std::vector<std::uint8_t> covered_;  ///< per map cell: some frame covered it
   std::size_t places_ = 0, covered_places_ = 0;

@@ -63,6 +63,7 @@ std::string summaryJson(const RunSummary& s) {
   for (const auto& [name, mode] : s.modules) modules[name] = mode;
   j["modules"] = modules;
   j["rooms"] = {{"total", s.rooms_total}, {"visited", s.rooms_visited}};
+  if (s.rooms_passed > 0) j["rooms"]["passed"] = s.rooms_passed;
   j["marbles"] = {{"total", s.marbles_total},
                   {"mapped", s.marbles_mapped},
                   {"mapped_within_0_3m", s.marbles_mapped_within_0_3m},
@@ -160,6 +161,7 @@ RunSummary parseSummaryJson(const std::string& text, const std::string& source) 
     s.exit_reason = j.at("exit_reason").get<std::string>();
     s.rooms_total = j.at("rooms").at("total").get<int>();
     s.rooms_visited = j.at("rooms").at("visited").get<int>();
+    s.rooms_passed = static_cast<int>(numberOr(j.at("rooms"), "passed", 0));
     parseMarbles(j.at("marbles"), s);
     const nlohmann::json& l = j.at("localization");
     s.localization_mode = l.at("mode").get<std::string>();

@@ -19,19 +19,22 @@ std::vector<std::uint32_t> VisibilityMap::visibleFrom(Point2 p) {
   ++query_;
   const CellIndex c = grid_.worldToCell(p);
   if (!grid_.isFree(c)) return cells;
-  for (int i = 0; i < ray_count_; ++i) castRay(p, 2.0 * kPi * i / ray_count_, cells);
+  for (int i = 0; i < ray_count_; ++i) castRay(p, 2.0 * kPi * i / ray_count_, range_m_, cells);
   return cells;
 }
 
-std::vector<std::uint32_t> VisibilityMap::visibleInFan(Point2 p, double heading_rad,
-                                                      double half_angle_rad) {
+std::vector<std::uint32_t> VisibilityMap::visibleInFan(
+    Point2 p, double heading_rad, double half_angle_rad,
+    const std::function<double(double angle_rad)>& ray_range_m) {
   std::vector<std::uint32_t> cells;
   ++query_;
   if (!grid_.isFree(grid_.worldToCell(p))) return cells;
   const double width = 2.0 * std::clamp(half_angle_rad, 0.0, kPi);
   const int rays = 1 + static_cast<int>(std::ceil(ray_count_ * width / (2.0 * kPi)));
-  for (int i = 0; i <= rays; ++i)
-    castRay(p, heading_rad - 0.5 * width + width * i / rays, cells);
+  for (int i = 0; i <= rays; ++i) {
+    const double angle = heading_rad - 0.5 * width + width * i / rays;
+    castRay(p, angle, ray_range_m ? std::min(range_m_, ray_range_m(angle)) : range_m_, cells);
+  }
   return cells;
 }
 
@@ -45,7 +48,8 @@ void VisibilityMap::remove(const std::vector<std::uint32_t>& cells) {
     if (count_[i] > 0) --count_[i];
 }
 
-void VisibilityMap::castRay(Point2 from, double angle_rad, std::vector<std::uint32_t>& out) {
+void VisibilityMap::castRay(Point2 from, double angle_rad, double range_m,
+                            std::vector<std::uint32_t>& out) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   double col = 0, row = 0;
   grid_.worldToContinuous(from, col, row);
@@ -72,10 +76,10 @@ void VisibilityMap::castRay(Point2 from, double angle_rad, std::vector<std::uint
       next_r += delta_r;
       cell.row += step_r;
     }
-    if (travelled > range_m_ || !grid_.isFree(cell)) return;
+    if (travelled > range_m || !grid_.isFree(cell)) return;
     // A cell entered within range counts only if its centre is within range too.
     const double dx = (cell.col + 0.5 - col) * res, dy = (cell.row + 0.5 - row) * res;
-    if (dx * dx + dy * dy > range_m_ * range_m_) return;
+    if (dx * dx + dy * dy > range_m * range_m) return;
   }
 }
 

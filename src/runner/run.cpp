@@ -98,6 +98,7 @@ void summariseMission(const Mission& mission, const MarbleVision* vision, const 
   s.mission_phase = missionPhaseName(mission.phase());
   s.rooms_total = static_cast<int>(mission.nodes().size());
   s.rooms_visited = static_cast<int>(o.visited.size());
+  for (const NodeRecord& n : mission.nodes()) s.rooms_passed += n.passed;
   double error_sum = 0.0;
   for (const MarbleRecord& m : marbles) {
     if (!m.mapped) continue;

@@ -404,7 +404,8 @@ TEST_F(Scenario, OverviewPngDecodes) {
 
 TEST_F(Scenario, SimTimeEqualsDuration) {
   const fs::path out = tmp_ / "out";
-  runOk(kEmptyBox, out, {"--duration", "12.5", "--marbles", "2"});
+  // The wander: it never ends by itself (a mission here can complete sooner since issue #18).
+  runOk(kEmptyBox, out, {"--duration", "12.5", "--marbles", "2", "--route", "none"});
   const json s = readJson(out / "summary.json");
   EXPECT_DOUBLE_EQ(s.value("sim_time_s", -1.0), 12.5);
   EXPECT_DOUBLE_EQ(s.value("time_limit_s", -1.0), 12.5) << "an explicit --duration is kept";
@@ -840,7 +841,10 @@ TEST_F(Scenario, MissionMapsAndCollectsEveryMarbleOnSmallworld) {
   EXPECT_EQ(s.value("collisions", -1), 0);
   const json rooms = s.value("rooms", json::object());
   EXPECT_GT(rooms.value("total", 0), 1);
-  EXPECT_EQ(rooms.value("visited", -1), rooms.value("total", 0));
+  // Every node visited, or passed over with its view seen from elsewhere (issue #18; the key
+  // is there when a node was).
+  EXPECT_EQ(rooms.value("visited", -1) + rooms.value("passed", 0), rooms.value("total", 0));
+  EXPECT_GT(rooms.value("visited", -1), 0);
   const Csv marbles = readCsv(out / "marbles.csv");
   ASSERT_EQ(marbles.rows.size(), 5u);
   for (const auto& row : marbles.rows) {
@@ -907,7 +911,8 @@ TEST_P(Toggle, RunsToCompletion) {
   ASSERT_TRUE(s.is_object());
   EXPECT_TRUE(s.value("completed", false));
   EXPECT_NE(s.value("exit_reason", ""), "interrupted");
-  EXPECT_EQ(s["rooms"].value("visited", -1) + s["mission"].value("nodes_skipped", 0.0),
+  EXPECT_EQ(s["rooms"].value("visited", -1) + s["rooms"].value("passed", 0) +
+                s["mission"].value("nodes_skipped", 0.0),
             s["rooms"].value("total", -2));
   c.check(s);
 }
@@ -926,7 +931,8 @@ TEST_P(FixtureMission, CompletesWithoutCollision) {
   EXPECT_EQ(s.value("exit_reason", ""), "mission_complete");
   EXPECT_EQ(s.value("collisions", -1), 0);
   EXPECT_EQ(s["marbles"].value("collected", -1), 3);
-  EXPECT_EQ(s["rooms"].value("visited", -1), s["rooms"].value("total", -2));
+  EXPECT_EQ(s["rooms"].value("visited", -1) + s["rooms"].value("passed", 0),
+            s["rooms"].value("total", -2));
 }
 
 INSTANTIATE_TEST_SUITE_P(Mission, FixtureMission,

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -270,6 +271,42 @@ variants:
   EXPECT_FALSE(fs::exists(work_ / "s/runs/l_room_long_6"));
 }
 
+std::vector<std::string> csvFields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream in(line);
+  for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+// Issue #18: each run of eval mission has its oracle tour, and its distance over the oracle's
+// is its own distance driven over that tour (to the table's 3 decimals).
+void expectEfficiencyAgainstTheOracle(const fs::path& runs_csv) {
+  std::stringstream lines(readFile(runs_csv));
+  std::string line;
+  std::getline(lines, line);
+  const std::vector<std::string> header = csvFields(line);
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(it, header.end()) << name;
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t distance = column("distance_m"), oracle = column("oracle_tour_m"),
+                    ratio = column("distance_over_oracle"), spl = column("spl");
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    const std::vector<std::string> f = csvFields(line);
+    ASSERT_EQ(f.size(), header.size()) << line;
+    ++rows;
+    const double d = std::stod(f[distance]), o = std::stod(f[oracle]);
+    EXPECT_GT(o, 0.0) << line;
+    EXPECT_NEAR(std::stod(f[ratio]), d / o, 2e-3) << line;
+    EXPECT_GE(std::stod(f[spl]), 0.0) << line;
+    EXPECT_LE(std::stod(f[spl]), 1.0) << line;
+  }
+  EXPECT_GT(rows, 0);
+}
+
 TEST_F(SweepScenario, EvalMissionAndLocalizationRunsAreTheSameAsTheirCommandsAlone) {
   const Result mission =
       run({"eval", "mission", "--maps", "maps/fixtures/l_room.yaml", "--runs", "2", "--variants",
@@ -280,6 +317,8 @@ TEST_F(SweepScenario, EvalMissionAndLocalizationRunsAreTheSameAsTheirCommandsAlo
   EXPECT_TRUE(fs::exists(work_ / "mission/mission_runs.csv"));
   EXPECT_TRUE(fs::exists(work_ / "mission/report/report.md"));
   expectEveryRunAsAlone(work_, "mission", 4);
+  expectEfficiencyAgainstTheOracle(work_ / "mission/mission_runs.csv");
+  EXPECT_TRUE(fs::exists(work_ / "mission/report/report_spl.png"));
   const Result localization = run({"eval",
                                    "localization",
                                    "--map",

@@ -25,9 +25,16 @@ OccupancyGrid room() {
   return OccupancyGrid(160, 120, 0.05, {0.0, 0.0});
 }
 
+// The defaults with issue #18's strategies off (the tests before them check the plain phase
+// machine; those after switch each on alone).
 MissionSetup setup() {
   MissionSetup s = missionSetupFromConfig(Config{});
   s.avoidance.rules_file = std::string(MARBLEBOT_SOURCE_DIR) + "/config/avoidance.fll";
+  s.mission.view_turns = s.mission.skip_seen_nodes = s.mission.fetch_on_the_way = false;
+  s.mission.look_turn_rate_rad_s = 0.8;
+  s.mission.frame_rate_turning_hz = 4.0;
+  s.mission.view_frame_range_m = 8.0;
+  s.mission.fetch_min_observations_at_end = 2;
   return s;
 }
 
@@ -540,6 +547,20 @@ TEST(Mission, AMarbleMappedBesideTheLegIsFetchedAtOnceAndOneBeyondTheNodeAfterIt
     ASSERT_EQ(h.mission.phase(), MissionPhase::kFetchMarble);  // the route done: now
     EXPECT_NEAR(h.goal().x, beyond.x, 0.05);
   }
+}
+
+TEST(Mission, WhenTheRouteIsDoneAMarbleSeenOnceIsFetchedToo) {
+  Harness h(straightOnly(),
+            setupWith([](MissionConfig& m) { m.fetch_min_observations_at_end = 1; }));
+  const Point2 once{6.5, 1.5};
+  h.decide();
+  h.followPath(MissionPhase::kDriveToNode);
+  ASSERT_EQ(h.mission.phase(), MissionPhase::kLookAround);
+  h.frame({once});
+  h.lookAround();
+  ASSERT_EQ(h.mission.phase(), MissionPhase::kFetchMarble);
+  EXPECT_NEAR(h.goal().x, once.x, 1e-6);
+  EXPECT_NEAR(h.goal().y, once.y, 1e-6);
 }
 
 }  // namespace

@@ -92,6 +92,7 @@ TEST(ViewCoverage, OneFrameCoversItsFanOfThePlacesAMarbleFits) {
   const DistanceField field(grid);
   ViewCoverageOptions o;
   o.range_m = 8.0;
+  o.frame_range_m = 8.0;
   o.half_fov_rad = degToRad(26.0);
   o.marble_radius_m = 0.5;
   ViewCoverage coverage(grid, field, o);

@@ -32,6 +32,7 @@ namespace fs = std::filesystem;
 // sharp turn (control.sharp_turn_deg): pure pursuit had cut corners into walls.
 // Then summary.json gained "efficiency" (the oracle tour, evaluation only): nothing the run does
 // changed (trajectory.csv and marbles.csv as before).
+// Then issue #18's strategy changes came, switched off by default: the run hashes as before.
 constexpr std::uint64_t kGoldenHash = 0x7e65b7c6062ed7a5ULL;
 
 std::string readFile(const fs::path& path) {

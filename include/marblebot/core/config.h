@@ -332,8 +332,11 @@ struct MissionConfig {
   /// route's geodesic length at half the follower's cruise speed, plus a look-around per
   /// node), at least kDefaultTimeLimitS.
   double time_limit_factor = 2.5;
-  // Issue #18's strategy changes, each on its own so `eval mission` can show its gain (false:
-  // the strategy before it).
+  // Issue #18's strategy changes, each on its own so `eval mission` can show its gain. They are
+  // off by default: on scan-like plans they cut the mission's time by more than half but, as
+  // measured so far, cost marbles and collisions (README, "Efficiency"). eval mission's variant
+  // issue-18 switches them all on, with look_turn_rate_rad_s 1.6, frame_rate_turning_hz 5 and
+  // fetch_min_observations_at_end 1.
   /// At a node, turn only as far as the places in view that no camera frame has covered yet
   /// require (within rooms.coverage_range_m, the camera's field less view_fov_margin_deg),
   /// instead of look_turn_deg whatever was seen.
@@ -346,7 +349,13 @@ struct MissionConfig {
   /// The robot is told how many marbles there are (marbles.count): the mission ends when the
   /// collector has reported that many (else when the route is done).
   bool marbles_known = false;
+  /// When the route is done, pending marbles seen at least this often are fetched too (with
+  /// view_turns fewer frames are taken at nodes; a marble seen once is worth the trip then).
+  int fetch_min_observations_at_end = 2;
   double view_fov_margin_deg = 5.0;  ///< view_turns: the field's edges count this much less
+  /// view_turns / skip_seen_nodes: a frame covers places up to this far (m; at least
+  /// rooms.coverage_range_m, the range a node's view is asked within).
+  double view_frame_range_m = 12.0;
   /// view_turns / skip_seen_nodes: unseen places of a 5-degree bearing bin worth turning or
   /// driving for (m^2); less is the rays' aliasing or slivers.
   double view_min_unseen_m2 = 0.25;

@@ -18,12 +18,13 @@
 
 namespace marblebot::eval {
 
-/// One module setting away from the defaults ("all-on": none).
+/// One module setting or strategy change away from the defaults ("all-on": none).
 struct MissionVariant {
   std::string name;
-  std::string module;  ///< "" for all-on
-  std::string mode;
+  std::vector<std::string> args;  ///< `marblebot run` options; empty for all-on
 };
+/// all-on (the defaults), each module off or swapped, --marbles-known, each of issue #18's
+/// strategy changes on alone, and all of them on (issue-18, issue-18-known).
 const std::vector<MissionVariant>& knownMissionVariants();
 /// "all", or names of known variants; throws InputError naming the unknown one.
 std::vector<MissionVariant> chooseMissionVariants(const std::vector<std::string>& names);

@@ -73,6 +73,7 @@ struct RunSummary {
   std::vector<std::pair<std::string, std::string>> modules;  ///< module -> mode in use
   int rooms_total = 0;
   int rooms_visited = 0;
+  int rooms_passed = 0;  ///< nodes passed over, their view seen from elsewhere (issue #18)
   int marbles_total = 0;
   int marbles_mapped = 0;              ///< true marbles with a mapped marble matched to them
   int marbles_mapped_within_0_3m = 0;  ///< of those, mapped within 0.3 m (issue #8's tolerance)
