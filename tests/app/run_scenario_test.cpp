@@ -935,6 +935,24 @@ TEST_P(FixtureMission, CompletesWithoutCollision) {
             s["rooms"].value("total", -2));
 }
 
+// The same with issue #18's strategies all on (eval mission's issue-18 variant). In the
+// corridor the first marble hides the two behind it: frames that counted its shadow as seen
+// had the last node passed over with 1 of 3 collected.
+TEST_P(FixtureMission, CompletesWithoutCollisionWithIssue18Strategies) {
+  const std::string map = kSource + "/maps/fixtures/" + GetParam() + ".yaml";
+  runOk(map, tmp_ / "out",
+        {"--seed", "2", "--duration", "900", "--marbles", "3", "--set", "mission.view_turns=true",
+         "--set", "mission.skip_seen_nodes=true", "--set", "mission.fetch_on_the_way=true", "--set",
+         "mission.look_turn_rate_rad_s=1.6", "--set", "mission.frame_rate_turning_hz=5", "--set",
+         "mission.fetch_min_observations_at_end=1"});
+  const json s = readJson(tmp_ / "out" / "summary.json");
+  EXPECT_EQ(s.value("exit_reason", ""), "mission_complete");
+  EXPECT_EQ(s.value("collisions", -1), 0);
+  EXPECT_EQ(s["marbles"].value("collected", -1), 3);
+  const Csv marbles = readCsv(tmp_ / "out" / "marbles.csv");
+  for (const auto& row : marbles.rows) EXPECT_EQ(row.at(3), "1") << "marble " << row.at(0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Mission, FixtureMission,
                          ::testing::Values("corridor", "l_room", "maze", "dead_end"));
 
