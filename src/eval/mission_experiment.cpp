@@ -121,9 +121,9 @@ std::string missionRunsCsv(const std::vector<MissionRunRow>& runs) {
         << s.marbles_collected << ','
         << (s.marble_position_error_m < 0 ? "" : fmt(s.marble_position_error_m, 4)) << ','
         << fmt(s.localization.rmse_m, 4);
-    for (const char* figure : {"oracle_tour_m", "oracle_time_s", "distance_over_oracle",
-                               "time_over_oracle", "spl", "first_marble_s", "median_marble_s",
-                               "last_marble_s"})
+    for (const char* figure :
+         {"oracle_tour_m", "oracle_time_s", "distance_over_oracle", "time_over_oracle", "spl",
+          "first_marble_s", "median_marble_s", "last_marble_s"})
       out << ',' << fmt(efficiencyFigure(s, figure), 3);
     out << '\n';
   }

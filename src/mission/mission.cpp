@@ -400,7 +400,8 @@ struct Mission::Impl {
     std::optional<double> next;
     if (route_index < route.size()) {
       const Point2 to = lookout(route[route_index]);
-      next = angleDifference(std::atan2(to.y - look_view->point.y, to.x - look_view->point.x), theta);
+      next =
+          angleDifference(std::atan2(to.y - look_view->point.y, to.x - look_view->point.x), theta);
     }
     return mission_detail::smallestCoveringTurn(
         relative, viewCoverageOptions(setup).half_fov_rad, next,
@@ -592,8 +593,8 @@ struct Mission::Impl {
   RoomDecomposition rooms;
   std::vector<int> route;
   std::string route_description;
-  double route_length_m = 0.0;  ///< geodesic, from the start through the route (m)
-  std::vector<double> route_legs_m;          ///< geodesic, per leg of the route (m)
+  double route_length_m = 0.0;                  ///< geodesic, from the start through the route (m)
+  std::vector<double> route_legs_m;             ///< geodesic, per leg of the route (m)
   std::vector<std::optional<Point2>> lookouts;  ///< per node, once asked for
   std::size_t route_index = 0;
   std::vector<NodeRecord> nodes;
@@ -608,7 +609,7 @@ struct Mission::Impl {
   std::unique_ptr<FuzzyAvoidance> avoidance;
   std::unique_ptr<ViewCoverage> coverage;  ///< view_turns, skip_seen_nodes
   std::unique_ptr<GeodesicGrid> geodesic;  ///< fetch_on_the_way: detours' lengths
-  const MarbleMap* marble_map = nullptr;  // the robot's marble map (from each Perception)
+  const MarbleMap* marble_map = nullptr;   // the robot's marble map (from each Perception)
 
   bool started = false;
   MissionPhase phase = MissionPhase::kDriveToNode;
@@ -623,8 +624,8 @@ struct Mission::Impl {
   int look_part = 0;  ///< 0: look_plan's first part, 1: its second
   double look_part_turned = 0.0;
   bool look_replan = false;
-  bool reconsider_fetch = false;  ///< fetch_on_the_way: a new marble is worth fetching
-  bool view_changed = false;      ///< a frame was added to the coverage since the last check
+  bool reconsider_fetch = false;      ///< fetch_on_the_way: a new marble is worth fetching
+  bool view_changed = false;          ///< a frame was added to the coverage since the last check
   std::optional<ViewFrom> goal_view;  ///< skip_seen_nodes: the view from goal_view_node
   int goal_view_node = -1;
   std::size_t fetchable_count = 0;

@@ -256,7 +256,10 @@ MissionRoute planMissionRoute(const OccupancyGrid& grid, const DistanceField& fi
   const Route route =
       planRoute(problem, mode == RouteMode::kGreedy ? RouteStrategy::kGreedy : RouteStrategy::kTsp,
                 options, random);
-  MissionRoute result{route.order, route.unreachable, {}, routeLengthM(problem, route.order),
+  MissionRoute result{route.order,
+                      route.unreachable,
+                      {},
+                      routeLengthM(problem, route.order),
                       routeLegsM(problem, route.order)};
   std::ostringstream text;
   text.precision(4);

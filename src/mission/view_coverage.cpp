@@ -92,9 +92,8 @@ void ViewCoverage::markFrame(const Pose2& camera_pose, const std::vector<Point2>
         range = std::min(range, s.range_m);
     return range;
   };
-  for (std::uint32_t i : frame_rays_.visibleInFan({camera_pose.x, camera_pose.y},
-                                                  camera_pose.theta, options_.half_fov_rad,
-                                                  ray_range))
+  for (std::uint32_t i : frame_rays_.visibleInFan({camera_pose.x, camera_pose.y}, camera_pose.theta,
+                                                  options_.half_fov_rad, ray_range))
     if (place_[i] && !covered_[i]) covered_[i] = 1, ++covered_places_;
 }
 
@@ -104,7 +103,8 @@ ViewFrom ViewCoverage::viewFrom(Point2 p) {
   const int cols = grid_.cols();
   for (std::uint32_t i : view_rays_.visibleFrom(p)) {
     if (!place_[i]) continue;
-    const Point2 centre = grid_.cellCentre({static_cast<int>(i % cols), static_cast<int>(i / cols)});
+    const Point2 centre =
+        grid_.cellCentre({static_cast<int>(i % cols), static_cast<int>(i / cols)});
     view.places.push_back(i);
     view.bearings_rad.push_back(static_cast<float>(std::atan2(centre.y - p.y, centre.x - p.x)));
   }

@@ -400,7 +400,6 @@ TEST(Mission, AvoidanceTakesOverOnlyForWhatTheMapDoesNotExplain) {
   EXPECT_EQ(h.mission.counters().avoidance_ticks, 1);
 }
 
-
 // ---- issue #18's strategies ----
 
 MissionSetup setupWith(void (*change)(MissionConfig&)) {

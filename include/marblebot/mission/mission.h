@@ -83,7 +83,7 @@ struct MissionCounters {
   int relocalizations = 0;
   int avoidance_ticks = 0;  ///< decisions where fuzzy avoidance shaped the command
   int decisions = 0;
-  int frames = 0;  ///< camera frames taken (vision counts the detections)
+  int frames = 0;              ///< camera frames taken (vision counts the detections)
   int nodes_passed = 0;        ///< mission.skip_seen_nodes: nodes with nothing unseen in view
   int view_turns_skipped = 0;  ///< mission.view_turns: nodes reached with nothing to turn for
   int fetched_on_the_way = 0;  ///< mission.fetch_on_the_way: marbles fetched before the route's end
