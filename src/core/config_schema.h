@@ -452,6 +452,8 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.field("fetch_min_observations_at_end", c.mission.fetch_min_observations_at_end,
           between(1, 1000),
           "when the route is done, pending marbles seen at least this often are fetched too");
+  v.field("switch_settle_s", c.mission.switch_settle_s, between(0.0, 60.0),
+          "skip_seen_nodes, fetch_on_the_way: a goal changed mid-leg, stop this long first (s)");
   v.field("view_fov_margin_deg", c.mission.view_fov_margin_deg, between(0.0, 45.0),
           "view_turns: the camera field's edges count this much less (deg)");
   v.field("view_frame_range_m", c.mission.view_frame_range_m, between(0.0, 100.0),

@@ -10,6 +10,7 @@
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include "camera_schedule.h"
 #include "leg_planner.h"
@@ -477,6 +478,16 @@ struct Mission::Impl {
   }
 
   VelocityCommand drive(double t, const PoseBelief& belief, const LaserScan& scan) {
+    if (settle_until >= 0.0) {  // a goal changed mid-leg: stopped first, then the new leg
+      if (t < settle_until) return {};
+      settle_until = -1.0;
+      const int marble = std::exchange(settle_marble, -1);
+      if (marble >= 0 && marble_map && ledger.task(marble) == mission_detail::MarbleTask::kPending)
+        startGoal(t, belief, GoalKind::kMarble, marble, marble_map->marbles()[marble].position);
+      else
+        advance(t, belief);
+      return {};
+    }
     if (goal_kind == GoalKind::kNone) {  // the marble was reported collected on the way
       advance(t, belief);
       return {};
@@ -488,7 +499,7 @@ struct Mission::Impl {
         passOver(t, goal_id, "seen on the way");
         ++route_index;
         goal_kind = GoalKind::kNone;
-        advance(t, belief);
+        settle_until = t + rules().switch_settle_s;
         return {};
       }
     }
@@ -498,7 +509,9 @@ struct Mission::Impl {
       if (marble >= 0) {
         addEvent(t, "marble at " + pointText(marble_map->marbles()[marble].position) +
                         " mapped on the way: fetching it before node " + std::to_string(goal_id));
-        startGoal(t, belief, GoalKind::kMarble, marble, marble_map->marbles()[marble].position);
+        goal_kind = GoalKind::kNone;
+        settle_marble = marble;
+        settle_until = t + rules().switch_settle_s;
         return {};
       }
     }
@@ -626,6 +639,8 @@ struct Mission::Impl {
   bool look_replan = false;
   bool reconsider_fetch = false;      ///< fetch_on_the_way: a new marble is worth fetching
   bool view_changed = false;          ///< a frame was added to the coverage since the last check
+  double settle_until = -1.0;         ///< a goal changed mid-leg: stopping until then (sim s)
+  int settle_marble = -1;             ///< ... then fetching this marble (else advance)
   std::optional<ViewFrom> goal_view;  ///< skip_seen_nodes: the view from goal_view_node
   int goal_view_node = -1;
   std::size_t fetchable_count = 0;

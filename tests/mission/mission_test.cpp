@@ -524,7 +524,17 @@ TEST(Mission, AMarbleMappedBesideTheLegIsFetchedAtOnceAndOneBeyondTheNodeAfterIt
     const Point2 beside{2.0, 1.6};
     h.frame({beside});
     h.frame({beside});
-    h.decide();
+    // The goal changes mid-leg: the robot stops for switch_settle_s (1 s: 10 decisions, give or
+    // take the one that decides), then plans the leg to the marble.
+    int stopped = 0;
+    while (h.mission.phase() == MissionPhase::kDriveToNode && stopped < 50) {
+      const VelocityCommand c = h.decide();
+      if (h.mission.phase() != MissionPhase::kDriveToNode) break;
+      EXPECT_EQ(c.speed_m_s, 0.0);
+      EXPECT_EQ(c.turn_rate_rad_s, 0.0);
+      ++stopped;
+    }
+    EXPECT_NEAR(stopped, h.config.mission.switch_settle_s / kTick, 1.0);
     ASSERT_EQ(h.mission.phase(), MissionPhase::kFetchMarble);
     EXPECT_NEAR(h.goal().x, beside.x, 0.05);
     EXPECT_TRUE(hasEvent(h.mission, "mapped on the way: fetching it before node"));

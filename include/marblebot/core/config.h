@@ -352,6 +352,9 @@ struct MissionConfig {
   /// When the route is done, pending marbles seen at least this often are fetched too (with
   /// view_turns fewer frames are taken at nodes; a marble seen once is worth the trip then).
   int fetch_min_observations_at_end = 2;
+  /// skip_seen_nodes / fetch_on_the_way: a goal changed mid-leg, the robot stops this long
+  /// before the new leg (s; a leg started at speed overshoots its first turn).
+  double switch_settle_s = 1.0;
   double view_fov_margin_deg = 5.0;  ///< view_turns: the field's edges count this much less
   /// view_turns / skip_seen_nodes: a frame covers places up to this far (m; at least
   /// rooms.coverage_range_m, the range a node's view is asked within).
