@@ -397,7 +397,11 @@ class Interrupted : public Reliability,
 // at the next tick and writes a valid, incomplete result, exit 1.
 TEST_P(Interrupted, WritesAValidIncompleteResultAndExitsOne) {
   const auto& [command, sig] = GetParam();
-  writeFile(tmp_ / "script.yaml", "commands:\n  - {move_m: 1, duration_s: 3000, start_s: 1}\n");
+  // 20 commands of 3000 s (60000 sim s): the open-loop run lasts far longer than the 2 s
+  // before the signal even on an idle machine (one 3000 s command had ended in under 2 s).
+  std::string script = "commands:\n  - {move_m: 1, duration_s: 3000, start_s: 1}\n";
+  for (int k = 1; k < 20; ++k) script += "  - {move_m: 0.1, duration_s: 3000}\n";
+  writeFile(tmp_ / "script.yaml", script);
   std::vector<std::string> args = command.args;
   args.insert(args.end(), {"--out", path("out")});
   Child child(args, tmp_);
