@@ -20,24 +20,23 @@ MarbleTask MarbleLedger::task(std::size_t marble) const {
 
 int MarbleLedger::nearestFetchable(const std::vector<MappedMarble>& mapped, Point2 at,
                                    double radius_m, bool anywhere) const {
-  int best = -1;
-  double best_d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < mapped.size(); ++i) {
-    if (!isFetchable(mapped, i)) continue;
-    const double d = std::hypot(mapped[i].position.x - at.x, mapped[i].position.y - at.y);
-    if (!anywhere && d > radius_m) continue;
-    if (d < best_d) best_d = d, best = static_cast<int>(i);
-  }
-  return best;
+  return nearestPending(mapped, at, anywhere ? std::numeric_limits<double>::infinity() : radius_m,
+                        fetch_min_observations_);
 }
 
 int MarbleLedger::nearestSeen(const std::vector<MappedMarble>& mapped, Point2 at,
                               int min_observations) const {
+  return nearestPending(mapped, at, std::numeric_limits<double>::infinity(), min_observations);
+}
+
+int MarbleLedger::nearestPending(const std::vector<MappedMarble>& mapped, Point2 at,
+                                 double radius_m, int min_observations) const {
   int best = -1;
   double best_d = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < mapped.size(); ++i) {
     if (task(i) != MarbleTask::kPending || mapped[i].observations < min_observations) continue;
     const double d = std::hypot(mapped[i].position.x - at.x, mapped[i].position.y - at.y);
+    if (d > radius_m) continue;
     if (d < best_d) best_d = d, best = static_cast<int>(i);
   }
   return best;

@@ -47,6 +47,9 @@ class MarbleLedger {
 
  private:
   bool isFetchable(const std::vector<MappedMarble>& mapped, std::size_t marble) const;
+  /// The pending marble seen at least min_observations times nearest `at` within radius_m.
+  int nearestPending(const std::vector<MappedMarble>& mapped, Point2 at, double radius_m,
+                     int min_observations) const;
   int fetch_min_observations_;
   std::vector<MarbleTask> tasks_;
   std::vector<int> done_observations_;  // per marble: its observations when counted done

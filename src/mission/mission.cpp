@@ -137,7 +137,7 @@ struct Mission::Impl {
     if (options.avoidance)
       avoidance = std::make_unique<FuzzyAvoidance>(setup.avoidance, setup.robot);
     if (options.vision && (rules().view_turns || rules().skip_seen_nodes))
-      coverage = std::make_unique<ViewCoverage>(grid, field, viewCoverageOptions(setup));
+      coverage = std::make_unique<ViewCoverage>(grid, field, view_options);
     if (options.collect && rules().fetch_on_the_way)
       geodesic = std::make_unique<GeodesicGrid>(
           grid, field, routeOptionsFromConfig(setup.robot, setup.rooms).clearance_m,
@@ -405,7 +405,7 @@ struct Mission::Impl {
           angleDifference(std::atan2(to.y - look_view->point.y, to.x - look_view->point.x), theta);
     }
     return mission_detail::smallestCoveringTurn(
-        relative, viewCoverageOptions(setup).half_fov_rad, next,
+        relative, view_options.half_fov_rad, next,
         rules().look_turn_rate_rad_s / setup.robot.max_turn_rate_rad_s);
   }
 
@@ -620,6 +620,7 @@ struct Mission::Impl {
   CameraSchedule camera;
   std::unique_ptr<LegPlanner> legs;
   std::unique_ptr<FuzzyAvoidance> avoidance;
+  mission_detail::ViewCoverageOptions view_options = viewCoverageOptions(setup);
   std::unique_ptr<ViewCoverage> coverage;  ///< view_turns, skip_seen_nodes
   std::unique_ptr<GeodesicGrid> geodesic;  ///< fetch_on_the_way: detours' lengths
   const MarbleMap* marble_map = nullptr;   // the robot's marble map (from each Perception)
