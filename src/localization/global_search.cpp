@@ -11,18 +11,34 @@ namespace marblebot::localization_detail {
 
 GlobalSearch::GlobalSearch(const OccupancyGrid& grid, const DistanceField& distance,
                            const LocalizationOptions& options, const ScanFit& fit)
-    : options_(options), fit_(fit), resolution_(grid.resolution()) {
-  if (grid.cols() == 0 || grid.rows() == 0) return;
-  for (int row = 0; row < grid.rows(); ++row)
-    for (int col = 0; col < grid.cols(); ++col)
-      if (grid.isFree({col, row}) && distance.at({col, row}) >= options_.free_space_clearance_m) {
-        const Point2 c = grid.cellCentre({col, row});
-        free_cell_centres_.push_back({c.x, c.y, 0.0});
-      }
+    : options_(options),
+      fit_(fit),
+      resolution_(grid.resolution()),
+      origin_(grid.origin()),
+      cols_(grid.cols()),
+      rows_(grid.rows()) {
+  if (cols_ == 0 || rows_ == 0) return;
+  auto sampled = [&](int col, int row) {
+    return grid.isFree({col, row}) && distance.at({col, row}) >= options_.free_space_clearance_m;
+  };
+  std::size_t count = 0;
+  for (int row = 0; row < rows_; ++row)
+    for (int col = 0; col < cols_; ++col) count += sampled(col, row);
+  free_cells_.reserve(count);
+  for (int row = 0; row < rows_; ++row)
+    for (int col = 0; col < cols_; ++col)
+      if (sampled(col, row)) free_cells_.push_back(static_cast<std::uint32_t>(row * cols_ + col));
+}
+
+// OccupancyGrid::cellCentre of a row-major index (the same arithmetic, so the same bits).
+Point2 GlobalSearch::cellCentre(std::uint32_t index) const {
+  const int col = static_cast<int>(index % static_cast<std::uint32_t>(cols_));
+  const int row = static_cast<int>(index / static_cast<std::uint32_t>(cols_));
+  return {origin_.x + (col + 0.5) * resolution_, origin_.y + (rows_ - row - 0.5) * resolution_};
 }
 
 Pose2 GlobalSearch::randomFreePose(RandomStream& random) const {
-  const Pose2& cell = free_cell_centres_[random.uniformIndex(free_cell_centres_.size())];
+  const Point2 cell = cellCentre(free_cells_[random.uniformIndex(free_cells_.size())]);
   const double h = 0.5 * resolution_;
   return {cell.x + random.uniform(-h, h), cell.y + random.uniform(-h, h),
           normalizeAngle(random.uniform(-kPi, kPi))};

@@ -4,6 +4,7 @@
 // fine, the best climbing to their best fit nearby (coordinate ascent); and the recovery's
 // injected particle, the best-fitting of recovery_candidates random poses, climbed the same
 // way. Randomness comes from the caller's stream. Internal to the localization module.
+#include <cstdint>
 #include <vector>
 
 #include "marblebot/core/pose.h"
@@ -22,7 +23,7 @@ class GlobalSearch {
                const LocalizationOptions& options, const ScanFit& fit);
 
   /// False on a map without free space of the required clearance (nothing to sample).
-  bool hasFreeSpace() const { return !free_cell_centres_.empty(); }
+  bool hasFreeSpace() const { return !free_cells_.empty(); }
   /// A uniform pose over that free space (a random cell, a point in it, a heading).
   Pose2 randomFreePose(RandomStream& random) const;
 
@@ -47,8 +48,14 @@ class GlobalSearch {
 
   const LocalizationOptions& options_;
   const ScanFit& fit_;
-  double resolution_;                       ///< grid cell (m)
-  std::vector<Pose2> free_cell_centres_;    ///< cells with the required clearance (sampling)
+  Point2 cellCentre(std::uint32_t index) const;
+
+  double resolution_;  ///< grid cell (m)
+  Point2 origin_;      ///< the grid's lower-left corner (m)
+  int cols_ = 0, rows_ = 0;
+  /// Row-major indices of the cells with the required clearance (sampling): 4 bytes a cell
+  /// rather than a centre's 24 (a 1680 x 1120 map has over a million).
+  std::vector<std::uint32_t> free_cells_;
   std::vector<float> coarse_x_, coarse_y_;  ///< every global_coarse_stride-th beam
 };
 

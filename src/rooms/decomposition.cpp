@@ -220,6 +220,9 @@ struct NodeCandidate {
   CellIndex at;
   int cell = -1;
   int weight = 0;  ///< grid cells of the part it stands for
+  /// The cells it sees (VisibilityMap::visibleFrom), once it is a viewpoint: kept so that the
+  /// pruning does not cast its rays again.
+  std::vector<std::uint32_t> view;
 };
 
 /// Nodes of one cell: the cell's bounding box is cut into the fewest parts small enough that a
@@ -266,7 +269,7 @@ void cellNodes(const SweepCell& s, int id, const std::vector<std::uint8_t>& reac
           if (d < best) best = d, best_cell = {c, r};
         }
       }
-      if (best_cell.col >= 0) out.push_back({best_cell, id, n});
+      if (best_cell.col >= 0) out.push_back({best_cell, id, n, {}});
     }
 }
 
@@ -352,8 +355,9 @@ void addViewpoints(const OccupancyGrid& grid, const std::vector<std::uint8_t>& r
         const auto hit =
             castRayOnGrid(grid, p, std::atan2(aim_world.y - p.y, aim_world.x - p.x), dist);
         if (hit && *hit < dist) continue;
-        nodes.push_back({cell, label_of_cell(labels, cols, cell), 0});
-        seen.addViewpoint(p);
+        NodeCandidate viewpoint{cell, label_of_cell(labels, cols, cell), 0, seen.visibleFrom(p)};
+        seen.add(viewpoint.view);
+        nodes.push_back(std::move(viewpoint));
         placed = true;
         break;
       }
@@ -372,7 +376,7 @@ void addViewpoints(const OccupancyGrid& grid, const std::vector<std::uint8_t>& r
 
 /// Drops nodes that see nothing of the target another node does not also see, lightest first
 /// (a greedy set-cover clean-up: thin cells in door columns are usually seen from the rooms).
-void pruneRedundant(const OccupancyGrid& grid, const std::vector<std::uint8_t>& target,
+void pruneRedundant(const std::vector<std::uint8_t>& target,
                     const std::vector<NodeCandidate>& nodes, VisibilityMap& seen,
                     std::vector<std::uint8_t>& keep) {
   std::vector<std::size_t> order(nodes.size());
@@ -381,7 +385,7 @@ void pruneRedundant(const OccupancyGrid& grid, const std::vector<std::uint8_t>& 
                    [&](std::size_t a, std::size_t b) { return nodes[a].weight < nodes[b].weight; });
   for (std::size_t i : order) {
     if (std::count(keep.begin(), keep.end(), 1) <= 1) return;
-    const std::vector<std::uint32_t> cells = seen.visibleFrom(grid.cellCentre(nodes[i].at));
+    const std::vector<std::uint32_t>& cells = nodes[i].view;
     const bool redundant = std::all_of(cells.begin(), cells.end(), [&](std::uint32_t c) {
       return !target[c] || seen.viewers(c) >= 2;
     });
@@ -511,10 +515,18 @@ bool segmentKeepsClearance(const DistanceField& field, Point2 a, Point2 b, doubl
                            double clearance_m) {
   const double length = std::hypot(b.x - a.x, b.y - a.y);
   const int steps = std::max(1, static_cast<int>(std::ceil(length / step_m)));
-  for (int i = 0; i <= steps; ++i) {
+  auto fails = [&](int i) {
     const double t = static_cast<double>(i) / steps;
-    if (field.atWorld({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}) < clearance_m) return false;
-  }
+    return field.atWorld({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}) < clearance_m;
+  };
+  // The same samples in two passes: every kCoarseStride-th first, then the others. A segment
+  // through a wall fails on the first pass after a few samples instead of after every sample up
+  // to the wall (most of the route's all-pairs checks fail); the answer is the same.
+  constexpr int kCoarseStride = 16;
+  for (int i = 0; i <= steps; i += kCoarseStride)
+    if (fails(i)) return false;
+  for (int i = 0; i <= steps; ++i)
+    if (i % kCoarseStride != 0 && fails(i)) return false;
   return true;
 }
 
@@ -655,16 +667,19 @@ void placeNodes(const OccupancyGrid& grid, const RoomsOptions& options,
     for (std::size_t i = 0; i < reachable.size(); ++i)
       if (reachable[i]) {
         const CellIndex c{static_cast<int>(i % cols), static_cast<int>(i / cols)};
-        nodes.push_back({c, labelAt(result.cell_label, cols, c), 1});
+        nodes.push_back({c, labelAt(result.cell_label, cols, c), 1, {}});
         break;
       }
   }
-  for (const NodeCandidate& n : nodes) seen.addViewpoint(grid.cellCentre(n.at));
+  for (NodeCandidate& n : nodes) {
+    n.view = seen.visibleFrom(grid.cellCentre(n.at));
+    seen.add(n.view);
+  }
   const std::size_t centre_nodes = nodes.size();
   addViewpoints(grid, reachable, target, seen, options.coverage_range_m, labelAt, result.cell_label,
                 nodes, result.coverage.unobservable_cells);
   std::vector<std::uint8_t> keep(nodes.size(), 1);
-  if (options.prune_redundant_nodes) pruneRedundant(grid, target, nodes, seen, keep);
+  if (options.prune_redundant_nodes) pruneRedundant(target, nodes, seen, keep);
   for (std::size_t i = 0; i < nodes.size(); ++i)
     if (keep[i])
       result.nodes.push_back({static_cast<int>(result.nodes.size()), grid.cellCentre(nodes[i].at),

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <future>
 
 #include "marblebot/core/error.h"
 #include "marblebot/core/random.h"
@@ -143,11 +144,24 @@ Episode::Episode(const EpisodeSpec& spec, const BehaviourFactory& make_behaviour
   // One distance field for the world and the robot stack (copies share its tables).
   const DistanceField field = spec_.field ? *spec_.field : DistanceField(*spec_.grid);
   spec_.field = nullptr;  // the caller's may not outlive the episode
-  sim_ = std::make_unique<Simulator>(*spec_.grid, field, spec_.config, spec_.start);
-  stack_ = std::make_unique<RobotStack>(spec_, field);
-  const auto t0 = Clock::now();
-  behaviour_ = make_behaviour();
-  profile_.behaviour_setup_s = secondsSince(t0);
+  auto build_behaviour = [this, &make_behaviour] {
+    const auto t0 = Clock::now();
+    behaviour_ = make_behaviour();
+    profile_.behaviour_setup_s = secondsSince(t0);
+  };
+  if (spec_.parallel_setup) {
+    // The three parts read the map and the field and share nothing else. An error of the world
+    // or the stack is reported before one of the behaviour's, as when they are built in turn
+    // (the future's destructor waits for the behaviour either way).
+    std::future<void> behaviour_built = std::async(std::launch::async, build_behaviour);
+    sim_ = std::make_unique<Simulator>(*spec_.grid, field, spec_.config, spec_.start);
+    stack_ = std::make_unique<RobotStack>(spec_, field);
+    behaviour_built.get();
+  } else {
+    sim_ = std::make_unique<Simulator>(*spec_.grid, field, spec_.config, spec_.start);
+    stack_ = std::make_unique<RobotStack>(spec_, field);
+    build_behaviour();
+  }
   MB_ASSERT(behaviour_ != nullptr, "episode without a behaviour");
   max_ticks_ = spec_.max_ticks > 0 ? spec_.max_ticks : ticksIn(timeLimitS(), spec_.config.sim.dt_s);
   if (spec_.vision || spec_.camera) camera_ = std::make_unique<CameraFeed>(spec_);

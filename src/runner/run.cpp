@@ -405,6 +405,7 @@ EpisodeSpec episodeSpec(const RunRequest& request) {
   spec.localization = request.localization;
   spec.global_localization = request.global_localization;
   spec.vision = request.behaviour.mission && request.behaviour.options.vision;
+  spec.parallel_setup = true;  // makeBehaviour is plain C++ on the request and the field
   return spec;
 }
 

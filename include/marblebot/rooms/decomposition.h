@@ -123,7 +123,7 @@ RoomDecomposition decomposeRooms(const OccupancyGrid& grid, const DistanceField&
 /// ends); 0 when any sample is outside the free space.
 double segmentClearance(const DistanceField& field, Point2 a, Point2 b, double step_m);
 /// Whether every sample of the segment (as segmentClearance) is >= clearance_m; stops at the
-/// first that is not.
+/// first that is not found (a coarse subset of the samples is checked first).
 bool segmentKeepsClearance(const DistanceField& field, Point2 a, Point2 b, double step_m,
                            double clearance_m);
 

@@ -59,6 +59,10 @@ struct EpisodeSpec {
   /// Ticks at most (the time limit); 0: config.sim.duration_s / config.sim.dt_s, or when that
   /// is 0 too, the behaviour's own time limit (Behaviour::timeLimitS).
   std::uint64_t max_ticks = 0;
+  /// Builds the behaviour on a second thread while the world and the robot stack are built
+  /// (a mission's rooms and route are most of the setup). Only for a behaviour factory that may
+  /// run off the caller's thread (not one that calls back into Python); the result is the same.
+  bool parallel_setup = false;
 };
 
 /// Ticks in `duration_s` of sim time at `dt_s` per tick (rounded to the nearest).
