@@ -236,3 +236,25 @@ env:
   time_penalty_per_s: 0.01  # Python Env: subtracted per sim second
   terminate_on_collision: false  # Python Env: a collision ends the episode (terminated)
   max_detections: 8  # Python Env: rows of the detections observation (nearest first)
+world:
+  profile: clean  # clean: the world is the map; realistic: the keys below apply (issue #19)
+  unmapped_boxes: 8  # realistic: boxes and chairs not in the map, at random free places
+  unmapped_box_min_m: 0.3  # realistic: smallest side of an unmapped box (m)
+  unmapped_box_max_m: 0.8  # realistic: largest side of an unmapped box (m)
+  moved_obstacle_share: 0.5  # realistic: share of the map's free-standing obstacles moved
+  moved_obstacle_max_m: 1.0  # realistic: farthest move of such an obstacle, each axis (m)
+  closed_door_share: 0.2  # realistic: share of the map's doors closed in the world though open in the map
+  people: 3  # realistic: walking people
+  person_radius_m: 0.25  # realistic: a person's radius (m)
+  person_speed_m_s: 1.0  # realistic: walking speed (m/s)
+  person_pause_s: 2.0  # realistic: a person stands this long at each place it walks to (s)
+  lidar_dropout_probability: 0.02  # realistic: a beam returns nothing (reads beyond range_max)
+  lidar_short_return_probability: 0.01  # realistic: a spurious return, uniform short of the surface
+  lidar_mixed_pixel_probability: 0.5  # realistic: a beam at a depth edge reads between the two surfaces
+  lidar_depth_edge_m: 0.3  # realistic: neighbouring true ranges this far apart make a depth edge (m)
+  camera_noise_stddev: 4.0  # realistic: Gaussian pixel noise (grey levels)
+  camera_gain_stddev: 0.15  # realistic: per-frame brightness gain, relative
+  camera_offset_stddev: 8.0  # realistic: per-frame exposure offset (grey levels)
+  camera_blur_px_per_rad_s: 4.0  # realistic: horizontal motion blur length per rad/s of turn rate (px)
+  distractor_red_objects: 6  # realistic: red boxes and cylinders that are not marbles
+  distractor_spheres: 4  # realistic: spheres of another colour than the marbles'

@@ -23,6 +23,7 @@ struct RunOptions {
   std::optional<double> duration_s;
   std::optional<int> marbles;
   bool marbles_known = false;  ///< --marbles-known: mission.marbles_known=true
+  std::string world;           ///< --world clean|realistic: world.profile (empty: the config's)
   std::string out_dir = "out";
   std::string localization = "pf";
   std::string route = "tsp";

@@ -46,6 +46,7 @@ std::vector<std::string> configOverrides(const RunOptions& o) {
   if (o.duration_s) overrides.push_back("sim.duration_s=" + exactText(*o.duration_s));
   if (o.marbles) overrides.push_back("marbles.count=" + std::to_string(*o.marbles));
   if (o.marbles_known) overrides.push_back(kMarblesKnown);
+  if (!o.world.empty()) overrides.push_back("world.profile=" + o.world);
   return overrides;
 }
 
@@ -80,6 +81,7 @@ std::vector<std::string> runCommandLine(const RunOptions& o, const Config& confi
   if (o.kidnap_at_s) args.insert(args.end(), {"--kidnap-at", exactText(*o.kidnap_at_s)});
   for (const std::string& assignment : o.overrides) args.insert(args.end(), {"--set", assignment});
   if (o.marbles_known) args.insert(args.end(), {"--set", kMarblesKnown});
+  if (!o.world.empty()) args.insert(args.end(), {"--world", o.world});
   return args;
 }
 
@@ -167,6 +169,11 @@ void addRunOptions(CLI::App* run, RunOptions& o) {
   run->add_flag("--marbles-known", o.marbles_known,
                 "Tell the robot how many marbles there are: the mission ends when all are "
                 "collected (mission.marbles_known)");
+  run->add_option("--world", o.world,
+                  "clean (the world is the map: the default) | realistic (unmapped boxes, moved "
+                  "furniture, closed doors, people, lidar and camera faults: the world section "
+                  "of the config; world.profile)")
+      ->check(CLI::IsMember({"clean", "realistic"}));
   run->add_option("--out", o.out_dir, "Output folder")->capture_default_str();
   run->add_option("--localization", o.localization,
                   "pf (particle filter) | odom (wheel odometry) | truth (ground truth, for "

@@ -276,6 +276,11 @@ void checkCrossFieldRules(const Config& c, const std::string& source) {
     throw InputError(source + ": lidar.range_min_m must be below lidar.range_max_m");
   if (c.map.free_thresh >= c.map.occupied_thresh)
     throw InputError(source + ": map.free_thresh must be below map.occupied_thresh");
+  if (c.world.profile != "clean" && c.world.profile != "realistic")
+    throw InputError(source + ": world.profile = " + c.world.profile +
+                     " is not a world profile; expected clean or realistic");
+  if (c.world.unmapped_box_min_m > c.world.unmapped_box_max_m)
+    throw InputError(source + ": world.unmapped_box_min_m must not exceed unmapped_box_max_m");
   if (c.sim.duration_s != 0.0 && c.sim.duration_s < c.sim.dt_s)
     throw InputError(source +
                      ": sim.duration_s must be 0 (the mission's own limit) or at least one tick "

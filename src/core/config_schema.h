@@ -478,6 +478,49 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "Python Env: a collision ends the episode (terminated)");
   v.field("max_detections", c.env.max_detections, between(0, 100),
           "Python Env: rows of the detections observation (nearest first)");
+
+  v.section("world");
+  v.field("profile", c.world.profile, anyValue(),
+          "clean: the world is the map; realistic: the keys below apply (issue #19)");
+  v.field("unmapped_boxes", c.world.unmapped_boxes, between(0, 1000),
+          "realistic: boxes and chairs not in the map, at random free places");
+  v.field("unmapped_box_min_m", c.world.unmapped_box_min_m, aboveUpTo(0.0, 10.0),
+          "realistic: smallest side of an unmapped box (m)");
+  v.field("unmapped_box_max_m", c.world.unmapped_box_max_m, aboveUpTo(0.0, 10.0),
+          "realistic: largest side of an unmapped box (m)");
+  v.field("moved_obstacle_share", c.world.moved_obstacle_share, between(0.0, 1.0),
+          "realistic: share of the map's free-standing obstacles moved");
+  v.field("moved_obstacle_max_m", c.world.moved_obstacle_max_m, between(0.0, 10.0),
+          "realistic: farthest move of such an obstacle, each axis (m)");
+  v.field("closed_door_share", c.world.closed_door_share, between(0.0, 1.0),
+          "realistic: share of the map's doors closed in the world though open in the map");
+  v.field("people", c.world.people, between(0, 100), "realistic: walking people");
+  v.field("person_radius_m", c.world.person_radius_m, aboveUpTo(0.0, 2.0),
+          "realistic: a person's radius (m)");
+  v.field("person_speed_m_s", c.world.person_speed_m_s, between(0.0, 5.0),
+          "realistic: walking speed (m/s)");
+  v.field("person_pause_s", c.world.person_pause_s, between(0.0, 1e4),
+          "realistic: a person stands this long at each place it walks to (s)");
+  v.field("lidar_dropout_probability", c.world.lidar_dropout_probability, between(0.0, 1.0),
+          "realistic: a beam returns nothing (reads beyond range_max)");
+  v.field("lidar_short_return_probability", c.world.lidar_short_return_probability,
+          between(0.0, 1.0), "realistic: a spurious return, uniform short of the surface");
+  v.field("lidar_mixed_pixel_probability", c.world.lidar_mixed_pixel_probability,
+          between(0.0, 1.0), "realistic: a beam at a depth edge reads between the two surfaces");
+  v.field("lidar_depth_edge_m", c.world.lidar_depth_edge_m, between(0.0, 100.0),
+          "realistic: neighbouring true ranges this far apart make a depth edge (m)");
+  v.field("camera_noise_stddev", c.world.camera_noise_stddev, between(0.0, 255.0),
+          "realistic: Gaussian pixel noise (grey levels)");
+  v.field("camera_gain_stddev", c.world.camera_gain_stddev, between(0.0, 1.0),
+          "realistic: per-frame brightness gain, relative");
+  v.field("camera_offset_stddev", c.world.camera_offset_stddev, between(0.0, 255.0),
+          "realistic: per-frame exposure offset (grey levels)");
+  v.field("camera_blur_px_per_rad_s", c.world.camera_blur_px_per_rad_s, between(0.0, 100.0),
+          "realistic: horizontal motion blur length per rad/s of turn rate (px)");
+  v.field("distractor_red_objects", c.world.distractor_red_objects, between(0, 1000),
+          "realistic: red boxes and cylinders that are not marbles");
+  v.field("distractor_spheres", c.world.distractor_spheres, between(0, 1000),
+          "realistic: spheres of another colour than the marbles'");
   // ---- module sections: each module adds its section above this line ----
 }
 
