@@ -145,6 +145,7 @@ localization:
   tracking_heading_spread_rad: 0.2  # status tracking: ... its heading standard deviation is below this (rad)
   relocalize_inlier_m: 0.15  # relocalization: a beam fits when its endpoint lies this near a wall (m)
   relocalize_fraction: 0.5  # relocalization: the fit is poor when fewer beams than this share fit (0 disables)
+  relocalize_short_gate_m: 0.3  # relocalization: a beam that does not fit and ends this far short of the map's wall is an unmapped obstacle, not counted in that share (m; 0: every beam counts)
   relocalize_updates: 10  # relocalization: consecutive poor-fit updates that start a global search
   relocalize_travel_m: 0.5  # relocalization: ... while driving this far (m; or 4x the updates turning on the spot)
   relocalize_turning_factor: 4  # relocalization: the 4x above: poor-fit updates, in relocalize_updates, that start a global search without the travel

@@ -284,6 +284,9 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "relocalization: a beam fits when its endpoint lies this near a wall (m)");
   v.field("relocalize_fraction", c.localization.relocalize_fraction, between(0.0, 1.0),
           "relocalization: the fit is poor when fewer beams than this share fit (0 disables)");
+  v.field("relocalize_short_gate_m", c.localization.relocalize_short_gate_m, between(0.0, 100.0),
+          "relocalization: a beam that does not fit and ends this far short of the map's wall "
+          "is an unmapped obstacle, not counted in that share (m; 0: every beam counts)");
   v.field("relocalize_updates", c.localization.relocalize_updates, between(1, 100000),
           "relocalization: consecutive poor-fit updates that start a global search");
   v.field("relocalize_travel_m", c.localization.relocalize_travel_m, between(0.0, 1000.0),

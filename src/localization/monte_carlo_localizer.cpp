@@ -105,6 +105,7 @@ struct MonteCarloLocalizer::Impl {
   Impl(const OccupancyGrid& grid, const DistanceField& field, const LocalizationOptions& o,
        std::uint64_t seed)
       : options(o),
+        map(grid),
         fit(grid, field, options),
         search(grid, field, options, fit),
         random(seed, "localization"),
@@ -113,6 +114,7 @@ struct MonteCarloLocalizer::Impl {
 
   // ---- state ----
   LocalizationOptions options;
+  OccupancyGrid map;    ///< the map, for the expected ranges of the relocalization's gate
   ScanFit fit;          ///< the current scan's beams and the likelihood fields
   GlobalSearch search;  ///< free space, global candidates, recovery poses
   RandomStream random;  ///< the filter's one stream (the order of its draws is behaviour)
@@ -123,7 +125,10 @@ struct MonteCarloLocalizer::Impl {
   bool have_odometry = false;      ///< orthogonal to the mode (see FilterMode)
   bool weights_collapsed = false;  ///< orthogonal to the mode (see FilterMode)
   int poor_fit_streak = 0;         ///< consecutive updates with a poor beam_inlier_fraction
-  double poor_fit_travel_m = 0.0;  ///< odometry travel over that streak (m)
+  /// Consecutive updates whose fit is poor also among the beams that do not end short of the
+  /// map (relocalize_short_gate_m), and the travel during them: what starts a relocalization.
+  int unexplained_fit_streak = 0;
+  double unexplained_fit_travel_m = 0.0;
   int converged_streak = 0;        ///< consecutive converged updates in global mode
   Pose2 odometry_now;              ///< latest finite odometry pose (odom frame)
   Pose2 odometry_at_update;        ///< odometry pose the particles correspond to
@@ -151,8 +156,8 @@ struct MonteCarloLocalizer::Impl {
     w_slow = w_fast = 0.0;
     average_steps = 0;
     recovery_probability = 0.0;
-    poor_fit_streak = converged_streak = 0;
-    poor_fit_travel_m = 0.0;
+    poor_fit_streak = converged_streak = unexplained_fit_streak = 0;
+    unexplained_fit_travel_m = 0.0;
   }
 
   LocalizerStatus currentStatus() const {
@@ -285,19 +290,29 @@ struct MonteCarloLocalizer::Impl {
     const bool watching =
         options.relocalize_fraction > 0.0 && options.z_hit > 0.0 && search.hasFreeSpace();
     if (!watching) return;
-    if (estimate.beam_inlier_fraction < options.relocalize_fraction) {
-      ++poor_fit_streak;
-      poor_fit_travel_m += travelled_m;
+    const bool poor = estimate.beam_inlier_fraction < options.relocalize_fraction;
+    poor_fit_streak = poor ? poor_fit_streak + 1 : 0;
+    // Beams stopped short by unmapped obstacles (a box the robot drives around, people) are no
+    // evidence of a wrong pose: the decision counts the fit among the other beams (issue #19).
+    const bool unexplained =
+        poor && fit.inlierFractionOfMapBeams(estimate.pose, map,
+                                             options.relocalize_short_gate_m) <
+                    options.relocalize_fraction;
+    if (unexplained) {
+      ++unexplained_fit_streak;
+      unexplained_fit_travel_m += travelled_m;
     } else {
-      poor_fit_streak = 0;
-      poor_fit_travel_m = 0.0;
+      unexplained_fit_streak = 0;
+      unexplained_fit_travel_m = 0.0;
     }
-    const bool driven = poor_fit_streak >= options.relocalize_updates &&
-                        poor_fit_travel_m >= options.relocalize_travel_m;
-    if (!driven && poor_fit_streak < options.relocalize_turning_factor * options.relocalize_updates)
+    const bool driven = unexplained_fit_streak >= options.relocalize_updates &&
+                        unexplained_fit_travel_m >= options.relocalize_travel_m;
+    if (!driven &&
+        unexplained_fit_streak < options.relocalize_turning_factor * options.relocalize_updates)
       return;
     poor_fit_streak = 0;
-    poor_fit_travel_m = 0.0;
+    unexplained_fit_streak = 0;
+    unexplained_fit_travel_m = 0.0;
     mode = FilterMode::kRelocalizationDue;
     w_slow = w_fast = 0.0;
     average_steps = 0;

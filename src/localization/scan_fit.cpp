@@ -6,6 +6,8 @@
 #include <cstddef>
 #include <limits>
 
+#include "marblebot/map/raster.h"
+
 namespace marblebot::localization_detail {
 
 ScanFit::ScanFit(const OccupancyGrid& grid, const DistanceField& field,
@@ -23,6 +25,10 @@ ScanFit::ScanFit(const OccupancyGrid& grid, const std::vector<double>& signed_ce
 int ScanFit::selectBeams(const LaserScan& scan) {
   beam_x_.clear();
   beam_y_.clear();
+  beam_angle_.clear();
+  beam_range_.clear();
+  mount_ = scan.mount;
+  range_max_m_ = scan.range_max_m;
   std::vector<std::size_t> usable;
   usable.reserve(scan.ranges.size());
   const double max_range = std::isfinite(scan.range_max_m) && scan.range_max_m > 0.0
@@ -41,6 +47,8 @@ int ScanFit::selectBeams(const LaserScan& scan) {
     const Point2 p = scan.endpointInRobotFrame(i);
     beam_x_.push_back(static_cast<float>(p.x));
     beam_y_.push_back(static_cast<float>(p.y));
+    beam_angle_.push_back(scan.beamAngle(i));
+    beam_range_.push_back(scan.ranges[i]);
   }
   return beamCount();
 }
@@ -50,6 +58,32 @@ double ScanFit::inlierFraction(const Pose2& p) const {
   return static_cast<double>(field_.countAbove(beam_x_.data(), beam_y_.data(), count, p.x, p.y,
                                                p.theta, inlier_log_likelihood_)) /
          count;
+}
+
+double ScanFit::inlierFractionOfMapBeams(const Pose2& p, const OccupancyGrid& map,
+                                         double short_gate_m) const {
+  const int count = beamCount();
+  if (short_gate_m <= 0.0 || count == 0) return inlierFraction(p);
+  const Pose2 scanner = p.compose(mount_);
+  const double reach = std::isfinite(range_max_m_) ? range_max_m_ : 1e3;
+  int inliers = 0, judged = 0, long_beams = 0;
+  for (int b = 0; b < count; ++b) {
+    const Point2 end = p.transform({beam_x_[b], beam_y_[b]});
+    if (field_.logLikelihoodAt(end.x, end.y) > inlier_log_likelihood_) {
+      ++inliers, ++judged;
+      continue;
+    }
+    const double expected =
+        castRayOnGrid(map, {scanner.x, scanner.y}, scanner.theta + beam_angle_[b], reach)
+            .value_or(std::numeric_limits<double>::infinity());
+    if (beam_range_[b] < expected - short_gate_m) continue;  // an unmapped obstacle
+    long_beams += beam_range_[b] > expected + short_gate_m;
+    ++judged;
+  }
+  // Returns from behind the map's walls are what a wrong pose gives and an unmapped obstacle
+  // never does: with many of them, or too few beams left to judge, every beam counts.
+  if (4 * judged < count || 5 * long_beams > count) return inlierFraction(p);
+  return static_cast<double>(inliers) / judged;
 }
 
 }  // namespace marblebot::localization_detail

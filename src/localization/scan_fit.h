@@ -44,6 +44,15 @@ class ScanFit {
   /// Share of the selected beams whose endpoint, seen from `p`, lies within
   /// relocalize_inlier_m of a wall, [0, 1] (NaN without beams).
   double inlierFraction(const Pose2& p) const;
+  /// The same share among the beams that fit or do not end short of the map: a beam that does
+  /// not fit and ends more than `short_gate_m` before the first wall of `map` along it (seen
+  /// from `p`; a return where the map has no wall within range counts as short) is taken for an
+  /// unmapped obstacle and left out (likelihood-field models explain such readings by z_short;
+  /// Thrun et al., Probabilistic Robotics, section 6.3). When under a quarter of the beams are
+  /// left, or over a fifth end beyond the map's wall by short_gate_m (what a wrong pose gives,
+  /// and an unmapped obstacle never), inlierFraction(p).
+  double inlierFractionOfMapBeams(const Pose2& p, const OccupancyGrid& map,
+                                  double short_gate_m) const;
 
  private:
   int max_beams_;
@@ -51,6 +60,9 @@ class ScanFit {
   LikelihoodField wide_field_;   ///< global_sigma_hit_m: a wide basin to find candidates in
   float inlier_log_likelihood_;  ///< narrow-field score of an endpoint relocalize_inlier_m off
   std::vector<float> beam_x_, beam_y_;  ///< selected beam endpoints, robot frame (m)
+  std::vector<double> beam_angle_, beam_range_;  ///< the same beams: scanner frame (rad), m
+  Pose2 mount_;                                  ///< the scanner in the robot frame
+  double range_max_m_ = 0.0;
 };
 
 }  // namespace marblebot::localization_detail

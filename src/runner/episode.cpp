@@ -108,8 +108,9 @@ std::uint64_t ticksIn(double duration_s, double dt_s) {
 
 // Camera frames for the robot stack, rendered from the true pose (the simulator's side).
 struct Episode::CameraFeed {
-  CameraFeed(const EpisodeSpec& spec)
-      : renderer(*spec.grid, spec.config.camera, spec.config.marbles.radius_m),
+  /// `world`: the grid of the true world (the map, or the realistic profile's world).
+  CameraFeed(const EpisodeSpec& spec, const OccupancyGrid& world)
+      : renderer(world, spec.config.camera, spec.config.marbles.radius_m),
         noise(spec.config.sim.seed, "camera"),
         noisy(spec.config.camera.noise_stddev > 0) {}
   const CameraImage& render(const Simulator& sim) {
@@ -149,22 +150,37 @@ Episode::Episode(const EpisodeSpec& spec, const BehaviourFactory& make_behaviour
     behaviour_ = make_behaviour();
     profile_.behaviour_setup_s = secondsSince(t0);
   };
+  // The simulated world: the map itself, or (realistic profile) the map with the changes the
+  // robot is not told of; the robot stack and the behaviour keep the map.
+  const OccupancyGrid* world_grid = spec_.grid;
+  auto build_world = [&] {
+    if (!spec_.config.world.realistic()) {
+      sim_ = std::make_unique<Simulator>(*spec_.grid, field, spec_.config, spec_.start);
+      return;
+    }
+    world_ = std::make_unique<WorldChanges>(
+        makeRealisticWorld(*spec_.grid, field, spec_.config.world, spec_.config.robot.radius_m,
+                           spec_.start, spec_.config.sim.seed));
+    world_grid = &world_->grid;
+    sim_ = std::make_unique<Simulator>(world_->grid, DistanceField(world_->grid), spec_.config,
+                                       spec_.start);
+  };
   if (spec_.parallel_setup) {
     // The three parts read the map and the field and share nothing else. An error of the world
     // or the stack is reported before one of the behaviour's, as when they are built in turn
     // (the future's destructor waits for the behaviour either way).
     std::future<void> behaviour_built = std::async(std::launch::async, build_behaviour);
-    sim_ = std::make_unique<Simulator>(*spec_.grid, field, spec_.config, spec_.start);
+    build_world();
     stack_ = std::make_unique<RobotStack>(spec_, field);
     behaviour_built.get();
   } else {
-    sim_ = std::make_unique<Simulator>(*spec_.grid, field, spec_.config, spec_.start);
+    build_world();
     stack_ = std::make_unique<RobotStack>(spec_, field);
     build_behaviour();
   }
   MB_ASSERT(behaviour_ != nullptr, "episode without a behaviour");
   max_ticks_ = spec_.max_ticks > 0 ? spec_.max_ticks : ticksIn(timeLimitS(), spec_.config.sim.dt_s);
-  if (spec_.vision || spec_.camera) camera_ = std::make_unique<CameraFeed>(spec_);
+  if (spec_.vision || spec_.camera) camera_ = std::make_unique<CameraFeed>(spec_, *world_grid);
   record_.estimate = spec_.start;
   record_.odometry_world = spec_.start;
   record_.belief = stack_->localization.belief(spec_.start);

@@ -170,6 +170,7 @@ void writeOutputs(const RunRequest& request, const OutputDirectory& out, const E
   overview.collisions = &sim.collisionPoints();
   overview.marble_radius_m = request.config.marbles.radius_m;
   overview.robot_radius_m = request.config.robot.radius_m;
+  if (const WorldChanges* world = episode.worldChanges()) overview.world_grid = &world->grid;
   if (mission) {
     overview.room_outlines = plan.outlines;
     overview.route = &plan.route;
@@ -269,6 +270,13 @@ void summariseRun(const RunRequest& request, const Episode& episode, const RunMe
              {"motor_reinitialisations", static_cast<double>(ms.reinitialisations)},
              {"motor_internal_steps", static_cast<double>(ms.internal_steps)},
              {"motor_skipped_at_rest", static_cast<double>(ms.skipped_at_rest)}};
+  if (const WorldChanges* w = episode.worldChanges()) {
+    // The realistic profile's world against the map (issue #19; ground truth).
+    s.world.emplace_back("realistic_unmapped_boxes", w->unmapped_boxes.size());
+    s.world.emplace_back("realistic_moved_obstacles", w->moved_obstacles.size());
+    s.world.emplace_back("realistic_doors_in_map", w->doors_found);
+    s.world.emplace_back("realistic_closed_doors", w->closed_doors.size());
+  }
 }
 
 }  // namespace

@@ -122,6 +122,8 @@ struct Simulator::Impl {
         build_random(config.sim.seed, "robot-build"),
         odometry_random(config.sim.seed, "odometry"),
         lidar_random(config.sim.seed, "lidar"),
+        lidar_fault_random(config.sim.seed, "lidar-faults"),
+        realistic_lidar(config.world.realistic()),
         pose(start) {
     world.SetContactListener(&contacts);
     drawRobotErrors();
@@ -378,10 +380,14 @@ struct Simulator::Impl {
     s.ranges.resize(l.beams);
     const Pose2 scanner = pose.compose(s.mount);
     const std::vector<const Marble*> nearby = marblesWithin(scanner, l.range_max_m);
+    true_ranges.resize(l.beams);
     for (int i = 0; i < l.beams; ++i) {
       const double angle = scanner.theta + s.beamAngle(i);
-      const double hit =
+      true_ranges[i] =
           use_box2d_ray_cast ? box2dRange(scanner, angle) : gridRange(scanner, angle, nearby);
+    }
+    for (int i = 0; i < l.beams; ++i) {
+      const double hit = realistic_lidar ? faultyRange(i) : true_ranges[i];
       double range = std::numeric_limits<double>::infinity();
       if (std::isfinite(hit)) {
         range = hit + lidar_random.gaussian(0.0, l.noise_stddev_m);
@@ -391,6 +397,31 @@ struct Simulator::Impl {
       s.ranges[i] = range;
     }
     return s;
+  }
+
+  // The realistic profile's lidar faults on beam i's true range (+inf: no echo), from their
+  // own stream (so the range noise draws stay those of the clean profile): a dropout reads
+  // nothing; a spurious return lands uniformly short of the surface (dust, a fleeting
+  // reflection); at a depth edge (a neighbour's true range differs by lidar_depth_edge_m or
+  // more) the beam's footprint straddles both surfaces and reads between them (a mixed pixel).
+  double faultyRange(int i) {
+    const WorldConfig& w = config.world;
+    const double hit = true_ranges[i];
+    const double u = lidar_fault_random.uniform01();
+    if (u < w.lidar_dropout_probability) return std::numeric_limits<double>::infinity();
+    if (u < w.lidar_dropout_probability + w.lidar_short_return_probability) {
+      const double far = std::isfinite(hit) ? hit : config.lidar.range_max_m;
+      return lidar_fault_random.uniform(config.lidar.range_min_m, far);
+    }
+    if (!std::isfinite(hit) || w.lidar_mixed_pixel_probability <= 0.0) return hit;
+    const int beams = static_cast<int>(true_ranges.size());
+    for (int j : {i - 1, i + 1}) {
+      if (j < 0 || j >= beams || !std::isfinite(true_ranges[j])) continue;
+      if (std::abs(true_ranges[j] - hit) < w.lidar_depth_edge_m) continue;
+      if (lidar_fault_random.uniform01() >= w.lidar_mixed_pixel_probability) return hit;
+      return hit + lidar_fault_random.uniform01() * (true_ranges[j] - hit);
+    }
+    return hit;
   }
 
   // Marbles still in the world whose sphere may be within `range` of the scanner.
@@ -497,6 +528,9 @@ struct Simulator::Impl {
   ContactMonitor contacts;
   MotorIntegrator motors;
   RandomStream build_random, odometry_random, lidar_random;
+  RandomStream lidar_fault_random;  ///< the realistic profile's lidar faults
+  bool realistic_lidar = false;     ///< world.profile realistic: faultyRange on every beam
+  std::vector<double> true_ranges;  ///< a scan's ranges before noise and faults (m, +inf: none)
   b2Body* walls = nullptr;
   b2Body* robot = nullptr;
   std::vector<Marble> marbles;

@@ -229,7 +229,10 @@ TEST(MonteCarloLocalizer, TwinRoomsKeepBothHypothesesUntilTheyDiffer) {
 TEST(MonteCarloLocalizer, PoorFitWhileTurningOnTheSpotWaitsLonger) {
   const LoadedMap map = maze();
   const Pose2 start = *map.start_pose;
-  const Config config = testConfig(12);
+  Config config = testConfig(12);
+  // The crowd stands for any poor fit here: the gate that tells unmapped obstacles from a wrong
+  // pose (ShortReturnsOfUnmappedObstaclesStartNoRelocalization) is off.
+  config.localization.relocalize_short_gate_m = 0.0;
   const int n = config.localization.relocalize_updates;
   auto crowded = [&](const Pose2& truth) {
     LaserScan scan = castScan(map.grid, truth, 100);
@@ -258,6 +261,32 @@ TEST(MonteCarloLocalizer, PoorFitWhileTurningOnTheSpotWaitsLonger) {
     driving.addScan(crowded(start));
   }
   EXPECT_EQ(driving.summary().relocalizations, 1u);
+}
+
+// The same crowd of unmapped obstacles while the robot drives at its true pose: the beams it
+// stops short of the map's walls are no evidence of a wrong pose, so no global search starts
+// (issue #19: boxes and people). The scans are cast on the map from the truth, so the filter
+// has the right pose throughout.
+TEST(MonteCarloLocalizer, ShortReturnsOfUnmappedObstaclesStartNoRelocalization) {
+  const LoadedMap map = maze();
+  const Pose2 start = *map.start_pose;
+  const Config config = testConfig(12);
+  ASSERT_GT(config.localization.relocalize_short_gate_m, 0.0);
+  const int n = config.localization.relocalize_updates;
+  MonteCarloLocalizer driving(map.grid, config.localization, 12);
+  driving.initialiseAt(start, diagonalCovariance(0.02, 0.02, 0.01));
+  for (int k = 0; k <= 4 * n; ++k) {
+    OdometryReading odom;
+    odom.pose = {0.15 * (k % 2), 0.0, 0.0};
+    driving.addOdometry(odom);
+    LaserScan scan = castScan(map.grid, start, 100);
+    for (std::size_t i = 0; i < scan.ranges.size(); ++i)
+      if (i % 5 < 3 && scan.ranges[i] > 0.8) scan.ranges[i] = 0.3;
+    driving.addScan(scan);
+  }
+  EXPECT_GE(driving.summary().updates, static_cast<std::size_t>(2 * n));
+  EXPECT_EQ(driving.summary().relocalizations, 0u);
+  EXPECT_LT(driving.lastEstimate().beam_inlier_fraction, config.localization.relocalize_fraction);
 }
 
 TEST(MonteCarloLocalizer, AllBeamsAtMaxRangeOrNaNNeverGiveNaN) {

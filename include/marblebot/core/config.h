@@ -219,6 +219,10 @@ struct LocalizationConfig {
   double tracking_heading_spread_rad = 0.2;  ///< ... its heading standard deviation below (rad)
   double relocalize_inlier_m = 0.15;         ///< a beam fits when its endpoint is this near a wall
   double relocalize_fraction = 0.5;          ///< poor fit: fewer beams than this share fit
+  /// A beam that does not fit and ends this much short of the wall the map shows from the
+  /// estimate is an unmapped obstacle (a box, a person, a marble), left out of the share that
+  /// decides a relocalization (0: every beam counts); issue #19.
+  double relocalize_short_gate_m = 0.3;
   int relocalize_updates = 10;        ///< consecutive poor-fit updates that start a global search
   double relocalize_travel_m = 0.5;   ///< ... while driving this far (or 4x the updates turning)
   int relocalize_turning_factor = 4;  ///< that 4x: relocalize_updates x this without the travel

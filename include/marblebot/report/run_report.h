@@ -196,6 +196,10 @@ struct OverviewContent {
   const std::vector<Point2>* visited_nodes = nullptr;
   const std::vector<Point2>* skipped_nodes = nullptr;
   const std::vector<Point2>* false_marbles = nullptr;
+  /// The true world where it is not the map (realistic profile): its walls drawn over the map's,
+  /// olive where the world has a wall the map does not (unmapped boxes, moved obstacles,
+  /// closed doors), pale blue where the map has one the world does not.
+  const OccupancyGrid* world_grid = nullptr;
 };
 /// Draws the overview (map, true and estimated paths, marbles true/mapped/collected, start,
 /// collisions, legend) and writes it as PNG at `png_path`. Longest side max_px.

@@ -31,6 +31,7 @@
 #include "marblebot/map/occupancy_grid.h"
 #include "marblebot/mission/behaviour.h"
 #include "marblebot/sim/simulator.h"
+#include "marblebot/sim/world_changes.h"
 
 namespace marblebot {
 
@@ -159,6 +160,8 @@ class Episode {
 
   // ---- the simulator: ground truth, for evaluation and reports only ----
   const Simulator& simulator() const { return *sim_; }
+  /// The realistic world's changes to the map (world.profile realistic), else null.
+  const WorldChanges* worldChanges() const { return world_.get(); }
   /// Moves the robot instantly (kidnapping experiments); the robot stack is not told.
   void teleportRobot(const Pose2& pose);
 
@@ -174,6 +177,7 @@ class Episode {
   struct CameraFeed;
   EpisodeSpec spec_;
   std::uint64_t max_ticks_ = 0;
+  std::unique_ptr<WorldChanges> world_;  ///< realistic profile: the world the simulator builds
   std::unique_ptr<Simulator> sim_;
   std::unique_ptr<CameraFeed> camera_;  ///< the simulator's side: renders the true world
   std::unique_ptr<RobotStack> stack_;

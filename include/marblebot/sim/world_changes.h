@@ -1,0 +1,68 @@
+#pragma once
+// The world is not the map (issue #19, the realistic profile): the simulated world built from
+// the map with seeded changes the robot is not told of.
+//  - Unmapped boxes: world.unmapped_boxes yawed rectangles (sides in [unmapped_box_min_m,
+//    unmapped_box_max_m]) at random free places, each where the map leaves at least a passage of
+//    twice the robot's diameter all around it, so a box never closes a corridor by itself.
+//  - Moved obstacles: a share of the map's free-standing obstacles (8-connected groups of
+//    occupied cells at most 2 m across that do not touch the map's border) moved by up to
+//    moved_obstacle_max_m along each axis to a place where the world is free over its
+//    bounding box widened by the robot's diameter plus 0.1 m.
+//  - Closed doors: a share of the map's doors closed by a wall. A door is a gap of 0.6-1.4 m in a
+//    wall at most 0.5 m thick, with free space on both sides of the gap and the wall running on
+//    past both of its ends; a door is closed only if the start stays connected to at least 60%
+//    of the free space it reached before.
+// Every change keeps clear of the robot's start (2 m). All randomness comes from one stream
+// (RandomStream(seed, "world")), so a seed gives one world. The world's grid is what the
+// simulator builds its walls, lidar and camera from; the robot keeps the map.
+#include <cstdint>
+#include <vector>
+#include "marblebot/sim/simulator_side.h"
+
+#include "marblebot/core/config.h"
+#include "marblebot/core/pose.h"
+#include "marblebot/map/distance_field.h"
+#include "marblebot/map/occupancy_grid.h"
+
+namespace marblebot {
+
+/// A box on the floor (world m, rad): centre, half sides along its own axes, yaw.
+struct WorldBox {
+  Point2 centre;
+  double half_length_m = 0.0;
+  double half_width_m = 0.0;
+  double yaw_rad = 0.0;
+};
+
+/// A free-standing map obstacle moved in the world: its cells' centroid before and after (m).
+struct MovedObstacle {
+  Point2 from;
+  Point2 to;
+  int cells = 0;
+};
+
+/// A door of the map closed in the world: the gap's two ends on the wall line (m).
+struct ClosedDoor {
+  Point2 a;
+  Point2 b;
+  Point2 middle() const { return {(a.x + b.x) / 2, (a.y + b.y) / 2}; }
+};
+
+struct WorldChanges {
+  OccupancyGrid grid;  ///< the world: the map with the changes below
+  std::vector<WorldBox> unmapped_boxes;
+  std::vector<MovedObstacle> moved_obstacles;
+  std::vector<ClosedDoor> closed_doors;
+  int doors_found = 0;  ///< doors of the map (closed or not)
+};
+
+/// The realistic world of `map` (see the top of this file). `field`: the map's distance field.
+WorldChanges makeRealisticWorld(const OccupancyGrid& map, const DistanceField& field,
+                                const WorldConfig& world, double robot_radius_m,
+                                const Pose2& start, std::uint64_t seed);
+
+/// The map's doors (as in the header's definition), each once, in row-major order of their
+/// first gap cell. Exposed for tests.
+std::vector<ClosedDoor> findDoors(const OccupancyGrid& map);
+
+}  // namespace marblebot

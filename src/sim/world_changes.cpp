@@ -1,0 +1,379 @@
+// The realistic world's changes to the map (see world_changes.h).
+#include "marblebot/sim/world_changes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <numeric>
+#include <vector>
+
+#include "marblebot/core/random.h"
+
+namespace marblebot {
+namespace {
+
+// Door geometry (m): the gap's width, the thickest wall, how far the wall must run on past each
+// end of the gap and the free space needed on both sides of it.
+constexpr double kDoorMinWidthM = 0.6;
+constexpr double kDoorMaxWidthM = 1.4;
+constexpr double kDoorMaxWallThicknessM = 0.5;
+constexpr double kDoorWallRunM = 0.3;
+constexpr double kDoorFreeDepthM = 1.0;
+// A closed door must leave the start connected to this share of the free space it reached.
+constexpr double kDoorMinReachableShare = 0.6;
+// Free-standing obstacles: at most this across, at least this many cells (specks of a scan are
+// not furniture).
+constexpr double kObstacleMaxSizeM = 2.0;
+constexpr int kObstacleMinCells = 8;
+// Every change keeps this far from the robot's start (m).
+constexpr double kStartKeepOutM = 2.0;
+constexpr int kAttemptsPerChange = 30;
+
+// Cells of the grid seen along one of the two axes: (u, v) is (col, row) for gaps along a row
+// and (row, col) for gaps along a column.
+struct AxisView {
+  const OccupancyGrid& grid;
+  bool along_rows;
+  int uSize() const { return along_rows ? grid.cols() : grid.rows(); }
+  int vSize() const { return along_rows ? grid.rows() : grid.cols(); }
+  CellIndex cell(int u, int v) const { return along_rows ? CellIndex{u, v} : CellIndex{v, u}; }
+  bool free(int u, int v) const { return grid.isFree(cell(u, v)); }
+  bool wall(int u, int v) const {
+    const CellIndex c = cell(u, v);
+    return grid.contains(c) && grid.at(c) == CellState::kOccupied;
+  }
+};
+
+int cellsFor(double metres, double resolution) {
+  return std::max(1, static_cast<int>(std::lround(metres / resolution)));
+}
+
+// Non-free cells of the wall at (u, v) across the axis (v - k .. v + k), with (u, v) itself.
+int wallThicknessAcross(const AxisView& g, int u, int v, int limit) {
+  int thickness = 1;
+  for (int k = 1; k <= limit && g.wall(u, v - k); ++k) ++thickness;
+  for (int k = 1; k <= limit && g.wall(u, v + k); ++k) ++thickness;
+  return thickness;
+}
+
+bool freeRunAcross(const AxisView& g, int u, int v, int step, int cells) {
+  for (int k = 1; k <= cells; ++k)
+    if (!g.free(u, v + step * k)) return false;
+  return true;
+}
+
+bool wallRunsOn(const AxisView& g, int u, int v, int step, int cells) {
+  for (int k = 0; k < cells; ++k)
+    if (!g.wall(u + step * k, v)) return false;
+  return true;
+}
+
+// One gap of a door: cells u0..u1 of line v.
+struct Gap {
+  int u0, u1, v;
+};
+
+// The gaps of doors along every line of one axis.
+std::vector<Gap> doorGaps(const AxisView& g) {
+  const double res = g.grid.resolution();
+  const int min_w = cellsFor(kDoorMinWidthM, res), max_w = cellsFor(kDoorMaxWidthM, res);
+  const int max_thick = cellsFor(kDoorMaxWallThicknessM, res);
+  const int run_on = cellsFor(kDoorWallRunM, res), depth = cellsFor(kDoorFreeDepthM, res);
+  std::vector<Gap> gaps;
+  for (int v = 0; v < g.vSize(); ++v) {
+    int u = 0;
+    while (u < g.uSize()) {
+      if (!g.free(u, v)) {
+        ++u;
+        continue;
+      }
+      const int u0 = u;
+      while (u < g.uSize() && g.free(u, v)) ++u;
+      const int u1 = u - 1, width = u1 - u0 + 1;
+      if (width < min_w || width > max_w || !g.wall(u0 - 1, v) || !g.wall(u1 + 1, v)) continue;
+      if (!wallRunsOn(g, u0 - 1, v, -1, run_on) || !wallRunsOn(g, u1 + 1, v, +1, run_on))
+        continue;
+      if (wallThicknessAcross(g, u0 - 1, v, max_thick) > max_thick ||
+          wallThicknessAcross(g, u1 + 1, v, max_thick) > max_thick)
+        continue;
+      const int middle = (u0 + u1) / 2;
+      if (!freeRunAcross(g, middle, v, -1, depth) || !freeRunAcross(g, middle, v, +1, depth))
+        continue;
+      gaps.push_back({u0, u1, v});
+    }
+  }
+  return gaps;
+}
+
+// A door: the gaps of consecutive lines through one wall.
+struct Door {
+  bool along_rows;
+  std::vector<Gap> gaps;
+};
+
+std::vector<Door> groupGaps(const std::vector<Gap>& gaps, bool along_rows) {
+  std::vector<Door> doors;
+  for (const Gap& gap : gaps) {
+    bool joined = false;
+    for (Door& d : doors) {
+      const Gap& last = d.gaps.back();
+      if (last.v + 1 == gap.v && gap.u0 <= last.u1 && gap.u1 >= last.u0) {
+        d.gaps.push_back(gap);
+        joined = true;
+        break;
+      }
+    }
+    if (!joined) doors.push_back({along_rows, {gap}});
+  }
+  return doors;
+}
+
+std::vector<Door> mapDoors(const OccupancyGrid& map) {
+  std::vector<Door> doors = groupGaps(doorGaps({map, true}), true);
+  const std::vector<Door> across = groupGaps(doorGaps({map, false}), false);
+  doors.insert(doors.end(), across.begin(), across.end());
+  return doors;
+}
+
+ClosedDoor doorEnds(const OccupancyGrid& map, const Door& door) {
+  const Gap& g = door.gaps[door.gaps.size() / 2];
+  const AxisView view{map, door.along_rows};
+  return {map.cellCentre(view.cell(g.u0, g.v)), map.cellCentre(view.cell(g.u1, g.v))};
+}
+
+void fillDoor(OccupancyGrid& grid, const Door& door) {
+  const AxisView view{grid, door.along_rows};
+  for (const Gap& g : door.gaps)
+    for (int u = g.u0; u <= g.u1; ++u) grid.set(view.cell(u, g.v), CellState::kOccupied);
+}
+
+// Free cells 4-connected to `start` (0 when it is not free).
+int reachableFreeCells(const OccupancyGrid& grid, CellIndex start) {
+  if (!grid.isFree(start)) return 0;
+  const int cols = grid.cols();
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(cols) * grid.rows(), 0);
+  std::vector<CellIndex> stack{start};
+  seen[static_cast<std::size_t>(start.row) * cols + start.col] = 1;
+  int count = 0;
+  while (!stack.empty()) {
+    const CellIndex c = stack.back();
+    stack.pop_back();
+    ++count;
+    const CellIndex next[4] = {
+        {c.col + 1, c.row}, {c.col - 1, c.row}, {c.col, c.row + 1}, {c.col, c.row - 1}};
+    for (const CellIndex& n : next) {
+      if (!grid.isFree(n)) continue;
+      std::uint8_t& s = seen[static_cast<std::size_t>(n.row) * cols + n.col];
+      if (s) continue;
+      s = 1;
+      stack.push_back(n);
+    }
+  }
+  return count;
+}
+
+bool nearStart(Point2 p, const Pose2& start) {
+  return distance(p, Point2{start.x, start.y}) < kStartKeepOutM;
+}
+
+void closeDoors(const OccupancyGrid& map, const WorldConfig& w, const Pose2& start,
+                RandomStream& random, WorldChanges& out) {
+  std::vector<Door> doors = mapDoors(map);
+  out.doors_found = static_cast<int>(doors.size());
+  const int wanted = static_cast<int>(std::lround(w.closed_door_share * doors.size()));
+  if (wanted == 0) return;
+  // A seeded shuffle (Fisher-Yates) decides which doors are tried first.
+  for (std::size_t i = doors.size(); i > 1; --i)
+    std::swap(doors[i - 1], doors[random.uniformIndex(i)]);
+  const CellIndex start_cell = map.worldToCell({start.x, start.y});
+  const int reachable_before = reachableFreeCells(out.grid, start_cell);
+  int closed = 0;
+  for (const Door& door : doors) {
+    if (closed >= wanted) break;
+    const ClosedDoor ends = doorEnds(map, door);
+    if (nearStart(ends.middle(), start)) continue;
+    OccupancyGrid trial = out.grid;
+    fillDoor(trial, door);
+    if (reachableFreeCells(trial, start_cell) < kDoorMinReachableShare * reachable_before)
+      continue;
+    out.grid = std::move(trial);
+    out.closed_doors.push_back(ends);
+    ++closed;
+  }
+}
+
+// 8-connected groups of occupied cells.
+std::vector<std::vector<CellIndex>> occupiedComponents(const OccupancyGrid& map) {
+  const int cols = map.cols(), rows = map.rows();
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(cols) * rows, 0);
+  std::vector<std::vector<CellIndex>> components;
+  for (int row = 0; row < rows; ++row)
+    for (int col = 0; col < cols; ++col) {
+      const std::size_t i = static_cast<std::size_t>(row) * cols + col;
+      if (seen[i] || map.at({col, row}) != CellState::kOccupied) continue;
+      std::vector<CellIndex> cells;
+      std::vector<CellIndex> stack{{col, row}};
+      seen[i] = 1;
+      while (!stack.empty()) {
+        const CellIndex c = stack.back();
+        stack.pop_back();
+        cells.push_back(c);
+        for (int dr = -1; dr <= 1; ++dr)
+          for (int dc = -1; dc <= 1; ++dc) {
+            const CellIndex n{c.col + dc, c.row + dr};
+            if (!map.contains(n) || map.at(n) != CellState::kOccupied) continue;
+            std::uint8_t& s = seen[static_cast<std::size_t>(n.row) * cols + n.col];
+            if (s) continue;
+            s = 1;
+            stack.push_back(n);
+          }
+      }
+      components.push_back(std::move(cells));
+    }
+  return components;
+}
+
+bool freeStanding(const OccupancyGrid& map, const std::vector<CellIndex>& cells) {
+  if (static_cast<int>(cells.size()) < kObstacleMinCells) return false;
+  int c0 = map.cols(), c1 = -1, r0 = map.rows(), r1 = -1;
+  for (const CellIndex& c : cells) {
+    c0 = std::min(c0, c.col), c1 = std::max(c1, c.col);
+    r0 = std::min(r0, c.row), r1 = std::max(r1, c.row);
+  }
+  if (c0 == 0 || r0 == 0 || c1 == map.cols() - 1 || r1 == map.rows() - 1) return false;
+  const int max_cells = cellsFor(kObstacleMaxSizeM, map.resolution());
+  return c1 - c0 + 1 <= max_cells && r1 - r0 + 1 <= max_cells;
+}
+
+Point2 centroid(const OccupancyGrid& grid, const std::vector<CellIndex>& cells) {
+  Point2 sum{0.0, 0.0};
+  for (const CellIndex& c : cells) {
+    const Point2 p = grid.cellCentre(c);
+    sum.x += p.x, sum.y += p.y;
+  }
+  return {sum.x / cells.size(), sum.y / cells.size()};
+}
+
+// Whether the obstacle's cells shifted by (dc, dr) land where the world (the obstacle itself
+// taken out) is free over the obstacle's bounding box widened by the robot's passage on every
+// side, so the robot can still pass between it and anything else.
+bool canMoveTo(const OccupancyGrid& world, const std::vector<CellIndex>& cells, int dc, int dr,
+               double passage_m) {
+  int c0 = world.cols(), c1 = -1, r0 = world.rows(), r1 = -1;
+  for (const CellIndex& c : cells) {
+    c0 = std::min(c0, c.col), c1 = std::max(c1, c.col);
+    r0 = std::min(r0, c.row), r1 = std::max(r1, c.row);
+  }
+  const int margin = static_cast<int>(std::ceil(passage_m / world.resolution()));
+  for (int r = r0 + dr - margin; r <= r1 + dr + margin; ++r)
+    for (int c = c0 + dc - margin; c <= c1 + dc + margin; ++c)
+      if (!world.isFree({c, r})) return false;
+  return true;
+}
+
+void moveObstacles(const OccupancyGrid& map, const WorldConfig& w, double robot_radius_m, const Pose2& start, RandomStream& random,
+                   WorldChanges& out) {
+  std::vector<std::vector<CellIndex>> obstacles;
+  for (std::vector<CellIndex>& c : occupiedComponents(map))
+    if (freeStanding(map, c)) obstacles.push_back(std::move(c));
+  const int wanted = static_cast<int>(std::lround(w.moved_obstacle_share * obstacles.size()));
+  const int max_shift = static_cast<int>(std::floor(w.moved_obstacle_max_m / map.resolution()));
+  if (wanted == 0 || max_shift == 0) return;
+  for (std::size_t i = obstacles.size(); i > 1; --i)
+    std::swap(obstacles[i - 1], obstacles[random.uniformIndex(i)]);
+  const double passage = 2.0 * robot_radius_m + 0.1;
+  int moved = 0;
+  for (const std::vector<CellIndex>& cells : obstacles) {
+    if (moved >= wanted) break;
+    const Point2 from = centroid(map, cells);
+    if (nearStart(from, start)) continue;
+    for (const CellIndex& c : cells) out.grid.set(c, CellState::kFree);
+    bool placed = false;
+    for (int attempt = 0; attempt < kAttemptsPerChange && !placed; ++attempt) {
+      const int dc = static_cast<int>(random.uniformIndex(2 * max_shift + 1)) - max_shift;
+      const int dr = static_cast<int>(random.uniformIndex(2 * max_shift + 1)) - max_shift;
+      if (dc == 0 && dr == 0) continue;
+      const Point2 to{from.x + dc * map.resolution(), from.y - dr * map.resolution()};
+      if (nearStart(to, start) || !canMoveTo(out.grid, cells, dc, dr, passage)) continue;
+      for (const CellIndex& c : cells)
+        out.grid.set({c.col + dc, c.row + dr}, CellState::kOccupied);
+      out.moved_obstacles.push_back({from, to, static_cast<int>(cells.size())});
+      placed = true;
+    }
+    if (!placed)
+      for (const CellIndex& c : cells) out.grid.set(c, CellState::kOccupied);  // stays put
+    moved += placed;
+  }
+}
+
+// Cells whose centre lies inside the box (expanded by `margin_m` on every side).
+std::vector<CellIndex> boxCells(const OccupancyGrid& grid, const WorldBox& box, double margin_m) {
+  const double hl = box.half_length_m + margin_m, hw = box.half_width_m + margin_m;
+  const double reach = std::hypot(hl, hw);
+  const CellIndex lo = grid.worldToCell({box.centre.x - reach, box.centre.y + reach});
+  const CellIndex hi = grid.worldToCell({box.centre.x + reach, box.centre.y - reach});
+  const double c = std::cos(box.yaw_rad), s = std::sin(box.yaw_rad);
+  std::vector<CellIndex> cells;
+  for (int row = lo.row; row <= hi.row; ++row)
+    for (int col = lo.col; col <= hi.col; ++col) {
+      const Point2 p = grid.cellCentre({col, row});
+      const double dx = p.x - box.centre.x, dy = p.y - box.centre.y;
+      if (std::abs(c * dx + s * dy) <= hl && std::abs(-s * dx + c * dy) <= hw)
+        cells.push_back({col, row});
+    }
+  return cells;
+}
+
+void placeBoxes(const OccupancyGrid& map, const DistanceField& field, const WorldConfig& w,
+                double robot_radius_m, const Pose2& start, RandomStream& random,
+                WorldChanges& out) {
+  if (w.unmapped_boxes == 0) return;
+  const double passage = 2.0 * robot_radius_m + 0.3;
+  std::vector<CellIndex> free_cells;
+  for (int row = 0; row < map.rows(); ++row)
+    for (int col = 0; col < map.cols(); ++col)
+      if (map.isFree({col, row}) && field.at({col, row}) >= passage) free_cells.push_back({col, row});
+  if (free_cells.empty()) return;
+  for (int b = 0; b < w.unmapped_boxes; ++b) {
+    for (int attempt = 0; attempt < kAttemptsPerChange; ++attempt) {
+      WorldBox box;
+      box.centre = map.cellCentre(free_cells[random.uniformIndex(free_cells.size())]);
+      box.half_length_m = 0.5 * random.uniform(w.unmapped_box_min_m, w.unmapped_box_max_m);
+      box.half_width_m = 0.5 * random.uniform(w.unmapped_box_min_m, w.unmapped_box_max_m);
+      box.yaw_rad = random.uniform(-kPi / 2, kPi / 2);
+      const double half_diagonal = std::hypot(box.half_length_m, box.half_width_m);
+      if (nearStart(box.centre, start) || field.atWorld(box.centre) < half_diagonal + passage)
+        continue;
+      // Clear of what the world already has (other boxes, moved obstacles, closed doors).
+      const std::vector<CellIndex> around = boxCells(out.grid, box, passage);
+      if (!std::all_of(around.begin(), around.end(),
+                       [&](const CellIndex& c) { return out.grid.isFree(c); }))
+        continue;
+      for (const CellIndex& c : boxCells(out.grid, box, 0.0)) out.grid.set(c, CellState::kOccupied);
+      out.unmapped_boxes.push_back(box);
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<ClosedDoor> findDoors(const OccupancyGrid& map) {
+  std::vector<ClosedDoor> ends;
+  for (const Door& d : mapDoors(map)) ends.push_back(doorEnds(map, d));
+  return ends;
+}
+
+WorldChanges makeRealisticWorld(const OccupancyGrid& map, const DistanceField& field,
+                                const WorldConfig& world, double robot_radius_m,
+                                const Pose2& start, std::uint64_t seed) {
+  WorldChanges out;
+  out.grid = map;
+  RandomStream random(seed, "world");
+  closeDoors(map, world, start, random, out);
+  moveObstacles(map, world, robot_radius_m, start, random, out);
+  placeBoxes(map, field, world, robot_radius_m, start, random, out);
+  return out;
+}
+
+}  // namespace marblebot
