@@ -206,6 +206,7 @@ mission:
   valid_place_search_m: 0.75  # a start, goal or look-out point inside its clearance moves up to this far (m)
   avoidance_engage_m: 0.45  # front lidar range under which fuzzy avoidance shapes the command (m)
   avoidance_unexplained_m: 0.3  # a return this much shorter than the map's ray is not explained by the map (m)
+  avoidance_corridor_margin_m: 0.0  # an unexplained return within the robot's radius plus this of its heading line, ahead and closer than radius + avoidance_engage_m, engages avoidance too (m; 0: off)
   marble_mask_margin_m: 0.2  # lidar returns this close to a mapped marble's surface are not obstacles (m)
   stuck_window_s: 10.0  # window of the stuck test (sim s)
   stuck_distance_m: 0.2  # moving less than this in the window while driving means stuck (m)

@@ -119,6 +119,11 @@ Subcommand addEvalMissionCommand(CLI::App& eval) {
       ->capture_default_str();
   cmd->add_option("--config", o.config_path, "YAML config over the built-in defaults");
   cmd->add_option("--set", o.overrides, "Any config value: section.key=value (repeatable)");
+  cmd->add_option("--world",
+                  "clean (the world is the map) | realistic (issue #19's world and sensor faults): "
+                  "world.profile for every run")
+      ->check(CLI::IsMember({"clean", "realistic"}))
+      ->each([&o](const std::string& world) { o.overrides.push_back("world.profile=" + world); });
   cmd->add_option("--out", o.out_dir, "Output folder")->capture_default_str();
   cmd->add_option("--jobs", o.jobs, "Runs at once, each its own process [the cores]");
   cmd->add_flag("--quiet", o.quiet, "No progress lines");

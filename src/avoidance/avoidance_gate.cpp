@@ -26,18 +26,34 @@ void maskReturnsNear(LaserScan& scan, const Pose2& robot, const std::vector<Poin
   }
 }
 
+namespace {
+
+// Whether return i's endpoint (robot frame) lies in the corridor of the robot's path ahead.
+bool inCorridor(const LaserScan& scan, std::size_t i, const AvoidanceGateOptions& options) {
+  if (options.corridor_half_width_m <= 0.0) return false;
+  const Point2 end = scan.endpointInRobotFrame(i);
+  return end.x > 0.0 && end.x < options.corridor_length_m &&
+         std::abs(end.y) < options.corridor_half_width_m;
+}
+
+}  // namespace
+
 bool hasUnexplainedReturnAhead(const OccupancyGrid& grid, const LaserScan& scan, const Pose2& robot,
                                double goal_range_m, const AvoidanceGateOptions& options) {
   const double half_centre =
       0.5 * options.centre_fraction * (scan.angle_increment_rad * (scan.ranges.size() - 1));
   const Pose2 scanner = robot.compose(scan.mount);
+  auto unexplained = [&](std::size_t i, double r) {
+    const std::optional<double> expected = castRayOnGrid(
+        grid, {scanner.x, scanner.y}, scanner.theta + scan.beamAngle(i), scan.range_max_m);
+    return !expected || r < *expected - options.unexplained_margin_m;
+  };
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const double angle = std::abs(normalizeAngle(scan.beamAngle(i) + scan.mount.theta));
     const double r = scan.ranges[i];
-    if (angle > half_centre || !(r < options.engage_range_m) || r > goal_range_m) continue;
-    const std::optional<double> expected = castRayOnGrid(
-        grid, {scanner.x, scanner.y}, scanner.theta + scan.beamAngle(i), scan.range_max_m);
-    if (!expected || r < *expected - options.unexplained_margin_m) return true;
+    if (!std::isfinite(r) || r > goal_range_m) continue;
+    const bool centre = angle <= half_centre && r < options.engage_range_m;
+    if ((centre || inCorridor(scan, i, options)) && unexplained(i, r)) return true;
   }
   return false;
 }

@@ -410,6 +410,9 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "front lidar range under which fuzzy avoidance shapes the command (m)");
   v.field("avoidance_unexplained_m", c.mission.avoidance_unexplained_m, between(0.0, 10.0),
           "a return this much shorter than the map's ray is not explained by the map (m)");
+  v.field("avoidance_corridor_margin_m", c.mission.avoidance_corridor_margin_m, between(0.0, 10.0),
+          "an unexplained return within the robot's radius plus this of its heading line, ahead "
+          "and closer than radius + avoidance_engage_m, engages avoidance too (m; 0: off)");
   v.field("marble_mask_margin_m", c.mission.marble_mask_margin_m, between(0.0, 10.0),
           "lidar returns this close to a mapped marble's surface are not obstacles (m)");
   v.field("stuck_window_s", c.mission.stuck_window_s, aboveUpTo(0.0, 1e4),
@@ -508,8 +511,8 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "realistic: a beam returns nothing (reads beyond range_max)");
   v.field("lidar_short_return_probability", c.world.lidar_short_return_probability,
           between(0.0, 1.0), "realistic: a spurious return, uniform short of the surface");
-  v.field("lidar_mixed_pixel_probability", c.world.lidar_mixed_pixel_probability,
-          between(0.0, 1.0), "realistic: a beam at a depth edge reads between the two surfaces");
+  v.field("lidar_mixed_pixel_probability", c.world.lidar_mixed_pixel_probability, between(0.0, 1.0),
+          "realistic: a beam at a depth edge reads between the two surfaces");
   v.field("lidar_depth_edge_m", c.world.lidar_depth_edge_m, between(0.0, 100.0),
           "realistic: neighbouring true ranges this far apart make a depth edge (m)");
   v.field("camera_noise_stddev", c.world.camera_noise_stddev, between(0.0, 255.0),

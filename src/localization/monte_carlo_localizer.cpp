@@ -129,9 +129,9 @@ struct MonteCarloLocalizer::Impl {
   /// map (relocalize_short_gate_m), and the travel during them: what starts a relocalization.
   int unexplained_fit_streak = 0;
   double unexplained_fit_travel_m = 0.0;
-  int converged_streak = 0;        ///< consecutive converged updates in global mode
-  Pose2 odometry_now;              ///< latest finite odometry pose (odom frame)
-  Pose2 odometry_at_update;        ///< odometry pose the particles correspond to
+  int converged_streak = 0;  ///< consecutive converged updates in global mode
+  Pose2 odometry_now;        ///< latest finite odometry pose (odom frame)
+  Pose2 odometry_at_update;  ///< odometry pose the particles correspond to
   double w_slow = 0.0, w_fast = 0.0;
   std::uint64_t average_steps = 0;  ///< for the bias correction of w_slow / w_fast
   double recovery_probability = 0.0;
@@ -295,8 +295,7 @@ struct MonteCarloLocalizer::Impl {
     // Beams stopped short by unmapped obstacles (a box the robot drives around, people) are no
     // evidence of a wrong pose: the decision counts the fit among the other beams (issue #19).
     const bool unexplained =
-        poor && fit.inlierFractionOfMapBeams(estimate.pose, map,
-                                             options.relocalize_short_gate_m) <
+        poor && fit.inlierFractionOfMapBeams(estimate.pose, map, options.relocalize_short_gate_m) <
                     options.relocalize_fraction;
     if (unexplained) {
       ++unexplained_fit_streak;

@@ -59,7 +59,7 @@ class ScanFit {
   LikelihoodField field_;
   LikelihoodField wide_field_;   ///< global_sigma_hit_m: a wide basin to find candidates in
   float inlier_log_likelihood_;  ///< narrow-field score of an endpoint relocalize_inlier_m off
-  std::vector<float> beam_x_, beam_y_;  ///< selected beam endpoints, robot frame (m)
+  std::vector<float> beam_x_, beam_y_;           ///< selected beam endpoints, robot frame (m)
   std::vector<double> beam_angle_, beam_range_;  ///< the same beams: scanner frame (rad), m
   Pose2 mount_;                                  ///< the scanner in the robot frame
   double range_max_m_ = 0.0;

@@ -86,6 +86,10 @@ AvoidanceGateOptions gateOptions(const MissionSetup& s) {
   o.engage_range_m = s.mission.avoidance_engage_m;
   o.unexplained_margin_m = s.mission.avoidance_unexplained_m;
   o.mask_radius_m = s.vision.marble_radius_m + s.mission.marble_mask_margin_m;
+  if (s.mission.avoidance_corridor_margin_m > 0.0) {
+    o.corridor_half_width_m = s.robot.radius_m + s.mission.avoidance_corridor_margin_m;
+    o.corridor_length_m = s.robot.radius_m + s.mission.avoidance_engage_m;
+  }
   return o;
 }
 

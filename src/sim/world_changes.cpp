@@ -91,8 +91,7 @@ std::vector<Gap> doorGaps(const AxisView& g) {
       while (u < g.uSize() && g.free(u, v)) ++u;
       const int u1 = u - 1, width = u1 - u0 + 1;
       if (width < min_w || width > max_w || !g.wall(u0 - 1, v) || !g.wall(u1 + 1, v)) continue;
-      if (!wallRunsOn(g, u0 - 1, v, -1, run_on) || !wallRunsOn(g, u1 + 1, v, +1, run_on))
-        continue;
+      if (!wallRunsOn(g, u0 - 1, v, -1, run_on) || !wallRunsOn(g, u1 + 1, v, +1, run_on)) continue;
       if (wallThicknessAcross(g, u0 - 1, v, max_thick) > max_thick ||
           wallThicknessAcross(g, u1 + 1, v, max_thick) > max_thick)
         continue;
@@ -194,8 +193,7 @@ void closeDoors(const OccupancyGrid& map, const WorldConfig& w, const Pose2& sta
     if (nearStart(ends.middle(), start)) continue;
     OccupancyGrid trial = out.grid;
     fillDoor(trial, door);
-    if (reachableFreeCells(trial, start_cell) < kDoorMinReachableShare * reachable_before)
-      continue;
+    if (reachableFreeCells(trial, start_cell) < kDoorMinReachableShare * reachable_before) continue;
     out.grid = std::move(trial);
     out.closed_doors.push_back(ends);
     ++closed;
@@ -271,8 +269,8 @@ bool canMoveTo(const OccupancyGrid& world, const std::vector<CellIndex>& cells, 
   return true;
 }
 
-void moveObstacles(const OccupancyGrid& map, const WorldConfig& w, double robot_radius_m, const Pose2& start, RandomStream& random,
-                   WorldChanges& out) {
+void moveObstacles(const OccupancyGrid& map, const WorldConfig& w, double robot_radius_m,
+                   const Pose2& start, RandomStream& random, WorldChanges& out) {
   std::vector<std::vector<CellIndex>> obstacles;
   for (std::vector<CellIndex>& c : occupiedComponents(map))
     if (freeStanding(map, c)) obstacles.push_back(std::move(c));
@@ -295,8 +293,7 @@ void moveObstacles(const OccupancyGrid& map, const WorldConfig& w, double robot_
       if (dc == 0 && dr == 0) continue;
       const Point2 to{from.x + dc * map.resolution(), from.y - dr * map.resolution()};
       if (nearStart(to, start) || !canMoveTo(out.grid, cells, dc, dr, passage)) continue;
-      for (const CellIndex& c : cells)
-        out.grid.set({c.col + dc, c.row + dr}, CellState::kOccupied);
+      for (const CellIndex& c : cells) out.grid.set({c.col + dc, c.row + dr}, CellState::kOccupied);
       out.moved_obstacles.push_back({from, to, static_cast<int>(cells.size())});
       placed = true;
     }
@@ -332,7 +329,8 @@ void placeBoxes(const OccupancyGrid& map, const DistanceField& field, const Worl
   std::vector<CellIndex> free_cells;
   for (int row = 0; row < map.rows(); ++row)
     for (int col = 0; col < map.cols(); ++col)
-      if (map.isFree({col, row}) && field.at({col, row}) >= passage) free_cells.push_back({col, row});
+      if (map.isFree({col, row}) && field.at({col, row}) >= passage)
+        free_cells.push_back({col, row});
   if (free_cells.empty()) return;
   for (int b = 0; b < w.unmapped_boxes; ++b) {
     for (int attempt = 0; attempt < kAttemptsPerChange; ++attempt) {
@@ -365,8 +363,8 @@ std::vector<ClosedDoor> findDoors(const OccupancyGrid& map) {
 }
 
 WorldChanges makeRealisticWorld(const OccupancyGrid& map, const DistanceField& field,
-                                const WorldConfig& world, double robot_radius_m,
-                                const Pose2& start, std::uint64_t seed) {
+                                const WorldConfig& world, double robot_radius_m, const Pose2& start,
+                                std::uint64_t seed) {
   WorldChanges out;
   out.grid = map;
   RandomStream random(seed, "world");

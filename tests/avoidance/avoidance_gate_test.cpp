@@ -114,3 +114,31 @@ TEST(AvoidanceGate, AReturnBeyondTheGoalOrOutsideTheCentreDoesNotEngage) {
 
 }  // namespace
 }  // namespace marblebot
+
+namespace marblebot {
+namespace {
+
+// A box met at a slant (issue #19): its near face 0.35 m from the scanner at bearings 35-45 deg,
+// outside the centre sector (27 deg). Hand geometry: the endpoints' lateral offsets in the robot
+// frame are 0.35 sin(bearing) = 0.20-0.25 m, inside a 0.35 m corridor half width, and their x
+// = 0.1 + 0.35 cos(bearing) = 0.35-0.39 m, inside a 0.7 m corridor.
+double slantRange(double /*bearing*/) {
+  return 0.35;
+}
+
+TEST(AvoidanceGate, AnUnmappedBoxAtASlantEngagesOnlyWithTheCorridor) {
+  const OccupancyGrid grid = room(false);
+  LaserScan scan = emptyScan();
+  setReturns(scan, degToRad(40.0), degToRad(5.0), slantRange);
+  AvoidanceGateOptions options;
+  EXPECT_FALSE(hasUnexplainedReturnAhead(grid, scan, kRobot, 10.0, options));
+  options.corridor_half_width_m = 0.35;
+  options.corridor_length_m = 0.7;
+  EXPECT_TRUE(hasUnexplainedReturnAhead(grid, scan, kRobot, 10.0, options));
+  // Narrower than the offsets (0.20 m at 35 deg): out of the corridor again.
+  options.corridor_half_width_m = 0.15;
+  EXPECT_FALSE(hasUnexplainedReturnAhead(grid, scan, kRobot, 10.0, options));
+}
+
+}  // namespace
+}  // namespace marblebot

@@ -240,7 +240,8 @@ TEST(RealisticLidar, AMixedPixelReadsBetweenTheTwoSurfacesOfADepthEdge) {
   for (std::size_t i = 0; i < t.size(); ++i) {
     const double left = t[(i + t.size() - 1) % t.size()], right = t[(i + 1) % t.size()];
     const bool edge_left = i > 0 && std::abs(left - t[i]) >= c.world.lidar_depth_edge_m;
-    const bool edge_right = i + 1 < t.size() && std::abs(right - t[i]) >= c.world.lidar_depth_edge_m;
+    const bool edge_right =
+        i + 1 < t.size() && std::abs(right - t[i]) >= c.world.lidar_depth_edge_m;
     if (!edge_left && !edge_right) {
       EXPECT_EQ(f[i], t[i]) << "beam " << i << " is on no depth edge";
       continue;

@@ -21,6 +21,11 @@ struct AvoidanceGateOptions {
   double engage_range_m = 0.45;       ///< returns closer than this may engage (m, from scanner)
   double unexplained_margin_m = 0.3;  ///< shorter than the map's ray by this: unexplained (m)
   double mask_radius_m = 0.7;         ///< returns this close to a masked position are dropped (m)
+  /// The robot's path ahead: a return the map does not explain whose endpoint (robot frame)
+  /// lies within corridor_half_width_m of the heading line and 0 < x < corridor_length_m
+  /// engages too. 0 half width: off.
+  double corridor_half_width_m = 0.0;
+  double corridor_length_m = 0.0;
 };
 
 /// Sets to +infinity (no return) every finite return of `scan`, taken from a robot at `robot`
@@ -32,7 +37,8 @@ void maskReturnsNear(LaserScan& scan, const Pose2& robot, const std::vector<Poin
 /// Whether `scan` (masked or not) from a robot at `robot` has a return the map does not
 /// explain in the centre sector: |beam bearing| <= centre_fraction * fov / 2, range below
 /// engage_range_m and at most goal_range_m, and the ray cast on `grid` along the beam (up to
-/// scan.range_max_m) hits nothing or hits farther than range + unexplained_margin_m.
+/// scan.range_max_m) hits nothing or hits farther than range + unexplained_margin_m; or such
+/// an unexplained return in the corridor of the robot's path (options.corridor_*).
 bool hasUnexplainedReturnAhead(const OccupancyGrid& grid, const LaserScan& scan, const Pose2& robot,
                                double goal_range_m, const AvoidanceGateOptions& options);
 

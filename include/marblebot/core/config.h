@@ -312,6 +312,11 @@ struct MissionConfig {
   /// A return at least this much shorter than the map's ray along its beam is one the map does
   /// not explain (an obstacle worth avoiding; m).
   double avoidance_unexplained_m = 0.3;
+  /// An unexplained return in the robot's own path engages avoidance too: ahead of the robot,
+  /// within its radius plus this of its heading line and closer than its radius plus
+  /// avoidance_engage_m (m; 0: only the centre sector counts). Unmapped boxes and people met at
+  /// a slant stay out of the centre sector until the robot touches them (issue #19).
+  double avoidance_corridor_margin_m = 0.0;
   double marble_mask_margin_m =
       0.2;                       ///< lidar returns this close to a mapped marble are not obstacles
   double stuck_window_s = 10.0;  ///< moved less than stuck_distance_m in this: stuck
@@ -388,29 +393,29 @@ struct WorldConfig {
   std::string profile = "clean";  ///< "clean" | "realistic"
   bool realistic() const { return profile == "realistic"; }
   // World vs map.
-  int unmapped_boxes = 8;              ///< boxes and chairs not in the map, at random free places
-  double unmapped_box_min_m = 0.3;     ///< smallest side of an unmapped box
-  double unmapped_box_max_m = 0.8;     ///< largest side of an unmapped box
-  double moved_obstacle_share = 0.5;   ///< share of the map's free-standing obstacles moved
-  double moved_obstacle_max_m = 1.0;   ///< farthest such a move (each axis)
-  double closed_door_share = 0.2;      ///< share of the map's doors closed in the world
+  int unmapped_boxes = 8;             ///< boxes and chairs not in the map, at random free places
+  double unmapped_box_min_m = 0.3;    ///< smallest side of an unmapped box
+  double unmapped_box_max_m = 0.8;    ///< largest side of an unmapped box
+  double moved_obstacle_share = 0.5;  ///< share of the map's free-standing obstacles moved
+  double moved_obstacle_max_m = 1.0;  ///< farthest such a move (each axis)
+  double closed_door_share = 0.2;     ///< share of the map's doors closed in the world
   // People.
-  int people = 3;                  ///< walking people (moving obstacles)
-  double person_radius_m = 0.25;   ///< a person as a circle
-  double person_speed_m_s = 1.0;   ///< walking speed
-  double person_pause_s = 2.0;     ///< a person stands this long at each place it walks to
+  int people = 3;                 ///< walking people (moving obstacles)
+  double person_radius_m = 0.25;  ///< a person as a circle
+  double person_speed_m_s = 1.0;  ///< walking speed
+  double person_pause_s = 2.0;    ///< a person stands this long at each place it walks to
   // Lidar.
   double lidar_dropout_probability = 0.02;       ///< a beam returns nothing (max range)
   double lidar_short_return_probability = 0.01;  ///< a spurious return short of the surface
   double lidar_mixed_pixel_probability = 0.5;    ///< a beam at a depth edge reads in between
   double lidar_depth_edge_m = 0.3;               ///< neighbouring ranges this far apart: an edge
   // Camera.
-  double camera_noise_stddev = 4.0;         ///< Gaussian pixel noise (grey levels)
-  double camera_gain_stddev = 0.15;         ///< per-frame brightness gain, relative (1 +- this)
-  double camera_offset_stddev = 8.0;        ///< per-frame exposure offset (grey levels)
-  double camera_blur_px_per_rad_s = 4.0;    ///< horizontal motion blur length per turn rate
-  int distractor_red_objects = 6;           ///< red boxes and cylinders that are not marbles
-  int distractor_spheres = 4;               ///< spheres of another colour
+  double camera_noise_stddev = 4.0;       ///< Gaussian pixel noise (grey levels)
+  double camera_gain_stddev = 0.15;       ///< per-frame brightness gain, relative (1 +- this)
+  double camera_offset_stddev = 8.0;      ///< per-frame exposure offset (grey levels)
+  double camera_blur_px_per_rad_s = 4.0;  ///< horizontal motion blur length per turn rate
+  int distractor_red_objects = 6;         ///< red boxes and cylinders that are not marbles
+  int distractor_spheres = 4;             ///< spheres of another colour
 };
 
 // ---- module config structs: each module adds its struct above this line ----

@@ -58,8 +58,8 @@ struct WorldChanges {
 
 /// The realistic world of `map` (see the top of this file). `field`: the map's distance field.
 WorldChanges makeRealisticWorld(const OccupancyGrid& map, const DistanceField& field,
-                                const WorldConfig& world, double robot_radius_m,
-                                const Pose2& start, std::uint64_t seed);
+                                const WorldConfig& world, double robot_radius_m, const Pose2& start,
+                                std::uint64_t seed);
 
 /// The map's doors (as in the header's definition), each once, in row-major order of their
 /// first gap cell. Exposed for tests.
