@@ -162,8 +162,8 @@ Episode::Episode(const EpisodeSpec& spec, const BehaviourFactory& make_behaviour
         makeRealisticWorld(*spec_.grid, field, spec_.config.world, spec_.config.robot.radius_m,
                            spec_.start, spec_.config.sim.seed));
     world_grid = &world_->grid;
-    sim_ = std::make_unique<Simulator>(world_->grid, DistanceField(world_->grid), spec_.config,
-                                       spec_.start);
+    sim_ = std::make_unique<Simulator>(world_->body_grid, DistanceField(world_->body_grid),
+                                       spec_.config, spec_.start);
   };
   if (spec_.parallel_setup) {
     // The three parts read the map and the field and share nothing else. An error of the world

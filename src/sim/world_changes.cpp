@@ -354,6 +354,75 @@ void placeBoxes(const OccupancyGrid& map, const DistanceField& field, const Worl
   }
 }
 
+// A footprint on the floor as a box for the placement rules: a box its own, a round one the
+// square around it.
+WorldBox footprintOf(const Distractor& d) {
+  return {d.at, 0.5 * d.length_m, 0.5 * d.width_m, d.yaw_rad};
+}
+
+std::vector<CellIndex> footprintCells(const OccupancyGrid& grid, const Distractor& d) {
+  if (d.shape == Distractor::Shape::kBox) return boxCells(grid, footprintOf(d), 0.0);
+  std::vector<CellIndex> cells;
+  const double radius = 0.5 * d.length_m;
+  for (const CellIndex& c : boxCells(grid, {d.at, radius, radius, 0.0}, 0.0))
+    if (distance(grid.cellCentre(c), d.at) <= radius) cells.push_back(c);
+  return cells;
+}
+
+Distractor drawDistractor(bool red, RandomStream& random) {
+  Distractor d;
+  if (red) {
+    const bool box = random.uniform01() < 0.5;
+    d.shape = box ? Distractor::Shape::kBox : Distractor::Shape::kCylinder;
+    d.length_m = box ? random.uniform(0.3, 0.7) : 2.0 * random.uniform(0.1, 0.35);
+    d.width_m = box ? random.uniform(0.3, 0.7) : d.length_m;
+    d.height_m = random.uniform(0.3, 1.2);
+    d.yaw_rad = box ? random.uniform(-kPi / 2, kPi / 2) : 0.0;
+    d.b = static_cast<std::uint8_t>(random.uniform(25, 65));
+    d.g = static_cast<std::uint8_t>(random.uniform(25, 65));
+    d.r = static_cast<std::uint8_t>(random.uniform(180, 240));
+    return d;
+  }
+  // Spheres of the marbles' size (0.5 m radius) in green, blue or yellow (BGR).
+  static constexpr std::uint8_t kColours[3][3] = {{40, 200, 40}, {220, 90, 40}, {40, 210, 230}};
+  const auto& c = kColours[random.uniformIndex(3)];
+  d.shape = Distractor::Shape::kSphere;
+  d.length_m = d.width_m = d.height_m = 1.0;
+  d.b = c[0], d.g = c[1], d.r = c[2];
+  return d;
+}
+
+void placeDistractors(const OccupancyGrid& map, const DistanceField& field, const WorldConfig& w,
+                      double robot_radius_m, const Pose2& start, RandomStream& random,
+                      WorldChanges& out) {
+  out.body_grid = out.grid;
+  const int total = w.distractor_red_objects + w.distractor_spheres;
+  if (total == 0) return;
+  const double passage = 2.0 * robot_radius_m + 0.3;
+  std::vector<CellIndex> free_cells;
+  for (int row = 0; row < map.rows(); ++row)
+    for (int col = 0; col < map.cols(); ++col)
+      if (map.isFree({col, row}) && field.at({col, row}) >= passage)
+        free_cells.push_back({col, row});
+  if (free_cells.empty()) return;
+  for (int k = 0; k < total; ++k) {
+    Distractor d = drawDistractor(k < w.distractor_red_objects, random);
+    for (int attempt = 0; attempt < kAttemptsPerChange; ++attempt) {
+      d.at = map.cellCentre(free_cells[random.uniformIndex(free_cells.size())]);
+      const double half_diagonal = std::hypot(0.5 * d.length_m, 0.5 * d.width_m);
+      if (nearStart(d.at, start) || field.atWorld(d.at) < half_diagonal + passage) continue;
+      const std::vector<CellIndex> around = boxCells(out.body_grid, footprintOf(d), passage);
+      if (!std::all_of(around.begin(), around.end(),
+                       [&](const CellIndex& c) { return out.body_grid.isFree(c); }))
+        continue;
+      for (const CellIndex& c : footprintCells(out.body_grid, d))
+        out.body_grid.set(c, CellState::kOccupied);
+      out.distractors.push_back(d);
+      break;
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<ClosedDoor> findDoors(const OccupancyGrid& map) {
@@ -371,6 +440,7 @@ WorldChanges makeRealisticWorld(const OccupancyGrid& map, const DistanceField& f
   closeDoors(map, world, start, random, out);
   moveObstacles(map, world, robot_radius_m, start, random, out);
   placeBoxes(map, field, world, robot_radius_m, start, random, out);
+  placeDistractors(map, field, world, robot_radius_m, start, random, out);
   return out;
 }
 

@@ -12,6 +12,9 @@
 //    wall at most 0.5 m thick, with free space on both sides of the gap and the wall running on
 //    past both of its ends; a door is closed only if the start stays connected to at least 60%
 //    of the free space it reached before.
+//  - Distractors: distractor_red_objects red boxes and cylinders and distractor_spheres spheres
+//    of another colour, placed as the boxes are; the camera draws them as objects, the lidar
+//    and the body meet their footprints (body_grid).
 // Every change keeps clear of the robot's start (2 m). All randomness comes from one stream
 // (RandomStream(seed, "world")), so a seed gives one world. The world's grid is what the
 // simulator builds its walls, lidar and camera from; the robot keeps the map.
@@ -48,8 +51,26 @@ struct ClosedDoor {
   Point2 middle() const { return {(a.x + b.x) / 2, (a.y + b.y) / 2}; }
 };
 
+/// A distractor for the camera (and an obstacle for the lidar and the body): a red box or
+/// cylinder, or a sphere of another colour than the marbles', standing on the floor (m, rad).
+struct Distractor {
+  enum class Shape { kBox, kCylinder, kSphere };
+  Shape shape = Shape::kBox;
+  Point2 at;
+  double length_m = 0.0;  ///< box: side along its yaw; cylinder, sphere: diameter
+  double width_m = 0.0;   ///< box: the other side; cylinder, sphere: diameter
+  double height_m = 0.0;  ///< box, cylinder; a sphere's is its diameter
+  double yaw_rad = 0.0;
+  std::uint8_t b = 0, g = 0, r = 0;  ///< colour
+};
+
 struct WorldChanges {
-  OccupancyGrid grid;  ///< the world: the map with the changes below
+  /// The world's walls: the map with the changes below (what the camera extrudes to wall
+  /// height).
+  OccupancyGrid grid;
+  /// grid plus the distractors' footprints: what the lidar and the robot's body meet.
+  OccupancyGrid body_grid;
+  std::vector<Distractor> distractors;
   std::vector<WorldBox> unmapped_boxes;
   std::vector<MovedObstacle> moved_obstacles;
   std::vector<ClosedDoor> closed_doors;
