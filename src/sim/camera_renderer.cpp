@@ -246,7 +246,8 @@ struct CameraRenderer::Impl {
   RayTable buildTable(const std::array<double, 9>& camera_to_mount, double camera_z) const;
   void renderScene(const CameraPose& camera, double yaw, const RayTable& table,
                    const std::vector<Point2>& marbles,
-                   const std::optional<CheckerboardTarget>& board, RandomStream* noise,
+                   const std::optional<CheckerboardTarget>& board,
+                   const std::vector<SceneObject>& objects, RandomStream* noise,
                    CameraImage& image) const;
   // The steps of renderScene.
   /// Distance along the unit ray of pixel i to the background surface drawn there (m).
@@ -259,6 +260,12 @@ struct CameraRenderer::Impl {
   void drawBackground(const RayTable& t, const std::vector<float>& wall_distance,
                       const std::vector<std::uint8_t>& wall_face, std::uint8_t* out) const;
   std::optional<PixelBox> marbleBox(const CameraPose& camera, const Point2& m) const;
+  std::optional<PixelBox> sphereBox(const CameraPose& camera, const Vec3& centre,
+                                    double radius) const;
+  std::optional<PixelBox> objectBox(const CameraPose& camera, const SceneObject& object) const;
+  void drawObjects(const CameraPose& camera, double yaw, const RayTable& t,
+                   const std::vector<SceneObject>& objects, const std::vector<float>& wall_distance,
+                   std::vector<float>& depth, std::uint8_t* out) const;
   void shadeMarbles(const CameraPose& camera, double yaw, const RayTable& t,
                     const std::vector<Point2>& marbles, const std::vector<PixelBox>& boxes,
                     const std::vector<float>& wall_distance, std::vector<float>& depth,
@@ -457,10 +464,14 @@ void CameraRenderer::Impl::drawBackground(const RayTable& t,
 // camera). 0.01 rad of margin.
 std::optional<PixelBox> CameraRenderer::Impl::marbleBox(const CameraPose& camera,
                                                         const Point2& m) const {
-  const int w = config.width_px, h = config.height_px;
-  const double radius = marble_radius;
   if (!std::isfinite(m.x) || !std::isfinite(m.y)) return std::nullopt;
-  const Vec3 centre{m.x, m.y, radius};
+  return sphereBox(camera, {m.x, m.y, marble_radius}, marble_radius);
+}
+
+// The image box of any sphere (marbles and spherical scene objects): as marbleBox.
+std::optional<PixelBox> CameraRenderer::Impl::sphereBox(const CameraPose& camera,
+                                                        const Vec3& centre, double radius) const {
+  const int w = config.width_px, h = config.height_px;
   const Vec3 oc{centre[0] - camera.position[0], centre[1] - camera.position[1],
                 centre[2] - camera.position[2]};
   const double dist2 = dot(oc, oc);
@@ -555,6 +566,207 @@ void CameraRenderer::Impl::shadeMarbles(const CameraPose& camera, double yaw, co
   }
 }
 
+// The image box of a box or cylinder: its bounding sphere's cone first (nothing when outside
+// every pixel's ray, as sphereBox), then 9 points along each of the 12 edges of its upright
+// bounding box (so that the distortion's bending of the edges between corners stays inside),
+// with a 2 px margin; the whole image when a point does not project (behind the camera).
+std::optional<PixelBox> CameraRenderer::Impl::objectBox(const CameraPose& camera,
+                                                        const SceneObject& object) const {
+  if (object.kind == SceneObject::Kind::kSphere)
+    return sphereBox(camera, {object.position.x, object.position.y, object.radius_m},
+                     object.radius_m);
+  const bool box = object.kind == SceneObject::Kind::kBox;
+  const double half_x = box ? 0.5 * object.width_m : object.radius_m;
+  const double half_y = box ? 0.5 * object.depth_m : object.radius_m;
+  const double height = object.height_m;
+  const double bound = std::sqrt(half_x * half_x + half_y * half_y + 0.25 * height * height);
+  const Vec3 centre{object.position.x, object.position.y, 0.5 * height};
+  const Vec3 oc{centre[0] - camera.position[0], centre[1] - camera.position[1],
+                centre[2] - camera.position[2]};
+  const double dist = std::sqrt(dot(oc, oc));
+  const int w = config.width_px, h = config.height_px;
+  const PixelBox whole{0, w - 1, 0, h - 1};
+  if (dist <= bound * 1.0001) return whole;  // the camera may be near or inside it
+  const Vec3 axis{camera.rotation[2], camera.rotation[5], camera.rotation[8]};
+  const double off_axis = std::acos(std::clamp(dot(oc, axis) / dist, -1.0, 1.0));
+  if (off_axis - std::asin(bound / dist) > max_off_axis + 0.01) return std::nullopt;
+  const double yaw = box ? object.yaw_rad : 0.0;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  auto corner = [&](int k) -> Vec3 {  // k's bits: +x, +y, top
+    const double x = (k & 1) ? half_x : -half_x, y = (k & 2) ? half_y : -half_y;
+    return {object.position.x + c * x - s * y, object.position.y + s * x + c * y,
+            (k & 4) ? height : 0.0};
+  };
+  double umin = 1e30, umax = -1e30, vmin = 1e30, vmax = -1e30;
+  for (int a = 0; a < 8; ++a) {
+    for (int bit = 1; bit <= 4; bit <<= 1) {
+      if (a & bit) continue;  // each edge once: from the corner without the bit
+      const Vec3 p0 = corner(a), p1 = corner(a | bit);
+      for (int j = 0; j <= 8; ++j) {
+        const double f = j / 8.0;
+        const Vec3 p{p0[0] + f * (p1[0] - p0[0]), p0[1] + f * (p1[1] - p0[1]),
+                     p0[2] + f * (p1[2] - p0[2])};
+        double u = 0, v = 0;
+        if (!projectToPixel(camera, p, u, v)) return whole;
+        umin = std::min(umin, u);
+        umax = std::max(umax, u);
+        vmin = std::min(vmin, v);
+        vmax = std::max(vmax, v);
+      }
+    }
+  }
+  if (umax < -2 || vmax < -2 || umin > w + 1 || vmin > h + 1) return std::nullopt;
+  return PixelBox{std::max(0, static_cast<int>(std::floor(umin)) - 2),
+                  std::min(w - 1, static_cast<int>(std::ceil(umax)) + 2),
+                  std::max(0, static_cast<int>(std::floor(vmin)) - 2),
+                  std::min(h - 1, static_cast<int>(std::ceil(vmax)) + 2)};
+}
+
+namespace {
+
+// Nearest intersection of the ray origin + hit * dir (hit > 0) with a scene object, in the
+// object's own frame: origin at the floor point below its centre, z up, x along its yaw.
+// Returns false when the ray misses; `normal` is the outward unit normal there.
+struct ObjectHit {
+  double hit = 0;
+  Vec3 normal{};
+};
+
+// Slab method (Kay & Kajiya 1986) on [-hx, hx] x [-hy, hy] x [0, height].
+bool intersectBox(const Vec3& o, const Vec3& d, double hx, double hy, double height,
+                  ObjectHit& out) {
+  const double lo[3] = {-hx, -hy, 0.0}, hi[3] = {hx, hy, height};
+  double near = -std::numeric_limits<double>::infinity();
+  double far = std::numeric_limits<double>::infinity();
+  int near_axis = -1;
+  double near_sign = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] == 0.0) {
+      if (o[a] < lo[a] || o[a] > hi[a]) return false;
+      continue;
+    }
+    double t0 = (lo[a] - o[a]) / d[a], t1 = (hi[a] - o[a]) / d[a];
+    double sign = -1.0;  // entering through the low face
+    if (t0 > t1) {
+      std::swap(t0, t1);
+      sign = 1.0;
+    }
+    if (t0 > near) {
+      near = t0;
+      near_axis = a;
+      near_sign = sign;
+    }
+    far = std::min(far, t1);
+  }
+  if (near_axis < 0 || !(near > 0.0) || near > far) return false;  // missed, or inside
+  out.hit = near;
+  out.normal = {0.0, 0.0, 0.0};
+  out.normal[near_axis] = near_sign;
+  return true;
+}
+
+// Vertical cylinder x^2 + y^2 <= r^2, z in [0, height]: its side or its top cap.
+bool intersectCylinder(const Vec3& o, const Vec3& d, double r, double height, ObjectHit& out) {
+  bool found = false;
+  const double a = d[0] * d[0] + d[1] * d[1];
+  const double b = o[0] * d[0] + o[1] * d[1];
+  const double c = o[0] * o[0] + o[1] * o[1] - r * r;
+  if (c <= 0.0) return false;  // the optical centre is inside its footprint
+  if (a > 0.0) {
+    const double disc = b * b - a * c;
+    if (disc >= 0.0) {
+      const double hit = (-b - std::sqrt(disc)) / a;
+      const double z = o[2] + hit * d[2];
+      if (hit > 0.0 && z >= 0.0 && z <= height) {
+        out.hit = hit;
+        out.normal = {(o[0] + hit * d[0]) / r, (o[1] + hit * d[1]) / r, 0.0};
+        found = true;
+      }
+    }
+  }
+  if (o[2] > height && d[2] < 0.0) {
+    const double hit = (height - o[2]) / d[2];
+    const double x = o[0] + hit * d[0], y = o[1] + hit * d[1];
+    if (x * x + y * y <= r * r && (!found || hit < out.hit)) {
+      out.hit = hit;
+      out.normal = {0.0, 0.0, 1.0};
+      found = true;
+    }
+  }
+  return found;
+}
+
+// Sphere of radius r centred r above the origin.
+bool intersectSphere(const Vec3& o, const Vec3& d, double r, ObjectHit& out) {
+  const Vec3 oc{-o[0], -o[1], r - o[2]};
+  const double b = dot(d, oc);
+  const double disc = b * b - (dot(oc, oc) - r * r);
+  if (disc < 0.0 || b <= 0.0) return false;
+  const double hit = b - std::sqrt(disc);
+  if (!(hit > 0.0)) return false;
+  out.hit = hit;
+  out.normal = {(d[0] * hit - oc[0]) / r, (d[1] * hit - oc[1]) / r, (d[2] * hit - oc[2]) / r};
+  return true;
+}
+
+bool intersectObject(const SceneObject& object, const Vec3& o, const Vec3& d, ObjectHit& out) {
+  switch (object.kind) {
+    case SceneObject::Kind::kBox:
+      return intersectBox(o, d, 0.5 * object.width_m, 0.5 * object.depth_m, object.height_m, out);
+    case SceneObject::Kind::kCylinder:
+      return intersectCylinder(o, d, object.radius_m, object.height_m, out);
+    case SceneObject::Kind::kSphere:
+      return intersectSphere(o, d, object.radius_m, out);
+  }
+  return false;
+}
+
+}  // namespace
+
+// Scene objects, shaded as the marbles (the same light, 0.45 ambient + 0.55 Lambert). Each
+// pixel's mount-frame ray is turned into the object's frame (a rotation about z by the
+// object's yaw relative to the camera's, the origin at the object's base).
+void CameraRenderer::Impl::drawObjects(const CameraPose& camera, double yaw, const RayTable& t,
+                                       const std::vector<SceneObject>& objects,
+                                       const std::vector<float>& wall_distance,
+                                       std::vector<float>& depth, std::uint8_t* out) const {
+  const int w = config.width_px;
+  const double l = std::sqrt(0.3 * 0.3 + 0.2 * 0.2 + 1.0);
+  const Vec3 light{0.3 / l, 0.2 / l, 1.0 / l};  // world frame, as shadeMarbles
+  for (const SceneObject& object : objects) {
+    if (!object.isValid()) continue;
+    const std::optional<PixelBox> box = objectBox(camera, object);
+    if (!box) continue;
+    // World -> object frame: a rotation by -object_yaw about z, origin at the object's base.
+    const double object_yaw = object.kind == SceneObject::Kind::kBox ? object.yaw_rad : 0.0;
+    const double co = std::cos(object_yaw), so = std::sin(object_yaw);
+    auto toObject = [&](const Vec3& v) -> Vec3 {
+      return {co * v[0] + so * v[1], -so * v[0] + co * v[1], v[2]};
+    };
+    const Vec3 origin = toObject({camera.position[0] - object.position.x,
+                                  camera.position[1] - object.position.y, camera.position[2]});
+    const Vec3 light_o = toObject(light);
+    // Mount -> world is a rotation by yaw; mount -> object by yaw - object_yaw.
+    const double rel = yaw - object_yaw;
+    const double cr = std::cos(rel), sr = std::sin(rel);
+    const std::array<double, 3> albedo{static_cast<double>(object.bgr[0]),
+                                       static_cast<double>(object.bgr[1]),
+                                       static_cast<double>(object.bgr[2])};
+    for (int v = box->v0; v <= box->v1; ++v) {
+      for (int u = box->u0; u <= box->u1; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * w + u;
+        const Vec3 d{cr * t.dx[i] - sr * t.dy[i], sr * t.dx[i] + cr * t.dy[i], t.dz[i]};
+        ObjectHit hit;
+        if (!intersectObject(object, origin, d, hit)) continue;
+        if (hit.hit >= depth[i] || hit.hit >= backgroundDepth(t, wall_distance, i)) continue;
+        depth[i] = static_cast<float>(hit.hit);
+        const double shade = 0.45 + 0.55 * std::max(0.0, dot(hit.normal, light_o));
+        for (int c = 0; c < 3; ++c) out[3 * i + c] = toByte(albedo[c] * shade);
+      }
+    }
+  }
+}
+
 // Checkerboard: ray-plane intersection, squares by the board coordinates of the hit point.
 void CameraRenderer::Impl::drawCheckerboard(const CameraPose& camera, double yaw, const RayTable& t,
                                             const CheckerboardTarget& board,
@@ -599,7 +811,8 @@ void CameraRenderer::Impl::drawCheckerboard(const CameraPose& camera, double yaw
 void CameraRenderer::Impl::renderScene(const CameraPose& camera, double yaw, const RayTable& t,
                                        const std::vector<Point2>& marbles,
                                        const std::optional<CheckerboardTarget>& board,
-                                       RandomStream* noise, CameraImage& image) const {
+                                       const std::vector<SceneObject>& objects, RandomStream* noise,
+                                       CameraImage& image) const {
   const int w = config.width_px, h = config.height_px;
   const std::size_t n = static_cast<std::size_t>(w) * h;
   image.width = w;
@@ -615,15 +828,17 @@ void CameraRenderer::Impl::renderScene(const CameraPose& camera, double yaw, con
   traceWalls(camera, yaw, t, wall_distance, wall_face);
   drawBackground(t, wall_distance, wall_face, out);
 
-  // Marble depths start at +inf inside every box before any marble is drawn (overlaps).
+  // Marble depths start at +inf inside every box before any marble is drawn (overlaps); with a
+  // board or scene objects, everywhere.
   std::vector<PixelBox> boxes(marbles.size());  // empty: not drawn
   depth.resize(n);
-  if (board) std::fill(depth.begin(), depth.end(), std::numeric_limits<float>::infinity());
+  const bool whole_depth = board.has_value() || !objects.empty();
+  if (whole_depth) std::fill(depth.begin(), depth.end(), std::numeric_limits<float>::infinity());
   for (std::size_t k = 0; k < marbles.size(); ++k) {
     const std::optional<PixelBox> box = marbleBox(camera, marbles[k]);
     if (!box) continue;
     boxes[k] = *box;
-    if (!board)
+    if (!whole_depth)
       for (int v = box->v0; v <= box->v1; ++v)
         std::fill(depth.begin() + static_cast<std::ptrdiff_t>(v) * w + box->u0,
                   depth.begin() + static_cast<std::ptrdiff_t>(v) * w + box->u1 + 1,
@@ -631,6 +846,7 @@ void CameraRenderer::Impl::renderScene(const CameraPose& camera, double yaw, con
   }
   shadeMarbles(camera, yaw, t, marbles, boxes, wall_distance, depth, out);
   if (board) drawCheckerboard(camera, yaw, t, *board, wall_distance, depth, out);
+  if (!objects.empty()) drawObjects(camera, yaw, t, objects, wall_distance, depth, out);
   if (noise != nullptr && !noise_table.empty()) addNoise(noise_table, *noise, out, n * 3);
 }
 
@@ -666,24 +882,43 @@ const CameraConfig& CameraRenderer::config() const {
 
 CameraImage CameraRenderer::render(const Pose2& robot, const std::vector<Point2>& marbles,
                                    RandomStream* noise) const {
+  return render(robot, marbles, std::vector<SceneObject>{}, noise);
+}
+
+CameraImage CameraRenderer::render(const Pose2& robot, const std::vector<Marble>& marbles,
+                                   RandomStream* noise) const {
+  return render(robot, marbles, std::vector<SceneObject>{}, noise);
+}
+
+CameraImage CameraRenderer::renderFrom(const CameraPose& camera, const std::vector<Point2>& marbles,
+                                       const std::optional<CheckerboardTarget>& board,
+                                       RandomStream* noise) const {
+  return renderFrom(camera, marbles, board, std::vector<SceneObject>{}, noise);
+}
+
+CameraImage CameraRenderer::render(const Pose2& robot, const std::vector<Point2>& marbles,
+                                   const std::vector<SceneObject>& objects,
+                                   RandomStream* noise) const {
   if (!robot.isFinite()) throw InputError("camera: robot pose is not finite");
   CameraImage image;
   impl_->renderScene(cameraPoseOf(robot, impl_->config), robot.theta, impl_->mount_table, marbles,
-                     std::nullopt, noise, image);
+                     std::nullopt, objects, noise, image);
   return image;
 }
 
 CameraImage CameraRenderer::render(const Pose2& robot, const std::vector<Marble>& marbles,
+                                   const std::vector<SceneObject>& objects,
                                    RandomStream* noise) const {
   std::vector<Point2> positions;
   positions.reserve(marbles.size());
   for (const Marble& m : marbles)
     if (!m.collected) positions.push_back(m.position);
-  return render(robot, positions, noise);
+  return render(robot, positions, objects, noise);
 }
 
 CameraImage CameraRenderer::renderFrom(const CameraPose& camera, const std::vector<Point2>& marbles,
                                        const std::optional<CheckerboardTarget>& board,
+                                       const std::vector<SceneObject>& objects,
                                        RandomStream* noise) const {
   for (double v : camera.position)
     if (!std::isfinite(v)) throw InputError("camera: camera position is not finite");
@@ -695,8 +930,55 @@ CameraImage CameraRenderer::renderFrom(const CameraPose& camera, const std::vect
   const std::array<double, 9> camera_to_mount = multiply(yawRotation(-yaw), camera.rotation);
   const RayTable table = impl_->buildTable(camera_to_mount, camera.position[2]);
   CameraImage image;
-  impl_->renderScene(camera, yaw, table, marbles, board, noise, image);
+  impl_->renderScene(camera, yaw, table, marbles, board, objects, noise, image);
   return image;
+}
+
+SceneObject SceneObject::box(Point2 at, double width_m, double depth_m, double height_m,
+                             double yaw_rad, std::array<std::uint8_t, 3> bgr) {
+  SceneObject o;
+  o.kind = Kind::kBox;
+  o.position = at;
+  o.width_m = width_m;
+  o.depth_m = depth_m;
+  o.height_m = height_m;
+  o.yaw_rad = yaw_rad;
+  o.bgr = bgr;
+  return o;
+}
+
+SceneObject SceneObject::cylinder(Point2 at, double radius_m, double height_m,
+                                  std::array<std::uint8_t, 3> bgr) {
+  SceneObject o;
+  o.kind = Kind::kCylinder;
+  o.position = at;
+  o.radius_m = radius_m;
+  o.height_m = height_m;
+  o.bgr = bgr;
+  return o;
+}
+
+SceneObject SceneObject::sphere(Point2 at, double radius_m, std::array<std::uint8_t, 3> bgr) {
+  SceneObject o;
+  o.kind = Kind::kSphere;
+  o.position = at;
+  o.radius_m = radius_m;
+  o.bgr = bgr;
+  return o;
+}
+
+bool SceneObject::isValid() const {
+  if (!std::isfinite(position.x) || !std::isfinite(position.y)) return false;
+  switch (kind) {
+    case Kind::kBox:
+      return width_m > 0.0 && depth_m > 0.0 && height_m > 0.0 && std::isfinite(width_m) &&
+             std::isfinite(depth_m) && std::isfinite(height_m) && std::isfinite(yaw_rad);
+    case Kind::kCylinder:
+      return radius_m > 0.0 && height_m > 0.0 && std::isfinite(radius_m) && std::isfinite(height_m);
+    case Kind::kSphere:
+      return radius_m > 0.0 && std::isfinite(radius_m);
+  }
+  return false;
 }
 
 void writeCameraImagePng(const CameraImage& image, const std::string& path) {

@@ -4,3 +4,6 @@ marblebot_test(simulator_test SOURCES simulator_test.cpp LIBS marblebot::sim mar
 marblebot_test(lidar_test SOURCES lidar_test.cpp LIBS marblebot::sim marblebot::map)
 marblebot_test(camera_renderer_test SOURCES camera_renderer_test.cpp
   LIBS marblebot::sim marblebot::map marblebot_opencv)
+marblebot_test(scene_objects_test SOURCES scene_objects_test.cpp
+  LIBS marblebot::sim marblebot::map marblebot_opencv)
+marblebot_test(camera_effects_test SOURCES camera_effects_test.cpp LIBS marblebot::sim)

@@ -13,6 +13,13 @@
 // Walls: first non-free cell along each ray's horizontal direction, found by a grid traversal
 // per azimuth bin (one per image column), so wall edges are exact to about 1 px; marbles
 // and the checkerboard are intersected exactly per pixel.
+//
+// Scene objects (issue #19: distractors that are not marbles): boxes (yawed, on the floor),
+// vertical cylinders (on the floor) and spheres (resting on the floor) of any BGR colour, shaded
+// like the marbles (Lambert, the same light) and intersected exactly per pixel inside the image
+// box of each object; every surface (walls, floor, marbles, board, objects) is depth-tested
+// against the others per pixel. With no objects a frame is bit-identical to one rendered before
+// objects existed (the same code path).
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -54,6 +61,30 @@ struct CheckerboardTarget {
   }
 };
 
+/// An object of the scene that is not a marble (the ground truth side: the robot is not told of
+/// it). World frame, metres, radians; every object stands or rests on the floor (z = 0).
+struct SceneObject {
+  enum class Kind {
+    kBox,       ///< width_m along its yawed x, depth_m along its y, height_m up
+    kCylinder,  ///< vertical: radius_m, height_m
+    kSphere,    ///< radius_m, centre radius_m above the floor
+  };
+  Kind kind = Kind::kBox;
+  Point2 position;       ///< floor point below the object's centre (world, m)
+  double yaw_rad = 0.0;  ///< box: its x axis from world x, counter-clockwise
+  double width_m = 0.5, depth_m = 0.5, height_m = 0.5;  ///< box sides; cylinder: height_m
+  double radius_m = 0.25;                               ///< cylinder and sphere
+  std::array<std::uint8_t, 3> bgr{40, 40, 220};         ///< albedo (B, G, R), 0..255
+
+  static SceneObject box(Point2 at, double width_m, double depth_m, double height_m, double yaw_rad,
+                         std::array<std::uint8_t, 3> bgr);
+  static SceneObject cylinder(Point2 at, double radius_m, double height_m,
+                              std::array<std::uint8_t, 3> bgr);
+  static SceneObject sphere(Point2 at, double radius_m, std::array<std::uint8_t, 3> bgr);
+  /// Finite position, sizes > 0 (yaw finite): objects that are not are skipped when rendering.
+  bool isValid() const;
+};
+
 /// Camera pose in the world: optical centre (m) and rotation camera -> world (row-major 3x3,
 /// columns are the camera's x, y, z axes in world coordinates).
 struct CameraPose {
@@ -88,6 +119,18 @@ class CameraRenderer {
   /// Same from an arbitrary camera pose, with an optional checkerboard (calibration).
   CameraImage renderFrom(const CameraPose& camera, const std::vector<Point2>& marbles,
                          const std::optional<CheckerboardTarget>& board,
+                         RandomStream* noise = nullptr) const;
+
+  /// The same three, with scene objects drawn too (occluding and occluded per pixel). Invalid
+  /// objects (SceneObject::isValid false) are skipped. An empty `objects` gives exactly the
+  /// frame of the overload without them.
+  CameraImage render(const Pose2& robot, const std::vector<Point2>& marbles,
+                     const std::vector<SceneObject>& objects, RandomStream* noise = nullptr) const;
+  CameraImage render(const Pose2& robot, const std::vector<Marble>& marbles,
+                     const std::vector<SceneObject>& objects, RandomStream* noise = nullptr) const;
+  CameraImage renderFrom(const CameraPose& camera, const std::vector<Point2>& marbles,
+                         const std::optional<CheckerboardTarget>& board,
+                         const std::vector<SceneObject>& objects,
                          RandomStream* noise = nullptr) const;
 
   const CameraConfig& config() const;
