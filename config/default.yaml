@@ -101,6 +101,11 @@ vision:
   range_sigma_rel: 0.01  # relative range noise for the marble map
   robust_loss_scale: 2.0  # Huber loss scale (sigmas)
   min_centre_clearance_fraction: 0.8  # a detection whose centre is closer to a wall than this share of the radius is dropped
+  max_hue_difference_rad: 0.12  # largest angle between the chroma of a candidate's coloured pixels and the marble's (rad)
+  min_saturation_fraction: 0.5  # smallest saturation of a candidate's coloured pixels, as a share of the marble colour's
+  check_shape_and_ground: false  # also reject candidates by the two checks below (off: clean detections as before)
+  max_limb_rms_fraction: 0.012  # largest RMS residual of the limb's circle (cone) fit, as a share of its half-angle
+  max_centre_height_error_fraction: 0.08  # largest error of the fitted centre's height above the floor, as a share of the marble radius
 localization:
   min_particles: 500  # KLD-sampling lower bound on particles
   max_particles: 20000  # KLD-sampling upper bound on particles (and the size of a global start)

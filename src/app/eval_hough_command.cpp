@@ -41,6 +41,13 @@ int runMarbleEval(MarbleEvalOptions& o) {
   eval::writeHoughOutputs(results, o.experiment, o.name, out);
   eval::writeStatus(out, "eval " + o.name, results.completed, o.experiment.runs);
   out.publish();
+  if (o.experiment.realistic())
+    std::cout << "world realistic: distractors " << config.world.distractor_red_objects
+              << " red boxes and cylinders + " << config.world.distractor_spheres
+              << " spheres per frame, camera effects (noise " << config.world.camera_noise_stddev
+              << ", gain " << config.world.camera_gain_stddev << ", offset "
+              << config.world.camera_offset_stddev << ", blur "
+              << config.world.camera_blur_px_per_rad_s << " px per rad/s)\n";
   std::cout << eval::houghTableText(eval::houghRows(results, o.experiment));
   return results.completed ? 0 : 1;
 }
@@ -63,6 +70,12 @@ Subcommand addMarbleVisionEval(CLI::App& eval, const std::string& name,
   cmd->add_option("--max-range", e.max_range_m, "Farthest marble (m)")->capture_default_str();
   cmd->add_option("--bin", e.bin_m, "Distance bin width (m)")->capture_default_str();
   cmd->add_option("--seed", e.seed, "First seed")->capture_default_str();
+  cmd->add_option("--world", e.world,
+                  "clean, or realistic: the world's distractors and camera effects (issue #19)")
+      ->capture_default_str();
+  cmd->add_option("--max-turn-rate", e.max_turn_rate_rad_s,
+                  "Realistic: turn rate during a frame, uniform in +- this (rad/s; motion blur)")
+      ->capture_default_str();
   cmd->add_option("--config", o.config_path, "YAML config over the built-in defaults");
   cmd->add_option("--set", o.overrides, "Any config value: section.key=value (repeatable)");
   cmd->add_option("--out", o.out_dir, "Output folder")->capture_default_str();

@@ -13,6 +13,7 @@
 #include "marblebot/core/random.h"
 #include "marblebot/report/charts.h"
 #include "marblebot/sim/camera.h"
+#include "marblebot/sim/camera_effects.h"
 
 namespace marblebot::eval {
 namespace {
@@ -104,7 +105,122 @@ void runNoiseLevel(const OccupancyGrid& room, const Config& config, const HoughE
   }
 }
 
+// Realistic world: every run and trial with distractors and camera effects (one condition).
+void runRealisticWorld(const OccupancyGrid& room, const Config& config,
+                       const HoughExperimentOptions& o, std::vector<DetectionBin>& bins) {
+  const double radius = config.marbles.radius_m;
+  VisionConfig vision = config.vision;
+  vision.marble_radius_m = radius;
+  vision.max_range_m = std::max(vision.max_range_m, o.max_range_m + 1.0);
+  vision.check_shape_and_ground = true;  // the detector configured for a cluttered world
+  CameraConfig camera = config.camera;
+  camera.noise_stddev = 0.0;  // the effects add the world's noise
+  WorldConfig world = config.world;
+  world.profile = "realistic";
+  const CameraEffects effects = CameraEffects::fromWorld(world);
+  const CameraRenderer renderer(room, camera, radius);
+  const MarbleDetector detector(camera, vision);
+  const int bin_count = static_cast<int>(bins.size());
+  for (int run = 0; run < o.runs && !stopRequested(o.stop_requested); ++run) {
+    RandomStream random(o.seed + run, "eval-marbles");
+    RandomStream distractors(o.seed + run, "eval-distractors");
+    RandomStream camera_effects(o.seed + run, "eval-camera-effects");
+    for (int trial = 0; trial < o.trials; ++trial) {
+      const TrialScene scene = randomScene(o, camera, radius, random);
+      const MarbleTruth truth = marbleTruth(camera, radius, scene.robot, scene.marble);
+      const int bin =
+          std::clamp(static_cast<int>((truth.range_m - o.min_range_m) / o.bin_m), 0, bin_count - 1);
+      const std::vector<SceneObject> objects =
+          randomDistractors(world.distractor_red_objects, world.distractor_spheres, camera, radius,
+                            scene.robot, scene.marble, distractors);
+      CameraImage image = renderer.render(scene.robot, std::vector<Point2>{scene.marble}, objects);
+      const double turn_rate = distractors.uniform(-1.0, 1.0) * o.max_turn_rate_rad_s;
+      applyCameraEffects(image, effects, turn_rate, camera_effects);
+      const DetectionResult result = detector.detect({image.bgr.data(), image.width, image.height});
+      scoreTrial(truth, result.marbles, bins[bin]);
+    }
+  }
+}
+
+// Albedos (BGR) of the distractors.
+std::array<std::uint8_t, 3> redAlbedo(RandomStream& random) {
+  auto level = [&](double lo, double hi) {
+    return static_cast<std::uint8_t>(std::lround(random.uniform(lo, hi)));
+  };
+  const std::uint8_t b = level(30, 60), g = level(30, 60), r = level(190, 235);
+  return {b, g, r};
+}
+constexpr std::array<std::array<std::uint8_t, 3>, 6> kOtherColours{{
+    {40, 190, 40},    // green
+    {210, 90, 40},    // blue
+    {40, 200, 210},   // yellow
+    {30, 130, 230},   // orange
+    {200, 40, 200},   // magenta
+    {160, 150, 235},  // pink: the marble's hue, pale
+}};
+
 }  // namespace
+
+std::vector<SceneObject> randomDistractors(int red_objects, int spheres, const CameraConfig& camera,
+                                           double radius_m, const Pose2& robot, Point2 marble,
+                                           RandomStream& random) {
+  const Point2 eye = robot.transform({camera.mount_x_m, 0.0});
+  const double marble_distance = distance(eye, marble);
+  const double marble_bearing = std::atan2(marble.y - eye.y, marble.x - eye.x);
+  const double marble_half = std::asin(std::min(1.0, radius_m / marble_distance));
+  constexpr double kMarginRad = 0.02;  // about 5 px between the marble and a distractor
+  constexpr int kAttempts = 50;
+  std::vector<SceneObject> objects;
+  for (int k = 0; k < red_objects + spheres; ++k) {
+    const bool red = k < red_objects;
+    SceneObject object;
+    if (red && random.uniform01() < 0.5) {
+      object =
+          SceneObject::box({}, random.uniform(0.3, 1.0), random.uniform(0.3, 1.0),
+                           random.uniform(0.3, 1.2), random.uniform(-kPi, kPi), redAlbedo(random));
+    } else if (red) {
+      object = SceneObject::cylinder({}, random.uniform(0.2, 0.6), random.uniform(0.4, 1.4),
+                                     redAlbedo(random));
+    } else {
+      const std::uint64_t pick = random.uniformIndex(kOtherColours.size() + 2);
+      if (pick < kOtherColours.size()) {
+        object = SceneObject::sphere({}, random.uniform(0.3, 0.7), kOtherColours[pick]);
+      } else {  // the marble's colour at half or twice its radius
+        const std::array<std::uint8_t, 3> marble_colour{static_cast<std::uint8_t>(camera.marble_b),
+                                                        static_cast<std::uint8_t>(camera.marble_g),
+                                                        static_cast<std::uint8_t>(camera.marble_r)};
+        const double factor = pick == kOtherColours.size() ? 0.5 : 2.0;
+        object = SceneObject::sphere({}, factor * radius_m, marble_colour);
+      }
+    }
+    const double footprint = object.kind == SceneObject::Kind::kBox
+                                 ? 0.5 * std::hypot(object.width_m, object.depth_m)
+                                 : object.radius_m;
+    const bool beside = random.uniform01() < 1.0 / 3.0;
+    for (int attempt = 0; attempt < kAttempts; ++attempt) {
+      Point2 at;
+      if (beside) {
+        const double direction = random.uniform(-kPi, kPi), gap = random.uniform(1.0, 2.0);
+        at = {marble.x + gap * std::cos(direction), marble.y + gap * std::sin(direction)};
+      } else {
+        const double range = random.uniform(1.5, 12.0);
+        const double bearing = robot.theta + random.uniform(-0.5, 0.5) * camera.hfov_rad;
+        at = {eye.x + range * std::cos(bearing), eye.y + range * std::sin(bearing)};
+      }
+      const double range = distance(eye, at);
+      if (distance(at, marble) < radius_m + footprint + 0.1) continue;  // no overlap
+      if (range < footprint + 0.5) continue;                            // not on the camera
+      const double half = std::asin(std::min(1.0, footprint / range));
+      const double apart =
+          std::abs(angleDifference(std::atan2(at.y - eye.y, at.x - eye.x), marble_bearing));
+      if (apart < half + marble_half + kMarginRad) continue;  // would hide or frame the marble
+      object.position = at;
+      objects.push_back(object);
+      break;
+    }
+  }
+  return objects;
+}
 
 void HoughExperimentOptions::validate() const {
   if (runs < 1 || runs > 10000)
@@ -118,6 +234,11 @@ void HoughExperimentOptions::validate() const {
                      std::to_string(max_range_m) + ": expected 0.6 <= min < max <= 40 m");
   if (!(bin_m >= 0.1 && bin_m <= max_range_m - min_range_m))
     throw InputError("--bin " + std::to_string(bin_m) + ": expected in [0.1, max - min] m");
+  if (world != "clean" && world != "realistic")
+    throw InputError("--world '" + world + "': expected clean or realistic");
+  if (!(max_turn_rate_rad_s >= 0.0 && max_turn_rate_rad_s <= 10.0))
+    throw InputError("--max-turn-rate " + std::to_string(max_turn_rate_rad_s) +
+                     ": expected in [0, 10] rad/s");
 }
 
 int HoughExperimentOptions::bins() const {
@@ -231,6 +352,13 @@ OccupancyGrid detectionRoom() {
 HoughResults runHoughExperiment(const Config& config, const HoughExperimentOptions& options) {
   const OccupancyGrid room = detectionRoom();
   HoughResults results;
+  if (options.realistic()) {
+    results.noise_levels = {config.world.camera_noise_stddev};
+    results.bins.assign(1, std::vector<DetectionBin>(options.bins()));
+    runRealisticWorld(room, config, options, results.bins[0]);
+    results.completed = !stopRequested(options.stop_requested);
+    return results;
+  }
   results.noise_levels = {0.0, options.noise};
   results.bins.assign(results.noise_levels.size(), std::vector<DetectionBin>(options.bins()));
   for (std::size_t n = 0; n < results.noise_levels.size(); ++n)

@@ -182,7 +182,8 @@ struct MarbleDetector::Impl {
   std::array<double, 3> chroma_unit{};  // unit marble chroma direction (BGR minus grey)
   std::array<std::array<std::int32_t, 256>, 3> contrast_lut{};  // 256 level unit gain, rounded
   float contrast_gain = 1.f;
-  float marble_level = 0.f;  // contrast of the darkest lit marble pixel (shade 0.45)
+  float marble_level = 0.f;      // contrast of the darkest lit marble pixel (shade 0.45)
+  double marble_saturation = 0;  // chroma length over grey level of the marble colour
   std::array<double, 9> mount{};
 
   double rayFromPixel(double u, double v, std::array<double, 3>& ray) const {
@@ -199,6 +200,13 @@ struct MarbleDetector::Impl {
   std::optional<cv::Mat> preprocess(const BgrImageView& frame) const;
   bool edgesWithinBound(const cv::Mat& blurred8, DetectionResult& result) const;
   double colourFraction(const cv::Mat& blurred, const cv::Vec3f& circle) const;
+  /// Hue difference (rad) and saturation share of the frame pixels within 0.7 r of the
+  /// candidate's centre that have the marble contrast; false when there are none.
+  bool hueAndSaturation(const BgrImageView& frame, const cv::Vec3f& circle, double& hue_difference,
+                        double& saturation_fraction) const;
+  /// The distractor tests after refinement (shape, then height above the floor); counts the
+  /// rejection in `result`.
+  bool shapeAndGroundAgree(const MarbleDetection& d, DetectionResult& result) const;
   void addOrMerge(const MarbleDetection& d, std::vector<MarbleDetection>& found) const;
   bool refine(const cv::Mat& contrast, const cv::Vec3f& circle, MarbleDetection& out) const;
 };
@@ -238,6 +246,7 @@ MarbleDetector::MarbleDetector(const CameraConfig& camera, const VisionConfig& v
                      std::to_string(vision.marble_r) +
                      ") is too close to grey to tell from floor and walls");
   m.chroma_unit = {cb / norm, cg / norm, cr / norm};
+  m.marble_saturation = norm / std::max(grey, 1.0);
   m.contrast_gain = static_cast<float>(200.0 / norm);  // full-lit marble -> 200
   for (int c = 0; c < 3; ++c)
     for (int level = 0; level < 256; ++level)
@@ -396,6 +405,65 @@ double MarbleDetector::Impl::colourFraction(const cv::Mat& blurred, const cv::Ve
   return inside == 0 ? -1.0 : static_cast<double>(coloured) / inside;
 }
 
+// The frame pixel behind each sample of the undistorted image is read through the integer part
+// of the undistortion map (CV_16SC2: source x, y), so the colours are the camera's own.
+bool MarbleDetector::Impl::hueAndSaturation(const BgrImageView& frame, const cv::Vec3f& c,
+                                            double& hue_difference,
+                                            double& saturation_fraction) const {
+  const double probe = 0.7 * c[2];
+  const int reach = static_cast<int>(probe);
+  const int cu = static_cast<int>(std::lround(c[0])), cv0 = static_cast<int>(std::lround(c[1]));
+  const std::int32_t* lb = contrast_lut[0].data();
+  const std::int32_t* lg = contrast_lut[1].data();
+  const std::int32_t* lr = contrast_lut[2].data();
+  const std::int32_t level = static_cast<std::int32_t>(std::ceil(0.5f * marble_level));
+  double sum[3] = {0.0, 0.0, 0.0};
+  int count = 0;
+  for (int dv = -reach; dv <= reach; ++dv) {
+    for (int du = -reach; du <= reach; ++du) {
+      if (du * du + dv * dv > probe * probe) continue;
+      const int u = cu + du, v = cv0 + dv;
+      if (u < 0 || v < 0 || u >= map1.cols || v >= map1.rows) continue;
+      if (!valid_mask.at<std::uint8_t>(v, u)) continue;
+      const cv::Vec2s source = map1.at<cv::Vec2s>(v, u);
+      if (source[0] < 0 || source[1] < 0 || source[0] >= frame.width || source[1] >= frame.height)
+        continue;
+      const std::uint8_t* p =
+          frame.data + (static_cast<std::size_t>(source[1]) * frame.width + source[0]) * 3;
+      if (((lb[p[0]] + lg[p[1]] + lr[p[2]]) >> 8) < level) continue;
+      for (int k = 0; k < 3; ++k) sum[k] += p[k];
+      ++count;
+    }
+  }
+  if (count == 0) return false;
+  const double mean[3] = {sum[0] / count, sum[1] / count, sum[2] / count};
+  const double grey = (mean[0] + mean[1] + mean[2]) / 3.0;
+  const double chroma[3] = {mean[0] - grey, mean[1] - grey, mean[2] - grey};
+  const double length =
+      std::sqrt(chroma[0] * chroma[0] + chroma[1] * chroma[1] + chroma[2] * chroma[2]);
+  if (!(length > 0.0) || !(grey > 0.0)) return false;
+  const double cosine =
+      (chroma[0] * chroma_unit[0] + chroma[1] * chroma_unit[1] + chroma[2] * chroma_unit[2]) /
+      length;
+  hue_difference = std::acos(std::clamp(cosine, -1.0, 1.0));
+  saturation_fraction = length / grey / marble_saturation;
+  return true;
+}
+
+bool MarbleDetector::Impl::shapeAndGroundAgree(const MarbleDetection& d,
+                                               DetectionResult& result) const {
+  if (!(d.fit_rms_rad <= vision.max_limb_rms_fraction * d.half_angle_rad)) {
+    ++result.rejected_shape;
+    return false;
+  }
+  const double height_error = std::abs(d.position_robot[2] - vision.marble_radius_m);
+  if (!(height_error <= vision.max_centre_height_error_fraction * vision.marble_radius_m)) {
+    ++result.rejected_ground;
+    return false;
+  }
+  return true;
+}
+
 // The same marble found twice (concentric candidates): keeps the better-supported one.
 // Centres closer than the larger half-angle are one marble (a real pair would have to
 // interpenetrate, or one be hidden mostly behind the other).
@@ -454,8 +522,15 @@ DetectionResult MarbleDetector::detect(const BgrImageView& frame) const {
     if (fraction < 0.0 || fraction < m.vision.min_colour_fraction) continue;
     MarbleDetection d;
     d.colour_fraction = fraction;
+    if (!m.hueAndSaturation(frame, c, d.hue_difference_rad, d.saturation_fraction) ||
+        !(d.hue_difference_rad <= m.vision.max_hue_difference_rad) ||
+        !(d.saturation_fraction >= m.vision.min_saturation_fraction)) {
+      ++result.rejected_colour;
+      continue;
+    }
     if (!m.refine(blurred, c, d)) continue;
     if (!(d.range_m <= m.vision.max_range_m)) continue;
+    if (m.vision.check_shape_and_ground && !m.shapeAndGroundAgree(d, result)) continue;
     m.addOrMerge(d, result.marbles);
   }
   return result;

@@ -171,6 +171,26 @@ struct VisionConfig {
   /// A detection whose centre is closer to a wall than this share of the marble radius is
   /// dropped (the map rules it out: vision/marble_vision.h).
   double min_centre_clearance_fraction = 0.8;
+  // Rejecting what is red but not a marble, or a sphere but not red (issue #19; the detector's
+  // header explains each test).
+  /// Largest angle between the chroma (colour minus its grey level) of a candidate's coloured
+  /// pixels and the marble's (rad): another hue (orange, magenta) is not a marble.
+  double max_hue_difference_rad = 0.12;
+  /// Smallest saturation (chroma length over grey level) of a candidate's coloured pixels, as a
+  /// share of the marble colour's: a paler object of the marble's hue is not a marble.
+  double min_saturation_fraction = 0.5;
+  /// Also apply the two checks below (shape, size against the ground). Off by default: on the
+  /// clean world they drop a few true views (two marbles overlapping in the image, a limb cut by
+  /// a wall's edge), which changes clean runs; the realistic world's red boxes and cylinders
+  /// need them (eval hough --world realistic turns them on).
+  bool check_shape_and_ground = false;
+  /// Largest RMS residual of the limb's cone fit as a share of the fitted half-angle: the
+  /// outline of a box or a cylinder is no circle.
+  double max_limb_rms_fraction = 0.012;
+  /// Largest error of the fitted centre's height above the floor, as a share of the marble
+  /// radius (a marble's centre is one radius up): image size and image row disagree for a
+  /// sphere of another size, or for a box or cylinder.
+  double max_centre_height_error_fraction = 0.08;
 };
 
 /// Monte Carlo localization (issue #5; include/marblebot/localization/monte_carlo_localizer.h

@@ -11,6 +11,15 @@
 // centre is within max(3 px, r / 2) of the truth; any other detection is invented.
 // Per distance bin: recall (fully in view), precision (all frames), centre error (px), radius
 // error (%), distance MAE (%), distance bias (%), bearing error (deg); rows for 1-8 m and 8-12 m.
+//
+// World realistic (`--world realistic`, issue #19): one condition instead of the two noise
+// levels. Each frame also holds the world's distractors (world.distractor_red_objects red boxes
+// and cylinders, world.distractor_spheres spheres of other colours, or of the marble's colour
+// at half or twice its radius), a third of them 1-2 m beside the marble, the others anywhere in
+// the field of view 1.5-12 m out, none overlapping the marble's azimuth (so the marble stays
+// fully in view when its limb is); then the world's camera effects (gain, offset, noise, motion
+// blur at a turn rate uniform in +-max_turn_rate_rad_s). Every detection that is not the marble
+// counts against precision, so precision measures the rejection of distractors.
 // `eval hough` writes hough.csv and hough.png, `eval distance` distance.csv and distance.png; the
 // CSV has every column in both.
 #include <atomic>
@@ -20,9 +29,14 @@
 
 #include "marblebot/core/config.h"
 #include "marblebot/core/pose.h"
+#include "marblebot/core/random.h"
 #include "marblebot/map/occupancy_grid.h"
 #include "marblebot/report/output_directory.h"
 #include "marblebot/vision/marble_detector.h"
+
+namespace marblebot {
+struct SceneObject;  // marblebot/sim/camera.h (evaluation side)
+}  // namespace marblebot
 
 namespace marblebot::eval {
 
@@ -34,6 +48,9 @@ struct HoughExperimentOptions {
   double max_range_m = 12.0;
   double bin_m = 1.0;  ///< distance bin width
   std::uint64_t seed = 1;
+  std::string world = "clean";       ///< clean | realistic (distractors and camera effects)
+  double max_turn_rate_rad_s = 0.8;  ///< realistic: turn rate during a frame (motion blur)
+  bool realistic() const { return world == "realistic"; }
   /// Set by Ctrl-C: no further run starts (results.completed false; the bins hold the runs done).
   const std::atomic<bool>* stop_requested = nullptr;
   /// InputError naming the flag (--runs, --trials, ...) and the range expected.
@@ -77,6 +94,13 @@ struct DetectionBin {
 /// max(3 px, radius / 2) of the true centre is the marble, every other one invented.
 void scoreTrial(const MarbleTruth& truth, const std::vector<MarbleDetection>& detections,
                 DetectionBin& bin);
+
+/// Realistic world: the distractors of one frame (see the header's essay), drawn from `random`:
+/// red_objects boxes and cylinders, spheres others. Camera at `robot` with the config's mount;
+/// the marble (radius_m) centred above `marble`.
+std::vector<SceneObject> randomDistractors(int red_objects, int spheres, const CameraConfig& camera,
+                                           double radius_m, const Pose2& robot, Point2 marble,
+                                           RandomStream& random);
 
 /// The 50 x 50 m room of the experiment (0.05 m cells), walls and six pillars 15-20 m out.
 OccupancyGrid detectionRoom();

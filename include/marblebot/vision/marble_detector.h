@@ -11,6 +11,27 @@
 // beta solves the linear least squares w . r_i = 1. This handles the off-axis ellipse exactly.
 // Range = R / sin(beta) (not f d / r, the small-angle shortcut of the seed's eq. 13-14).
 //
+// Not every red circle is a marble (issue #19: red boxes and cylinders, spheres of another
+// colour or size). A candidate that passes the colour share must also pass, in this order:
+//  - hue and saturation: the mean colour of its pixels that have the marble contrast (read from
+//    the frame, so the blur mixes nothing in) must have the marble's hue (the angle between the
+//    chromas, colour minus grey level, within vision.max_hue_difference_rad; a gain scales the
+//    chroma and an offset adds grey, neither turns it) and at least
+//    vision.min_saturation_fraction of its saturation (chroma length over grey level);
+// The two below only with vision.check_shape_and_ground (off by default: in the clean world
+// they also drop a few true views, two marbles overlapping in the image or a limb cut by a
+// wall's edge, and clean runs must stay as they were):
+//  - shape: the RMS residual of the limb's cone fit within vision.max_limb_rms_fraction of the
+//    fitted half-angle (a square's outline fitted with a circle leaves about 10 %, a marble's
+//    well under 1 %; an occluded limb's points off the circle are outliers of the fit);
+//  - size against the ground: a marble of the known radius R rests on the floor, so the centre
+//    the fit gives (range R / sin(beta) along the cone's axis, from the camera's height and
+//    pitch) must be R above the floor, within vision.max_centre_height_error_fraction of R.
+//    A sphere of radius k R on the floor reads as h + (k R - h) / k (camera height h): 0.7 m
+//    instead of 0.5 m for k = 2 at h = 0.4 m; a box's or cylinder's best circle is tied to
+//    neither.
+// Each rejection is counted in DetectionResult.
+//
 // Cost is bounded on any frame: frames with more than vision.max_edge_pixels Canny edges give
 // no detections (status kTooTextured), and at most vision.max_circles candidates are refined.
 #include <array>
@@ -44,6 +65,8 @@ struct MarbleDetection {
   double colour_fraction = 0;              ///< of pixels inside the circle with the marble colour
   int limb_points = 0;                     ///< inliers of the cone fit
   double fit_rms_rad = 0;                  ///< RMS angular residual of the cone fit
+  double hue_difference_rad = 0;   ///< chroma angle of the coloured pixels from the marble's
+  double saturation_fraction = 0;  ///< their saturation over the marble colour's
 };
 
 enum class DetectionStatus { kOk, kEmptyImage, kWrongSize, kTooTextured };
@@ -58,6 +81,9 @@ struct DetectionResult {
   /// textured, the count of suppression survivors above the low threshold (an upper bound) when
   /// accepted.
   int edge_pixels = 0;
+  /// Candidates dropped by the tests against distractors (the header's essay): hue or
+  /// saturation, the limb's shape, the centre's height above the floor.
+  int rejected_colour = 0, rejected_shape = 0, rejected_ground = 0;
 };
 
 class MarbleDetector {
