@@ -380,7 +380,8 @@ std::vector<HoughRow> houghRows(const HoughResults& results,
       (to <= kNearFarSplitM + 1e-9 ? near : far).add(results.bins[n][b]);
     }
     rows.push_back({noise, options.min_range_m, kNearFarSplitM, near});
-    rows.push_back({noise, kNearFarSplitM, options.max_range_m, far});
+    if (options.max_range_m > kNearFarSplitM + 1e-9)  // no empty 8-8 m row
+      rows.push_back({noise, kNearFarSplitM, options.max_range_m, far});
   }
   return rows;
 }

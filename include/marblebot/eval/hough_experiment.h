@@ -118,7 +118,8 @@ struct HoughRow {
   double noise = 0, from_m = 0, to_m = 0;
   DetectionBin bin;
 };
-/// Per noise level: each bin, then the bins ending at or before 8 m, then the others.
+/// Per noise level: each bin, then the bins ending at or before 8 m, then the others (a row only
+/// when max_range_m is beyond 8 m).
 std::vector<HoughRow> houghRows(const HoughResults& results, const HoughExperimentOptions& options);
 /// The table printed on stdout and the CSV (every column, both commands).
 std::string houghTableText(const std::vector<HoughRow>& rows);
