@@ -105,6 +105,7 @@ vision:
   min_saturation_fraction: 0.5  # smallest saturation of a candidate's coloured pixels, as a share of the marble colour's
   check_shape_and_ground: false  # also reject candidates by the two checks below (off: clean detections as before)
   max_limb_rms_fraction: 0.012  # largest RMS residual of the limb's circle (cone) fit, as a share of its half-angle
+  limb_rms_floor_px: 0.1  # added to that bound as a length in the image (px): far marbles' limbs are no finer
   max_centre_height_error_fraction: 0.08  # largest error of the fitted centre's height above the floor, as a share of the marble radius
 localization:
   min_particles: 500  # KLD-sampling lower bound on particles

@@ -195,16 +195,21 @@ void visitConfig(ConfigT& c, Visitor& v) {
           between(0.0, 1.0),
           "a detection whose centre is closer to a wall than this share of the radius is dropped");
   v.field("max_hue_difference_rad", c.vision.max_hue_difference_rad, between(0.0, 3.15),
-          "largest angle between the chroma of a candidate's coloured pixels and the marble's (rad)");
+          "largest angle between the chroma of a candidate's coloured pixels and the marble's "
+          "(rad)");
   v.field("min_saturation_fraction", c.vision.min_saturation_fraction, between(0.0, 1.0),
-          "smallest saturation of a candidate's coloured pixels, as a share of the marble colour's");
+          "smallest saturation of a candidate's coloured pixels, as a share of the marble "
+          "colour's");
   v.field("check_shape_and_ground", c.vision.check_shape_and_ground, anyValue(),
           "also reject candidates by the two checks below (off: clean detections as before)");
   v.field("max_limb_rms_fraction", c.vision.max_limb_rms_fraction, aboveUpTo(0.0, 10.0),
           "largest RMS residual of the limb's circle (cone) fit, as a share of its half-angle");
+  v.field("limb_rms_floor_px", c.vision.limb_rms_floor_px, between(0.0, 100.0),
+          "added to that bound as a length in the image (px): far marbles' limbs are no finer");
   v.field("max_centre_height_error_fraction", c.vision.max_centre_height_error_fraction,
           aboveUpTo(0.0, 100.0),
-          "largest error of the fitted centre's height above the floor, as a share of the marble radius");
+          "largest error of the fitted centre's height above the floor, as a share of the marble "
+          "radius");
   v.section("localization");
   v.field("min_particles", c.localization.min_particles, between(1, 1000000),
           "KLD-sampling lower bound on particles");

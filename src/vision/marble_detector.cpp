@@ -452,7 +452,11 @@ bool MarbleDetector::Impl::hueAndSaturation(const BgrImageView& frame, const cv:
 
 bool MarbleDetector::Impl::shapeAndGroundAgree(const MarbleDetection& d,
                                                DetectionResult& result) const {
-  if (!(d.fit_rms_rad <= vision.max_limb_rms_fraction * d.half_angle_rad)) {
+  // The share of the half-angle, plus a floor (px, as an angle at the focal length) that keeps
+  // small, far marbles: their limb points are no finer than about a tenth of a pixel.
+  const double rms_bound =
+      vision.max_limb_rms_fraction * d.half_angle_rad + vision.limb_rms_floor_px / f;
+  if (!(d.fit_rms_rad <= rms_bound)) {
     ++result.rejected_shape;
     return false;
   }

@@ -60,7 +60,7 @@ TEST(HoughRealistic, DistractorsAreInViewAndNeverCoverTheMarble) {
 }
 
 // 1 run x 80 frames at 1-8 m: the acceptance (precision >= 99 %, recall >= 95 %) measured over
-// 2400 frames is 99.6 % / 98.7 %; this small run must stay near it.
+// 2400 frames is 99.5 % / 99.3 %; this small run must stay near it.
 TEST(HoughRealistic, SmallRunKeepsPrecisionAndRecall) {
   HoughExperimentOptions options;
   options.runs = 1;

@@ -187,6 +187,8 @@ struct VisionConfig {
   /// Largest RMS residual of the limb's cone fit as a share of the fitted half-angle: the
   /// outline of a box or a cylinder is no circle.
   double max_limb_rms_fraction = 0.012;
+  /// Added to that bound, as a length in the image (px): far marbles' limbs are no finer.
+  double limb_rms_floor_px = 0.1;
   /// Largest error of the fitted centre's height above the floor, as a share of the marble
   /// radius (a marble's centre is one radius up): image size and image row disagree for a
   /// sphere of another size, or for a box or cylinder.

@@ -22,8 +22,9 @@
 // they also drop a few true views, two marbles overlapping in the image or a limb cut by a
 // wall's edge, and clean runs must stay as they were):
 //  - shape: the RMS residual of the limb's cone fit within vision.max_limb_rms_fraction of the
-//    fitted half-angle (a square's outline fitted with a circle leaves about 10 %, a marble's
-//    well under 1 %; an occluded limb's points off the circle are outliers of the fit);
+//    fitted half-angle plus vision.limb_rms_floor_px (a square's outline fitted with a circle
+//    leaves about 10 %, a marble's about 0.4 %, 99 % of views under 1.2 %, measured on realistic
+//    frames; an occluded limb's points off the circle are outliers of the fit);
 //  - size against the ground: a marble of the known radius R rests on the floor, so the centre
 //    the fit gives (range R / sin(beta) along the cone's axis, from the camera's height and
 //    pitch) must be R above the floor, within vision.max_centre_height_error_fraction of R.
