@@ -5,3 +5,6 @@ marblebot_test(lidar_test SOURCES lidar_test.cpp LIBS marblebot::sim marblebot::
 marblebot_test(camera_renderer_test SOURCES camera_renderer_test.cpp
   LIBS marblebot::sim marblebot::map marblebot_opencv)
 marblebot_test(world_changes_test SOURCES world_changes_test.cpp LIBS marblebot::sim marblebot::map)
+marblebot_test(scene_objects_test SOURCES scene_objects_test.cpp
+  LIBS marblebot::sim marblebot::map marblebot_opencv)
+marblebot_test(camera_effects_test SOURCES camera_effects_test.cpp LIBS marblebot::sim)
