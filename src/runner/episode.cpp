@@ -9,6 +9,7 @@
 #include "marblebot/core/random.h"
 #include "marblebot/localization/monte_carlo_localizer.h"
 #include "marblebot/sim/camera.h"
+#include "marblebot/sim/camera_effects.h"
 #include "marblebot/vision/marble_vision.h"
 
 namespace marblebot {
@@ -108,18 +109,40 @@ std::uint64_t ticksIn(double duration_s, double dt_s) {
 
 // Camera frames for the robot stack, rendered from the true pose (the simulator's side).
 struct Episode::CameraFeed {
-  /// `world`: the grid of the true world (the map, or the realistic profile's world).
-  CameraFeed(const EpisodeSpec& spec, const OccupancyGrid& world)
+  /// `world`: the grid of the true world (the map, or the realistic profile's world);
+  /// `changes`: the realistic profile's world (its distractors are drawn), else null.
+  CameraFeed(const EpisodeSpec& spec, const OccupancyGrid& world, const WorldChanges* changes)
       : renderer(world, spec.config.camera, spec.config.marbles.radius_m),
         noise(spec.config.sim.seed, "camera"),
-        noisy(spec.config.camera.noise_stddev > 0) {}
+        noisy(spec.config.camera.noise_stddev > 0),
+        effects(CameraEffects::fromWorld(spec.config.world)),
+        effects_random(spec.config.sim.seed, "camera-effects") {
+    if (changes)
+      for (const Distractor& d : changes->distractors) objects.push_back(sceneObjectOf(d));
+  }
   const CameraImage& render(const Simulator& sim) {
-    last = renderer.render(sim.truePose(), sim.marbles(), noisy ? &noise : nullptr);
+    last = renderer.render(sim.truePose(), sim.marbles(), objects, noisy ? &noise : nullptr);
+    applyCameraEffects(last, effects, sim.trueVelocity().turn_rate_rad_s, effects_random);
     return last;
+  }
+  static SceneObject sceneObjectOf(const Distractor& d) {
+    const std::array<std::uint8_t, 3> bgr{d.b, d.g, d.r};
+    switch (d.shape) {
+      case Distractor::Shape::kBox:
+        return SceneObject::box(d.at, d.length_m, d.width_m, d.height_m, d.yaw_rad, bgr);
+      case Distractor::Shape::kCylinder:
+        return SceneObject::cylinder(d.at, 0.5 * d.length_m, d.height_m, bgr);
+      case Distractor::Shape::kSphere:
+        break;
+    }
+    return SceneObject::sphere(d.at, 0.5 * d.length_m, bgr);
   }
   CameraRenderer renderer;
   RandomStream noise;
   bool noisy;
+  CameraEffects effects;             ///< all zero in the clean profile: nothing drawn or applied
+  RandomStream effects_random;       ///< the realistic camera's own stream
+  std::vector<SceneObject> objects;  ///< the world's distractors
   CameraImage last;
 };
 
@@ -180,7 +203,8 @@ Episode::Episode(const EpisodeSpec& spec, const BehaviourFactory& make_behaviour
   }
   MB_ASSERT(behaviour_ != nullptr, "episode without a behaviour");
   max_ticks_ = spec_.max_ticks > 0 ? spec_.max_ticks : ticksIn(timeLimitS(), spec_.config.sim.dt_s);
-  if (spec_.vision || spec_.camera) camera_ = std::make_unique<CameraFeed>(spec_, *world_grid);
+  if (spec_.vision || spec_.camera)
+    camera_ = std::make_unique<CameraFeed>(spec_, *world_grid, world_.get());
   record_.estimate = spec_.start;
   record_.odometry_world = spec_.start;
   record_.belief = stack_->localization.belief(spec_.start);
