@@ -77,6 +77,11 @@ TrialScene randomScene(const HoughExperimentOptions& o, const CameraConfig& came
            origin.y + horizontal * std::sin(robot.theta + bearing)}};
 }
 
+// The distance band (bins of o.bin_m from o.min_range_m) of a trial's true range.
+int distanceBin(const MarbleTruth& truth, const HoughExperimentOptions& o, int bin_count) {
+  return std::clamp(static_cast<int>((truth.range_m - o.min_range_m) / o.bin_m), 0, bin_count - 1);
+}
+
 // Every run and trial of one noise level into its bins.
 void runNoiseLevel(const OccupancyGrid& room, const Config& config, const HoughExperimentOptions& o,
                    double noise_stddev, std::vector<DetectionBin>& bins) {
@@ -95,8 +100,7 @@ void runNoiseLevel(const OccupancyGrid& room, const Config& config, const HoughE
     for (int trial = 0; trial < o.trials; ++trial) {
       const TrialScene scene = randomScene(o, camera, radius, random);
       const MarbleTruth truth = marbleTruth(camera, radius, scene.robot, scene.marble);
-      const int bin =
-          std::clamp(static_cast<int>((truth.range_m - o.min_range_m) / o.bin_m), 0, bin_count - 1);
+      const int bin = distanceBin(truth, o, bin_count);
       const CameraImage image =
           renderer.render(scene.robot, std::vector<Point2>{scene.marble}, &noise);
       const DetectionResult result = detector.detect({image.bgr.data(), image.width, image.height});
@@ -128,8 +132,7 @@ void runRealisticWorld(const OccupancyGrid& room, const Config& config,
     for (int trial = 0; trial < o.trials; ++trial) {
       const TrialScene scene = randomScene(o, camera, radius, random);
       const MarbleTruth truth = marbleTruth(camera, radius, scene.robot, scene.marble);
-      const int bin =
-          std::clamp(static_cast<int>((truth.range_m - o.min_range_m) / o.bin_m), 0, bin_count - 1);
+      const int bin = distanceBin(truth, o, bin_count);
       const std::vector<SceneObject> objects =
           randomDistractors(world.distractor_red_objects, world.distractor_spheres, camera, radius,
                             scene.robot, scene.marble, distractors);

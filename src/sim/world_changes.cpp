@@ -321,16 +321,35 @@ std::vector<CellIndex> boxCells(const OccupancyGrid& grid, const WorldBox& box, 
   return cells;
 }
 
+// What a placed box or distractor leaves the robot all round it (m): its diameter plus 0.3 m.
+double placementPassage(double robot_radius_m) {
+  return 2.0 * robot_radius_m + 0.3;
+}
+
+// Free cells of the map at least clearance_m from its walls, row-major.
+std::vector<CellIndex> cellsWithClearance(const OccupancyGrid& map, const DistanceField& field,
+                                          double clearance_m) {
+  std::vector<CellIndex> cells;
+  for (int row = 0; row < map.rows(); ++row)
+    for (int col = 0; col < map.cols(); ++col)
+      if (map.isFree({col, row}) && field.at({col, row}) >= clearance_m)
+        cells.push_back({col, row});
+  return cells;
+}
+
+// Whether every cell of `box` widened by margin_m is free in `grid`.
+bool freeAround(const OccupancyGrid& grid, const WorldBox& box, double margin_m) {
+  const std::vector<CellIndex> around = boxCells(grid, box, margin_m);
+  return std::all_of(around.begin(), around.end(),
+                     [&](const CellIndex& c) { return grid.isFree(c); });
+}
+
 void placeBoxes(const OccupancyGrid& map, const DistanceField& field, const WorldConfig& w,
                 double robot_radius_m, const Pose2& start, RandomStream& random,
                 WorldChanges& out) {
   if (w.unmapped_boxes == 0) return;
-  const double passage = 2.0 * robot_radius_m + 0.3;
-  std::vector<CellIndex> free_cells;
-  for (int row = 0; row < map.rows(); ++row)
-    for (int col = 0; col < map.cols(); ++col)
-      if (map.isFree({col, row}) && field.at({col, row}) >= passage)
-        free_cells.push_back({col, row});
+  const double passage = placementPassage(robot_radius_m);
+  const std::vector<CellIndex> free_cells = cellsWithClearance(map, field, passage);
   if (free_cells.empty()) return;
   for (int b = 0; b < w.unmapped_boxes; ++b) {
     for (int attempt = 0; attempt < kAttemptsPerChange; ++attempt) {
@@ -343,10 +362,7 @@ void placeBoxes(const OccupancyGrid& map, const DistanceField& field, const Worl
       if (nearStart(box.centre, start) || field.atWorld(box.centre) < half_diagonal + passage)
         continue;
       // Clear of what the world already has (other boxes, moved obstacles, closed doors).
-      const std::vector<CellIndex> around = boxCells(out.grid, box, passage);
-      if (!std::all_of(around.begin(), around.end(),
-                       [&](const CellIndex& c) { return out.grid.isFree(c); }))
-        continue;
+      if (!freeAround(out.grid, box, passage)) continue;
       for (const CellIndex& c : boxCells(out.grid, box, 0.0)) out.grid.set(c, CellState::kOccupied);
       out.unmapped_boxes.push_back(box);
       break;
@@ -398,12 +414,8 @@ void placeDistractors(const OccupancyGrid& map, const DistanceField& field, cons
   out.body_grid = out.grid;
   const int total = w.distractor_red_objects + w.distractor_spheres;
   if (total == 0) return;
-  const double passage = 2.0 * robot_radius_m + 0.3;
-  std::vector<CellIndex> free_cells;
-  for (int row = 0; row < map.rows(); ++row)
-    for (int col = 0; col < map.cols(); ++col)
-      if (map.isFree({col, row}) && field.at({col, row}) >= passage)
-        free_cells.push_back({col, row});
+  const double passage = placementPassage(robot_radius_m);
+  const std::vector<CellIndex> free_cells = cellsWithClearance(map, field, passage);
   if (free_cells.empty()) return;
   for (int k = 0; k < total; ++k) {
     Distractor d = drawDistractor(k < w.distractor_red_objects, random);
@@ -411,10 +423,7 @@ void placeDistractors(const OccupancyGrid& map, const DistanceField& field, cons
       d.at = map.cellCentre(free_cells[random.uniformIndex(free_cells.size())]);
       const double half_diagonal = std::hypot(0.5 * d.length_m, 0.5 * d.width_m);
       if (nearStart(d.at, start) || field.atWorld(d.at) < half_diagonal + passage) continue;
-      const std::vector<CellIndex> around = boxCells(out.body_grid, footprintOf(d), passage);
-      if (!std::all_of(around.begin(), around.end(),
-                       [&](const CellIndex& c) { return out.body_grid.isFree(c); }))
-        continue;
+      if (!freeAround(out.body_grid, footprintOf(d), passage)) continue;
       for (const CellIndex& c : footprintCells(out.body_grid, d))
         out.body_grid.set(c, CellState::kOccupied);
       out.distractors.push_back(d);
