@@ -28,6 +28,10 @@ void maskReturnsNear(LaserScan& scan, const Pose2& robot, const std::vector<Poin
 
 namespace {
 
+// options.min_beams 2: a neighbour's return this close in range backs a return (m; an obstacle
+// face at a slant, within the lidar's noise).
+constexpr double kNeighbourRangeM = 0.1;
+
 // Whether return i's endpoint (robot frame) lies in the corridor of the robot's path ahead.
 bool inCorridor(const LaserScan& scan, std::size_t i, const AvoidanceGateOptions& options) {
   if (options.corridor_half_width_m <= 0.0) return false;
@@ -48,12 +52,25 @@ bool hasUnexplainedReturnAhead(const OccupancyGrid& grid, const LaserScan& scan,
         grid, {scanner.x, scanner.y}, scanner.theta + scan.beamAngle(i), scan.range_max_m);
     return !expected || r < *expected - options.unexplained_margin_m;
   };
+  // A neighbouring beam that ends close to return i and is unexplained too: something solid, not
+  // a lone spurious return.
+  auto backedByNeighbour = [&](std::size_t i, double r) {
+    for (const std::size_t j : {i - 1, i + 1}) {
+      if (j >= scan.ranges.size()) continue;  // i - 1 wraps round for i = 0
+      const double rj = scan.ranges[j];
+      if (std::isfinite(rj) && std::abs(rj - r) <= kNeighbourRangeM && unexplained(j, rj))
+        return true;
+    }
+    return false;
+  };
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const double angle = std::abs(normalizeAngle(scan.beamAngle(i) + scan.mount.theta));
     const double r = scan.ranges[i];
     if (!std::isfinite(r) || r > goal_range_m) continue;
     const bool centre = angle <= half_centre && r < options.engage_range_m;
-    if ((centre || inCorridor(scan, i, options)) && unexplained(i, r)) return true;
+    if ((centre || inCorridor(scan, i, options)) && unexplained(i, r) &&
+        (options.min_beams < 2 || backedByNeighbour(i, r)))
+      return true;
   }
   return false;
 }

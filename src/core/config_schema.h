@@ -429,6 +429,29 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.field("avoidance_corridor_margin_m", c.mission.avoidance_corridor_margin_m, between(0.0, 10.0),
           "an unexplained return within the robot's radius plus this of its heading line, ahead "
           "and closer than radius + avoidance_engage_m, engages avoidance too (m; 0: off)");
+  v.field("avoidance_min_beams", c.mission.avoidance_min_beams, between(1, 2),
+          "2: an unexplained return engages avoidance only when a neighbouring beam's return "
+          "backs it (within 0.1 m in range); 1: any return");
+  v.field("blocked_passages", c.mission.blocked_passages, anyValue(),
+          "unexplained lidar returns across the path ahead, seen there a while (a closed door, a "
+          "box; not a marble), are marked blocked in the planning map and the leg replanned");
+  v.field("blocked_corridor_margin_m", c.mission.blocked_corridor_margin_m, between(0.0, 10.0),
+          "blocked passages: returns within the robot's radius plus this of the path count (m)");
+  v.field("blocked_look_ahead_m", c.mission.blocked_look_ahead_m, aboveUpTo(0.0, 100.0),
+          "blocked passages: how far along the path ahead returns count (m)");
+  v.field("blocked_min_width_m", c.mission.blocked_min_width_m, between(0.0, 100.0),
+          "blocked passages: the run of returns spans at least this (m)");
+  v.field("blocked_marble_rms_m", c.mission.blocked_marble_rms_m, between(0.0, 1.0),
+          "blocked passages: returns this close (RMS) to a circle of the marble's radius are a "
+          "marble not mapped yet, not a blockage (m)");
+  v.field("blocked_marble_radius_tolerance_m", c.mission.blocked_marble_radius_tolerance_m,
+          between(0.0, 10.0), "blocked passages: ... of the marble's radius +- this (m)");
+  v.field("blocked_min_returns", c.mission.blocked_min_returns, between(2, 10000),
+          "blocked passages: returns in the path's corridor, at least");
+  v.field("blocked_persist_s", c.mission.blocked_persist_s, between(0.0, 1e4),
+          "blocked passages: seen on every scan this long before it is marked (sim s)");
+  v.field("blocked_min_map_distance_m", c.mission.blocked_min_map_distance_m, between(0.0, 10.0),
+          "blocked passages: returns this close to a wall of the planning map are the map's (m)");
   v.field("marble_mask_margin_m", c.mission.marble_mask_margin_m, between(0.0, 10.0),
           "lidar returns this close to a mapped marble's surface are not obstacles (m)");
   v.field("stuck_window_s", c.mission.stuck_window_s, aboveUpTo(0.0, 1e4),

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <utility>
 
+#include "blocked_passages.h"
 #include "camera_schedule.h"
 #include "leg_planner.h"
 #include "marble_ledger.h"
@@ -21,6 +22,7 @@
 #include "marblebot/control/path_follower.h"
 #include "marblebot/core/error.h"
 #include "marblebot/map/distance_field.h"
+#include "marblebot/planning/path_planner.h"
 #include "marblebot/rooms/decomposition.h"
 #include "marblebot/rooms/route.h"
 #include "marblebot/vision/marble_map.h"
@@ -64,6 +66,8 @@ MissionSetup missionSetupFromConfig(const Config& config) {
 
 namespace {
 
+using mission_detail::BlockedPassage;
+using mission_detail::BlockedPassages;
 using mission_detail::CameraSchedule;
 using mission_detail::Leg;
 using mission_detail::LegPlanner;
@@ -80,16 +84,36 @@ std::string pointText(Point2 p) {
 
 enum class GoalKind { kNone, kNode, kMarble };
 
+// The path ahead is sampled this often for the blocked-passage corridor (m): well under the
+// corridor's half width, so the sampled corridor has no gaps worth a return.
+constexpr double kPassageSampleStepM = 0.1;
+
 AvoidanceGateOptions gateOptions(const MissionSetup& s) {
   AvoidanceGateOptions o;
   o.centre_fraction = s.avoidance.centre_fraction;
   o.engage_range_m = s.mission.avoidance_engage_m;
   o.unexplained_margin_m = s.mission.avoidance_unexplained_m;
   o.mask_radius_m = s.vision.marble_radius_m + s.mission.marble_mask_margin_m;
+  o.min_beams = s.mission.avoidance_min_beams;
   if (s.mission.avoidance_corridor_margin_m > 0.0) {
     o.corridor_half_width_m = s.robot.radius_m + s.mission.avoidance_corridor_margin_m;
     o.corridor_length_m = s.robot.radius_m + s.mission.avoidance_engage_m;
   }
+  return o;
+}
+
+mission_detail::BlockedPassageOptions blockedPassageOptions(const MissionSetup& s) {
+  mission_detail::BlockedPassageOptions o;
+  o.corridor_half_width_m = s.robot.radius_m + s.mission.blocked_corridor_margin_m;
+  o.look_ahead_m = s.mission.blocked_look_ahead_m;
+  o.min_map_distance_m = s.mission.blocked_min_map_distance_m;
+  o.min_width_m = s.mission.blocked_min_width_m;
+  o.marble_radius_m = s.vision.marble_radius_m;
+  o.marble_rms_m = s.mission.blocked_marble_rms_m;
+  o.marble_radius_tolerance_m = s.mission.blocked_marble_radius_tolerance_m;
+  o.min_returns = s.mission.blocked_min_returns;
+  o.persist_s = s.mission.blocked_persist_s;
+  o.mask_radius_m = s.vision.marble_radius_m + s.mission.marble_mask_margin_m;
   return o;
 }
 
@@ -119,6 +143,7 @@ struct Mission::Impl {
         gate(map_grid, gateOptions(s)),
         camera(s.mission, s.camera, opts.vision) {
     if (!start.isFinite()) throw InputError("mission: the start estimate must be finite");
+    start_point = {start.x, start.y};
     const RoomsOptions rooms_options = roomsOptionsFromConfig(setup.robot, setup.rooms);
     rooms = decomposeRooms(grid, field, rooms_options, Point2{start.x, start.y});
     for (const RoomCell& cell : rooms.cells) outlines.push_back(cell.polygon);
@@ -136,8 +161,9 @@ struct Mission::Impl {
       addEvent(0.0, "node " + std::to_string(id) + " at " + pointText(nodes[id].position) +
                         " cannot be reached from the start: skipped");
     }
-    legs = std::make_unique<LegPlanner>(grid, field, rooms,
-                                        mission_detail::legPlannerOptions(setup, options.ompl));
+    if (rules().blocked_passages)
+      blocked = std::make_unique<BlockedPassages>(grid, field, blockedPassageOptions(setup));
+    makeLegPlanner();
     if (options.avoidance)
       avoidance = std::make_unique<FuzzyAvoidance>(setup.avoidance, setup.robot);
     if (options.vision && (rules().view_turns || rules().skip_seen_nodes))
@@ -149,6 +175,14 @@ struct Mission::Impl {
   }
 
   void addEvent(double t, std::string text) { events.push_back({t, std::move(text)}); }
+
+  // The legs are planned on the planning map: the map, with the passages found blocked.
+  void makeLegPlanner() {
+    if (legs) planning_s_before += legs->planningSeconds();
+    legs = std::make_unique<LegPlanner>(blocked ? blocked->grid() : grid,
+                                        blocked ? blocked->field() : field, rooms,
+                                        mission_detail::legPlannerOptions(setup, options.ompl));
+  }
   const MissionConfig& rules() const { return setup.mission; }
 
   // ---- goals ----
@@ -175,16 +209,24 @@ struct Mission::Impl {
       advance(t, belief);
       return;
     }
+    if (blocked) blocked->resetCandidate();
     const std::optional<std::vector<Point2>> path =
         planPath(t, {belief.pose.x, belief.pose.y}, point);
     if (!path) {
-      giveUpGoal(t, "no path");
+      giveUpGoal(t, noPathReason());
       advance(t, belief);
       return;
     }
     follower.setPath(*path);
     paths_driven.push_back(*path);
     setPhase(t, kind == GoalKind::kNode ? MissionPhase::kDriveToNode : MissionPhase::kFetchMarble);
+  }
+
+  std::string noPathReason() const {
+    const std::size_t n = blocked ? blocked->passages().size() : 0;
+    if (n == 0) return "no path";
+    return "no path on the planning map with " + std::to_string(n) + " passage" +
+           (n == 1 ? "" : "s") + " marked blocked";
   }
 
   void giveUpGoal(double t, const std::string& why) {
@@ -315,6 +357,7 @@ struct Mission::Impl {
     }
     if (phase == MissionPhase::kDone) return {};
     if (isLost(belief) && phase != MissionPhase::kRelocalize) stopToRelocalize(t, belief);
+    if (blocked && !isLost(belief)) takeBackSeenThrough(t, belief, scan);
     switch (phase) {
       case MissionPhase::kRelocalize:
         return relocalize(t, belief);
@@ -519,6 +562,7 @@ struct Mission::Impl {
         return {};
       }
     }
+    if (blocked && passageFoundBlocked(t, belief, scan)) return {};
     const bool at_marble =
         goal_kind == GoalKind::kMarble && distance(here, goal_point) < rules().fetch_reach_m;
     VelocityCommand command = follower.command(belief.pose);
@@ -538,6 +582,54 @@ struct Mission::Impl {
     }
     if (avoidance) command = shapeWithAvoidance(command, belief, scan);
     return command;
+  }
+
+  // mission.blocked_passages: whether the lidar confirmed a passage closed across the path ahead
+  // on this scan; if so it is marked in the planning map and the goal replanned (or given up).
+  bool passageFoundBlocked(double t, const PoseBelief& belief, const LaserScan& scan) {
+    const std::vector<Point2>& path = follower.path();
+    const double progress = pathLength(path) - follower.remainingDistance();
+    const std::vector<Point2> ahead = mission_detail::pathSamplesAhead(
+        path, progress, rules().blocked_look_ahead_m, kPassageSampleStepM);
+    const std::vector<Point2> pending =
+        marble_map ? ledger.pendingPositions(marble_map->marbles()) : std::vector<Point2>{};
+    const std::optional<BlockedPassage> found =
+        blocked->observe(t, scan, belief.pose, ahead, pending);
+    if (!found) return false;
+    std::ostringstream text;
+    text.precision(3);
+    makeLegPlanner();
+    // The robot came from its start through the world: marks that cut it off from there are
+    // wrong (or leave a gap narrower than the planner's clearance), whatever they look like.
+    if (!legs->plan({belief.pose.x, belief.pose.y}, start_point).path) {
+      blocked->undoLast();
+      makeLegPlanner();
+      text << "returns the map does not explain across the path at " << pointText(found->middle())
+           << " not marked blocked: the marks would cut the robot off from its start";
+      addEvent(t, text.str());
+      return false;
+    }
+    ++counters.passages_blocked;
+    text << "passage blocked at " << pointText(found->middle()) << ": " << found->returns
+         << " lidar returns the map does not explain across the path, " << found->width()
+         << " m wide, there for " << rules().blocked_persist_s
+         << " s (a closed door, a box): marked in the planning map ("
+         << found->cells_marked << " cells), replanning";
+    addEvent(t, text.str());
+    goal_attempts = 0;
+    startGoal(t, belief, goal_kind, goal_id, goal_point);
+    return true;
+  }
+
+  // mission.blocked_passages: blockages the lidar now sees through (someone who stood in the way)
+  // are taken back; the leg being followed keeps its path (it was planned round them).
+  void takeBackSeenThrough(double t, const PoseBelief& belief, const LaserScan& scan) {
+    const std::vector<BlockedPassage> cleared = blocked->clearSeenThrough(scan, belief.pose);
+    if (cleared.empty()) return;
+    for (const BlockedPassage& p : cleared)
+      addEvent(t, "blockage at " + pointText(p.middle()) +
+                      " seen through: no longer marked in the planning map");
+    makeLegPlanner();
   }
 
   // Fuzzy avoidance takes over when something close ahead is not explained by the map
@@ -604,6 +696,7 @@ struct Mission::Impl {
   }
 
   const OccupancyGrid& grid;
+  Point2 start_point;  ///< where the mission started (the start estimate)
   MissionSetup setup;
   MissionOptions options;
   DistanceField field;
@@ -622,7 +715,9 @@ struct Mission::Impl {
   MarbleLedger ledger;
   AvoidanceGate gate;
   CameraSchedule camera;
+  std::unique_ptr<BlockedPassages> blocked;  ///< mission.blocked_passages: the planning map
   std::unique_ptr<LegPlanner> legs;
+  double planning_s_before = 0.0;  ///< wall seconds planned by the leg planners replaced
   std::unique_ptr<FuzzyAvoidance> avoidance;
   mission_detail::ViewCoverageOptions view_options = viewCoverageOptions(setup);
   std::unique_ptr<ViewCoverage> coverage;  ///< view_turns, skip_seen_nodes
@@ -731,7 +826,13 @@ double Mission::viewCoveredShare() const {
   return impl_->coverage ? impl_->coverage->coveredShare() : std::nan("");
 }
 double Mission::planningSeconds() const {
-  return impl_->legs->planningSeconds();
+  return impl_->planning_s_before + impl_->legs->planningSeconds();
+}
+std::vector<PassageRecord> Mission::blockedPassages() const {
+  std::vector<PassageRecord> records;
+  if (impl_->blocked)
+    for (const BlockedPassage& p : impl_->blocked->history()) records.push_back({p.t_s, p.a, p.b});
+  return records;
 }
 
 }  // namespace marblebot

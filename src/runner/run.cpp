@@ -133,6 +133,8 @@ void summariseMission(const Mission& mission, const MarbleVision* vision, const 
   if (rules.view_turns || rules.skip_seen_nodes)
     s.mission.emplace_back("view_covered_share", mission.viewCoveredShare());
   if (rules.fetch_on_the_way) s.mission.emplace_back("fetched_on_the_way", c.fetched_on_the_way);
+  if (c.passages_blocked > 0 || config.world.realistic())
+    s.mission.emplace_back("passages_blocked", c.passages_blocked);
   for (const MissionEvent& e : mission.events()) s.events.emplace_back(e.t_s, e.text);
 }
 
@@ -210,6 +212,23 @@ double observerSeconds(const EpisodeProfile& p, const std::string& name) {
   return 0.0;
 }
 
+// A closed door counts as found when a passage the mission marked blocked passes this close to
+// its middle (m): the door leaf is the wall line between its ends.
+constexpr double kDoorFoundWithinM = 0.5;
+
+// The closed doors of the world (ground truth) the mission marked blocked.
+int closedDoorsFound(const std::vector<ClosedDoor>& doors,
+                     const std::vector<PassageRecord>& passages) {
+  int found = 0;
+  for (const ClosedDoor& door : doors)
+    for (const PassageRecord& p : passages)
+      if (distanceToSegment(door.middle(), p.a, p.b) <= kDoorFoundWithinM) {
+        ++found;
+        break;
+      }
+  return found;
+}
+
 // What summary.json says of the run itself, the world and the profile.
 void summariseRun(const RunRequest& request, const Episode& episode, const RunMetrics& metrics,
                   const Mission* mission, RunSummary& s) {
@@ -276,6 +295,9 @@ void summariseRun(const RunRequest& request, const Episode& episode, const RunMe
     s.world.emplace_back("realistic_moved_obstacles", w->moved_obstacles.size());
     s.world.emplace_back("realistic_doors_in_map", w->doors_found);
     s.world.emplace_back("realistic_closed_doors", w->closed_doors.size());
+    if (mission)
+      s.world.emplace_back("realistic_closed_doors_found",
+                           closedDoorsFound(w->closed_doors, mission->blockedPassages()));
   }
 }
 

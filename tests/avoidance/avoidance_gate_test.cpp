@@ -140,5 +140,24 @@ TEST(AvoidanceGate, AnUnmappedBoxAtASlantEngagesOnlyWithTheCorridor) {
   EXPECT_FALSE(hasUnexplainedReturnAhead(grid, scan, kRobot, 10.0, options));
 }
 
+TEST(AvoidanceGate, ALoneSpuriousReturnEngagesOnlyWhenOneBeamIsEnough) {
+  const OccupancyGrid grid = room(false);
+  LaserScan scan = emptyScan();
+  scan.ranges[99] = 0.2;  // one beam straight ahead, its neighbours see nothing
+  AvoidanceGateOptions o = options();
+  EXPECT_TRUE(hasUnexplainedReturnAhead(grid, scan, kRobot, 10.0, o));
+  o.min_beams = 2;
+  EXPECT_FALSE(hasUnexplainedReturnAhead(grid, scan, kRobot, 10.0, o));
+  // A neighbour 0.15 m farther does not back it (more than 0.1 m apart); one 0.05 m farther does.
+  scan.ranges[100] = 0.35;
+  EXPECT_FALSE(hasUnexplainedReturnAhead(grid, scan, kRobot, 10.0, o));
+  scan.ranges[100] = 0.25;
+  EXPECT_TRUE(hasUnexplainedReturnAhead(grid, scan, kRobot, 10.0, o));
+  // The box of the tests above, many beams wide, engages either way.
+  LaserScan box = emptyScan();
+  setReturns(box, 0.0, degToRad(10.0), boxRange);
+  EXPECT_TRUE(hasUnexplainedReturnAhead(grid, box, kRobot, 10.0, o));
+}
+
 }  // namespace
 }  // namespace marblebot

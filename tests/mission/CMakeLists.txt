@@ -7,3 +7,7 @@ marblebot_test(mission_test SOURCES mission_test.cpp
 marblebot_test(view_coverage_test SOURCES view_coverage_test.cpp
   LIBS marblebot::mission marblebot::map marblebot::rooms)
 target_include_directories(view_coverage_test PRIVATE ${PROJECT_SOURCE_DIR}/src/mission)
+# Blocked passages are private to the mission library too.
+marblebot_test(blocked_passages_test SOURCES blocked_passages_test.cpp
+  LIBS marblebot::mission marblebot::map)
+target_include_directories(blocked_passages_test PRIVATE ${PROJECT_SOURCE_DIR}/src/mission)

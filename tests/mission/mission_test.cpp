@@ -235,7 +235,11 @@ TEST(Mission, AMarbleSeenTwiceIsFetchedAfterTheLookAroundAndOneSeenOnceIsNot) {
 }
 
 TEST(Mission, AStuckRobotTurnsToTheMostOpenBearingThenReplans) {
-  Harness h;
+  // The ring of returns below is unexplained by the map: with mission.blocked_passages it would
+  // be marked blocked (the next test); here the robot is only stuck.
+  MissionSetup s = setup();
+  s.mission.blocked_passages = false;
+  Harness h(straightOnly(), s);
   // Every beam 1 m except five around beam 120 (bearing +0.485 rad): the most open direction.
   LaserScan scan = scanOn(h.grid, h.pose);
   for (double& r : scan.ranges) r = 1.0;
@@ -267,6 +271,31 @@ TEST(Mission, AStuckRobotTurnsToTheMostOpenBearingThenReplans) {
   EXPECT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
   EXPECT_EQ(h.mission.counters().plans, 2);
   EXPECT_EQ(h.mission.pathsDriven().size(), 2u);
+}
+
+TEST(Mission, ReturnsTheMapDoesNotExplainAcrossThePathAreMarkedAndTheNodesBehindSkipped) {
+  Harness h;  // mission.blocked_passages on (the default), persistence 1 s
+  // Something all round the robot 1 m away that the room's map does not have: the path to the
+  // first node crosses it.
+  LaserScan scan = scanOn(h.grid, h.pose);
+  for (double& r : scan.ranges) r = 1.0;
+  h.decideOn(scan);
+  ASSERT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+  int decisions = 0;
+  while (h.mission.counters().passages_blocked == 0 && decisions < 100) {
+    h.decideOn(scan);
+    ++decisions;
+  }
+  ASSERT_EQ(h.mission.counters().passages_blocked, 1);
+  EXPECT_GE(decisions * kTick, h.config.mission.blocked_persist_s - 1e-6);
+  EXPECT_LE(decisions * kTick, h.config.mission.blocked_persist_s + 2 * kTick);
+  ASSERT_EQ(h.mission.blockedPassages().size(), 1u);
+  EXPECT_NEAR(distance(h.mission.blockedPassages()[0].a, Point2{1.1, 1.0}), 1.0, 0.01);
+  // Every node lies beyond the ring: each is skipped with the reason, without driving.
+  EXPECT_TRUE(h.mission.finished());
+  EXPECT_EQ(h.mission.counters().skipped_nodes, static_cast<int>(h.mission.nodes().size()));
+  EXPECT_TRUE(hasEvent(h.mission, "no path on the planning map with 1 passage marked blocked"));
+  EXPECT_EQ(h.mission.counters().stuck_backoffs, 0);
 }
 
 TEST(Mission, ANodeIsSkippedAfterMaxAttempts) {

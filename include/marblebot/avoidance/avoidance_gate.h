@@ -26,6 +26,9 @@ struct AvoidanceGateOptions {
   /// engages too. 0 half width: off.
   double corridor_half_width_m = 0.0;
   double corridor_length_m = 0.0;
+  /// 2: a return engages only when a neighbouring beam's return is unexplained too and within
+  /// 0.1 m of it in range (a lone spurious return does not; issue #19). 1: any return.
+  int min_beams = 1;
 };
 
 /// Sets to +infinity (no return) every finite return of `scan`, taken from a robot at `robot`

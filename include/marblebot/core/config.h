@@ -339,6 +339,26 @@ struct MissionConfig {
   /// avoidance_engage_m (m; 0: only the centre sector counts). Unmapped boxes and people met at
   /// a slant stay out of the centre sector until the robot touches them (issue #19).
   double avoidance_corridor_margin_m = 0.0;
+  /// 2: an unexplained return engages avoidance only when a neighbouring beam's return backs it
+  /// (unexplained too, within 0.1 m in range): a lone spurious return does not (issue #19). 1:
+  /// any return (the default: 2 changes clean runs a little, at edges the map's ray misses).
+  int avoidance_min_beams = 1;
+  /// Lidar returns the map does not explain across the path ahead, seen there for a while (a door
+  /// closed in the world, a box, a standing person; not a marble) are marked blocked in the mission's planning map and the
+  /// leg replanned; what only that passage led to is skipped with the reason (issue #19;
+  /// src/mission/blocked_passages.h).
+  bool blocked_passages = true;
+  double blocked_corridor_margin_m = 0.1;  ///< the path's corridor: robot radius + this (m)
+  double blocked_look_ahead_m = 3.0;       ///< how far along the path ahead it looks (m)
+  double blocked_min_width_m = 0.1;        ///< the returns span at least this (m)
+  /// Returns within this RMS of a circle of the marble's radius (vision.marble_radius_m, +-
+  /// blocked_marble_radius_tolerance_m) are a marble not mapped yet, not a blockage (m).
+  double blocked_marble_rms_m = 0.02;
+  double blocked_marble_radius_tolerance_m = 0.15;
+  int blocked_min_returns = 3;             ///< returns in the corridor, at least
+  double blocked_persist_s = 1.0;          ///< seen on every scan this long: confirmed (s)
+  /// Returns this close to a wall of the (planning) map are the map's (m).
+  double blocked_min_map_distance_m = 0.1;
   double marble_mask_margin_m =
       0.2;                       ///< lidar returns this close to a mapped marble are not obstacles
   double stuck_window_s = 10.0;  ///< moved less than stuck_distance_m in this: stuck

@@ -16,8 +16,10 @@
 // (marbles_known).
 // Failures are handled, never fatal: an unreachable goal is skipped after max_attempts plans,
 // a lost estimate stops the robot to relocalize, a stuck robot backs off and replans, an OMPL
-// failure falls back to the straight segment when it keeps the clearance. Every such decision
-// is an event (time + one line) in the report.
+// failure falls back to the straight segment when it keeps the clearance, and a passage the
+// lidar finds closed (a door shut in the world, mission.blocked_passages) is marked in the
+// mission's own planning map and the leg replanned. Every such decision is an event (time + one
+// line) in the report.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -70,6 +72,14 @@ struct NodeRecord {
   bool passed = false;   ///< passed over: its view was already seen (mission.skip_seen_nodes)
 };
 
+/// A passage the mission found closed (mission.blocked_passages): the straight run of lidar
+/// returns it marked blocked in its planning map, from a to b (world m, the robot's estimate).
+struct PassageRecord {
+  double t_s = 0.0;
+  Point2 a;
+  Point2 b;
+};
+
 /// Counters for the report.
 struct MissionCounters {
   int plans = 0;
@@ -87,6 +97,7 @@ struct MissionCounters {
   int nodes_passed = 0;        ///< mission.skip_seen_nodes: nodes with nothing unseen in view
   int view_turns_skipped = 0;  ///< mission.view_turns: nodes reached with nothing to turn for
   int fetched_on_the_way = 0;  ///< mission.fetch_on_the_way: marbles fetched before the route's end
+  int passages_blocked = 0;    ///< mission.blocked_passages: passages marked blocked
 };
 
 /// The config sections the mission reads: none of the simulator's truth-side ones (sim,
@@ -156,6 +167,8 @@ class Mission final : public Behaviour {
   double viewCoveredShare() const;
   /// Wall seconds spent planning (profile).
   double planningSeconds() const;
+  /// The passages marked blocked, in the order they were found (those taken back too).
+  std::vector<PassageRecord> blockedPassages() const;
 
  private:
   struct Impl;
