@@ -25,6 +25,7 @@ const cv::Scalar kRoom(215, 200, 170);   // light blue-grey outlines
 const cv::Scalar kRoute(150, 150, 150);  // grey
 const cv::Scalar kVisited(40, 120, 40);  // dark green
 const cv::Scalar kSkipped(0, 0, 170);    // dark red
+const cv::Scalar kPerson(140, 110, 90);  // blue-grey
 
 void drawPath(Canvas& canvas, const std::vector<TrajectorySample>& samples, bool estimate,
               const cv::Scalar& colour) {
@@ -88,6 +89,12 @@ void drawCollisions(Canvas& canvas, const std::vector<Point2>& collisions) {
     cv::drawMarker(canvas.image(), canvas.toPixel(c), kCollision, cv::MARKER_TILTED_CROSS, 14, 2);
 }
 
+void drawPeople(Canvas& canvas, const std::vector<Point2>& people, double radius_m) {
+  for (const Point2& p : people)
+    cv::circle(canvas.image(), canvas.toPixel(p), canvas.metresToPixels(radius_m) + 1, kPerson,
+               cv::FILLED, cv::LINE_AA);
+}
+
 void drawRobot(Canvas& canvas, const Pose2& pose, double radius_m, const cv::Scalar& colour) {
   const cv::Point centre = canvas.toPixel({pose.x, pose.y});
   const int radius = canvas.metresToPixels(radius_m) + 2;
@@ -97,18 +104,19 @@ void drawRobot(Canvas& canvas, const Pose2& pose, double radius_m, const cv::Sca
   cv::line(canvas.image(), centre, nose, colour, 2, cv::LINE_AA);
 }
 
-void drawLegend(cv::Mat& image, const std::string& title) {
+void drawLegend(cv::Mat& image, const std::string& title, bool with_people) {
   struct Entry {
     const char* label;
     cv::Scalar colour;
   };
-  const Entry entries[] = {{"true path", kTruePath},
-                           {"estimated path", kEstimatePath},
-                           {"marble (filled: collected)", kMarble},
-                           {"mapped marble (x: matches none)", kMapped},
-                           {"room cells / route", kRoom},
-                           {"node visited (+) / skipped (x)", kVisited},
-                           {"collision", kCollision}};
+  std::vector<Entry> entries = {{"true path", kTruePath},
+                                {"estimated path", kEstimatePath},
+                                {"marble (filled: collected)", kMarble},
+                                {"mapped marble (x: matches none)", kMapped},
+                                {"room cells / route", kRoom},
+                                {"node visited (+) / skipped (x)", kVisited},
+                                {"collision", kCollision}};
+  if (with_people) entries.push_back({"person at the end", kPerson});
   const double font = image.cols >= 800 ? 0.55 : 0.4;
   const int line = image.cols >= 800 ? 20 : 15;
   // A light panel behind the legend so it reads over walls too.
@@ -116,7 +124,7 @@ void drawLegend(cv::Mat& image, const std::string& title) {
   const int title_width =
       cv::getTextSize(title, cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline).width;
   const cv::Rect panel(0, 0, std::min(image.cols, std::max(title_width, 10 * line) + 16),
-                       std::min(image.rows, line * 9));
+                       std::min(image.rows, line * (static_cast<int>(entries.size()) + 2)));
   cv::Mat region = image(panel);
   cv::addWeighted(region, 0.25, cv::Mat(region.size(), region.type(), cv::Scalar(255, 255, 255)),
                   0.75, 0.0, region);
@@ -226,6 +234,7 @@ void writeOverviewPng(const OverviewContent& content, int max_px, const std::str
   drawMarbles(canvas, *content.marbles, content.marble_radius_m);
   if (content.false_marbles)
     drawFalseMarbles(canvas, *content.false_marbles, content.marble_radius_m);
+  if (content.people) drawPeople(canvas, *content.people, content.person_radius_m);
   drawCollisions(canvas, *content.collisions);
   if (content.path && content.path->first()) {
     drawRobot(canvas, content.path->first()->truth, content.robot_radius_m, kText);
@@ -234,7 +243,7 @@ void writeOverviewPng(const OverviewContent& content, int max_px, const std::str
     drawRobot(canvas, content.trajectory->front().truth, content.robot_radius_m, kText);
     drawRobot(canvas, content.trajectory->back().truth, content.robot_radius_m, kTruePath);
   }
-  drawLegend(canvas.image(), content.title);
+  drawLegend(canvas.image(), content.title, content.people && !content.people->empty());
   if (!cv::imwrite(png_path, canvas.image())) throw RunError(png_path + ": cannot write PNG");
 }
 

@@ -121,9 +121,22 @@ struct Episode::CameraFeed {
       for (const Distractor& d : changes->distractors) objects.push_back(sceneObjectOf(d));
   }
   const CameraImage& render(const Simulator& sim) {
-    last = renderer.render(sim.truePose(), sim.marbles(), objects, noisy ? &noise : nullptr);
+    const std::vector<SceneObject>& drawn = withPeople(sim.people());
+    last = renderer.render(sim.truePose(), sim.marbles(), drawn, noisy ? &noise : nullptr);
     applyCameraEffects(last, effects, sim.trueVelocity().turn_rate_rad_s, effects_random);
     return last;
+  }
+  // The distractors and (realistic profile) the people where they are at this frame's time:
+  // vertical cylinders of a person's height in clothes of no marble's colour.
+  static constexpr double kPersonHeightM = 1.7;
+  static constexpr std::array<std::uint8_t, 3> kClothesBgr{160, 130, 110};  // blue-grey
+  const std::vector<SceneObject>& withPeople(const std::vector<Person>& people) {
+    if (people.empty()) return objects;
+    frame_objects = objects;
+    for (const Person& p : people)
+      frame_objects.push_back(
+          SceneObject::cylinder(p.position, p.radius_m, kPersonHeightM, kClothesBgr));
+    return frame_objects;
   }
   static SceneObject sceneObjectOf(const Distractor& d) {
     const std::array<std::uint8_t, 3> bgr{d.b, d.g, d.r};
@@ -143,6 +156,7 @@ struct Episode::CameraFeed {
   CameraEffects effects;             ///< all zero in the clean profile: nothing drawn or applied
   RandomStream effects_random;       ///< the realistic camera's own stream
   std::vector<SceneObject> objects;  ///< the world's distractors
+  std::vector<SceneObject> frame_objects;  ///< distractors and people of the last frame
   CameraImage last;
 };
 

@@ -171,6 +171,10 @@ void writeOutputs(const RunRequest& request, const OutputDirectory& out, const E
   overview.marble_radius_m = request.config.marbles.radius_m;
   overview.robot_radius_m = request.config.robot.radius_m;
   if (const WorldChanges* world = episode.worldChanges()) overview.world_grid = &world->grid;
+  std::vector<Point2> people;
+  for (const Person& p : sim.people()) people.push_back(p.position);
+  if (!people.empty()) overview.people = &people;
+  overview.person_radius_m = request.config.world.person_radius_m;
   if (mission) {
     overview.room_outlines = plan.outlines;
     overview.route = &plan.route;
@@ -276,6 +280,10 @@ void summariseRun(const RunRequest& request, const Episode& episode, const RunMe
     s.world.emplace_back("realistic_moved_obstacles", w->moved_obstacles.size());
     s.world.emplace_back("realistic_doors_in_map", w->doors_found);
     s.world.emplace_back("realistic_closed_doors", w->closed_doors.size());
+    // People (issue #19): a contact a person began with a robot that was not driving into it
+    // is not a collision (Simulator::personContactCount).
+    s.world.emplace_back("realistic_people", sim.people().size());
+    s.world.emplace_back("realistic_person_contacts", sim.personContactCount());
   }
 }
 

@@ -12,13 +12,19 @@
 #include "marblebot/core/random.h"
 #include "marblebot/map/distance_field.h"
 #include "marblebot/map/raster.h"
+#include "people.h"
 #include "wall_builder.h"
 
 namespace marblebot {
 namespace {
 
 // What a fixture is, stored in its user data.
-enum class FixtureKind : std::uintptr_t { kWall = 1, kRobot = 2, kMarbleBase = 1000 };
+enum class FixtureKind : std::uintptr_t {
+  kWall = 1,
+  kRobot = 2,
+  kPersonBase = 100,  // + person index (world.people <= 100)
+  kMarbleBase = 1000  // + marble id
+};
 
 std::uintptr_t marbleTag(int id) {
   return static_cast<std::uintptr_t>(FixtureKind::kMarbleBase) + static_cast<std::uintptr_t>(id);
@@ -29,6 +35,16 @@ bool isMarble(std::uintptr_t tag) {
 int marbleId(std::uintptr_t tag) {
   return static_cast<int>(tag - static_cast<std::uintptr_t>(FixtureKind::kMarbleBase));
 }
+bool isPerson(std::uintptr_t tag) {
+  return tag >= static_cast<std::uintptr_t>(FixtureKind::kPersonBase) && !isMarble(tag);
+}
+int personIndex(std::uintptr_t tag) {
+  return static_cast<int>(tag - static_cast<std::uintptr_t>(FixtureKind::kPersonBase));
+}
+
+// A contact a person begins with the robot is the robot's collision when the robot's own
+// velocity toward the person exceeds this (m/s); else the person walked into it.
+constexpr double kDroveIntoPersonM_s = 0.05;
 
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point start) {
@@ -43,7 +59,8 @@ Pose2 arcMotion(double ds, double dtheta) {
   return {radius * std::sin(dtheta), radius * (1.0 - std::cos(dtheta)), dtheta};
 }
 
-// Counts robot-wall contacts (a collision is a new touching episode) and marbles touched.
+// Counts robot-wall contacts (a collision is a new touching episode), marbles touched and the
+// people whose contact with the robot began (one touching episode each).
 class ContactMonitor : public b2ContactListener {
  public:
   void BeginContact(b2Contact* contact) override {
@@ -55,6 +72,11 @@ class ContactMonitor : public b2ContactListener {
       if (wall_contacts_ == 0) ++new_collisions_;
       ++wall_contacts_;
       touched_wall_this_step_ = true;
+    } else if (isPerson(other)) {
+      const auto index = static_cast<std::size_t>(personIndex(other));
+      if (index >= person_contacts_.size()) person_contacts_.resize(index + 1, 0);
+      if (person_contacts_[index]++ == 0) people_touched_.push_back(personIndex(other));
+      touched_wall_this_step_ = true;
     }
   }
   void EndContact(b2Contact* contact) override {
@@ -62,16 +84,27 @@ class ContactMonitor : public b2ContactListener {
     if (!robotPair(contact, other)) return;
     if (other == static_cast<std::uintptr_t>(FixtureKind::kWall) && wall_contacts_ > 0)
       --wall_contacts_;
+    if (isPerson(other) && static_cast<std::size_t>(personIndex(other)) < person_contacts_.size() &&
+        person_contacts_[personIndex(other)] > 0)
+      --person_contacts_[personIndex(other)];
   }
 
   void beginStep() {
     new_collisions_ = 0;
     touched_marbles_.clear();
+    people_touched_.clear();
     touched_wall_this_step_ = false;
   }
   int newCollisions() const { return new_collisions_; }
-  bool touchingWall() const { return wall_contacts_ > 0 || touched_wall_this_step_; }
+  /// A wall or a person: Box2D's pose of the robot is the truth.
+  bool touchingWall() const {
+    return wall_contacts_ > 0 || touched_wall_this_step_ ||
+           std::any_of(person_contacts_.begin(), person_contacts_.end(),
+                       [](int n) { return n > 0; });
+  }
   const std::vector<int>& touchedMarbles() const { return touched_marbles_; }
+  /// People whose contact with the robot began this step.
+  const std::vector<int>& peopleTouched() const { return people_touched_; }
 
  private:
   static bool robotPair(b2Contact* contact, std::uintptr_t& other) {
@@ -93,13 +126,16 @@ class ContactMonitor : public b2ContactListener {
   int new_collisions_ = 0;
   bool touched_wall_this_step_ = false;
   std::vector<int> touched_marbles_;
+  std::vector<int> person_contacts_;  ///< per person: its fixtures touching the robot
+  std::vector<int> people_touched_;
 };
 
-// Closest hit of a ray, ignoring the robot itself.
+// Closest hit of a ray, ignoring the robot itself and the people (cast exactly, Impl::scan).
 class ClosestHit : public b2RayCastCallback {
  public:
   float ReportFixture(b2Fixture* fixture, const b2Vec2&, const b2Vec2&, float fraction) override {
-    if (fixture->GetUserData().pointer == static_cast<std::uintptr_t>(FixtureKind::kRobot))
+    const std::uintptr_t tag = fixture->GetUserData().pointer;
+    if (tag == static_cast<std::uintptr_t>(FixtureKind::kRobot) || isPerson(tag))
       return -1.0f;  // ignore and continue
     fraction_ = std::min(fraction_, fraction);
     return fraction;  // clip the ray to this hit
@@ -139,7 +175,68 @@ struct Simulator::Impl {
         sim::spawnMarbles(grid, field, config.marbles, config.robot.radius_m, start, marble_random);
     for (std::size_t i = 0; i < positions.size(); ++i) addMarble(static_cast<int>(i), positions[i]);
     info.marbles_placed = static_cast<int>(positions.size());
+    if (config.world.realistic() && config.world.people > 0) addPeople(field, positions, start);
     next_scan_time_s = 0.0;
+  }
+
+  // The realistic profile's people (people.h), each a kinematic circle in Box2D.
+  void addPeople(const DistanceField& field, const std::vector<Point2>& marble_positions,
+                 const Pose2& start) {
+    crowd = std::make_unique<sim::Crowd>(grid, field, config.world, marble_positions,
+                                         config.marbles.radius_m, start,
+                                         RandomStream(config.sim.seed, "people"));
+    for (std::size_t i = 0; i < crowd->people().size(); ++i) {
+      const Person& p = crowd->people()[i];
+      b2BodyDef body_def;
+      body_def.type = b2_kinematicBody;
+      body_def.position.Set(static_cast<float>(p.position.x), static_cast<float>(p.position.y));
+      b2Body* body = world.CreateBody(&body_def);
+      b2CircleShape circle;
+      circle.m_radius = static_cast<float>(p.radius_m);
+      b2FixtureDef fixture;
+      fixture.shape = &circle;
+      fixture.friction = 0.3f;
+      fixture.userData.pointer =
+          static_cast<std::uintptr_t>(FixtureKind::kPersonBase) + static_cast<std::uintptr_t>(i);
+      body->CreateFixture(&fixture);
+      person_bodies.push_back(body);
+    }
+  }
+
+  // People walk over the tick (from where the robot is at its start); their bodies get the
+  // velocity that carries them there in the Box2D step.
+  void movePeople(double dt) {
+    if (!crowd) return;
+    crowd->advance((tick_count + 1) * dt, dt, {pose.x, pose.y}, config.robot.radius_m);
+    for (std::size_t i = 0; i < person_bodies.size(); ++i) {
+      const Person& p = crowd->people()[i];
+      person_bodies[i]->SetLinearVelocity(
+          b2Vec2(static_cast<float>(p.velocity.x), static_cast<float>(p.velocity.y)));
+    }
+  }
+
+  // After the step: each body exactly where its person is; and each contact a person began
+  // with the robot attributed (the header's rule), `drive`: the robot's velocity this tick.
+  void settlePeople(Point2 drive) {
+    if (!crowd) return;
+    for (std::size_t i = 0; i < person_bodies.size(); ++i) {
+      const Person& p = crowd->people()[i];
+      person_bodies[i]->SetTransform(
+          b2Vec2(static_cast<float>(p.position.x), static_cast<float>(p.position.y)), 0.0f);
+      person_bodies[i]->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
+    }
+    for (int index : contacts.peopleTouched()) {
+      const Point2 at = crowd->people()[index].position;
+      const double dx = at.x - pose.x, dy = at.y - pose.y, d = std::hypot(dx, dy);
+      const double toward = d > 0.0 ? (drive.x * dx + drive.y * dy) / d : 0.0;  // m/s
+      if (toward > kDroveIntoPersonM_s) {
+        ++person_collisions_this_step;
+        collision_points.push_back({pose.x, pose.y});
+        ++collision_count;
+      } else {
+        ++person_contact_count;
+      }
+    }
   }
 
   // The true robot differs from its nominal geometry by a per-run error; odometry, which uses
@@ -311,6 +408,8 @@ struct Simulator::Impl {
     robot->SetLinearVelocity(b2Vec2(static_cast<float>((target.x - position.x) / dt),
                                     static_cast<float>((target.y - position.y) / dt)));
     robot->SetAngularVelocity(static_cast<float>(dtheta / dt));
+    const Point2 drive{(target.x - position.x) / dt, (target.y - position.y) / dt};  // m/s
+    movePeople(dt);
     contacts.beginStep();
     world.Step(static_cast<float>(dt), 8, 3);
     if (contacts.touchingWall()) {
@@ -331,6 +430,8 @@ struct Simulator::Impl {
     robot->SetAngularVelocity(0.0f);
     if (contacts.newCollisions() > 0) collision_points.push_back({pose.x, pose.y});
     collision_count += contacts.newCollisions();
+    person_collisions_this_step = 0;
+    settlePeople(drive);
   }
 
   void collectTouchedMarbles(StepResult& result) {
@@ -385,6 +486,7 @@ struct Simulator::Impl {
       const double angle = scanner.theta + s.beamAngle(i);
       true_ranges[i] =
           use_box2d_ray_cast ? box2dRange(scanner, angle) : gridRange(scanner, angle, nearby);
+      if (crowd) true_ranges[i] = std::min(true_ranges[i], personRange(scanner, angle));
     }
     for (int i = 0; i < l.beams; ++i) {
       const double hit = realistic_lidar ? faultyRange(i) : true_ranges[i];
@@ -455,6 +557,23 @@ struct Simulator::Impl {
     return best <= max_range ? best : std::numeric_limits<double>::infinity();
   }
 
+  // Distance to the nearest person along the beam (exact ray-circle intersection; a person is
+  // a vertical cylinder the lidar plane cuts in its circle), +inf if none within range.
+  double personRange(const Pose2& scanner, double angle) const {
+    double best = std::numeric_limits<double>::infinity();
+    const double dx = std::cos(angle), dy = std::sin(angle);
+    for (const Person& p : crowd->people()) {
+      const double ox = p.position.x - scanner.x, oy = p.position.y - scanner.y;
+      const double along = ox * dx + oy * dy;
+      const double miss2 = ox * ox + oy * oy - along * along;
+      const double r2 = p.radius_m * p.radius_m;
+      if (miss2 > r2) continue;
+      const double entry = along - std::sqrt(r2 - miss2);
+      if (entry >= 0.0 && entry < best) best = entry;
+    }
+    return best <= config.lidar.range_max_m ? best : std::numeric_limits<double>::infinity();
+  }
+
   // The same with Box2D's world ray cast (float precision), kept for comparison.
   double box2dRange(const Pose2& scanner, double angle) {
     const double max_range = config.lidar.range_max_m;
@@ -490,7 +609,7 @@ struct Simulator::Impl {
     stepPhysics((left + right) / 2, (right - left) / true_track_width, dt);
     ++tick_count;
     time_s = tick_count * dt;  // integer ticks: no accumulated rounding
-    result.new_collisions = contacts.newCollisions();
+    result.new_collisions = contacts.newCollisions() + person_collisions_this_step;
     collectTouchedMarbles(result);
   }
 
@@ -535,6 +654,10 @@ struct Simulator::Impl {
   b2Body* robot = nullptr;
   std::vector<Marble> marbles;
   std::vector<b2Body*> marble_bodies;
+  std::unique_ptr<sim::Crowd> crowd;  ///< realistic profile with people only
+  std::vector<b2Body*> person_bodies;
+  int person_contact_count = 0;         ///< contacts people began, not the robot's collisions
+  int person_collisions_this_step = 0;  ///< contacts begun this tick that the robot drove into
   double true_wheel_radius_left = 0, true_wheel_radius_right = 0, true_track_width = 0;
   Pose2 pose;       // true pose (double precision)
   Pose2 odom_pose;  // odometry frame, starts at zero
@@ -588,6 +711,20 @@ const std::vector<Point2>& Simulator::collisionPoints() const {
 }
 const std::vector<Marble>& Simulator::marbles() const {
   return impl_->marbles;
+}
+const std::vector<Person>& Simulator::people() const {
+  static const std::vector<Person> kNobody;
+  return impl_->crowd ? impl_->crowd->people() : kNobody;
+}
+int Simulator::personContactCount() const {
+  return impl_->person_contact_count;
+}
+void Simulator::routePerson(int index, const std::vector<Point2>& waypoints, bool yields) {
+  MB_ASSERT(impl_->crowd != nullptr, "routePerson without people (clean profile)");
+  impl_->crowd->route(index, waypoints, yields);
+  const Person& p = impl_->crowd->people()[index];
+  impl_->person_bodies[index]->SetTransform(
+      b2Vec2(static_cast<float>(p.position.x), static_cast<float>(p.position.y)), 0.0f);
 }
 
 void Simulator::teleport(const Pose2& pose) {

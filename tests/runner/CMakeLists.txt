@@ -5,3 +5,5 @@ marblebot_test(golden_run_test SOURCES golden_run_test.cpp
        nlohmann_json::nlohmann_json)
 marblebot_test(agent_env_test SOURCES agent_env_test.cpp
   LIBS marblebot::runner marblebot::map marblebot::core)
+marblebot_test(episode_people_test SOURCES episode_people_test.cpp
+  LIBS marblebot::runner marblebot::sim marblebot::map marblebot::core)

@@ -200,6 +200,10 @@ struct OverviewContent {
   /// olive where the world has a wall the map does not (unmapped boxes, moved obstacles,
   /// closed doors), pale blue where the map has one the world does not.
   const OccupancyGrid* world_grid = nullptr;
+  /// The realistic world's people where they were at the end (world m), drawn as circles of
+  /// person_radius_m; none in the clean profile (and then no legend entry).
+  const std::vector<Point2>* people = nullptr;
+  double person_radius_m = 0.25;
 };
 /// Draws the overview (map, true and estimated paths, marbles true/mapped/collected, start,
 /// collisions, legend) and writes it as PNG at `png_path`. Longest side max_px.

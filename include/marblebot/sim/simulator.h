@@ -30,12 +30,21 @@ struct Marble {
   double collected_at_s = -1.0;
 };
 
+/// A walking person of the realistic world (ground truth; src/sim/people.h): a circle on the
+/// floor that the lidar, the camera (a cylinder) and the robot's body meet.
+struct Person {
+  Point2 position;        ///< centre on the floor (world m)
+  Point2 velocity;        ///< over the last tick (world m/s)
+  double radius_m = 0.0;  ///< world.person_radius_m
+  bool standing = true;   ///< at a place, or waiting for the robot
+};
+
 /// What one tick produced for the robot stack.
 struct StepResult {
-  double time_s = 0.0;                 ///< sim time at the end of the tick
-  OdometryReading odometry;            ///< every tick
-  std::optional<LaserScan> scan;       ///< when the lidar was due this tick
-  int new_collisions = 0;              ///< robot-wall contacts that began this tick
+  double time_s = 0.0;            ///< sim time at the end of the tick
+  OdometryReading odometry;       ///< every tick
+  std::optional<LaserScan> scan;  ///< when the lidar was due this tick
+  int new_collisions = 0;         ///< robot-wall (and robot-into-person) contacts begun this tick
   std::vector<int> collected_marbles;  ///< ids of marbles touched this tick
 };
 
@@ -91,6 +100,15 @@ class Simulator {
   /// Positions where each collision began.
   const std::vector<Point2>& collisionPoints() const;
   const std::vector<Marble>& marbles() const;
+  /// The realistic profile's people at the end of the last tick (none in the clean profile).
+  const std::vector<Person>& people() const;
+  /// Contacts a person began with the robot while the robot was not driving toward it (the
+  /// robot stopped, turning or moving away): not collisions. A contact begun while the robot's
+  /// true velocity toward the person exceeds 0.05 m/s is a collision (collisionCount()).
+  int personContactCount() const;
+  /// Puts person `index` at waypoints[0] and walks it along the rest (tests and scenarios);
+  /// `yields` false: it never stands for the robot.
+  void routePerson(int index, const std::vector<Point2>& waypoints, bool yields = true);
   /// Moves the robot instantly (kidnapping tests); its wheels keep turning.
   void teleport(const Pose2& pose);
 
