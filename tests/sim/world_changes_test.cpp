@@ -179,6 +179,7 @@ Config lidarOnly(bool realistic_world) {
   c.lidar.range_max_m = 30.0;
   c.lidar.rate_hz = 1.0 / c.sim.dt_s;  // a scan every tick
   if (realistic_world) c.world.profile = "realistic";
+  c.world.people = 0;  // the lidar's faults alone: nobody walks through the beams
   return c;
 }
 

@@ -421,7 +421,9 @@ struct WorldConfig {
   double moved_obstacle_share = 0.5;  ///< share of the map's free-standing obstacles moved
   double moved_obstacle_max_m = 1.0;  ///< farthest such a move (each axis)
   double closed_door_share = 0.2;     ///< share of the map's doors closed in the world
-  // People.
+  // People (src/sim/people.h): kinematic circles walking between random reachable free places
+  // along their own paths, seen by the lidar and the camera; a contact one begins with the robot
+  // is a collision only when the robot drove toward it (> 0.05 m/s), else a person contact.
   int people = 3;                 ///< walking people (moving obstacles)
   double person_radius_m = 0.25;  ///< a person as a circle
   double person_speed_m_s = 1.0;  ///< walking speed
