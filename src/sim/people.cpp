@@ -43,19 +43,22 @@ Crowd::Crowd(const OccupancyGrid& grid, const DistanceField& field, const WorldC
       world_(world),
       random_(random),
       needed_clearance_m_(world.person_radius_m + kWallMarginM) {
-  // Map cells a person's centre may cross: wall clearance and no marble near.
-  clear_cell_.assign(static_cast<std::size_t>(grid_.cols()) * grid_.rows(), 0);
-  const double marble_keep_out = marble_radius_m + needed_clearance_m_;
+  // Map cells a person's centre may cross: wall clearance, and no marble near.
+  const int cols = grid_.cols();
+  clear_cell_.assign(static_cast<std::size_t>(cols) * grid_.rows(), 0);
   for (int row = 0; row < grid_.rows(); ++row)
-    for (int col = 0; col < grid_.cols(); ++col) {
-      const CellIndex c{col, row};
-      if (field_.at(c) < needed_clearance_m_) continue;
-      const Point2 centre = grid_.cellCentre(c);
-      const bool near_marble = std::any_of(marbles.begin(), marbles.end(), [&](const Point2& m) {
-        return distance(m, centre) < marble_keep_out;
-      });
-      if (!near_marble) clear_cell_[static_cast<std::size_t>(row) * grid_.cols() + col] = 1;
-    }
+    for (int col = 0; col < cols; ++col)
+      if (field_.at({col, row}) >= needed_clearance_m_)
+        clear_cell_[static_cast<std::size_t>(row) * cols + col] = 1;
+  const double marble_keep_out = marble_radius_m + needed_clearance_m_;
+  for (const Point2& m : marbles) {
+    const CellIndex low = grid_.worldToCell({m.x - marble_keep_out, m.y + marble_keep_out});
+    const CellIndex high = grid_.worldToCell({m.x + marble_keep_out, m.y - marble_keep_out});
+    for (int row = std::max(0, low.row); row <= std::min(grid_.rows() - 1, high.row); ++row)
+      for (int col = std::max(0, low.col); col <= std::min(cols - 1, high.col); ++col)
+        if (distance(m, grid_.cellCentre({col, row})) < marble_keep_out)
+          clear_cell_[static_cast<std::size_t>(row) * cols + col] = 0;
+  }
   buildGraph();
   const int start_node = nearestWalkableNode({robot_start.x, robot_start.y});
   if (start_node < 0 || world_.people <= 0) return;

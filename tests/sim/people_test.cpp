@@ -70,7 +70,8 @@ TEST(People, CleanProfileHasNone) {
 }
 
 TEST(People, StartAwayFromTheRobotAndStayInReachableFreeSpaceWithTheirClearance) {
-  const Config c = peopleConfig(4);
+  Config c = peopleConfig(4);
+  c.marbles.count = 3;  // people walk around marbles too
   const OccupancyGrid grid = twoRoomsAndAClosedBox();
   const DistanceField field(grid);
   const Pose2 start{2.0, 5.0, 0.0};
@@ -78,13 +79,17 @@ TEST(People, StartAwayFromTheRobotAndStayInReachableFreeSpaceWithTheirClearance)
   ASSERT_EQ(sim.people().size(), 4u);
   for (const Person& p : sim.people())
     EXPECT_GE(distance(p.position, Point2{start.x, start.y}), 2.0);
-  // 120 s of sim time: everyone keeps radius + 5 cm from every wall and stays out of the box.
+  // 120 s of sim time: everyone keeps radius + 5 cm from every wall and marble and stays out of
+  // the box.
   bool someone_crossed_the_door = false;
   double least_clearance = 1e9;
   for (int tick = 0; tick < 12000; ++tick) {
     sim.step({0.0, 0.0});
     for (const Person& p : sim.people()) {
       least_clearance = std::min(least_clearance, field.atWorld(p.position) - p.radius_m);
+      for (const Marble& m : sim.marbles())
+        least_clearance = std::min(
+            least_clearance, distance(m.position, p.position) - c.marbles.radius_m - p.radius_m);
       const bool in_box =
           p.position.x > 14.0 && p.position.x < 18.0 && p.position.y > 6.0 && p.position.y < 9.2;
       ASSERT_FALSE(in_box) << "t " << sim.time() << " at " << p.position.x << "," << p.position.y;
