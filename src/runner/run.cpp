@@ -281,9 +281,11 @@ void summariseRun(const RunRequest& request, const Episode& episode, const RunMe
     s.world.emplace_back("realistic_doors_in_map", w->doors_found);
     s.world.emplace_back("realistic_closed_doors", w->closed_doors.size());
     // People (issue #19): a contact a person began with a robot that was not driving into it
-    // is not a collision (Simulator::personContactCount).
+    // is not a collision (person_contacts); person_collisions: the collisions (of `collisions`)
+    // in which the robot drove into a person.
     s.world.emplace_back("realistic_people", sim.people().size());
     s.world.emplace_back("realistic_person_contacts", sim.personContactCount());
+    s.world.emplace_back("realistic_person_collisions", sim.personCollisionCount());
   }
 }
 

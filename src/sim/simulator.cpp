@@ -231,6 +231,7 @@ struct Simulator::Impl {
       const double toward = d > 0.0 ? (drive.x * dx + drive.y * dy) / d : 0.0;  // m/s
       if (toward > kDroveIntoPersonM_s) {
         ++person_collisions_this_step;
+        ++person_collision_count;
         collision_points.push_back({pose.x, pose.y});
         ++collision_count;
       } else {
@@ -658,6 +659,7 @@ struct Simulator::Impl {
   std::vector<b2Body*> person_bodies;
   int person_contact_count = 0;         ///< contacts people began, not the robot's collisions
   int person_collisions_this_step = 0;  ///< contacts begun this tick that the robot drove into
+  int person_collision_count = 0;       ///< all such contacts: collisions with people
   double true_wheel_radius_left = 0, true_wheel_radius_right = 0, true_track_width = 0;
   Pose2 pose;       // true pose (double precision)
   Pose2 odom_pose;  // odometry frame, starts at zero
@@ -718,6 +720,9 @@ const std::vector<Person>& Simulator::people() const {
 }
 int Simulator::personContactCount() const {
   return impl_->person_contact_count;
+}
+int Simulator::personCollisionCount() const {
+  return impl_->person_collision_count;
 }
 void Simulator::routePerson(int index, const std::vector<Point2>& waypoints, bool yields) {
   MB_ASSERT(impl_->crowd != nullptr, "routePerson without people (clean profile)");

@@ -208,6 +208,7 @@ TEST(People, PersonWalkingIntoAStoppedRobotIsAContactNotACollision) {
   idle(sim, 500);  // 5 s at 1 m/s: it reaches the robot after 3.5 m
   EXPECT_GE(sim.personContactCount(), 1);
   EXPECT_EQ(sim.collisionCount(), 0);
+  EXPECT_EQ(sim.personCollisionCount(), 0);
   EXPECT_LT(sim.truePose().x, 4.9);  // it pushed the robot on its way
 }
 
@@ -235,6 +236,7 @@ TEST(People, RobotDrivingIntoAStandingPersonIsACollision) {
   sim.routePerson(0, {{6.0, 5.0}});
   for (int tick = 0; tick < 800; ++tick) sim.step({0.5, 0.0});
   EXPECT_EQ(sim.collisionCount(), 1);
+  EXPECT_EQ(sim.personCollisionCount(), 1);
   EXPECT_EQ(sim.personContactCount(), 0);
   ASSERT_EQ(sim.collisionPoints().size(), 1u);
   EXPECT_NEAR(sim.collisionPoints()[0].x, 6.0 - c.world.person_radius_m - c.robot.radius_m, 0.05);

@@ -106,6 +106,8 @@ class Simulator {
   /// robot stopped, turning or moving away): not collisions. A contact begun while the robot's
   /// true velocity toward the person exceeds 0.05 m/s is a collision (collisionCount()).
   int personContactCount() const;
+  /// The collisions (of collisionCount()) that the robot drove into a person.
+  int personCollisionCount() const;
   /// Puts person `index` at waypoints[0] and walks it along the rest (tests and scenarios);
   /// `yields` false: it never stands for the robot.
   void routePerson(int index, const std::vector<Point2>& waypoints, bool yields = true);
