@@ -71,12 +71,12 @@ class ContactMonitor : public b2ContactListener {
     } else if (other == static_cast<std::uintptr_t>(FixtureKind::kWall)) {
       if (wall_contacts_ == 0) ++new_collisions_;
       ++wall_contacts_;
-      touched_wall_this_step_ = true;
+      touched_obstacle_this_step_ = true;
     } else if (isPerson(other)) {
       const auto index = static_cast<std::size_t>(personIndex(other));
       if (index >= person_contacts_.size()) person_contacts_.resize(index + 1, 0);
       if (person_contacts_[index]++ == 0) people_touched_.push_back(personIndex(other));
-      touched_wall_this_step_ = true;
+      touched_obstacle_this_step_ = true;
     }
   }
   void EndContact(b2Contact* contact) override {
@@ -93,12 +93,12 @@ class ContactMonitor : public b2ContactListener {
     new_collisions_ = 0;
     touched_marbles_.clear();
     people_touched_.clear();
-    touched_wall_this_step_ = false;
+    touched_obstacle_this_step_ = false;
   }
   int newCollisions() const { return new_collisions_; }
   /// A wall or a person: Box2D's pose of the robot is the truth.
-  bool touchingWall() const {
-    return wall_contacts_ > 0 || touched_wall_this_step_ ||
+  bool touchingObstacle() const {
+    return wall_contacts_ > 0 || touched_obstacle_this_step_ ||
            std::any_of(person_contacts_.begin(), person_contacts_.end(),
                        [](int n) { return n > 0; });
   }
@@ -124,7 +124,7 @@ class ContactMonitor : public b2ContactListener {
 
   int wall_contacts_ = 0;
   int new_collisions_ = 0;
-  bool touched_wall_this_step_ = false;
+  bool touched_obstacle_this_step_ = false;
   std::vector<int> touched_marbles_;
   std::vector<int> person_contacts_;  ///< per person: its fixtures touching the robot
   std::vector<int> people_touched_;
@@ -203,8 +203,8 @@ struct Simulator::Impl {
     }
   }
 
-  // People walk over the tick (from where the robot is at its start); their bodies get the
-  // velocity that carries them there in the Box2D step.
+  // People walk over the tick (yielding to the robot where it is at the tick's start); their
+  // bodies get the velocity that carries them there in the Box2D step.
   void movePeople(double dt) {
     if (!crowd) return;
     crowd->advance((tick_count + 1) * dt, dt, {pose.x, pose.y}, config.robot.radius_m);
@@ -413,7 +413,7 @@ struct Simulator::Impl {
     movePeople(dt);
     contacts.beginStep();
     world.Step(static_cast<float>(dt), 8, 3);
-    if (contacts.touchingWall()) {
+    if (contacts.touchingObstacle()) {
       // Box2D resolved a contact: its (float) pose is the truth now.
       const b2Vec2 p = robot->GetPosition();
       const Pose2 resolved{p.x, p.y, normalizeAngle(robot->GetAngle())};
