@@ -173,6 +173,10 @@ void writeOutputs(const RunRequest& request, const OutputDirectory& out, const E
   overview.marble_radius_m = request.config.marbles.radius_m;
   overview.robot_radius_m = request.config.robot.radius_m;
   if (const WorldChanges* world = episode.worldChanges()) overview.world_grid = &world->grid;
+  std::vector<Point2> people;
+  for (const Person& p : sim.people()) people.push_back(p.position);
+  if (!people.empty()) overview.people = &people;
+  overview.person_radius_m = request.config.world.person_radius_m;
   if (mission) {
     overview.room_outlines = plan.outlines;
     overview.route = &plan.route;
@@ -298,6 +302,12 @@ void summariseRun(const RunRequest& request, const Episode& episode, const RunMe
     if (mission)
       s.world.emplace_back("realistic_closed_doors_found",
                            closedDoorsFound(w->closed_doors, mission->blockedPassages()));
+    // People (issue #19): a contact a person began with a robot that was not driving into it
+    // is not a collision (person_contacts); person_collisions: the collisions (of `collisions`)
+    // in which the robot drove into a person.
+    s.world.emplace_back("realistic_people", sim.people().size());
+    s.world.emplace_back("realistic_person_contacts", sim.personContactCount());
+    s.world.emplace_back("realistic_person_collisions", sim.personCollisionCount());
   }
 }
 
