@@ -260,6 +260,7 @@ world:
   lidar_short_return_probability: 0.01  # realistic: a spurious return, uniform short of the surface
   lidar_mixed_pixel_probability: 0.5  # realistic: a beam at a depth edge reads between the two surfaces
   lidar_depth_edge_m: 0.3  # realistic: neighbouring true ranges this far apart make a depth edge (m)
+  glass_walls: true  # realistic: the map's glass_image cells stop the robot but the lidar and the camera see through them
   camera_noise_stddev: 4.0  # realistic: Gaussian pixel noise (grey levels)
   camera_gain_stddev: 0.15  # realistic: per-frame brightness gain, relative
   camera_offset_stddev: 8.0  # realistic: per-frame exposure offset (grey levels)

@@ -531,6 +531,9 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "realistic: a beam at a depth edge reads between the two surfaces");
   v.field("lidar_depth_edge_m", c.world.lidar_depth_edge_m, between(0.0, 100.0),
           "realistic: neighbouring true ranges this far apart make a depth edge (m)");
+  v.field("glass_walls", c.world.glass_walls, anyValue(),
+          "realistic: the map's glass_image cells stop the robot but give the lidar no echo "
+          "(off, or clean: glass is an ordinary wall)");
   v.field("camera_noise_stddev", c.world.camera_noise_stddev, between(0.0, 255.0),
           "realistic: Gaussian pixel noise (grey levels)");
   v.field("camera_gain_stddev", c.world.camera_gain_stddev, between(0.0, 1.0),

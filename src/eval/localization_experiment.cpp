@@ -165,6 +165,7 @@ LocalizationRun runLocalizationCase(const std::string& case_name, std::uint64_t 
                                     const LocalizationExperimentOptions& o) {
   EpisodeSpec spec;
   spec.grid = &map.grid;
+  spec.glass = &map.glass;
   spec.config = base;
   spec.config.sim.seed = seed;
   spec.localization = LocalizationMode::kParticleFilter;

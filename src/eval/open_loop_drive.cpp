@@ -81,6 +81,7 @@ struct OpenLoopDrive::Impl {
   EpisodeSpec makeSpec(const Pose2& start) const {
     EpisodeSpec spec;
     spec.grid = &map.grid;
+    spec.glass = &map.glass;
     spec.config = config;
     spec.start = start;
     spec.max_ticks = static_cast<std::uint64_t>(controller.endTick() + settle_ticks);

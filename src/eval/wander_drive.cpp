@@ -91,6 +91,7 @@ struct WanderDrive::Impl {
   EpisodeSpec makeSpec(const Pose2& start) const {
     EpisodeSpec spec;
     spec.grid = &map.grid;
+    spec.glass = &map.glass;
     spec.config = config;
     spec.start = start;
     spec.max_ticks = ticksIn(options.duration_s, config.sim.dt_s);

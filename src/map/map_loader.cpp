@@ -39,7 +39,7 @@ namespace fs = std::filesystem;
 
 constexpr std::string_view kImageFormats = "PNG, PGM, BMP, TIFF or JPEG";
 constexpr std::string_view kAllowedYamlKeys =
-    "image, resolution, origin, negate, occupied_thresh, free_thresh, mode, start";
+    "image, resolution, origin, negate, occupied_thresh, free_thresh, mode, start, glass_image";
 
 // ---------------------------------------------------------------------------------------------
 // Errors
@@ -447,9 +447,10 @@ YAML::Node parseYamlFile(const std::string& path) {
 void checkKeys(const YAML::Node& root, const std::string& path) {
   for (const auto& entry : root) {
     const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : "";
-    const bool known = !key.empty() && (key == "image" || key == "resolution" || key == "origin" ||
-                                        key == "negate" || key == "occupied_thresh" ||
-                                        key == "free_thresh" || key == "mode" || key == "start");
+    const bool known =
+        !key.empty() && (key == "image" || key == "resolution" || key == "origin" ||
+                         key == "negate" || key == "occupied_thresh" || key == "free_thresh" ||
+                         key == "mode" || key == "start" || key == "glass_image");
     if (!known) {
       fail(kYaml, path,
            "unknown key " + (key.empty() ? describe(entry.first) : "'" + key + "'") + " at line " +
@@ -469,17 +470,71 @@ YAML::Node requireKey(const YAML::Node& root, const std::string& path, std::stri
   return node;
 }
 
-/// The image path from the YAML, relative to the YAML's folder unless absolute.
-std::string resolveImagePath(const YAML::Node& root, const std::string& path) {
-  const YAML::Node node = requireKey(root, path, "image", "an image file name");
-  if (!node.IsScalar() || node.Scalar().empty()) failKey(path, "image", node, "an image file name");
+/// An image path from the YAML (key `image` or `glass_image`), relative to the YAML's folder
+/// unless absolute; it must exist.
+std::string resolveImageKey(const YAML::Node& node, const std::string& path, std::string_view key) {
+  if (!node.IsScalar() || node.Scalar().empty()) failKey(path, key, node, "an image file name");
   const fs::path image(node.Scalar());
   const fs::path resolved = image.is_absolute() ? image : fs::path(path).parent_path() / image;
   if (!fs::exists(resolved)) {
     fail(kYaml, path,
-         "image '" + node.Scalar() + "' does not exist (looked for '" + resolved.string() + "')");
+         std::string(key) + " '" + node.Scalar() + "' does not exist (looked for '" +
+             resolved.string() + "')");
   }
   return resolved.string();
+}
+
+/// The image path from the YAML, relative to the YAML's folder unless absolute.
+std::string resolveImagePath(const YAML::Node& root, const std::string& path) {
+  return resolveImageKey(requireKey(root, path, "image", "an image file name"), path, "image");
+}
+
+// Glass (issue #19): a pixel of the glass image darker than this grey level (0..255) is glass.
+constexpr double kGlassBelowGrey = 128.0;
+
+template <typename Channel>
+void markGlass(const cv::Mat& image, LoadedMap& loaded) {
+  for (int row = 0; row < image.rows; ++row) {
+    const Channel* pixels = image.ptr<Channel>(row);
+    for (int col = 0; col < image.cols; ++col) {
+      const Pixel pixel = readPixel(pixels, col, image.channels());
+      if (pixel.transparent || !(pixel.value < kGlassBelowGrey)) continue;
+      loaded.glass.setGlass({col, row});
+      loaded.grid.set({col, row}, CellState::kOccupied);  // glass is a wall in the map
+    }
+  }
+}
+
+/// Reads the YAML's glass_image into loaded.glass and makes its glass cells occupied.
+void loadGlassImage(const YAML::Node& node, const std::string& path, double resolution_m,
+                    LoadedMap& loaded) {
+  loaded.glass_image_path = resolveImageKey(node, path, "glass_image");
+  const std::string what = std::string(kYaml) + " '" + path + "': glass_image";
+  const cv::Mat image = decodeImage(loaded.glass_image_path, what, resolution_m);
+  const int channels = image.channels();
+  if (channels < 1 || channels > 4) {
+    fail(what, loaded.glass_image_path,
+         "has " + std::to_string(channels) + " channels (expected 1, 2, 3 or 4)");
+  }
+  if (image.cols != loaded.grid.cols() || image.rows != loaded.grid.rows()) {
+    fail(what, loaded.glass_image_path,
+         "is " + std::to_string(image.cols) + " x " + std::to_string(image.rows) +
+             " px, the map image '" + loaded.image_path + "' is " +
+             std::to_string(loaded.grid.cols()) + " x " + std::to_string(loaded.grid.rows()) +
+             " px (expected the same size)");
+  }
+  loaded.glass = GlassMask(image.cols, image.rows);
+  switch (image.depth()) {
+    case CV_8U:
+      markGlass<std::uint8_t>(image, loaded);
+      break;
+    case CV_16U:
+      markGlass<std::uint16_t>(image, loaded);
+      break;
+    default:
+      fail(what, loaded.glass_image_path,
+           "has a pixel type other than 8- or 16-bit unsigned (expected 8- or 16-bit)");
+  }
 }
 
 LoadedMap loadYamlMap(const std::string& path, const MapLoadOptions& options) {
@@ -539,6 +594,8 @@ LoadedMap loadYamlMap(const std::string& path, const MapLoadOptions& options) {
   const cv::Mat image = decodeImage(loaded.image_path, what, resolution_m);
   loaded.grid = gridFromImage(image, resolution_m, {origin[0], origin[1]}, thresholds, what,
                               loaded.image_path);
+  if (const YAML::Node glass = root["glass_image"])
+    loadGlassImage(glass, path, resolution_m, loaded);
   return loaded;
 }
 

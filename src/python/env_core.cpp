@@ -63,6 +63,7 @@ EnvWorld makeWorld(const EnvArgs& args) {
   world.map = std::make_shared<const LoadedMap>(loadMap(
       args.map_path, {c.map.resolution_m, c.map.negate, c.map.occupied_thresh, c.map.free_thresh}));
   spec.grid = &world.map->grid;
+  spec.glass = &world.map->glass;
   spec.start = startFrom(args, *world.map, c);
   spec.action = parseAction(args.action);
   spec.localization = parseLocalization(args.localization);

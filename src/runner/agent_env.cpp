@@ -49,6 +49,7 @@ AgentEnv::~AgentEnv() = default;
 void AgentEnv::reset(std::uint64_t seed) {
   EpisodeSpec spec;
   spec.grid = spec_.grid;
+  spec.glass = spec_.glass;
   spec.config = spec_.config;
   spec.config.sim.seed = seed;
   spec.start = spec_.start;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <future>
+#include <optional>
 
 #include "marblebot/core/error.h"
 #include "marblebot/core/random.h"
@@ -110,9 +111,13 @@ std::uint64_t ticksIn(double duration_s, double dt_s) {
 // Camera frames for the robot stack, rendered from the true pose (the simulator's side).
 struct Episode::CameraFeed {
   /// `world`: the grid of the true world (the map, or the realistic profile's world);
-  /// `changes`: the realistic profile's world (its distractors are drawn), else null.
-  CameraFeed(const EpisodeSpec& spec, const OccupancyGrid& world, const WorldChanges* changes)
-      : renderer(world, spec.config.camera, spec.config.marbles.radius_m),
+  /// `changes`: the realistic profile's world (its distractors are drawn), else null; `glass`:
+  /// the map's glass, which the camera sees through where the lidar does (transparentGlass).
+  CameraFeed(const EpisodeSpec& spec, const OccupancyGrid& world, const WorldChanges* changes,
+             const GlassMask& glass)
+      : seen_through(seenThrough(world, glass, spec.config.world)),
+        renderer(seen_through ? *seen_through : world, spec.config.camera,
+                 spec.config.marbles.radius_m),
         noise(spec.config.sim.seed, "camera"),
         noisy(spec.config.camera.noise_stddev > 0),
         effects(CameraEffects::fromWorld(spec.config.world)),
@@ -124,6 +129,14 @@ struct Episode::CameraFeed {
     last = renderer.render(sim.truePose(), sim.marbles(), objects, noisy ? &noise : nullptr);
     applyCameraEffects(last, effects, sim.trueVelocity().turn_rate_rad_s, effects_random);
     return last;
+  }
+  // The world's walls without the glass the camera sees through; nullopt: no such glass.
+  static std::optional<OccupancyGrid> seenThrough(const OccupancyGrid& world,
+                                                  const GlassMask& glass,
+                                                  const WorldConfig& config) {
+    const GlassMask clear = transparentGlass(world, glass, config);
+    if (clear.empty()) return std::nullopt;
+    return withoutGlass(world, clear);
   }
   static SceneObject sceneObjectOf(const Distractor& d) {
     const std::array<std::uint8_t, 3> bgr{d.b, d.g, d.r};
@@ -137,7 +150,8 @@ struct Episode::CameraFeed {
     }
     return SceneObject::sphere(d.at, 0.5 * d.length_m, bgr);
   }
-  CameraRenderer renderer;
+  std::optional<OccupancyGrid> seen_through;  ///< the renderer's walls when glass is see-through
+  CameraRenderer renderer;                    ///< keeps a reference to its grid
   RandomStream noise;
   bool noisy;
   CameraEffects effects;             ///< all zero in the clean profile: nothing drawn or applied
@@ -176,9 +190,10 @@ Episode::Episode(const EpisodeSpec& spec, const BehaviourFactory& make_behaviour
   // The simulated world: the map itself, or (realistic profile) the map with the changes the
   // robot is not told of; the robot stack and the behaviour keep the map.
   const OccupancyGrid* world_grid = spec_.grid;
+  const GlassMask glass = spec_.glass ? *spec_.glass : GlassMask();
   auto build_world = [&] {
     if (!spec_.config.world.realistic()) {
-      sim_ = std::make_unique<Simulator>(*spec_.grid, field, spec_.config, spec_.start);
+      sim_ = std::make_unique<Simulator>(*spec_.grid, field, spec_.config, spec_.start, glass);
       return;
     }
     world_ = std::make_unique<WorldChanges>(
@@ -186,7 +201,7 @@ Episode::Episode(const EpisodeSpec& spec, const BehaviourFactory& make_behaviour
                            spec_.start, spec_.config.sim.seed));
     world_grid = &world_->grid;
     sim_ = std::make_unique<Simulator>(world_->body_grid, DistanceField(world_->body_grid),
-                                       spec_.config, spec_.start);
+                                       spec_.config, spec_.start, glass);
   };
   if (spec_.parallel_setup) {
     // The three parts read the map and the field and share nothing else. An error of the world
@@ -204,7 +219,7 @@ Episode::Episode(const EpisodeSpec& spec, const BehaviourFactory& make_behaviour
   MB_ASSERT(behaviour_ != nullptr, "episode without a behaviour");
   max_ticks_ = spec_.max_ticks > 0 ? spec_.max_ticks : ticksIn(timeLimitS(), spec_.config.sim.dt_s);
   if (spec_.vision || spec_.camera)
-    camera_ = std::make_unique<CameraFeed>(spec_, *world_grid, world_.get());
+    camera_ = std::make_unique<CameraFeed>(spec_, *world_grid, world_.get(), glass);
   record_.estimate = spec_.start;
   record_.odometry_world = spec_.start;
   record_.belief = stack_->localization.belief(spec_.start);

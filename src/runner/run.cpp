@@ -276,6 +276,9 @@ void summariseRun(const RunRequest& request, const Episode& episode, const RunMe
     s.world.emplace_back("realistic_moved_obstacles", w->moved_obstacles.size());
     s.world.emplace_back("realistic_doors_in_map", w->doors_found);
     s.world.emplace_back("realistic_closed_doors", w->closed_doors.size());
+    // Only with glass, so a map without it writes what it wrote before.
+    if (sim.info().glass_cells > 0)
+      s.world.emplace_back("realistic_glass_cells", sim.info().glass_cells);
   }
 }
 
@@ -408,6 +411,7 @@ struct RunRecorders {
 EpisodeSpec episodeSpec(const RunRequest& request) {
   EpisodeSpec spec;
   spec.grid = &request.map->grid;
+  spec.glass = &request.map->glass;
   spec.config = request.config;
   spec.start = request.start;
   spec.localization = request.localization;

@@ -17,8 +17,14 @@
 namespace marblebot {
 namespace {
 
-// What a fixture is, stored in its user data.
-enum class FixtureKind : std::uintptr_t { kWall = 1, kRobot = 2, kMarbleBase = 1000 };
+// What a fixture is, stored in its user data. Glass (issue #19) is a wall the lidar sees
+// through.
+enum class FixtureKind : std::uintptr_t { kWall = 1, kRobot = 2, kGlass = 3, kMarbleBase = 1000 };
+
+bool isWall(std::uintptr_t tag) {
+  return tag == static_cast<std::uintptr_t>(FixtureKind::kWall) ||
+         tag == static_cast<std::uintptr_t>(FixtureKind::kGlass);
+}
 
 std::uintptr_t marbleTag(int id) {
   return static_cast<std::uintptr_t>(FixtureKind::kMarbleBase) + static_cast<std::uintptr_t>(id);
@@ -51,7 +57,7 @@ class ContactMonitor : public b2ContactListener {
     if (!robotPair(contact, other)) return;
     if (isMarble(other)) {
       touched_marbles_.push_back(marbleId(other));
-    } else if (other == static_cast<std::uintptr_t>(FixtureKind::kWall)) {
+    } else if (isWall(other)) {
       if (wall_contacts_ == 0) ++new_collisions_;
       ++wall_contacts_;
       touched_wall_this_step_ = true;
@@ -60,8 +66,7 @@ class ContactMonitor : public b2ContactListener {
   void EndContact(b2Contact* contact) override {
     std::uintptr_t other = 0;
     if (!robotPair(contact, other)) return;
-    if (other == static_cast<std::uintptr_t>(FixtureKind::kWall) && wall_contacts_ > 0)
-      --wall_contacts_;
+    if (isWall(other) && wall_contacts_ > 0) --wall_contacts_;
   }
 
   void beginStep() {
@@ -95,11 +100,14 @@ class ContactMonitor : public b2ContactListener {
   std::vector<int> touched_marbles_;
 };
 
-// Closest hit of a ray, ignoring the robot itself.
+// Closest hit of a ray, ignoring the robot itself and glass (there is glass only when the
+// lidar sees through it).
 class ClosestHit : public b2RayCastCallback {
  public:
   float ReportFixture(b2Fixture* fixture, const b2Vec2&, const b2Vec2&, float fraction) override {
-    if (fixture->GetUserData().pointer == static_cast<std::uintptr_t>(FixtureKind::kRobot))
+    const std::uintptr_t tag = fixture->GetUserData().pointer;
+    if (tag == static_cast<std::uintptr_t>(FixtureKind::kRobot) ||
+        tag == static_cast<std::uintptr_t>(FixtureKind::kGlass))
       return -1.0f;  // ignore and continue
     fraction_ = std::min(fraction_, fraction);
     return fraction;  // clip the ray to this hit
@@ -114,9 +122,10 @@ class ClosestHit : public b2RayCastCallback {
 
 struct Simulator::Impl {
   Impl(const OccupancyGrid& grid, const DistanceField& field, const Config& config,
-       const Pose2& start)
+       const Pose2& start, const GlassMask& glass_mask)
       : config(config),
-        grid(grid),
+        glass(transparentGlass(grid, glass_mask, config.world)),
+        grid(withoutGlass(grid, glass)),
         world(b2Vec2(0.0f, 0.0f)),
         motors(config.motor),
         build_random(config.sim.seed, "robot-build"),
@@ -127,7 +136,10 @@ struct Simulator::Impl {
         pose(start) {
     world.SetContactListener(&contacts);
     drawRobotErrors();
-    buildWalls(grid);
+    buildWalls(this->grid, FixtureKind::kWall);
+    if (!glass.empty()) buildWalls(glassWalls(grid), FixtureKind::kGlass);
+    info.glass_cells = glass.glassCellCount();
+    closeBorder();
     estimateCastCosts();
     use_box2d_ray_cast =
         config.lidar.box2d_ray_cast &&
@@ -154,37 +166,57 @@ struct Simulator::Impl {
         config.robot.track_width_m * (1.0 + build_random.gaussian(0.0, o.track_width_error_stddev));
   }
 
-  void buildWalls(const OccupancyGrid& grid) {
-    b2BodyDef body_def;
-    body_def.type = b2_staticBody;
-    walls = world.CreateBody(&body_def);
-    const double res = grid.resolution();
-    const Point2 origin = grid.origin();
-    auto addBox = [&](double x0, double y0, double x1, double y1) {
-      b2PolygonShape box;
-      box.SetAsBox(static_cast<float>((x1 - x0) / 2), static_cast<float>((y1 - y0) / 2),
-                   b2Vec2(static_cast<float>((x0 + x1) / 2), static_cast<float>((y0 + y1) / 2)),
-                   0.0f);
-      b2FixtureDef fixture;
-      fixture.shape = &box;
-      fixture.friction = 0.3f;
-      fixture.userData.pointer = static_cast<std::uintptr_t>(FixtureKind::kWall);
-      walls->CreateFixture(&fixture);
-      ++info.wall_boxes;
-    };
-    for (const sim::CellRect& r : sim::mergeBlockedCells(grid)) {
+  // One static wall box (world m, axis-aligned) of the given kind.
+  void addWallBox(double x0, double y0, double x1, double y1, FixtureKind kind) {
+    if (!walls) {
+      b2BodyDef body_def;
+      body_def.type = b2_staticBody;
+      walls = world.CreateBody(&body_def);
+    }
+    b2PolygonShape box;
+    box.SetAsBox(static_cast<float>((x1 - x0) / 2), static_cast<float>((y1 - y0) / 2),
+                 b2Vec2(static_cast<float>((x0 + x1) / 2), static_cast<float>((y0 + y1) / 2)),
+                 0.0f);
+    b2FixtureDef fixture;
+    fixture.shape = &box;
+    fixture.friction = 0.3f;
+    fixture.userData.pointer = static_cast<std::uintptr_t>(kind);
+    walls->CreateFixture(&fixture);
+    ++info.wall_boxes;
+  }
+
+  // The non-free cells of `cells` as merged wall boxes of one kind.
+  void buildWalls(const OccupancyGrid& cells, FixtureKind kind) {
+    const double res = cells.resolution();
+    const Point2 origin = cells.origin();
+    for (const sim::CellRect& r : sim::mergeBlockedCells(cells)) {
       // Row 0 is the top of the map: row_end is the lower edge.
       const double x0 = origin.x + r.col_begin * res, x1 = origin.x + r.col_end * res;
-      const double y0 = origin.y + (grid.rows() - r.row_end) * res;
-      const double y1 = origin.y + (grid.rows() - r.row_begin) * res;
-      addBox(x0, y0, x1, y1);
+      const double y0 = origin.y + (cells.rows() - r.row_end) * res;
+      const double y1 = origin.y + (cells.rows() - r.row_begin) * res;
+      addWallBox(x0, y0, x1, y1, kind);
     }
-    // Close the map at its border: one thick box on each side, outside the grid.
+  }
+
+  // The glass cells alone as walls (the rest free), for their own fixtures.
+  OccupancyGrid glassWalls(const OccupancyGrid& walls_grid) const {
+    OccupancyGrid only(walls_grid.cols(), walls_grid.rows(), walls_grid.resolution(),
+                       walls_grid.origin(), CellState::kFree);
+    for (int row = 0; row < only.rows(); ++row)
+      for (int col = 0; col < only.cols(); ++col)
+        if (glass.isGlass({col, row})) only.set({col, row}, CellState::kOccupied);
+    return only;
+  }
+
+  // Closes the map at its border: one thick box on each side, outside the grid.
+  void closeBorder() {
+    const Point2 origin = grid.origin();
     const double w = grid.widthMetres(), h = grid.heightMetres(), t = 1.0;
-    addBox(origin.x - t, origin.y - t, origin.x + w + t, origin.y);
-    addBox(origin.x - t, origin.y + h, origin.x + w + t, origin.y + h + t);
-    addBox(origin.x - t, origin.y, origin.x, origin.y + h);
-    addBox(origin.x + w, origin.y, origin.x + w + t, origin.y + h);
+    const FixtureKind k = FixtureKind::kWall;
+    addWallBox(origin.x - t, origin.y - t, origin.x + w + t, origin.y, k);
+    addWallBox(origin.x - t, origin.y + h, origin.x + w + t, origin.y + h + t, k);
+    addWallBox(origin.x - t, origin.y, origin.x, origin.y + h, k);
+    addWallBox(origin.x + w, origin.y, origin.x + w + t, origin.y + h, k);
   }
 
   // The lidar casters' cost model (issue #14), from the map alone, so the choice is the same on
@@ -523,7 +555,8 @@ struct Simulator::Impl {
   }
 
   Config config;
-  OccupancyGrid grid;  // the walls, for the grid ray caster
+  GlassMask glass;     // glass the lidar sees through (transparentGlass); empty: none
+  OccupancyGrid grid;  // the walls the lidar sees (glass left out), for the grid ray caster
   b2World world;
   ContactMonitor contacts;
   MotorIntegrator motors;
@@ -552,8 +585,8 @@ struct Simulator::Impl {
 Simulator::Simulator(const OccupancyGrid& grid, const Config& config, const Pose2& start)
     : Simulator(grid, DistanceField(grid), config, start) {}
 Simulator::Simulator(const OccupancyGrid& grid, const DistanceField& field, const Config& config,
-                     const Pose2& start)
-    : impl_(std::make_unique<Impl>(grid, field, config, start)) {}
+                     const Pose2& start, const GlassMask& glass)
+    : impl_(std::make_unique<Impl>(grid, field, config, start, glass)) {}
 Simulator::~Simulator() = default;
 
 StepResult Simulator::step(const VelocityCommand& command) {
@@ -594,6 +627,18 @@ void Simulator::teleport(const Pose2& pose) {
   impl_->pose = pose;
   impl_->robot->SetTransform(b2Vec2(static_cast<float>(pose.x), static_cast<float>(pose.y)),
                              static_cast<float>(pose.theta));
+}
+
+GlassMask transparentGlass(const OccupancyGrid& world, const GlassMask& glass,
+                           const WorldConfig& config) {
+  if (!config.realistic() || !config.glass_walls || glass.empty()) return {};
+  MB_ASSERT(glass.cols() == world.cols() && glass.rows() == world.rows(),
+            "glass mask and world differ in size");
+  GlassMask seen_through(world.cols(), world.rows());
+  for (int row = 0; row < world.rows(); ++row)
+    for (int col = 0; col < world.cols(); ++col)
+      if (glass.isGlass({col, row}) && !world.isFree({col, row})) seen_through.setGlass({col, row});
+  return seen_through;
 }
 
 }  // namespace marblebot

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -545,6 +546,119 @@ TEST_F(MapLoaderTest, PngWithCorruptImageDataIsNamedDamaged) {
   for (int k = 0; k < 4; ++k) bytes[idat + 4 + length + k] = static_cast<char>(crc >> (24 - 8 * k));
   const fs::path bad = writeText("corrupt.png", bytes);
   expectInputError(bad, "corrupt.png", "damaged PNG: its image data stream could not be decoded");
+}
+
+// ------------------------------------------------------------------------------------------
+// Glass (issue #19): a second image marks glass walls
+
+// A 4 x 3 map, free but for wall pixels at (col 0, row 2) and (3, 2), and a glass image drawn
+// by hand: glass is a grey value below 128, so 0 at (0, 0), 127 at (2, 1) and 40 at (3, 2) (on
+// a wall) are glass; 128 at (1, 0), 200 at (1, 1) and 255 elsewhere are not. (0, 0) and (2, 1)
+// are free in the map image and become walls.
+TEST_F(MapLoaderTest, GlassImageMarksExactlyTheDarkPixels) {
+  writeImage("map.png", (cv::Mat_<std::uint8_t>(3, 4) << 254, 254, 254, 254, 254, 254, 254, 254, 0,
+                         254, 254, 0));
+  writeImage("map_glass.png", (cv::Mat_<std::uint8_t>(3, 4) << 0, 128, 255, 255, 255, 200, 127, 255,
+                               255, 255, 255, 40));
+  const fs::path yaml =
+      writeYaml("glass.yaml",
+                "image: map.png\nglass_image: map_glass.png\nresolution: 0.1\norigin: [0, 0, 0]\n");
+  const LoadedMap map = loadMap(yaml.string());
+  const std::vector<CellIndex> glass = {{0, 0}, {2, 1}, {3, 2}};
+  EXPECT_EQ(map.glass.glassCellCount(), 3);
+  EXPECT_EQ(map.glass_image_path, path("map_glass.png").string());
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 4; ++col) {
+      const bool expected =
+          std::find(glass.begin(), glass.end(), CellIndex{col, row}) != glass.end();
+      EXPECT_EQ(map.glass.isGlass({col, row}), expected) << col << "," << row;
+      const CellState state = expected || (row == 2 && (col == 0 || col == 3)) ? kO : kF;
+      EXPECT_EQ(map.grid.at({col, row}), state) << col << "," << row;
+    }
+  // What a lidar sees through the glass: every glass cell free, the opaque wall (0, 2) kept.
+  const OccupancyGrid seen = withoutGlass(map.grid, map.glass);
+  EXPECT_EQ(seen.freeCellCount(), 11);
+  EXPECT_EQ(seen.at({0, 2}), kO);
+  EXPECT_EQ(seen.at({3, 2}), kF);
+}
+
+TEST_F(MapLoaderTest, GlassColourAlphaAndSixteenBitFollowTheMapPixelRules) {
+  writeImage("map.png", cv::Mat(1, 4, CV_8UC1, cv::Scalar(254)));
+  // BGRA: (30, 30, 30, 255) dark -> glass; (30, 30, 30, 0) transparent -> not glass;
+  // (0, 0, 255, 255) mean 85 -> glass; (255, 255, 0, 255) mean 170 -> not.
+  cv::Mat colour(1, 4, CV_8UC4);
+  colour.at<cv::Vec4b>(0, 0) = {30, 30, 30, 255};
+  colour.at<cv::Vec4b>(0, 1) = {30, 30, 30, 0};
+  colour.at<cv::Vec4b>(0, 2) = {0, 0, 255, 255};
+  colour.at<cv::Vec4b>(0, 3) = {255, 255, 0, 255};
+  writeImage("colour.png", colour);
+  const std::string head = "image: map.png\nresolution: 0.1\norigin: [0, 0, 0]\n";
+  LoadedMap map = loadMap(writeYaml("c.yaml", head + "glass_image: colour.png\n").string());
+  EXPECT_TRUE(map.glass.isGlass({0, 0}));
+  EXPECT_FALSE(map.glass.isGlass({1, 0}));
+  EXPECT_TRUE(map.glass.isGlass({2, 0}));
+  EXPECT_FALSE(map.glass.isGlass({3, 0}));
+  // 16-bit: 32767 / 257 = 127.5 -> glass; 33000 / 257 = 128.4 -> not.
+  writeImage("deep.png", (cv::Mat_<std::uint16_t>(1, 4) << 32767, 33000, 0, 65535));
+  map = loadMap(writeYaml("d.yaml", head + "glass_image: deep.png\n").string());
+  EXPECT_TRUE(map.glass.isGlass({0, 0}));
+  EXPECT_FALSE(map.glass.isGlass({1, 0}));
+  EXPECT_TRUE(map.glass.isGlass({2, 0}));
+  EXPECT_FALSE(map.glass.isGlass({3, 0}));
+  EXPECT_EQ(map.glass.glassCellCount(), 2);
+}
+
+TEST_F(MapLoaderTest, NoGlassImageNoGlass) {
+  writeSmallPng();
+  const LoadedMap map = loadMap(
+      writeYaml("plain.yaml", "image: map.png\nresolution: 0.1\norigin: [0, 0, 0]\n").string());
+  EXPECT_TRUE(map.glass.empty());
+  EXPECT_TRUE(map.glass_image_path.empty());
+  EXPECT_EQ(cellsOf(withoutGlass(map.grid, map.glass)), cellsOf(map.grid));
+}
+
+TEST_F(MapLoaderTest, GlassImageIsRelativeToTheYamlFolder) {
+  fs::create_directories(path("sub"));
+  writeImage("sub/map.png", cv::Mat(2, 2, CV_8UC1, cv::Scalar(254)));
+  writeImage("sub/g.png", (cv::Mat_<std::uint8_t>(2, 2) << 255, 0, 255, 255));
+  const fs::path yaml = writeYaml(
+      "sub/m.yaml", "image: map.png\nglass_image: g.png\nresolution: 0.1\norigin: [0, 0, 0]\n");
+  const LoadedMap map = loadMap(yaml.string());
+  EXPECT_TRUE(map.glass.isGlass({1, 0}));
+  EXPECT_EQ(map.glass.glassCellCount(), 1);
+}
+
+TEST_F(MapLoaderTest, BadGlassImagesNameTheFile) {
+  writeSmallPng();  // 3 x 2
+  const std::string head = "image: map.png\nresolution: 0.1\norigin: [0, 0, 0]\n";
+  std::string m = expectInputError(writeYaml("gone.yaml", head + "glass_image: nothere.png\n"),
+                                   "gone.yaml", "nothere.png");
+  EXPECT_NE(m.find("glass_image"), std::string::npos) << m;
+  EXPECT_NE(m.find("does not exist"), std::string::npos) << m;
+
+  writeImage("big.png", cv::Mat(3, 3, CV_8UC1, cv::Scalar(0)));
+  m = expectInputError(writeYaml("size.yaml", head + "glass_image: big.png\n"), "size.yaml",
+                       "big.png");
+  EXPECT_NE(m.find("3 x 3 px"), std::string::npos) << m;
+  EXPECT_NE(m.find("3 x 2 px"), std::string::npos) << m;
+  EXPECT_NE(m.find("same size"), std::string::npos) << m;
+
+  writeText("notes.txt", "not a picture");
+  m = expectInputError(writeYaml("txt.yaml", head + "glass_image: notes.txt\n"), "txt.yaml",
+                       "notes.txt");
+  EXPECT_NE(m.find("glass_image"), std::string::npos) << m;
+
+  const std::vector<char> bytes =
+      readBytes(writeImage("whole.png", cv::Mat(2, 3, CV_8UC1, cv::Scalar(0))));
+  writeBytes("cut.png", std::vector<char>(bytes.begin(), bytes.end() - 20));
+  m = expectInputError(writeYaml("cut.yaml", head + "glass_image: cut.png\n"), "cut.yaml",
+                       "cut.png");
+  EXPECT_NE(m.find("truncated"), std::string::npos) << m;
+
+  expectInputError(writeYaml("list.yaml", head + "glass_image: [a, b]\n"), "list.yaml",
+                   "'glass_image'");
+  expectInputError(writeYaml("blank.yaml", head + "glass_image: ''\n"), "blank.yaml",
+                   "'glass_image'");
 }
 
 }  // namespace

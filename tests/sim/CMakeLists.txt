@@ -8,3 +8,4 @@ marblebot_test(world_changes_test SOURCES world_changes_test.cpp LIBS marblebot:
 marblebot_test(scene_objects_test SOURCES scene_objects_test.cpp
   LIBS marblebot::sim marblebot::map marblebot_opencv)
 marblebot_test(camera_effects_test SOURCES camera_effects_test.cpp LIBS marblebot::sim)
+marblebot_test(glass_test SOURCES glass_test.cpp LIBS marblebot::sim marblebot::map)

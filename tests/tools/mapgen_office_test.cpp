@@ -380,4 +380,50 @@ TEST(mapgen, OfficeHonoursSizeAndName) {
   expectStartInTheOpen(a);
 }
 
+// Issue #19: --glass-share marks room walls as glass in a second image named by the YAML; the
+// plan itself is the same, glass lies only on its walls (never the outer wall), a scan keeps
+// glass only where it is not free, and share 0 writes exactly what no option writes.
+TEST(mapgen, GlassShareMarksRoomWallsWithoutChangingThePlan) {
+  const fs::path dir = suiteDir() / "glass";
+  const std::string out = " --out " + quoted(dir) + " >/dev/null";
+  ASSERT_EQ(run(generator() + " office --seed 2 --glass-share 0 --name zero" + out), 0);
+  EXPECT_EQ(readBytes(dir / "zero.png"), readBytes(withPng(office(2))));
+  EXPECT_EQ(readBytes(dir / "zero.yaml").find("glass_image"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "zero_glass.png"));
+
+  ASSERT_EQ(run(generator() + " office --seed 2 --glass-share 0.3 --name g" + out), 0);
+  EXPECT_EQ(readBytes(dir / "g.png"), readBytes(withPng(office(2))));
+  EXPECT_NE(readBytes(dir / "g.yaml").find("glass_image: g_glass.png"), std::string::npos);
+  const marblebot::LoadedMap map = marblebot::loadMap((dir / "g.yaml").string());
+  const cv::Mat plan = cv::imread((dir / "g.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(plan.rows, map.grid.rows());
+  EXPECT_GT(map.glass.glassCellCount(), 1000);
+  int on_wall = 0, on_border = 0;
+  for (int row = 0; row < plan.rows; ++row)
+    for (int col = 0; col < plan.cols; ++col) {
+      if (!map.glass.isGlass({col, row})) continue;
+      on_wall += plan.at<unsigned char>(row, col) == 0;
+      on_border += row < 2 || col < 2 || row >= plan.rows - 2 || col >= plan.cols - 2;
+    }
+  EXPECT_EQ(on_wall, map.glass.glassCellCount());
+  EXPECT_EQ(on_border, 0);
+
+  ASSERT_EQ(run(generator() + " office --seed 2 --scan --glass-share 0.3 --name gs" + out), 0);
+  const marblebot::LoadedMap scan = marblebot::loadMap((dir / "gs.yaml").string());
+  const cv::Mat scan_image = cv::imread((dir / "gs.png").string(), cv::IMREAD_UNCHANGED);
+  EXPECT_GT(scan.glass.glassCellCount(), 1000);
+  int on_free = 0;
+  for (int row = 0; row < scan_image.rows; ++row)
+    for (int col = 0; col < scan_image.cols; ++col)
+      on_free += scan.glass.isGlass({col, row}) && scan_image.at<unsigned char>(row, col) == 254;
+  EXPECT_EQ(on_free, 0);
+  const Analysis a = analyse(dir / "gs.yaml");
+  expectOneRegion(a, a.free_cells);
+
+  const std::string quiet = " 2>/dev/null";
+  EXPECT_EQ(run(generator() + " office --seed 1 --glass-share 1.5 --out " + quoted(dir) + quiet),
+            2);
+  EXPECT_EQ(run(generator() + " office --seed 1 --glass-share x --out " + quoted(dir) + quiet), 2);
+}
+
 }  // namespace

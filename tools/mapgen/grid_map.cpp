@@ -22,7 +22,8 @@ std::string formatNumber(double value) {
   return text;
 }
 
-std::string gridMapYaml(const GridMap& map, const std::string& image_name) {
+std::string gridMapYaml(const GridMap& map, const std::string& image_name,
+                        const std::string& glass_name) {
   std::string text = "image: " + image_name + "\n" +
                      "resolution: " + formatNumber(map.resolution_m) + "\n" + "origin: [" +
                      formatNumber(map.origin.x) + ", " + formatNumber(map.origin.y) +
@@ -34,6 +35,7 @@ std::string gridMapYaml(const GridMap& map, const std::string& image_name) {
     text += "start: [" + formatNumber(map.start->x) + ", " + formatNumber(map.start->y) + ", " +
             formatNumber(map.start->theta) + "]\n";
   }
+  if (!glass_name.empty()) text += "glass_image: " + glass_name + "\n";
   return text;
 }
 
@@ -45,9 +47,17 @@ std::string writeGridMap(const GridMap& map, const fs::path& dir, const std::str
   const std::vector<int> png_params{cv::IMWRITE_PNG_COMPRESSION, 9};
   const fs::path png = fs::path(base).replace_extension(".png");
   if (!cv::imwrite(png.string(), map.image, png_params)) return "cannot write " + png.string();
+  std::string glass_name;
+  if (!map.glass.empty()) {
+    const fs::path glass_png = fs::path(base.string() + "_glass.png");
+    const cv::Mat glass_image = map.glass == 0;  // glass 0 (dark), the rest 255
+    if (!cv::imwrite(glass_png.string(), glass_image, png_params))
+      return "cannot write " + glass_png.string();
+    glass_name = glass_png.filename().string();
+  }
   const fs::path yaml = fs::path(base).replace_extension(".yaml");
   std::ofstream file(yaml, std::ios::binary);
-  file << gridMapYaml(map, png.filename().string());
+  file << gridMapYaml(map, png.filename().string(), glass_name);
   if (!file) return "cannot write " + yaml.string();
   return {};
 }

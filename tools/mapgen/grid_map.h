@@ -26,17 +26,24 @@ struct GridMap {
   double resolution_m = 0.05;  // m per pixel
   Point origin;                // m, world position of the lower-left pixel corner
   std::optional<Pose> start;   // world pose
+  // Glass walls (issue #19): CV_8UC1 of the image's size, 255 where a wall pixel is glass, else
+  // 0; empty: the map has none (no glass image is written).
+  cv::Mat glass;
 };
 
 // Shortest fixed-point text with at most 5 decimals and at least one ("0.05", "27.5", "0.0"),
 // so the YAML text never depends on locale or printf's %g choices.
 std::string formatNumber(double value);
 
-// The map_server YAML text for `map` whose image file is `image_name`.
-std::string gridMapYaml(const GridMap& map, const std::string& image_name);
+// The map_server YAML text for `map` whose image file is `image_name`, with
+// `glass_image: glass_name` when glass_name is not empty.
+std::string gridMapYaml(const GridMap& map, const std::string& image_name,
+                        const std::string& glass_name = {});
 
-// Writes DIR/NAME.png (maximum zlib compression, deterministic) and DIR/NAME.yaml. Returns an
-// error message, empty on success.
+// Writes DIR/NAME.png (maximum zlib compression, deterministic) and DIR/NAME.yaml, and with
+// glass DIR/NAME_glass.png (glass 0, everything else 255: marblebot's loader reads a grey value
+// below 128 as glass) named by the YAML's glass_image. Returns an error message, empty on
+// success.
 std::string writeGridMap(const GridMap& map, const std::filesystem::path& dir,
                          const std::string& name);
 

@@ -2,6 +2,7 @@
 // random office plans from a seed, and scan-like renderings of any plan.
 //   marblebot-mapgen --out DIR [--only NAME]
 //   marblebot-mapgen office --seed N --out DIR [--name NAME] [--size WxH] [--scan]
+//                           [--glass-share S]
 //   marblebot-mapgen scan --in PLAN.yaml --seed N --out DIR [--name NAME]
 // NAME is a map's relative name ("bigworld", "fixtures/maze") or its last part ("maze").
 #include <cmath>
@@ -46,9 +47,12 @@ void printUsage(std::ostream& os) {
   for (const MapSpec& spec : marblebot::mapgen::allMaps()) os << ' ' << spec.name;
   os << "\n"
         "usage: marblebot-mapgen office --seed N --out DIR [--name NAME] [--size WxH] [--scan]\n"
+        "                         [--glass-share S]\n"
         "  a random office floor plan from seed N (0.05 m/px; WxH in metres, each 15-200,\n"
         "  default random 30-80 x 20-50) as DIR/NAME.png + .yaml (NAME: office_N, or\n"
-        "  office_N_scan with --scan, which renders the plan like a lidar SLAM scan)\n"
+        "  office_N_scan with --scan, which renders the plan like a lidar SLAM scan);\n"
+        "  --glass-share S (0-1, default 0): that share of the rooms' wall sides is glass,\n"
+        "  written as DIR/NAME_glass.png and the YAML's glass_image\n"
         "usage: marblebot-mapgen scan --in PLAN.yaml --seed N --out DIR [--name NAME]\n"
         "  any plan (map_server YAML or image) rendered like a lidar SLAM scan, seed N\n"
         "  (NAME: the plan's name + _scan_N)\n";
@@ -131,6 +135,7 @@ struct GenOptions {
   std::optional<std::string> name;
   std::optional<std::pair<double, double>> size_m;
   bool scan = false;
+  double glass_share = 0.0;  // office: share of room wall sides made of glass
 };
 
 bool usageError(const std::string& command, const std::string& what) {
@@ -143,6 +148,15 @@ std::optional<std::uint64_t> parseSeed(const std::string& text) {
     return std::nullopt;
   }
   return std::stoull(text);
+}
+
+// A share in [0, 1], written as a plain decimal number ("0.1", "1").
+std::optional<double> parseShare(const std::string& text) {
+  double share = 0.0;
+  char rest = 0;
+  if (std::sscanf(text.c_str(), "%lf%c", &share, &rest) != 1) return std::nullopt;
+  if (!(share >= 0.0 && share <= 1.0)) return std::nullopt;
+  return share;
 }
 
 // "60x40" -> (60, 40) metres, each in [15, 200].
@@ -172,6 +186,11 @@ bool parseGenFlag(GenOptions& o, const std::string& arg, const std::string& valu
   } else if (arg == "--size" && o.command == "office") {
     o.size_m = parseSize(value);
     return o.size_m || usageError(o.command, "--size '" + value + "' is not WxH in metres, 15-200");
+  } else if (arg == "--glass-share" && o.command == "office") {
+    const std::optional<double> share = parseShare(value);
+    o.glass_share = share.value_or(0.0);
+    return share ||
+           usageError(o.command, "--glass-share '" + value + "' is not a number in [0, 1]");
   } else {
     return usageError(o.command, "unexpected argument '" + arg + "'");
   }
@@ -223,7 +242,10 @@ void printOffice(const std::string& name, const marblebot::mapgen::OfficeStats& 
             << " m, " << s.corridors << " corridors, " << s.rooms << " rooms, " << s.cores
             << " cores" << (s.notched ? ", a corner left out" : "") << ", " << s.doors << " doors, "
             << s.pillars << " pillars, " << s.pilasters << " pilasters, " << s.furniture
-            << " pieces of furniture (draw " << s.draws << ")\n";
+            << " pieces of furniture";
+  if (s.glass_walls > 0 || s.glass_px > 0)
+    std::cout << ", " << s.glass_walls << " glass wall sides (" << s.glass_px << " px)";
+  std::cout << " (draw " << s.draws << ")\n";
 }
 
 void printScan(const std::string& name, const marblebot::mapgen::ScanStats& s) {
@@ -236,7 +258,7 @@ int runOffice(const GenOptions& o) {
   std::string error;
   marblebot::mapgen::OfficeStats stats;
   const std::optional<marblebot::mapgen::GridMap> plan =
-      marblebot::mapgen::generateOffice({*o.seed, o.size_m}, error, &stats);
+      marblebot::mapgen::generateOffice({*o.seed, o.size_m, o.glass_share}, error, &stats);
   if (!plan) {
     std::cerr << "marblebot-mapgen office: " << error << '\n';
     return kExitRuntime;

@@ -16,6 +16,7 @@ namespace {
 constexpr int kMaxDraws = 16;
 constexpr double kRoomReachedFraction = 0.9;  // of a room's robot-fit pixels in the main region
 constexpr std::uint64_t kStartStream = 1000;  // stream ids of the seed: draws 0..kMaxDraws-1
+constexpr std::uint64_t kGlassStream = 3000;  // glass walls (the scan uses 2000)
 
 // A room's free interior as an image rectangle.
 cv::Rect roomRect(const OfficeRoom& room, int image_rows) {
@@ -109,6 +110,15 @@ std::optional<GridMap> drawOnce(const OfficeOptions& options, int draw, OfficeSt
   map.resolution_m = kResolution;
   map.start = chooseStart(*plan, image, start_rng);
   if (stats) *stats = countParts(*plan, draw);
+  if (options.glass_share > 0.0) {
+    Rng glass_rng(options.seed, kGlassStream);
+    int sides = 0;
+    map.glass = glassWalls(*plan, image, options.glass_share, glass_rng, sides);
+    if (stats) {
+      stats->glass_walls = sides;
+      stats->glass_px = cv::countNonZero(map.glass);
+    }
+  }
   return map;
 }
 

@@ -13,6 +13,9 @@ namespace marblebot::mapgen {
 struct OfficeOptions {
   std::uint64_t seed = 1;
   std::optional<std::pair<double, double>> size_m;  // (width, height); random 30-80 x 20-50
+  // Share (0-1) of the rooms' interior wall sides made of glass (issue #19); 0: no glass, the
+  // plan and its files exactly as without the option.
+  double glass_share = 0.0;
 };
 
 // What a plan holds, for the summary line.
@@ -28,6 +31,8 @@ struct OfficeStats {
   int pilasters = 0;  // on corridor walls
   int furniture = 0;
   int draws = 0;  // layouts drawn until one passed the reachability check
+  int glass_walls = 0;  // room wall sides made of glass
+  int glass_px = 0;     // their pixels
 };
 
 // The plain plan (free 254, wall 0, 0.05 m/px, origin 0) with a start pose of >= 0.6 m

@@ -115,4 +115,12 @@ void furnish(OfficePlan& plan, Rng& rng);
 // The plain plan: free 254, wall 0; image row 0 is the top (largest y).
 cv::Mat renderOffice(const OfficePlan& plan);
 
+// Glass walls (issue #19): each wall side of a furnished room is glass with probability
+// `share` (one draw per room and side, in order); its glass pixels are those of the side's
+// wall that are wall in `image` (doors stay open), less the outer wall's band and every
+// obstacle's box (furniture and pilasters against a glass wall stay opaque). Returns a
+// CV_8UC1 mask of `image`'s size (255: glass) and counts the sides made glass in `sides`.
+cv::Mat glassWalls(const OfficePlan& plan, const cv::Mat& image, double share, Rng& rng,
+                   int& sides);
+
 }  // namespace marblebot::mapgen

@@ -78,4 +78,25 @@ cv::Mat renderOffice(const OfficePlan& plan) {
   return image;
 }
 
+cv::Mat glassWalls(const OfficePlan& plan, const cv::Mat& image, double share, Rng& rng,
+                   int& sides) {
+  cv::Mat glass = cv::Mat::zeros(image.size(), CV_8UC1);
+  sides = 0;
+  for (const OfficeRoom& room : plan.rooms) {
+    if (room.kind != RoomKind::kRoom) continue;
+    for (int side = 0; side < 4; ++side) {
+      if (!rng.chance(share)) continue;
+      fill(glass, sideWall(room.lines, static_cast<Side>(side), room.wall_px[side]), 255);
+      ++sides;
+    }
+  }
+  for (const OfficeItem& item : plan.items) fill(glass, item.box, 0);
+  const int t = plan.outer_wall_px, w = plan.width_px, h = plan.height_px;
+  for (const PxBox& band :
+       {PxBox{0, 0, w, t}, PxBox{0, h - t, w, h}, PxBox{0, 0, t, h}, PxBox{w - t, 0, w, h}})
+    fill(glass, band, 0);
+  glass.setTo(0, image != kWallPixel);
+  return glass;
+}
+
 }  // namespace marblebot::mapgen

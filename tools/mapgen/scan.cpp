@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "clearance.h"
 #include "scan_artifacts.h"
@@ -65,6 +66,22 @@ Point slamOrigin(const cv::Mat& image, cv::Point start, double res, Rng& rng) {
   return {dx_m - start.x * res, dy_m - start_row_from_bottom * res};
 }
 
+// The plan's glass on the scan (issue #19): moved by the margins, kept where the scan is not
+// free (a gap cut through a glass wall stays open), and grown onto the ragged bumps and
+// specks added within 2 px of it (a glass wall's face is glass).
+cv::Mat scanGlass(const cv::Mat& plan_glass, const Margins& m, const cv::Mat& classes,
+                  const cv::Mat& added) {
+  if (plan_glass.empty()) return {};
+  cv::Mat glass;
+  cv::copyMakeBorder(plan_glass, glass, m.top, m.bottom, m.left, m.right, cv::BORDER_CONSTANT,
+                     cv::Scalar(0));
+  cv::Mat near;
+  cv::dilate(glass, near, cv::Mat::ones(5, 5, CV_8UC1));
+  glass |= near & added;
+  glass.setTo(0, classes == kFreePixel);
+  return glass;
+}
+
 }  // namespace
 
 GridMap renderScan(const GridMap& plan, std::uint64_t seed, ScanStats* stats) {
@@ -92,6 +109,7 @@ GridMap renderScan(const GridMap& plan, std::uint64_t seed, ScanStats* stats) {
   if (stats) *stats = counts;
 
   GridMap scan;
+  scan.glass = scanGlass(plan.glass, m, classes, added);
   scan.image = shadeScan(classes, rng);
   scan.resolution_m = res;
   scan.origin = slamOrigin(scan.image, start, res, rng);

@@ -431,6 +431,9 @@ struct WorldConfig {
   double lidar_short_return_probability = 0.01;  ///< a spurious return short of the surface
   double lidar_mixed_pixel_probability = 0.5;    ///< a beam at a depth edge reads in between
   double lidar_depth_edge_m = 0.3;               ///< neighbouring ranges this far apart: an edge
+  /// The map's glass (its YAML's glass_image) stops the robot but gives the lidar no echo and
+  /// the camera no wall (both see through it); false, or the clean profile: an ordinary wall.
+  bool glass_walls = true;
   // Camera.
   double camera_noise_stddev = 4.0;       ///< Gaussian pixel noise (grey levels)
   double camera_gain_stddev = 0.15;       ///< per-frame brightness gain, relative (1 +- this)

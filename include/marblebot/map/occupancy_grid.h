@@ -63,12 +63,50 @@ class OccupancyGrid {
   std::vector<CellState> cells_;
 };
 
+/// Glass (issue #19): the cells of a map that are glass walls, which stop a body but give a
+/// lidar no echo. Indexed like the map's grid (col, row, row 0 at the top); a mask without
+/// cells (the default) means no glass. Glass cells are occupied in the map's grid, so the
+/// robot knows the wall is there; only the simulator reads the mask (it is ground truth of the
+/// world's material, not something the robot's map says).
+class GlassMask {
+ public:
+  GlassMask() = default;
+  /// A mask of `cols` x `rows` cells, none glass.
+  GlassMask(int cols, int rows);
+
+  int cols() const { return cols_; }
+  int rows() const { return rows_; }
+  /// True when no cell is glass (also for the default, empty mask).
+  bool empty() const { return glass_cells_ == 0; }
+  int glassCellCount() const { return glass_cells_; }
+  /// False outside the mask.
+  bool isGlass(CellIndex c) const {
+    return c.col >= 0 && c.row >= 0 && c.col < cols_ && c.row < rows_ && cells_[index(c)] != 0;
+  }
+  void setGlass(CellIndex c);
+
+ private:
+  std::size_t index(CellIndex c) const { return static_cast<std::size_t>(c.row) * cols_ + c.col; }
+  int cols_ = 0;
+  int rows_ = 0;
+  int glass_cells_ = 0;
+  std::vector<std::uint8_t> cells_;
+};
+
+/// The grid as a lidar sees it through glass: every glass cell of `glass` set free (a mask of
+/// another size than the grid is an assertion). An empty mask gives the grid unchanged.
+OccupancyGrid withoutGlass(const OccupancyGrid& grid, const GlassMask& glass);
+
 /// A map as loaded: the grid plus what its YAML said.
 struct LoadedMap {
   OccupancyGrid grid;
   std::string source_path;          ///< the YAML or PNG given
   std::string image_path;           ///< the image actually read
   std::optional<Pose2> start_pose;  ///< YAML `start: [x, y, theta]`, if present
+  /// YAML `glass_image` (issue #19): the glass cells, each also occupied in `grid`; empty
+  /// without the key (and for a bare image).
+  GlassMask glass;
+  std::string glass_image_path;  ///< the glass image actually read; empty without one
 };
 
 /// The geometry a map may have (issue #17): wider than any real floor plan, small enough that
@@ -97,9 +135,17 @@ struct MapLoadOptions {
 /// required; the map may be at most 2 km a side and 100 million pixels (MapLimits);
 /// negate (0/1 or a boolean), occupied_thresh and free_thresh (in [0, 1], free < occupied)
 /// default to `options`; mode is trinary, scale or raw, all read as trinary (marblebot only
-/// needs free / occupied / unknown); start [x, y, theta] (m, rad) is marblebot's own key. Any
-/// other key is an error. A bare image uses the options' resolution, negate and thresholds and
-/// origin (0, 0).
+/// needs free / occupied / unknown); start [x, y, theta] (m, rad) and glass_image are
+/// marblebot's own keys. Any other key is an error. A bare image uses the options' resolution,
+/// negate and thresholds and origin (0, 0), and has no glass.
+///
+/// glass_image (issue #19, optional): a second image of exactly the map image's size, resolved
+/// like `image`, that marks glass walls. A pixel is glass when it is dark: its grey value
+/// (read as the map's pixels are: the mean of the colour channels, 16-bit scaled by /257) is
+/// below 128 and it is not transparent (alpha 0). negate and the thresholds do not apply to it.
+/// A glass cell is occupied in the grid whatever the map image shows there (so a glass wall
+/// may be drawn in the glass image alone, as a scan that did not see it would leave the map).
+/// saveMap does not write glass.
 ///
 /// Pixels: 8-bit grey, 16-bit grey (scaled to 0..255 by /257), BGR (mean of the three
 /// channels, like map_server), grey + alpha and BGRA (mean of the colour; alpha 0 is unknown).
@@ -109,8 +155,8 @@ struct MapLoadOptions {
 ///
 /// Throws InputError with one line naming the file and what is wrong (missing, unreadable,
 /// truncated or damaged image, YAML syntax error with its line, missing / unknown / wrong-typed
-/// key, out-of-range value). An all-occupied map loads: checking room for the robot is not the
-/// loader's job.
+/// key, out-of-range value, a glass image missing, damaged or of another size than the map's).
+/// An all-occupied map loads: checking room for the robot is not the loader's job.
 LoadedMap loadMap(const std::string& path, const MapLoadOptions& options = {});
 
 /// Writes the grid as an 8-bit grey PNG (free 254, occupied 0, unknown 205) and, if yaml_path

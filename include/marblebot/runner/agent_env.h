@@ -47,6 +47,7 @@ enum class ActionKind { kVelocity, kWheelSpeeds };
 
 struct AgentEnvSpec {
   const OccupancyGrid* grid = nullptr;  ///< not owned; must outlive the env
+  const GlassMask* glass = nullptr;     ///< the map's glass (simulator only); null: none
   Config config;                        ///< sim.seed is the first reset's default seed
   Pose2 start;                          ///< true start pose, known to the robot
   ActionKind action = ActionKind::kVelocity;

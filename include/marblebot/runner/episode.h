@@ -49,6 +49,9 @@ struct EpisodeSpec {
   const OccupancyGrid* grid = nullptr;  ///< the map: the world is built from it, the robot knows it
   /// The map's distance field, shared by the world and the robot stack; null: computed here.
   const DistanceField* field = nullptr;
+  /// The map's glass (LoadedMap::glass, issue #19), for the simulated world only (the robot's
+  /// map has glass as walls); null or empty: none.
+  const GlassMask* glass = nullptr;
   Config config;
   Pose2 start;  ///< true start pose; the robot is told it unless global_localization
   LocalizationMode localization = LocalizationMode::kOdometry;

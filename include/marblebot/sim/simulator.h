@@ -58,6 +58,7 @@ struct WorldInfo {
   double box2d_cast_cost_us = 0.0;
   bool box2d_caster = true;
   int marbles_placed = 0;
+  int glass_cells = 0;  ///< wall cells the lidar sees through (transparentGlass), issue #19
 };
 
 class Simulator {
@@ -66,9 +67,12 @@ class Simulator {
   /// marbles are placed at random reachable places from the run seed. Throws InputError if
   /// the requested number of marbles does not fit.
   Simulator(const OccupancyGrid& grid, const Config& config, const Pose2& start);
-  /// Same, with the map's distance field already computed (`field` of `grid`).
+  /// Same, with the map's distance field already computed (`field` of `grid`), and the
+  /// world's glass (`glass`: the size of `grid`, or empty). Glass cells that are walls of `grid`
+  /// stop the robot like any wall; with transparentGlass (the realistic profile and
+  /// world.glass_walls) the lidar sees through them, otherwise they are ordinary walls.
   Simulator(const OccupancyGrid& grid, const DistanceField& field, const Config& config,
-            const Pose2& start);
+            const Pose2& start, const GlassMask& glass = {});
   ~Simulator();
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
@@ -98,5 +102,11 @@ class Simulator {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The glass the lidar and the camera see through in a world of walls `world` (issue #19): the
+/// cells of `glass` that are not free in `world`, in the realistic profile with
+/// world.glass_walls; an empty mask otherwise (the clean profile: glass is an ordinary wall).
+GlassMask transparentGlass(const OccupancyGrid& world, const GlassMask& glass,
+                           const WorldConfig& config);
 
 }  // namespace marblebot
