@@ -500,12 +500,15 @@ void markGlass(const cv::Mat& image, LoadedMap& loaded) {
       const Pixel pixel = readPixel(pixels, col, image.channels());
       if (pixel.transparent || !(pixel.value < kGlassBelowGrey)) continue;
       loaded.glass.setGlass({col, row});
-      loaded.grid.set({col, row}, CellState::kOccupied);  // glass is a wall in the map
+      // Glass is a wall the map knows of: a free cell becomes occupied; unknown, which counts
+      // as a wall everywhere, stays unknown, so the grid is the image's wherever it is not free.
+      if (loaded.grid.at({col, row}) == CellState::kFree)
+        loaded.grid.set({col, row}, CellState::kOccupied);
     }
   }
 }
 
-/// Reads the YAML's glass_image into loaded.glass and makes its glass cells occupied.
+/// Reads the YAML's glass_image into loaded.glass and makes its free glass cells occupied.
 void loadGlassImage(const YAML::Node& node, const std::string& path, double resolution_m,
                     LoadedMap& loaded) {
   loaded.glass_image_path = resolveImageKey(node, path, "glass_image");

@@ -190,8 +190,10 @@ std::vector<std::pair<int, int>> OverviewPath::pixels(bool estimate) const {
 
 namespace {
 
-// The map's cells, recoloured where the world differs (see OverviewContent::world_grid).
-void drawWorldDifferences(Canvas& canvas, const OccupancyGrid& map, const OccupancyGrid& world) {
+// The map's cells, recoloured where the world differs (see OverviewContent::world_grid) and
+// where its walls are glass.
+void drawWorldDifferences(Canvas& canvas, const OccupancyGrid& map, const OccupancyGrid& world,
+                          const GlassMask* glass) {
   if (world.cols() != map.cols() || world.rows() != map.rows()) return;
   cv::Mat cells = Canvas::greyCells(map);
   for (int r = 0; r < map.rows(); ++r)
@@ -199,6 +201,7 @@ void drawWorldDifferences(Canvas& canvas, const OccupancyGrid& map, const Occupa
       const bool map_wall = !map.isFree({c, r}), world_wall = !world.isFree({c, r});
       if (world_wall && !map_wall) cells.at<cv::Vec3b>(r, c) = {0, 170, 170};    // olive
       if (map_wall && !world_wall) cells.at<cv::Vec3b>(r, c) = {240, 210, 170};  // pale blue
+      if (glass && glass->isGlass({c, r})) cells.at<cv::Vec3b>(r, c) = {230, 200, 0};  // cyan
     }
   canvas.drawMap(cells, cv::INTER_AREA);
 }
@@ -210,7 +213,8 @@ void writeOverviewPng(const OverviewContent& content, int max_px, const std::str
       content.grid && (content.trajectory || content.path) && content.marbles && content.collisions,
       "overview content incomplete");
   Canvas canvas(*content.grid, max_px);
-  if (content.world_grid) drawWorldDifferences(canvas, *content.grid, *content.world_grid);
+  if (content.world_grid)
+    drawWorldDifferences(canvas, *content.grid, *content.world_grid, content.glass);
   if (content.room_outlines) drawRooms(canvas, *content.room_outlines);
   if (content.route) drawRoute(canvas, *content.route);
   if (content.visited_nodes) drawNodes(canvas, *content.visited_nodes, kVisited, cv::MARKER_CROSS);

@@ -171,6 +171,7 @@ void writeOutputs(const RunRequest& request, const OutputDirectory& out, const E
   overview.marble_radius_m = request.config.marbles.radius_m;
   overview.robot_radius_m = request.config.robot.radius_m;
   if (const WorldChanges* world = episode.worldChanges()) overview.world_grid = &world->grid;
+  if (!sim.glassSeenThrough().empty()) overview.glass = &sim.glassSeenThrough();
   if (mission) {
     overview.room_outlines = plan.outlines;
     overview.route = &plan.route;

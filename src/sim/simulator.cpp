@@ -622,6 +622,9 @@ const std::vector<Point2>& Simulator::collisionPoints() const {
 const std::vector<Marble>& Simulator::marbles() const {
   return impl_->marbles;
 }
+const GlassMask& Simulator::glassSeenThrough() const {
+  return impl_->glass;
+}
 
 void Simulator::teleport(const Pose2& pose) {
   impl_->pose = pose;

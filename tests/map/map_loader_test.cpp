@@ -551,33 +551,37 @@ TEST_F(MapLoaderTest, PngWithCorruptImageDataIsNamedDamaged) {
 // ------------------------------------------------------------------------------------------
 // Glass (issue #19): a second image marks glass walls
 
-// A 4 x 3 map, free but for wall pixels at (col 0, row 2) and (3, 2), and a glass image drawn
-// by hand: glass is a grey value below 128, so 0 at (0, 0), 127 at (2, 1) and 40 at (3, 2) (on
-// a wall) are glass; 128 at (1, 0), 200 at (1, 1) and 255 elsewhere are not. (0, 0) and (2, 1)
-// are free in the map image and become walls.
+// A 4 x 3 map, free but for wall pixels at (col 0, row 2) and (3, 2) and an unknown one (205)
+// at (3, 0), and a glass image drawn by hand: glass is a grey value below 128, so 0 at (0, 0),
+// 127 at (2, 1), 40 at (3, 2) (on a wall) and 10 at (3, 0) (on unknown) are glass; 128 at
+// (1, 0), 200 at (1, 1) and 255 elsewhere are not. (0, 0) and (2, 1) are free in the map image
+// and become walls; the unknown cell stays unknown.
 TEST_F(MapLoaderTest, GlassImageMarksExactlyTheDarkPixels) {
-  writeImage("map.png", (cv::Mat_<std::uint8_t>(3, 4) << 254, 254, 254, 254, 254, 254, 254, 254, 0,
+  writeImage("map.png", (cv::Mat_<std::uint8_t>(3, 4) << 254, 254, 254, 205, 254, 254, 254, 254, 0,
                          254, 254, 0));
-  writeImage("map_glass.png", (cv::Mat_<std::uint8_t>(3, 4) << 0, 128, 255, 255, 255, 200, 127, 255,
+  writeImage("map_glass.png", (cv::Mat_<std::uint8_t>(3, 4) << 0, 128, 255, 10, 255, 200, 127, 255,
                                255, 255, 255, 40));
   const fs::path yaml =
       writeYaml("glass.yaml",
                 "image: map.png\nglass_image: map_glass.png\nresolution: 0.1\norigin: [0, 0, 0]\n");
   const LoadedMap map = loadMap(yaml.string());
-  const std::vector<CellIndex> glass = {{0, 0}, {2, 1}, {3, 2}};
-  EXPECT_EQ(map.glass.glassCellCount(), 3);
+  const std::vector<CellIndex> glass = {{0, 0}, {2, 1}, {3, 2}, {3, 0}};
+  EXPECT_EQ(map.glass.glassCellCount(), 4);
   EXPECT_EQ(map.glass_image_path, path("map_glass.png").string());
   for (int row = 0; row < 3; ++row)
     for (int col = 0; col < 4; ++col) {
       const bool expected =
           std::find(glass.begin(), glass.end(), CellIndex{col, row}) != glass.end();
       EXPECT_EQ(map.glass.isGlass({col, row}), expected) << col << "," << row;
-      const CellState state = expected || (row == 2 && (col == 0 || col == 3)) ? kO : kF;
+      const CellState state = col == 3 && row == 0                               ? kU
+                              : expected || (row == 2 && (col == 0 || col == 3)) ? kO
+                                                                                 : kF;
       EXPECT_EQ(map.grid.at({col, row}), state) << col << "," << row;
     }
   // What a lidar sees through the glass: every glass cell free, the opaque wall (0, 2) kept.
   const OccupancyGrid seen = withoutGlass(map.grid, map.glass);
   EXPECT_EQ(seen.freeCellCount(), 11);
+  EXPECT_EQ(seen.at({3, 0}), kF);
   EXPECT_EQ(seen.at({0, 2}), kO);
   EXPECT_EQ(seen.at({3, 2}), kF);
 }

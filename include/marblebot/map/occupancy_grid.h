@@ -65,7 +65,7 @@ class OccupancyGrid {
 
 /// Glass (issue #19): the cells of a map that are glass walls, which stop a body but give a
 /// lidar no echo. Indexed like the map's grid (col, row, row 0 at the top); a mask without
-/// cells (the default) means no glass. Glass cells are occupied in the map's grid, so the
+/// cells (the default) means no glass. Glass cells are not free in the map's grid, so the
 /// robot knows the wall is there; only the simulator reads the mask (it is ground truth of the
 /// world's material, not something the robot's map says).
 class GlassMask {
@@ -103,8 +103,8 @@ struct LoadedMap {
   std::string source_path;          ///< the YAML or PNG given
   std::string image_path;           ///< the image actually read
   std::optional<Pose2> start_pose;  ///< YAML `start: [x, y, theta]`, if present
-  /// YAML `glass_image` (issue #19): the glass cells, each also occupied in `grid`; empty
-  /// without the key (and for a bare image).
+  /// YAML `glass_image` (issue #19): the glass cells, each not free in `grid`; empty without
+  /// the key (and for a bare image).
   GlassMask glass;
   std::string glass_image_path;  ///< the glass image actually read; empty without one
 };
@@ -143,8 +143,9 @@ struct MapLoadOptions {
 /// like `image`, that marks glass walls. A pixel is glass when it is dark: its grey value
 /// (read as the map's pixels are: the mean of the colour channels, 16-bit scaled by /257) is
 /// below 128 and it is not transparent (alpha 0). negate and the thresholds do not apply to it.
-/// A glass cell is occupied in the grid whatever the map image shows there (so a glass wall
-/// may be drawn in the glass image alone, as a scan that did not see it would leave the map).
+/// Glass is a wall of the map: a glass cell the map image shows free is occupied in the grid (so
+/// a glass wall may be drawn in the glass image alone, as a scan that did not see it would leave
+/// the map); unknown and occupied cells stay as they are (both count as walls).
 /// saveMap does not write glass.
 ///
 /// Pixels: 8-bit grey, 16-bit grey (scaled to 0..255 by /257), BGR (mean of the three

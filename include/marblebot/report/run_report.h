@@ -200,6 +200,8 @@ struct OverviewContent {
   /// olive where the world has a wall the map does not (unmapped boxes, moved obstacles,
   /// closed doors), pale blue where the map has one the world does not.
   const OccupancyGrid* world_grid = nullptr;
+  /// With world_grid: the glass the lidar sees through (issue #19), drawn cyan; null: none.
+  const GlassMask* glass = nullptr;
 };
 /// Draws the overview (map, true and estimated paths, marbles true/mapped/collected, start,
 /// collisions, legend) and writes it as PNG at `png_path`. Longest side max_px.

@@ -95,6 +95,8 @@ class Simulator {
   /// Positions where each collision began.
   const std::vector<Point2>& collisionPoints() const;
   const std::vector<Marble>& marbles() const;
+  /// The glass cells the lidar sees through (transparentGlass of the constructor's); empty: none.
+  const GlassMask& glassSeenThrough() const;
   /// Moves the robot instantly (kidnapping tests); its wheels keep turning.
   void teleport(const Pose2& pose);
 
