@@ -177,6 +177,7 @@ void writeOutputs(const RunRequest& request, const OutputDirectory& out, const E
   for (const Person& p : sim.people()) people.push_back(p.position);
   if (!people.empty()) overview.people = &people;
   overview.person_radius_m = request.config.world.person_radius_m;
+  if (!sim.glassSeenThrough().empty()) overview.glass = &sim.glassSeenThrough();
   if (mission) {
     overview.room_outlines = plan.outlines;
     overview.route = &plan.route;
@@ -308,6 +309,9 @@ void summariseRun(const RunRequest& request, const Episode& episode, const RunMe
     s.world.emplace_back("realistic_people", sim.people().size());
     s.world.emplace_back("realistic_person_contacts", sim.personContactCount());
     s.world.emplace_back("realistic_person_collisions", sim.personCollisionCount());
+    // Only with glass, so a map without it writes what it wrote before.
+    if (sim.info().glass_cells > 0)
+      s.world.emplace_back("realistic_glass_cells", sim.info().glass_cells);
   }
 }
 
@@ -440,6 +444,7 @@ struct RunRecorders {
 EpisodeSpec episodeSpec(const RunRequest& request) {
   EpisodeSpec spec;
   spec.grid = &request.map->grid;
+  spec.glass = &request.map->glass;
   spec.config = request.config;
   spec.start = request.start;
   spec.localization = request.localization;

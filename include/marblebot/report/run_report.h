@@ -204,6 +204,8 @@ struct OverviewContent {
   /// person_radius_m; none in the clean profile (and then no legend entry).
   const std::vector<Point2>* people = nullptr;
   double person_radius_m = 0.25;
+  /// With world_grid: the glass the lidar sees through (issue #19), drawn cyan; null: none.
+  const GlassMask* glass = nullptr;
 };
 /// Draws the overview (map, true and estimated paths, marbles true/mapped/collected, start,
 /// collisions, legend) and writes it as PNG at `png_path`. Longest side max_px.
