@@ -22,6 +22,7 @@
 #include "marblebot/control/path_follower.h"
 #include "marblebot/core/error.h"
 #include "marblebot/map/distance_field.h"
+#include "marblebot/map/raster.h"
 #include "marblebot/planning/path_planner.h"
 #include "marblebot/rooms/decomposition.h"
 #include "marblebot/rooms/route.h"
@@ -574,8 +575,8 @@ struct Mission::Impl {
       ++counters.stuck_backoffs;
       addEvent(t, "stuck near " + pointText(here) + ": turning to open space and replanning");
       backoff_until = t + rules().backoff_s;
-      backoff_heading =
-          belief.pose.theta + mostOpenBearing(scan, rules().backoff_open_half_window_beams);
+      backoff_heading = belief.pose.theta + mostOpenBearing(clippedAtMappedWalls(scan, belief.pose),
+                                                            rules().backoff_open_half_window_beams);
       phase = MissionPhase::kBackOff;
       progress.clear();
       return {};
@@ -642,7 +643,24 @@ struct Mission::Impl {
     const double goal_range = follower.remainingDistance() + setup.robot.radius_m;
     if (!gate.engage(scan, belief.pose, pending, goal_range)) return follow;
     ++counters.avoidance_ticks;
-    return avoidance->decide(gate.maskedScan(), follower.lookaheadBearing());
+    return avoidance->decide(clippedAtMappedWalls(gate.maskedScan(), belief.pose),
+                             follower.lookaheadBearing());
+  }
+
+  // The scan with every beam that reads past a wall of the planning map (by more than the
+  // unexplained margin) cut at that wall: what the lidar does not see, such as glass, is still
+  // there. Elsewhere the scan is left as it is.
+  LaserScan clippedAtMappedWalls(const LaserScan& scan, const Pose2& pose) const {
+    LaserScan clipped = scan;
+    const Pose2 scanner = pose.compose(scan.mount);
+    const OccupancyGrid& map = blocked ? blocked->grid() : grid;
+    for (std::size_t i = 0; i < clipped.ranges.size(); ++i) {
+      const std::optional<double> wall = castRayOnGrid(
+          map, {scanner.x, scanner.y}, scanner.theta + scan.beamAngle(i), scan.range_max_m);
+      const double r = clipped.ranges[i];
+      if (wall && !(r <= *wall + rules().avoidance_unexplained_m)) clipped.ranges[i] = *wall;
+    }
+    return clipped;
   }
 
   // ---- sensors ----
