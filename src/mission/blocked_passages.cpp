@@ -10,9 +10,12 @@ namespace marblebot::mission_detail {
 
 namespace {
 
-// Unexplained returns this close to those in the corridor belong to the blockage (m): a door
-// leaf is at most 1.4 m wide, and the corridor sees only its middle.
-constexpr double kMarkAroundM = 1.0;
+// A blockage whose corridor returns lie on a straight line (within kLineRmsM, root mean square)
+// is marked along that line, over the returns within kOnLineM of it and up to kLineBeyondM past
+// the corridor's part: the rest of a closed door's leaf or of a box's face (m).
+constexpr double kLineRmsM = 0.03;
+constexpr double kOnLineM = 0.06;
+constexpr double kLineBeyondM = 1.0;
 // Neighbouring marked returns (in beam order) closer than this are joined by a marked line (m):
 // narrower than the robot, so the planner could not use the gap, but the beams spread apart
 // with range.
@@ -131,7 +134,7 @@ std::vector<BlockedPassages::Return> BlockedPassages::unexplainedReturns(
   std::vector<Return> returns;
   const Pose2 scanner = robot.compose(scan.mount);
   // Nothing farther than this from the scanner is in the corridor ahead or marked with it.
-  const double reach = options_.look_ahead_m + options_.corridor_half_width_m + kMarkAroundM;
+  const double reach = options_.look_ahead_m + options_.corridor_half_width_m + kLineBeyondM;
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const double r = scan.ranges[i];
     if (!std::isfinite(r) || r >= scan.range_max_m || r > reach) continue;
@@ -185,6 +188,10 @@ std::optional<BlockedPassage> BlockedPassages::observe(double t_s, const LaserSc
   passage.returns = static_cast<int>(ahead.size());
   passage.cells_marked = markAround(returns, ahead);
   candidate_.reset();
+  if (passage.cells_marked == 0) {  // all of it marked already: nothing new
+    marked_.pop_back();
+    return std::nullopt;
+  }
   field_ = DistanceField(grid_);
   passages_.push_back(passage);
   history_.push_back(passage);
@@ -278,6 +285,12 @@ bool BlockedPassages::hitOften(Point2 p) const {
   return it->second >= std::max(2.0, kMinHitShare * candidate_->scans);
 }
 
+void BlockedPassages::forgetAll() {
+  if (passages_.empty()) return;
+  while (!passages_.empty()) unmark(passages_.size() - 1);
+  field_ = DistanceField(grid_);
+}
+
 void BlockedPassages::undoLast() {
   if (passages_.empty()) return;
   rejected_.push_back(passages_.back().middle());
@@ -286,8 +299,65 @@ void BlockedPassages::undoLast() {
   field_ = DistanceField(grid_);
 }
 
+namespace {
+
+// The principal axis of `points` (their mean, its unit direction) and the root mean square of
+// their distances to it.
+struct Axis {
+  Point2 mean;
+  Point2 direction;
+  double rms_m = 0.0;
+};
+Axis principalAxis(const std::vector<Point2>& points) {
+  Axis axis;
+  axis.mean = centroid(points);
+  double sxx = 0.0, syy = 0.0, sxy = 0.0;
+  for (const Point2& p : points) {
+    const double dx = p.x - axis.mean.x, dy = p.y - axis.mean.y;
+    sxx += dx * dx, syy += dy * dy, sxy += dx * dy;
+  }
+  const double angle = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
+  axis.direction = {std::cos(angle), std::sin(angle)};
+  double sum_sq = 0.0;
+  for (const Point2& p : points) {
+    const double across =
+        -(p.x - axis.mean.x) * axis.direction.y + (p.y - axis.mean.y) * axis.direction.x;
+    sum_sq += across * across;
+  }
+  axis.rms_m = std::sqrt(sum_sq / points.size());
+  return axis;
+}
+
+// The returns that make up the blockage: those in the corridor, and when they lie on a line,
+// those on it up to kLineBeyondM beyond.
+std::vector<bool> blockageReturns(const std::vector<BlockedPassages::Return>& returns,
+                                  const std::vector<Point2>& ahead) {
+  std::vector<bool> part(returns.size(), false);
+  for (std::size_t i = 0; i < returns.size(); ++i) part[i] = returns[i].ahead;
+  const Axis axis = principalAxis(ahead);
+  if (axis.rms_m > kLineRmsM) return part;
+  double lo = INFINITY, hi = -INFINITY;
+  auto along = [&](Point2 p) {
+    return (p.x - axis.mean.x) * axis.direction.x + (p.y - axis.mean.y) * axis.direction.y;
+  };
+  auto across = [&](Point2 p) {
+    return -(p.x - axis.mean.x) * axis.direction.y + (p.y - axis.mean.y) * axis.direction.x;
+  };
+  for (const Point2& p : ahead) lo = std::min(lo, along(p)), hi = std::max(hi, along(p));
+  for (std::size_t i = 0; i < returns.size(); ++i) {
+    const Point2 p = returns[i].at;
+    const double s = along(p);
+    if (std::abs(across(p)) <= kOnLineM && s >= lo - kLineBeyondM && s <= hi + kLineBeyondM)
+      part[i] = true;
+  }
+  return part;
+}
+
+}  // namespace
+
 int BlockedPassages::markAround(const std::vector<Return>& returns,
                                 const std::vector<Point2>& ahead) {
+  const std::vector<bool> part = blockageReturns(returns, ahead);
   std::vector<CellIndex>& cells = marked_.emplace_back();
   auto mark = [&](Point2 p) {
     const CellIndex c = grid_.worldToCell(p);
@@ -297,9 +367,9 @@ int BlockedPassages::markAround(const std::vector<Return>& returns,
   };
   const double step = 0.5 * grid_.resolution();
   std::optional<Point2> previous;  // the last marked return, in beam order
-  for (const Return& r : returns) {
-    if (!r.ahead && distanceToNearest(r.at, ahead) > kMarkAroundM) continue;
-    if (!hitOften(r.at)) continue;
+  for (std::size_t i = 0; i < returns.size(); ++i) {
+    const Return& r = returns[i];
+    if (!part[i] || !hitOften(r.at)) continue;
     mark(r.at);
     if (previous) {
       const double gap = distance(*previous, r.at);

@@ -13,8 +13,10 @@
 // its error analysis", IEEE Trans. Instrum. Meas. 1976). A marble the camera has not mapped yet
 // is collected by touching it, not avoided.
 // A blockage seen on every scan for persist_s, its returns' centre moving less than
-// kSameBlockageM between scans, is confirmed. The unexplained returns of that scan within
-// kMarkAroundM of its returns, in cells that unexplained returns hit on at least kMinHitShare of
+// kSameBlockageM between scans, is confirmed. Its returns on that scan (those in the corridor,
+// and when they lie on a straight line, those on it up to 1 m beyond: the rest of a door's leaf
+// or a box's face), in cells that
+// unexplained returns hit on at least kMinHitShare of
 // the scans since it was first seen (a spurious return or a mixed pixel seldom hits one cell
 // twice, and in a narrow corridor one wrong cell would close it), are then marked occupied in the
 // planning map, and so is the line between neighbouring such returns closer than the robot's
@@ -76,6 +78,12 @@ std::pair<Point2, Point2> farthestPair(const std::vector<Point2>& points);
 
 class BlockedPassages {
  public:
+  /// A return the map does not explain: its endpoint and whether it is in the corridor ahead.
+  struct Return {
+    Point2 at;
+    bool ahead = false;
+  };
+
   /// Copies the map and its field: the planning map starts as the map.
   BlockedPassages(const OccupancyGrid& map, const DistanceField& map_field,
                   const BlockedPassageOptions& options);
@@ -95,6 +103,8 @@ class BlockedPassages {
   /// Takes the last blockage back (the mission found that it would cut the robot off from where
   /// it has been: the marks, not the world, are wrong) and never confirms one there again.
   void undoLast();
+  /// Takes back every blockage marked (they are found again where they still are).
+  void forgetAll();
 
   /// The map with the blockages marked, and its distance field (stable objects: planners may
   /// keep references; they change only when observe() returns a blockage or clearSeenThrough
@@ -113,11 +123,7 @@ class BlockedPassages {
     int scans = 0;
     std::vector<std::pair<std::size_t, int>> hits;  ///< (cell index, scans it was hit on)
   };
-  /// A return the map does not explain: its endpoint and whether it is in the corridor ahead.
-  struct Return {
-    Point2 at;
-    bool ahead = false;
-  };
+
   std::vector<Return> unexplainedReturns(const LaserScan& scan, const Pose2& robot,
                                          const std::vector<Point2>& path_ahead,
                                          const std::vector<Point2>& pending) const;

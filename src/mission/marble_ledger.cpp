@@ -85,6 +85,11 @@ void MarbleLedger::giveUp(int marble) {
   tasks_[marble] = MarbleTask::kGivenUp;
 }
 
+void MarbleLedger::reopen(int marble) {
+  if (static_cast<std::size_t>(marble) < tasks_.size() && tasks_[marble] == MarbleTask::kGivenUp)
+    tasks_[marble] = MarbleTask::kPending;
+}
+
 std::vector<int> MarbleLedger::reopenSeenAgain(const std::vector<MappedMarble>& mapped) {
   track(mapped);
   std::vector<int> reopened;

@@ -41,6 +41,8 @@ class MarbleLedger {
   /// Counted collected, remembering how often it had been seen.
   void markDone(const std::vector<MappedMarble>& mapped, int marble);
   void giveUp(int marble);
+  /// A marble given up is pending again.
+  void reopen(int marble);
   /// Marbles counted collected that have been seen fetch_min_observations + 1 more times since
   /// become pending again; returns them in map order.
   std::vector<int> reopenSeenAgain(const std::vector<MappedMarble>& mapped);

@@ -214,13 +214,62 @@ struct Mission::Impl {
     const std::optional<std::vector<Point2>> path =
         planPath(t, {belief.pose.x, belief.pose.y}, point);
     if (!path) {
-      giveUpGoal(t, noPathReason());
+      if (!leaveForLater(t)) giveUpGoal(t, noPathReason());
       advance(t, belief);
       return;
     }
     follower.setPath(*path);
     paths_driven.push_back(*path);
     setPhase(t, kind == GoalKind::kNode ? MissionPhase::kDriveToNode : MissionPhase::kFetchMarble);
+  }
+
+  // A goal the planning map has no path to while blockages are marked (every goal left after the
+  // setup was reachable on the map) is left for the route's end, once: a blockage may be someone
+  // standing in the way, taken back when seen through. Returns whether it was.
+  bool leaveForLater(double t) {
+    if (!blocked || blocked->passages().empty() || goal_kind == GoalKind::kNone) return false;
+    const std::pair<bool, int> key{goal_kind == GoalKind::kNode, goal_id};
+    if (std::find(left_for_later_once.begin(), left_for_later_once.end(), key) !=
+        left_for_later_once.end())
+      return false;
+    left_for_later_once.push_back(key);
+    ++counters.goals_left_for_later;
+    const std::string what =
+        goal_kind == GoalKind::kNode ? "node " + std::to_string(goal_id) + " at " : "marble at ";
+    addEvent(t, what + pointText(goal_point) + ": no path on the planning map with " +
+                    std::to_string(blocked->passages().size()) +
+                    " passage(s) marked blocked: left for the route's end");
+    if (goal_kind == GoalKind::kNode) {
+      later_nodes.push_back(goal_id);
+      ++route_index;
+    } else {
+      ledger.giveUp(goal_id);
+      later_marbles.push_back(goal_id);
+    }
+    goal_kind = GoalKind::kNone;
+    goal_id = -1;
+    return true;
+  }
+
+  // The route done, the goals left for later are tried again (nodes appended to the route,
+  // marbles pending again); returns whether there were any.
+  bool tryLeftForLater(double t) {
+    if (later_nodes.empty() && later_marbles.empty()) return false;
+    addEvent(t, "trying again the " + std::to_string(later_nodes.size()) + " node(s) and " +
+                    std::to_string(later_marbles.size()) +
+                    " marble(s) left for the route's end, with the " +
+                    std::to_string(blocked->passages().size()) +
+                    " blockage(s) marked forgotten (those still there are found again)");
+    blocked->forgetAll();
+    makeLegPlanner();
+    for (int id : later_nodes) {
+      route.push_back(id);
+      route_legs_m.push_back(0.0);  // not planned with the route: no leg length
+    }
+    for (int id : later_marbles) ledger.reopen(id);
+    later_nodes.clear();
+    later_marbles.clear();
+    return true;
   }
 
   std::string noPathReason() const {
@@ -251,6 +300,7 @@ struct Mission::Impl {
   void advance(double t, const PoseBelief& belief) {
     const Point2 here{belief.pose.x, belief.pose.y};
     passOverSeenNodes(t);
+    if (route_index >= route.size()) tryLeftForLater(t);
     const bool route_done = route_index >= route.size();
     if (options.collect && marble_map) {
       int marble = geodesic && !route_done
@@ -614,8 +664,8 @@ struct Mission::Impl {
     text << "passage blocked at " << pointText(found->middle()) << ": " << found->returns
          << " lidar returns the map does not explain across the path, " << found->width()
          << " m wide, there for " << rules().blocked_persist_s
-         << " s (a closed door, a box): marked in the planning map ("
-         << found->cells_marked << " cells), replanning";
+         << " s (a closed door, a box): marked in the planning map (" << found->cells_marked
+         << " cells), replanning";
     addEvent(t, text.str());
     goal_attempts = 0;
     startGoal(t, belief, goal_kind, goal_id, goal_point);
@@ -736,6 +786,9 @@ struct Mission::Impl {
   std::unique_ptr<BlockedPassages> blocked;  ///< mission.blocked_passages: the planning map
   std::unique_ptr<LegPlanner> legs;
   double planning_s_before = 0.0;  ///< wall seconds planned by the leg planners replaced
+  std::vector<int> later_nodes;    ///< left for the route's end (behind a blockage)
+  std::vector<int> later_marbles;
+  std::vector<std::pair<bool, int>> left_for_later_once;  ///< (node?, id) left for later once
   std::unique_ptr<FuzzyAvoidance> avoidance;
   mission_detail::ViewCoverageOptions view_options = viewCoverageOptions(setup);
   std::unique_ptr<ViewCoverage> coverage;  ///< view_turns, skip_seen_nodes

@@ -133,8 +133,10 @@ void summariseMission(const Mission& mission, const MarbleVision* vision, const 
   if (rules.view_turns || rules.skip_seen_nodes)
     s.mission.emplace_back("view_covered_share", mission.viewCoveredShare());
   if (rules.fetch_on_the_way) s.mission.emplace_back("fetched_on_the_way", c.fetched_on_the_way);
-  if (c.passages_blocked > 0 || config.world.realistic())
+  if (c.passages_blocked > 0 || config.world.realistic()) {
     s.mission.emplace_back("passages_blocked", c.passages_blocked);
+    s.mission.emplace_back("goals_left_for_later", c.goals_left_for_later);
+  }
   for (const MissionEvent& e : mission.events()) s.events.emplace_back(e.t_s, e.text);
 }
 

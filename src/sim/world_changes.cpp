@@ -19,8 +19,11 @@ constexpr double kDoorMaxWidthM = 1.4;
 constexpr double kDoorMaxWallThicknessM = 0.5;
 constexpr double kDoorWallRunM = 0.3;
 constexpr double kDoorFreeDepthM = 1.0;
-// A closed door must leave the start connected to this share of the free space it reached.
+// A closed door must leave the start connected to this share of the places it reached before,
+// where a place is a free cell the robot's centre can be on with kDoorPassageMarginM to spare
+// beyond its radius (a planner keeps a margin: a squeeze it cannot plan through is no way).
 constexpr double kDoorMinReachableShare = 0.6;
+constexpr double kDoorPassageMarginM = 0.1;
 // Free-standing obstacles: at most this across, at least this many cells (specks of a scan are
 // not furniture).
 constexpr double kObstacleMaxSizeM = 2.0;
@@ -146,13 +149,48 @@ void fillDoor(OccupancyGrid& grid, const Door& door) {
     for (int u = g.u0; u <= g.u1; ++u) grid.set(view.cell(u, g.v), CellState::kOccupied);
 }
 
-// Free cells 4-connected to `start` (0 when it is not free).
-int reachableFreeCells(const OccupancyGrid& grid, CellIndex start) {
-  if (!grid.isFree(start)) return 0;
+// Per cell (row-major): whether the robot's centre fits there with `clearance_m` to the walls.
+std::vector<std::uint8_t> robotPlaces(const OccupancyGrid& grid, const DistanceField& field,
+                                      double clearance_m) {
+  std::vector<std::uint8_t> places(static_cast<std::size_t>(grid.cols()) * grid.rows(), 0);
+  for (int row = 0; row < grid.rows(); ++row)
+    for (int col = 0; col < grid.cols(); ++col)
+      places[static_cast<std::size_t>(row) * grid.cols() + col] =
+          field.at({col, row}) >= clearance_m;
+  return places;
+}
+
+// Takes away the places within clearance_m of a door's cells (the door closed: exact for the
+// squares' centres, as the distance field's wall squares).
+void closeDoorPlaces(std::vector<std::uint8_t>& places, const OccupancyGrid& grid, const Door& door,
+                     double clearance_m) {
+  const AxisView view{grid, door.along_rows};
+  const int reach = static_cast<int>(std::ceil(clearance_m / grid.resolution())) + 1;
+  for (const Gap& g : door.gaps)
+    for (int u = g.u0; u <= g.u1; ++u) {
+      const CellIndex d = view.cell(u, g.v);
+      for (int dr = -reach; dr <= reach; ++dr)
+        for (int dc = -reach; dc <= reach; ++dc) {
+          const CellIndex c{d.col + dc, d.row + dr};
+          if (!grid.contains(c)) continue;
+          // The gap from c's centre to the door square: |offset| - half a cell on each axis.
+          const double gx = std::max(0.0, std::abs(dc) - 0.5) * grid.resolution();
+          const double gy = std::max(0.0, std::abs(dr) - 0.5) * grid.resolution();
+          if (std::hypot(gx, gy) < clearance_m)
+            places[static_cast<std::size_t>(c.row) * grid.cols() + c.col] = 0;
+        }
+    }
+}
+
+// Places 4-connected to `start` (0 when it is not one).
+int reachablePlaces(const std::vector<std::uint8_t>& places, const OccupancyGrid& grid,
+                    CellIndex start) {
   const int cols = grid.cols();
-  std::vector<std::uint8_t> seen(static_cast<std::size_t>(cols) * grid.rows(), 0);
+  auto at = [&](CellIndex c) { return static_cast<std::size_t>(c.row) * cols + c.col; };
+  if (!grid.contains(start) || !places[at(start)]) return 0;
+  std::vector<std::uint8_t> seen(places.size(), 0);
   std::vector<CellIndex> stack{start};
-  seen[static_cast<std::size_t>(start.row) * cols + start.col] = 1;
+  seen[at(start)] = 1;
   int count = 0;
   while (!stack.empty()) {
     const CellIndex c = stack.back();
@@ -161,10 +199,8 @@ int reachableFreeCells(const OccupancyGrid& grid, CellIndex start) {
     const CellIndex next[4] = {
         {c.col + 1, c.row}, {c.col - 1, c.row}, {c.col, c.row + 1}, {c.col, c.row - 1}};
     for (const CellIndex& n : next) {
-      if (!grid.isFree(n)) continue;
-      std::uint8_t& s = seen[static_cast<std::size_t>(n.row) * cols + n.col];
-      if (s) continue;
-      s = 1;
+      if (!grid.contains(n) || !places[at(n)] || seen[at(n)]) continue;
+      seen[at(n)] = 1;
       stack.push_back(n);
     }
   }
@@ -175,8 +211,9 @@ bool nearStart(Point2 p, const Pose2& start) {
   return distance(p, Point2{start.x, start.y}) < kStartKeepOutM;
 }
 
-void closeDoors(const OccupancyGrid& map, const WorldConfig& w, const Pose2& start,
-                RandomStream& random, WorldChanges& out) {
+void closeDoors(const OccupancyGrid& map, const DistanceField& field, const WorldConfig& w,
+                double robot_radius_m, const Pose2& start, RandomStream& random,
+                WorldChanges& out) {
   std::vector<Door> doors = mapDoors(map);
   out.doors_found = static_cast<int>(doors.size());
   const int wanted = static_cast<int>(std::lround(w.closed_door_share * doors.size()));
@@ -185,16 +222,20 @@ void closeDoors(const OccupancyGrid& map, const WorldConfig& w, const Pose2& sta
   for (std::size_t i = doors.size(); i > 1; --i)
     std::swap(doors[i - 1], doors[random.uniformIndex(i)]);
   const CellIndex start_cell = map.worldToCell({start.x, start.y});
-  const int reachable_before = reachableFreeCells(out.grid, start_cell);
+  const double clearance = robot_radius_m + kDoorPassageMarginM;
+  std::vector<std::uint8_t> places = robotPlaces(map, field, clearance);
+  const int reachable_before = reachablePlaces(places, map, start_cell);
   int closed = 0;
   for (const Door& door : doors) {
     if (closed >= wanted) break;
     const ClosedDoor ends = doorEnds(map, door);
     if (nearStart(ends.middle(), start)) continue;
-    OccupancyGrid trial = out.grid;
-    fillDoor(trial, door);
-    if (reachableFreeCells(trial, start_cell) < kDoorMinReachableShare * reachable_before) continue;
-    out.grid = std::move(trial);
+    std::vector<std::uint8_t> trial = places;
+    closeDoorPlaces(trial, map, door, clearance);
+    if (reachablePlaces(trial, map, start_cell) < kDoorMinReachableShare * reachable_before)
+      continue;
+    places = std::move(trial);
+    fillDoor(out.grid, door);
     out.closed_doors.push_back(ends);
     ++closed;
   }
@@ -446,7 +487,7 @@ WorldChanges makeRealisticWorld(const OccupancyGrid& map, const DistanceField& f
   WorldChanges out;
   out.grid = map;
   RandomStream random(seed, "world");
-  closeDoors(map, world, start, random, out);
+  closeDoors(map, field, world, robot_radius_m, start, random, out);
   moveObstacles(map, world, robot_radius_m, start, random, out);
   placeBoxes(map, field, world, robot_radius_m, start, random, out);
   placeDistractors(map, field, world, robot_radius_m, start, random, out);

@@ -291,9 +291,19 @@ TEST(Mission, ReturnsTheMapDoesNotExplainAcrossThePathAreMarkedAndTheNodesBehind
   EXPECT_LE(decisions * kTick, h.config.mission.blocked_persist_s + 2 * kTick);
   ASSERT_EQ(h.mission.blockedPassages().size(), 1u);
   EXPECT_NEAR(distance(h.mission.blockedPassages()[0].a, Point2{1.1, 1.0}), 1.0, 0.01);
-  // Every node lies beyond the ring: each is skipped with the reason, without driving.
+  // Every node lies beyond the ring: each is left for the route's end at once. There the marks
+  // are forgotten and the goals tried again; the ring, still there, is found again after the
+  // persistence, and then every node is skipped with the reason.
+  const int nodes = static_cast<int>(h.mission.nodes().size());
+  EXPECT_EQ(h.mission.counters().goals_left_for_later, nodes);
+  EXPECT_TRUE(hasEvent(h.mission, "left for the route's end"));
+  EXPECT_TRUE(hasEvent(h.mission, "trying again the " + std::to_string(nodes) + " node(s)"));
+  EXPECT_FALSE(h.mission.finished());
+  for (decisions = 0; !h.mission.finished() && decisions < 100; ++decisions) h.decideOn(scan);
   EXPECT_TRUE(h.mission.finished());
-  EXPECT_EQ(h.mission.counters().skipped_nodes, static_cast<int>(h.mission.nodes().size()));
+  EXPECT_EQ(h.mission.counters().passages_blocked, 2);
+  EXPECT_EQ(h.mission.counters().skipped_nodes, nodes);
+  EXPECT_EQ(h.mission.counters().goals_left_for_later, nodes);
   EXPECT_TRUE(hasEvent(h.mission, "no path on the planning map with 1 passage marked blocked"));
   EXPECT_EQ(h.mission.counters().stuck_backoffs, 0);
 }

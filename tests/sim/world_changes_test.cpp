@@ -89,6 +89,34 @@ TEST(WorldChanges, ClosingTheOnlyDoorKeepsTheStartSideAndSaysWhere) {
   EXPECT_FALSE(closed.grid.isFree(gap));
 }
 
+TEST(WorldChanges, ASlitTheRobotCannotUseDoesNotKeepARoomReachable) {
+  WorldConfig w = realistic();
+  w.unmapped_boxes = 0;
+  w.closed_door_share = 1.0;
+  const Pose2 start{2.0, 3.0, 0.0};
+  // The two rooms with a second opening, a 0.4 m slit near the top of the wall: free cells the
+  // whole way, but narrower than the robot (radius 0.25 m). Closing the door would leave the
+  // start about half of the places the robot can be: the door stays open.
+  OccupancyGrid slit = twoRooms(0.9);
+  for (int r = 0; r < slit.rows(); ++r)
+    for (int c = 0; c < slit.cols(); ++c) {
+      const Point2 p = slit.cellCentre({c, r});
+      if (p.x > 6.1 && p.x < 6.35 && p.y > 5.0 && p.y < 5.4) slit.set({c, r}, CellState::kFree);
+    }
+  const WorldChanges world = makeRealisticWorld(slit, DistanceField(slit), w, 0.25, start, 1);
+  EXPECT_TRUE(world.closed_doors.empty());
+  // A slit of 1.2 m, where the robot passes with room to spare, keeps the right room
+  // reachable: the door may close.
+  OccupancyGrid wide = twoRooms(0.9);
+  for (int r = 0; r < wide.rows(); ++r)
+    for (int c = 0; c < wide.cols(); ++c) {
+      const Point2 p = wide.cellCentre({c, r});
+      if (p.x > 6.1 && p.x < 6.35 && p.y > 4.6 && p.y < 5.8) wide.set({c, r}, CellState::kFree);
+    }
+  EXPECT_EQ(makeRealisticWorld(wide, DistanceField(wide), w, 0.25, start, 1).closed_doors.size(),
+            1u);
+}
+
 TEST(WorldChanges, BoxesStayClearOfWallsOfEachOtherAndOfTheStart) {
   const OccupancyGrid map = twoRooms(0.9);
   const DistanceField field(map);

@@ -11,7 +11,9 @@
 //  - Closed doors: a share of the map's doors closed by a wall. A door is a gap of 0.6-1.4 m in a
 //    wall at most 0.5 m thick, with free space on both sides of the gap and the wall running on
 //    past both of its ends; a door is closed only if the start stays connected to at least 60%
-//    of the free space it reached before.
+//    of the places it reached before, a place being a cell where the robot's centre keeps its
+//    radius + 0.1 m from the walls (a way the robot can squeeze through but a planner with a
+//    margin cannot is no way).
 //  - Distractors: distractor_red_objects red boxes and cylinders and distractor_spheres spheres
 //    of another colour, placed as the boxes are; the camera draws them as objects, the lidar
 //    and the body meet their footprints (body_grid).
