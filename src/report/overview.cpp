@@ -207,8 +207,8 @@ void drawWorldDifferences(Canvas& canvas, const OccupancyGrid& map, const Occupa
   for (int r = 0; r < map.rows(); ++r)
     for (int c = 0; c < map.cols(); ++c) {
       const bool map_wall = !map.isFree({c, r}), world_wall = !world.isFree({c, r});
-      if (world_wall && !map_wall) cells.at<cv::Vec3b>(r, c) = {0, 170, 170};    // olive
-      if (map_wall && !world_wall) cells.at<cv::Vec3b>(r, c) = {240, 210, 170};  // pale blue
+      if (world_wall && !map_wall) cells.at<cv::Vec3b>(r, c) = {0, 170, 170};          // olive
+      if (map_wall && !world_wall) cells.at<cv::Vec3b>(r, c) = {240, 210, 170};        // pale blue
       if (glass && glass->isGlass({c, r})) cells.at<cv::Vec3b>(r, c) = {230, 200, 0};  // cyan
     }
   canvas.drawMap(cells, cv::INTER_AREA);

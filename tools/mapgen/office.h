@@ -30,7 +30,7 @@ struct OfficeStats {
   int pillars = 0;    // free-standing, in halls
   int pilasters = 0;  // on corridor walls
   int furniture = 0;
-  int draws = 0;  // layouts drawn until one passed the reachability check
+  int draws = 0;        // layouts drawn until one passed the reachability check
   int glass_walls = 0;  // room wall sides made of glass
   int glass_px = 0;     // their pixels
 };

@@ -344,9 +344,9 @@ struct MissionConfig {
   /// any return (the default: 2 changes clean runs a little, at edges the map's ray misses).
   int avoidance_min_beams = 1;
   /// Lidar returns the map does not explain across the path ahead, seen there for a while (a door
-  /// closed in the world, a box, a standing person; not a marble) are marked blocked in the mission's planning map and the
-  /// leg replanned; what only that passage led to is skipped with the reason (issue #19;
-  /// src/mission/blocked_passages.h).
+  /// closed in the world, a box, a standing person; not a marble) are marked blocked in the
+  /// mission's planning map and the leg replanned; what only that passage led to is skipped with
+  /// the reason (issue #19; src/mission/blocked_passages.h).
   bool blocked_passages = true;
   double blocked_corridor_margin_m = 0.1;  ///< the path's corridor: robot radius + this (m)
   double blocked_look_ahead_m = 3.0;       ///< how far along the path ahead it looks (m)
@@ -355,8 +355,8 @@ struct MissionConfig {
   /// blocked_marble_radius_tolerance_m) are a marble not mapped yet, not a blockage (m).
   double blocked_marble_rms_m = 0.02;
   double blocked_marble_radius_tolerance_m = 0.15;
-  int blocked_min_returns = 3;             ///< returns in the corridor, at least
-  double blocked_persist_s = 1.0;          ///< seen on every scan this long: confirmed (s)
+  int blocked_min_returns = 3;     ///< returns in the corridor, at least
+  double blocked_persist_s = 1.0;  ///< seen on every scan this long: confirmed (s)
   /// Returns this close to a wall of the (planning) map are the map's (m).
   double blocked_min_map_distance_m = 0.1;
   double marble_mask_margin_m =

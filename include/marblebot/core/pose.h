@@ -68,9 +68,9 @@ inline double distance(const Pose2& a, const Pose2& b) {
 /// Distance (m) from p to the segment a-b (to a when a == b).
 inline double distanceToSegment(const Point2& p, const Point2& a, const Point2& b) {
   const double dx = b.x - a.x, dy = b.y - a.y, length_sq = dx * dx + dy * dy;
-  const double u =
-      length_sq > 0.0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / length_sq, 0.0, 1.0)
-                      : 0.0;
+  const double u = length_sq > 0.0
+                       ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / length_sq, 0.0, 1.0)
+                       : 0.0;
   return std::hypot(p.x - (a.x + u * dx), p.y - (a.y + u * dy));
 }
 
