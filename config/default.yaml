@@ -214,6 +214,7 @@ mission:
   avoidance_unexplained_m: 0.3  # a return this much shorter than the map's ray is not explained by the map (m)
   avoidance_corridor_margin_m: 0.0  # an unexplained return within the robot's radius plus this of its heading line, ahead and closer than radius + avoidance_engage_m, engages avoidance too (m; 0: off)
   avoidance_min_beams: 1  # 2: an unexplained return engages avoidance only when a neighbouring beam's return backs it (within 0.1 m in range); 1: any return
+  avoidance_on_spot_turns: true  # false: a turn on the spot is left as the path follower commands it (turning in place touches nothing new); true: avoidance shapes it too
   blocked_passages: true  # unexplained lidar returns across the path ahead, seen there a while (a closed door, a box; not a marble), are marked blocked in the planning map and the leg replanned
   blocked_corridor_margin_m: 0.1  # blocked passages: returns within the robot's radius plus this of the path count (m)
   blocked_look_ahead_m: 3.0  # blocked passages: how far along the path ahead returns count (m)
@@ -221,6 +222,7 @@ mission:
   blocked_marble_rms_m: 0.02  # blocked passages: returns this close (RMS) to a circle of the marble's radius are a marble not mapped yet, not a blockage (m)
   blocked_marble_radius_tolerance_m: 0.15  # blocked passages: ... of the marble's radius +- this (m)
   blocked_min_returns: 3  # blocked passages: returns in the path's corridor, at least
+  blocked_wait_s: 10.0  # blocked passages: with no path once a new one is marked, stand this long for it to clear (sim s; 0: no wait)
   blocked_persist_s: 1.0  # blocked passages: seen on every scan this long before it is marked (sim s)
   blocked_min_map_distance_m: 0.1  # blocked passages: returns this close to a wall of the planning map are the map's (m)
   marble_mask_margin_m: 0.2  # lidar returns this close to a mapped marble's surface are not obstacles (m)

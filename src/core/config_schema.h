@@ -432,6 +432,9 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.field("avoidance_min_beams", c.mission.avoidance_min_beams, between(1, 2),
           "2: an unexplained return engages avoidance only when a neighbouring beam's return "
           "backs it (within 0.1 m in range); 1: any return");
+  v.field("avoidance_on_spot_turns", c.mission.avoidance_on_spot_turns, anyValue(),
+          "false: a turn on the spot is left as the path follower commands it (turning in place "
+          "touches nothing new); true: avoidance shapes it too");
   v.field("blocked_passages", c.mission.blocked_passages, anyValue(),
           "unexplained lidar returns across the path ahead, seen there a while (a closed door, a "
           "box; not a marble), are marked blocked in the planning map and the leg replanned");
@@ -448,6 +451,10 @@ void visitConfig(ConfigT& c, Visitor& v) {
           between(0.0, 10.0), "blocked passages: ... of the marble's radius +- this (m)");
   v.field("blocked_min_returns", c.mission.blocked_min_returns, between(2, 10000),
           "blocked passages: returns in the path's corridor, at least");
+  v.field(
+      "blocked_wait_s", c.mission.blocked_wait_s, between(0.0, 1e4),
+      "blocked passages: with no path once a new one is marked, stand this long for it to clear "
+      "(sim s; 0: no wait)");
   v.field("blocked_persist_s", c.mission.blocked_persist_s, between(0.0, 1e4),
           "blocked passages: seen on every scan this long before it is marked (sim s)");
   v.field("blocked_min_map_distance_m", c.mission.blocked_min_map_distance_m, between(0.0, 10.0),

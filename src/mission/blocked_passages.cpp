@@ -291,6 +291,14 @@ void BlockedPassages::forgetAll() {
   field_ = DistanceField(grid_);
 }
 
+int BlockedPassages::forgetAllButLast() {
+  const int forgotten = static_cast<int>(passages_.size()) - 1;
+  if (forgotten <= 0) return 0;
+  while (passages_.size() > 1) unmark(0);
+  field_ = DistanceField(grid_);
+  return forgotten;
+}
+
 void BlockedPassages::undoLast() {
   if (passages_.empty()) return;
   rejected_.push_back(passages_.back().middle());

@@ -105,6 +105,8 @@ class BlockedPassages {
   void undoLast();
   /// Takes back every blockage marked (they are found again where they still are).
   void forgetAll();
+  /// Takes back every blockage but the last one marked; returns how many.
+  int forgetAllButLast();
 
   /// The map with the blockages marked, and its distance field (stable objects: planners may
   /// keep references; they change only when observe() returns a blockage or clearSeenThrough

@@ -44,6 +44,8 @@ const char* missionPhaseName(MissionPhase phase) {
       return "back_off";
     case MissionPhase::kRelocalize:
       return "relocalize";
+    case MissionPhase::kWaitForPassage:
+      return "wait_for_passage";
     case MissionPhase::kDone:
       return "done";
   }
@@ -214,6 +216,7 @@ struct Mission::Impl {
     const std::optional<std::vector<Point2>> path =
         planPath(t, {belief.pose.x, belief.pose.y}, point);
     if (!path) {
+      if (waitForPassageToClear(t)) return;
       if (!leaveForLater(t)) giveUpGoal(t, noPathReason());
       advance(t, belief);
       return;
@@ -221,6 +224,33 @@ struct Mission::Impl {
     follower.setPath(*path);
     paths_driven.push_back(*path);
     setPhase(t, kind == GoalKind::kNode ? MissionPhase::kDriveToNode : MissionPhase::kFetchMarble);
+  }
+
+  // mission.blocked_wait_s: the first goal found without a path since a blockage was marked
+  // waits for it to clear: a person standing in a doorway walks on, and the blockage seen
+  // through is taken back (takeBackSeenThrough). Returns whether the robot now waits.
+  bool waitForPassageToClear(double t) {
+    if (!blocked || blocked->passages().empty() || rules().blocked_wait_s <= 0.0 ||
+        goal_kind == GoalKind::kNone || counters.passages_blocked <= passages_waited_for)
+      return false;
+    passages_waited_for = counters.passages_blocked;
+    --goal_attempts;  // the wait's retry is not another attempt at the goal
+    wait_until = t + rules().blocked_wait_s;
+    passage_taken_back = false;
+    addEvent(t, "no path to " + pointText(goal_point) + " with " +
+                    std::to_string(blocked->passages().size()) +
+                    " passage(s) marked blocked: waiting up to " +
+                    std::to_string(static_cast<int>(rules().blocked_wait_s)) +
+                    " s for them to clear");
+    setPhase(t, MissionPhase::kWaitForPassage);
+    return true;
+  }
+
+  VelocityCommand waitForPassage(double t, const PoseBelief& belief) {
+    if (!passage_taken_back && t < wait_until) return {};
+    if (passage_taken_back) addEvent(t, "a blockage cleared: planning again");
+    resumeGoal(t, belief);
+    return {};
   }
 
   // A goal the planning map has no path to while blockages are marked (every goal left after the
@@ -414,6 +444,8 @@ struct Mission::Impl {
         return relocalize(t, belief);
       case MissionPhase::kBackOff:
         return backOff(t, belief);
+      case MissionPhase::kWaitForPassage:
+        return waitForPassage(t, belief);
       case MissionPhase::kLookAround:
         return lookAround(t, belief);
       case MissionPhase::kDriveToNode:
@@ -652,7 +684,18 @@ struct Mission::Impl {
     makeLegPlanner();
     // The robot came from its start through the world: marks that cut it off from there are
     // wrong (or leave a gap narrower than the planner's clearance), whatever they look like.
-    if (!legs->plan({belief.pose.x, belief.pose.y}, start_point).path) {
+    // The new blockage is what the lidar sees now; the older ones (someone who has walked on
+    // while out of sight) are forgotten first, and found again where they still are.
+    const Point2 here{belief.pose.x, belief.pose.y};
+    if (!legs->plan(here, start_point).path && blocked->passages().size() > 1) {
+      const int forgotten = blocked->forgetAllButLast();
+      makeLegPlanner();
+      addEvent(t, "the blockage at " + pointText(found->middle()) + " and the " +
+                      std::to_string(forgotten) +
+                      " marked before would cut the robot off from its start: those " +
+                      "forgotten");
+    }
+    if (!legs->plan(here, start_point).path) {
       blocked->undoLast();
       makeLegPlanner();
       text << "returns the map does not explain across the path at " << pointText(found->middle())
@@ -677,6 +720,7 @@ struct Mission::Impl {
   void takeBackSeenThrough(double t, const PoseBelief& belief, const LaserScan& scan) {
     const std::vector<BlockedPassage> cleared = blocked->clearSeenThrough(scan, belief.pose);
     if (cleared.empty()) return;
+    passage_taken_back = true;
     for (const BlockedPassage& p : cleared)
       addEvent(t, "blockage at " + pointText(p.middle()) +
                       " seen through: no longer marked in the planning map");
@@ -685,8 +729,13 @@ struct Mission::Impl {
 
   // Fuzzy avoidance takes over when something close ahead is not explained by the map
   // (avoidance_gate.h); the mapped marbles still to fetch are masked from its scan.
+  // mission.avoidance_on_spot_turns false: a turn on the spot is left as it is. A round robot
+  // turning in place touches nothing new, while the gate, whose sector and corridor sweep with
+  // the heading, engages on whatever stands beside it and turns it back, over and over (the
+  // wedged runs of issue #19).
   VelocityCommand shapeWithAvoidance(const VelocityCommand& follow, const PoseBelief& belief,
                                      const LaserScan& scan) {
+    if (!rules().avoidance_on_spot_turns && follow.speed_m_s <= 0.0) return follow;
     const std::vector<Point2> pending =
         marble_map ? ledger.pendingPositions(marble_map->marbles()) : std::vector<Point2>{};
     // Something beyond the end of the path is not in the way.
@@ -816,6 +865,9 @@ struct Mission::Impl {
   int goal_view_node = -1;
   std::size_t fetchable_count = 0;
   double backoff_until = 0.0;
+  double wait_until = 0.0;          ///< kWaitForPassage ends then at the latest (sim s)
+  bool passage_taken_back = false;  ///< a blockage was seen through since the wait began
+  int passages_waited_for = 0;      ///< counters.passages_blocked when the robot last waited
   double backoff_heading = 0.0;
   double relocalize_since = 0.0;
   std::deque<std::pair<double, Point2>> progress;  // (t, estimate) per decision while driving

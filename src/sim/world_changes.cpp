@@ -320,7 +320,10 @@ void moveObstacles(const OccupancyGrid& map, const WorldConfig& w, double robot_
   if (wanted == 0 || max_shift == 0) return;
   for (std::size_t i = obstacles.size(); i > 1; --i)
     std::swap(obstacles[i - 1], obstacles[random.uniformIndex(i)]);
-  const double passage = 2.0 * robot_radius_m + 0.1;
+  // The ring left free round a moved obstacle is one the planner can use (the robot's centre
+  // kDoorPassageMarginM beyond its radius from both sides, a cell more for the grid's rounding):
+  // a ring it cannot plan through would cut the corridor the obstacle stands in.
+  const double passage = 2.0 * (robot_radius_m + kDoorPassageMarginM) + map.resolution();
   int moved = 0;
   for (const std::vector<CellIndex>& cells : obstacles) {
     if (moved >= wanted) break;

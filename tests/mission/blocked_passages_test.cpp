@@ -228,5 +228,24 @@ TEST(BlockedPassages, UndoneBlockagesAreNotConfirmedThereAgain) {
   EXPECT_TRUE(watch(blocked, world, robot, {}, 3.0, t).empty());
 }
 
+TEST(BlockedPassages, ForgettingAllButTheLastKeepsOnlyTheNewestMarks) {
+  const OccupancyGrid map = corridor();
+  const OccupancyGrid world = withDoorAt(withDoorAt(map, 5.0), 12.0);
+  BlockedPassages blocked(map, DistanceField(map), options());
+  double t = 0.0;
+  ASSERT_EQ(watch(blocked, world, {3.0, 0.0, 0.0}, {}, 1.5, t).size(), 1u);
+  ASSERT_EQ(watch(blocked, world, {10.0, 0.0, 0.0}, {}, 1.5, t).size(), 1u);
+  EXPECT_EQ(blocked.forgetAllButLast(), 1);
+  ASSERT_EQ(blocked.passages().size(), 1u);
+  EXPECT_NEAR(blocked.passages()[0].middle().x, 12.0, 0.06);
+  EXPECT_EQ(blocked.history().size(), 2u);  // the record keeps both
+  // The first door's cells are the map's again, and so is the field there; the second's stay.
+  EXPECT_NEAR(blocked.field().atWorld({5.025, 0.0}), DistanceField(map).atWorld({5.025, 0.0}),
+              1e-9);
+  EXPECT_LT(blocked.field().atWorld({12.025, 0.0}), 0.05);
+  EXPECT_EQ(blocked.forgetAllButLast(), 0);
+  EXPECT_EQ(blocked.passages().size(), 1u);
+}
+
 }  // namespace
 }  // namespace marblebot::mission_detail

@@ -291,21 +291,55 @@ TEST(Mission, ReturnsTheMapDoesNotExplainAcrossThePathAreMarkedAndTheNodesBehind
   EXPECT_LE(decisions * kTick, h.config.mission.blocked_persist_s + 2 * kTick);
   ASSERT_EQ(h.mission.blockedPassages().size(), 1u);
   EXPECT_NEAR(distance(h.mission.blockedPassages()[0].a, Point2{1.1, 1.0}), 1.0, 0.01);
-  // Every node lies beyond the ring: each is left for the route's end at once. There the marks
-  // are forgotten and the goals tried again; the ring, still there, is found again after the
-  // persistence, and then every node is skipped with the reason.
+  // No path to the node beyond the ring: the robot stands still blocked_wait_s for it to clear.
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kWaitForPassage);
+  EXPECT_TRUE(hasEvent(h.mission, "marked blocked: waiting up to 10 s for them to clear"));
+  for (decisions = 0; h.mission.phase() == MissionPhase::kWaitForPassage && decisions < 300;
+       ++decisions) {
+    const VelocityCommand c = h.decideOn(scan);
+    EXPECT_EQ(c.speed_m_s, 0.0);
+    EXPECT_EQ(c.turn_rate_rad_s, 0.0);
+  }
+  EXPECT_NEAR(decisions * kTick, h.config.mission.blocked_wait_s, 2 * kTick);
+  // Every node lies beyond the ring: each is left for the route's end. There the marks are
+  // forgotten and the goals tried again; the ring, still there, is found again after the
+  // persistence, the robot waits again, and then every node is skipped with the reason.
   const int nodes = static_cast<int>(h.mission.nodes().size());
   EXPECT_EQ(h.mission.counters().goals_left_for_later, nodes);
   EXPECT_TRUE(hasEvent(h.mission, "left for the route's end"));
   EXPECT_TRUE(hasEvent(h.mission, "trying again the " + std::to_string(nodes) + " node(s)"));
   EXPECT_FALSE(h.mission.finished());
-  for (decisions = 0; !h.mission.finished() && decisions < 100; ++decisions) h.decideOn(scan);
+  for (decisions = 0; !h.mission.finished() && decisions < 400; ++decisions) h.decideOn(scan);
   EXPECT_TRUE(h.mission.finished());
+  EXPECT_GE(decisions * kTick, h.config.mission.blocked_wait_s);
   EXPECT_EQ(h.mission.counters().passages_blocked, 2);
   EXPECT_EQ(h.mission.counters().skipped_nodes, nodes);
   EXPECT_EQ(h.mission.counters().goals_left_for_later, nodes);
   EXPECT_TRUE(hasEvent(h.mission, "no path on the planning map with 1 passage marked blocked"));
   EXPECT_EQ(h.mission.counters().stuck_backoffs, 0);
+}
+
+TEST(Mission, ABlockageThatClearsWhileTheRobotWaitsCostsNoGoal) {
+  Harness h;
+  // The ring of the test above, there until the robot waits; then gone (people who walked on):
+  // the lidar sees the room's walls through it.
+  LaserScan ring = scanOn(h.grid, h.pose);
+  for (double& r : ring.ranges) r = 1.0;
+  h.decideOn(ring);
+  for (int k = 0; h.mission.phase() != MissionPhase::kWaitForPassage && k < 100; ++k)
+    h.decideOn(ring);
+  ASSERT_EQ(h.mission.phase(), MissionPhase::kWaitForPassage);
+  const int plans = h.mission.counters().plans;
+  h.decideOn(ring);  // still there: the robot keeps waiting
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kWaitForPassage);
+  h.decideOn(scanOn(h.grid, h.pose));
+  EXPECT_TRUE(hasEvent(h.mission, "seen through: no longer marked in the planning map"));
+  EXPECT_TRUE(hasEvent(h.mission, "a blockage cleared: planning again"));
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+  EXPECT_EQ(h.mission.counters().plans, plans + 1);
+  EXPECT_EQ(h.mission.blockedPassages().size(), 1u);  // the record of it stays
+  EXPECT_EQ(h.mission.counters().goals_left_for_later, 0);
+  EXPECT_EQ(h.mission.counters().skipped_nodes, 0);
 }
 
 TEST(Mission, ANodeIsSkippedAfterMaxAttempts) {
@@ -437,6 +471,28 @@ TEST(Mission, AvoidanceTakesOverOnlyForWhatTheMapDoesNotExplain) {
   h.frame({marble});
   h.decideOn(scan);
   EXPECT_EQ(h.mission.counters().avoidance_ticks, 1);
+}
+
+// Facing 90 degrees left of the node the path follower turns on the spot (right); a box 0.3 m
+// ahead of the scanner, which the map does not have, engages avoidance on that turn too unless
+// mission.avoidance_on_spot_turns is false: then the turn is the follower's own.
+TEST(Mission, ATurnOnTheSpotIsLeftAloneWhenAvoidanceOnSpotTurnsIsOff) {
+  for (const bool on_spot_turns : {true, false}) {
+    MissionSetup s = setup();
+    s.mission.avoidance_on_spot_turns = on_spot_turns;
+    Harness h(straightOnly(true), s);
+    h.decide();
+    ASSERT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+    h.pose.theta = std::atan2(h.goal().y - h.pose.y, h.goal().x - h.pose.x) + kPi / 2;
+    LaserScan scan = scanOn(h.grid, h.pose);
+    for (int i = 90; i <= 110; ++i) scan.ranges[i] = 0.3;
+    const VelocityCommand c = h.decideOn(scan);
+    EXPECT_EQ(c.speed_m_s, 0.0) << on_spot_turns;
+    EXPECT_EQ(h.mission.counters().avoidance_ticks, on_spot_turns ? 1 : 0);
+    if (!on_spot_turns) {
+      EXPECT_LT(c.turn_rate_rad_s, 0.0);  // towards the node, on the right
+    }
+  }
 }
 
 // ---- issue #18's strategies ----

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "marblebot/core/config.h"
 #include "marblebot/map/distance_field.h"
@@ -171,6 +173,66 @@ TEST(WorldChanges, AFreeStandingObstacleMovesWithinTheLimitAndKeepsItsSize) {
       occupied_map += !map.isFree({c, r});
     }
   EXPECT_EQ(occupied_world, occupied_map);
+}
+
+// Whether the robot's centre, `clearance_m` from every wall of `grid`, can go from `from` to
+// `to` (4-connected cells whose distance-field value is at least the clearance).
+bool passable(const OccupancyGrid& grid, double clearance_m, Point2 from, Point2 to) {
+  const DistanceField field(grid);
+  const CellIndex a = grid.worldToCell(from), b = grid.worldToCell(to);
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(grid.cols()) * grid.rows(), 0);
+  auto index = [&](CellIndex c) { return static_cast<std::size_t>(c.row) * grid.cols() + c.col; };
+  std::vector<CellIndex> stack{a};
+  seen[index(a)] = 1;
+  while (!stack.empty()) {
+    const CellIndex c = stack.back();
+    stack.pop_back();
+    if (c.col == b.col && c.row == b.row) return true;
+    for (const CellIndex n : {CellIndex{c.col + 1, c.row}, CellIndex{c.col - 1, c.row},
+                              CellIndex{c.col, c.row + 1}, CellIndex{c.col, c.row - 1}}) {
+      if (!grid.contains(n) || seen[index(n)] || field.at(n) < clearance_m) continue;
+      seen[index(n)] = 1;
+      stack.push_back(n);
+    }
+  }
+  return false;
+}
+
+// A corridor 1.75 m wide (y 0.15 - 1.9) from x 0.15 to 9 with a bulge above it (x 5.5 - 7,
+// up to y 2.9) holding a 0.5 m pillar at (6.25, 2.4), and a room (x 9 - 12.15, y 0.15 - 4.4)
+// with another at (10.5, 3). Moved by up to 1.5 m, the first pillar fits only in the middle of
+// the corridor, with 0.6-0.65 m each side: a robot of radius 0.25 fits through, a planner that
+// keeps 0.1 m more than the radius does not. Whatever the seed, the corridor stays open to it.
+TEST(WorldChanges, AMovedObstacleNeverClosesACorridorToThePlanner) {
+  const int cols = static_cast<int>(std::lround(12.3 / kRes));
+  const int rows = static_cast<int>(std::lround(4.55 / kRes));
+  OccupancyGrid map(cols, rows, kRes, {0.0, 0.0}, CellState::kOccupied);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      const Point2 p = map.cellCentre({c, r});
+      const bool corridor = p.x > 0.15 && p.x < 9.0 && p.y > 0.15 && p.y < 1.9;
+      const bool bulge = p.x > 5.5 && p.x < 7.0 && p.y > 0.15 && p.y < 2.9;
+      const bool room = p.x > 9.0 && p.x < 12.15 && p.y > 0.15 && p.y < 4.4;
+      const bool pillar = (std::abs(p.x - 6.25) < 0.25 && std::abs(p.y - 2.4) < 0.25) ||
+                          (std::abs(p.x - 10.5) < 0.25 && std::abs(p.y - 3.0) < 0.25);
+      if ((corridor || bulge || room) && !pillar) map.set({c, r}, CellState::kFree);
+    }
+  const DistanceField field(map);
+  const double clearance = 0.25 + 0.1;
+  const Point2 west{0.8, 1.0}, east{11.75, 0.55};  // the east end: a corner of the room
+  ASSERT_TRUE(passable(map, clearance, west, east));
+  WorldConfig w = realistic();
+  w.unmapped_boxes = 0;
+  w.closed_door_share = 0.0;
+  w.moved_obstacle_share = 1.0;
+  w.moved_obstacle_max_m = 1.5;
+  int moved = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const WorldChanges world = makeRealisticWorld(map, field, w, 0.25, {1.0, 1.0, 0.0}, seed);
+    moved += static_cast<int>(world.moved_obstacles.size());
+    EXPECT_TRUE(passable(world.grid, clearance, west, east)) << "seed " << seed;
+  }
+  EXPECT_GT(moved, 0);  // the pillar in the room still moves
 }
 
 TEST(WorldChanges, OneSeedOneWorldAndAnotherSeedAnother) {

@@ -343,6 +343,10 @@ struct MissionConfig {
   /// (unexplained too, within 0.1 m in range): a lone spurious return does not (issue #19). 1:
   /// any return (the default: 2 changes clean runs a little, at edges the map's ray misses).
   int avoidance_min_beams = 1;
+  /// false: a turn on the spot is left as the path follower commands it (a round robot turning
+  /// in place touches nothing new; the gate, sweeping with the heading, engaging on what stands
+  /// beside the robot can hold it turning to and fro for good; issue #19). true: shaped too.
+  bool avoidance_on_spot_turns = true;
   /// Lidar returns the map does not explain across the path ahead, seen there for a while (a door
   /// closed in the world, a box, a standing person; not a marble) are marked blocked in the
   /// mission's planning map and the leg replanned; what only that passage led to is skipped with
@@ -359,6 +363,10 @@ struct MissionConfig {
   double blocked_persist_s = 1.0;  ///< seen on every scan this long: confirmed (s)
   /// Returns this close to a wall of the (planning) map are the map's (m).
   double blocked_min_map_distance_m = 0.1;
+  /// A goal with no path once a new blockage is marked: the robot first stands this long, in
+  /// case the blockage is someone who walks on (taken back when seen through), before the goal
+  /// is left for later (s; 0: no wait).
+  double blocked_wait_s = 10.0;
   double marble_mask_margin_m =
       0.2;                       ///< lidar returns this close to a mapped marble are not obstacles
   double stuck_window_s = 10.0;  ///< moved less than stuck_distance_m in this: stuck

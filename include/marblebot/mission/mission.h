@@ -54,6 +54,7 @@ enum class MissionPhase {
   kFetchMarble,
   kBackOff,
   kRelocalize,
+  kWaitForPassage,  ///< no path once a blockage was marked: standing for it to clear
   kDone,
 };
 const char* missionPhaseName(MissionPhase phase);

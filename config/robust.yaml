@@ -1,0 +1,18 @@
+# The robot stack's choices for a world that is not its map (issue #19), over the defaults.
+# Each is off by default because it changes clean runs a little (clean outputs stay as they
+# were); with --world realistic they are measured together:
+#   marblebot eval mission --world realistic --config config/robust.yaml ...
+mission:
+  # An unexplained return within the robot's radius + 0.1 m of its heading line engages
+  # avoidance, not only one in the centre sector: boxes and people met at a slant.
+  avoidance_corridor_margin_m: 0.1
+  # A lone spurious lidar return does not engage avoidance: a neighbouring beam must back it.
+  avoidance_min_beams: 2
+  # A turn on the spot is left as the path follower commands it: turning in place touches
+  # nothing new, and avoidance engaging on what stands beside the robot held it turning to and
+  # fro for the rest of a run.
+  avoidance_on_spot_turns: false
+vision:
+  # Detections whose shape and footing do not fit a marble on the floor are dropped
+  # (distractors: red boxes and cylinders).
+  check_shape_and_ground: true
