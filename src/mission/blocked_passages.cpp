@@ -22,6 +22,9 @@ constexpr double kLineBeyondM = 1.0;
 constexpr double kJoinGapM = 0.3;
 // A blockage whose returns' centre moved more than this since the last scan is another (m).
 constexpr double kSameBlockageM = 1.0;
+// A blockage whose returns' centre drifted more than this over the persistence is moving (a
+// person walking across: its trail would close the way): it starts over from where it is (m).
+constexpr double kMaxDriftM = 0.3;
 // A beam that ends this far beyond a marked cell saw through it (m): more than the lidar's noise
 // and a cell's depth at a slant.
 constexpr double kSeenBeyondM = 0.3;
@@ -178,10 +181,15 @@ std::optional<BlockedPassage> BlockedPassages::observe(double t_s, const LaserSc
   const Point2 centre = centroid(ahead);
   if (distanceToNearest(centre, rejected_) <= kSameBlockageM) return std::nullopt;
   if (!candidate_ || distance(candidate_->centre, centre) > kSameBlockageM)
-    candidate_ = Candidate{t_s, centre, 0, {}};
+    candidate_ = Candidate{t_s, centre, centre, 0, {}};
   candidate_->centre = centre;
   countHits(returns);
   if (t_s - candidate_->since_s < options_.persist_s) return std::nullopt;
+  if (distance(centre, candidate_->first_centre) > kMaxDriftM) {
+    candidate_ = Candidate{t_s, centre, centre, 0, {}};
+    countHits(returns);
+    return std::nullopt;
+  }
   BlockedPassage passage;
   passage.t_s = t_s;
   std::tie(passage.a, passage.b) = farthestPair(ahead);

@@ -13,13 +13,13 @@
 // its error analysis", IEEE Trans. Instrum. Meas. 1976). A marble the camera has not mapped yet
 // is collected by touching it, not avoided.
 // A blockage seen on every scan for persist_s, its returns' centre moving less than
-// kSameBlockageM between scans, is confirmed. Its returns on that scan (those in the corridor,
-// and when they lie on a straight line, those on it up to 1 m beyond: the rest of a door's leaf
-// or a box's face), in cells that
-// unexplained returns hit on at least kMinHitShare of
-// the scans since it was first seen (a spurious return or a mixed pixel seldom hits one cell
-// twice, and in a narrow corridor one wrong cell would close it), are then marked occupied in the
-// planning map, and so is the line between neighbouring such returns closer than the robot's
+// kSameBlockageM between scans and drifting less than kMaxDriftM over the persistence (a person
+// walking across is not a blockage, one who stands is), is confirmed. Its returns on that scan
+// (those in the corridor, and when they lie on a straight line, those on it up to 1 m beyond: the
+// rest of a door's leaf or a box's face), in cells that unexplained returns hit on at least
+// kMinHitShare of the scans since it was first seen (a spurious return or a mixed pixel seldom hits
+// one cell twice, and in a narrow corridor one wrong cell would close it), are then marked occupied
+// in the planning map, and so is the line between neighbouring such returns closer than the robot's
 // width. The planning map's distance field is then rebuilt. The mission replans on that map;
 // what only the passage led to is skipped with the reason. Marks stay for the rest of the
 // mission, unless seen through: when the beams through the centre of a blockage's marked cells
@@ -121,6 +121,7 @@ class BlockedPassages {
  private:
   struct Candidate {
     double since_s = 0.0;
+    Point2 first_centre;  ///< of the returns on the candidate's first scan
     Point2 centre;
     int scans = 0;
     std::vector<std::pair<std::size_t, int>> hits;  ///< (cell index, scans it was hit on)

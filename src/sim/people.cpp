@@ -32,6 +32,8 @@ constexpr double kMinWalkM = 3.0;
 constexpr std::size_t kShortcutLookahead = 60;
 // Lateral slack of the yield test: the robot is "on the path" within the two radii plus this (m).
 constexpr double kYieldLateralSlackM = 0.1;
+// Places drawn for a new walk until one has a path (most are far enough and have one).
+constexpr int kPlaceAttempts = 50;
 
 }  // namespace
 
@@ -170,7 +172,7 @@ void Crowd::markReachable(int from) {
 
 // A* over the walk graph (node steps; ties broken by node index, so deterministic). Empty when
 // `to` cannot be reached.
-std::vector<int> Crowd::shortestPath(int from, int to) const {
+std::vector<int> Crowd::shortestPath(int from, int to, const KeepOut& keep_out) const {
   const std::size_t n = edges_.size();
   std::vector<double> cost(n, std::numeric_limits<double>::infinity());
   std::vector<int> parent(n, -1);
@@ -189,6 +191,7 @@ std::vector<int> Crowd::shortestPath(int from, int to) const {
     for (int d = 0; d < 8; ++d) {
       if (!(edges_[node] & (1u << d))) continue;
       const int other = (j + kDirRow[d]) * node_cols_ + (i + kDirCol[d]);
+      if (keep_out.contains(nodeCentre(other))) continue;
       const double c = cost[node] + stepLength(d);
       if (c >= cost[other]) continue;
       cost[other] = c;
@@ -205,10 +208,10 @@ std::vector<int> Crowd::shortestPath(int from, int to) const {
 
 // Waypoints (world m) from `from` to node `to_node`: the graph path shortcut by line of sight.
 // Empty when there is none.
-std::vector<Point2> Crowd::plan(Point2 from, int to_node) const {
+std::vector<Point2> Crowd::plan(Point2 from, int to_node, const KeepOut& keep_out) const {
   const int from_node = nearestWalkableNode(from);
-  if (from_node < 0) return {};
-  const std::vector<int> nodes = shortestPath(from_node, to_node);
+  if (from_node < 0 || keep_out.contains(nodeCentre(to_node))) return {};
+  const std::vector<int> nodes = shortestPath(from_node, to_node, keep_out);
   if (nodes.empty()) return {};
   std::vector<Point2> points{from};
   for (int node : nodes) points.push_back(nodeCentre(node));
@@ -218,7 +221,8 @@ std::vector<Point2> Crowd::plan(Point2 from, int to_node) const {
     std::size_t reach = anchor + 1;
     const std::size_t last = std::min(points.size() - 1, anchor + kShortcutLookahead);
     for (std::size_t k = last; k > anchor + 1; --k)
-      if (segmentClear(points[anchor], points[k])) {
+      if (segmentClear(points[anchor], points[k]) &&
+          distanceToSegment(keep_out.centre, points[anchor], points[k]) >= keep_out.radius_m) {
         reach = k;
         break;
       }
@@ -228,15 +232,16 @@ std::vector<Point2> Crowd::plan(Point2 from, int to_node) const {
   return path;
 }
 
-void Crowd::chooseNextPlace(std::size_t index, double now_s) {
+void Crowd::chooseNextPlace(std::size_t index, double now_s, const KeepOut& keep_out) {
   Person& person = people_[index];
   Walk& w = walks_[index];
-  int to = -1;
-  for (int attempt = 0; attempt < 50 && to < 0; ++attempt) {
+  std::vector<Point2> path;
+  // Places far enough away (the last attempt takes any), until one has a path.
+  for (int attempt = 0; attempt < kPlaceAttempts && path.size() < 2; ++attempt) {
     const int node = places_[random_.uniformIndex(places_.size())];
-    if (distance(nodeCentre(node), person.position) >= kMinWalkM || attempt == 49) to = node;
+    if (distance(nodeCentre(node), person.position) >= kMinWalkM || attempt + 1 == kPlaceAttempts)
+      path = plan(person.position, node, keep_out);
   }
-  std::vector<Point2> path = plan(person.position, to);
   w.waited_s = 0.0;
   if (path.size() < 2) {  // nowhere to go from here: stand another pause
     w.path = {person.position};
@@ -296,13 +301,15 @@ void Crowd::advance(double now_s, double dt_s, Point2 robot, double robot_radius
     Person& person = people_[index];
     Walk& w = walks_[index];
     const Point2 before = person.position;
+    const KeepOut keep_out{
+        robot, robot_radius_m + person.radius_m + kYieldLateralSlackM + 0.5 * kWalkCellM};
     const bool at_place = w.next >= w.path.size();
-    if (at_place && now_s + 1e-9 >= w.stand_until_s) chooseNextPlace(index, now_s);
+    if (at_place && now_s + 1e-9 >= w.stand_until_s) chooseNextPlace(index, now_s, keep_out);
     person.standing = true;
     if (w.next < w.path.size()) {
       if (w.yields && robotAhead(person, w, robot, robot_radius_m)) {
         w.waited_s += dt_s;
-        if (w.waited_s >= kPatienceS) chooseNextPlace(index, now_s);
+        if (w.waited_s >= kPatienceS) chooseNextPlace(index, now_s, keep_out);
       } else {
         w.waited_s = 0.0;
         walk(person, w, now_s, dt_s);

@@ -5,7 +5,10 @@
 // its speed along its path, whatever it meets (walls are kept clear by the paths; people pass
 // through each other). It is polite to the robot: it stands while the robot is within
 // kYieldGapM of it ahead on its path, and after kPatienceS of standing so it chooses another
-// place. No Box2D here; the simulator moves a kinematic body with each person.
+// place. A new place's path keeps clear of the robot where it stands then (its radius, the
+// person's and kYieldLateralSlackM + half a walk cell): a person steps round the robot, or, when
+// the robot stands in the only way, walks elsewhere on its own side, as people do. No Box2D
+// here; the simulator moves a kinematic body with each person.
 //
 // Walk graph: the grid coarsened to cells of about kWalkCellM; a node is walkable when the map
 // cell at its centre has clearance >= radius + kWallMarginM and no marble within that much,
@@ -66,9 +69,15 @@ class Crowd {
   int nearestWalkableNode(Point2 p) const;
   void buildGraph();
   void markReachable(int from);
-  std::vector<int> shortestPath(int from, int to) const;
-  std::vector<Point2> plan(Point2 from, int to_node) const;
-  void chooseNextPlace(std::size_t index, double now_s);
+  /// The robot where a new path is planned: a disc the path keeps out of (world m).
+  struct KeepOut {
+    Point2 centre;
+    double radius_m = 0.0;
+    bool contains(Point2 p) const { return distance(p, centre) < radius_m; }
+  };
+  std::vector<int> shortestPath(int from, int to, const KeepOut& keep_out) const;
+  std::vector<Point2> plan(Point2 from, int to_node, const KeepOut& keep_out) const;
+  void chooseNextPlace(std::size_t index, double now_s, const KeepOut& keep_out);
   bool robotAhead(const Person& person, const Walk& walk, Point2 robot,
                   double robot_radius_m) const;
   void walk(Person& person, Walk& walk, double now_s, double dt_s);

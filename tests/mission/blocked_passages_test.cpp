@@ -201,6 +201,22 @@ TEST(BlockedPassages, ABlockageThatWalksAwayIsTakenBackWhenSeenThrough) {
   EXPECT_NEAR(blocked.field().atWorld({14.0, 0.0}), DistanceField(map).atWorld({14.0, 0.0}), 1e-9);
 }
 
+TEST(BlockedPassages, APersonWalkingAcrossThePathIsNotMarkedUntilItStands) {
+  const OccupancyGrid map = corridor();
+  BlockedPassages blocked(map, DistanceField(map), options());
+  const Pose2 robot{3.0, 0.0, 0.0};
+  double t = 0.0;
+  // Walking slowly (0.5 m/s) across the corridor at x = 5 from y = -0.8 to 0.2: the cells of its
+  // face are hit on well over 30% of the scans, and its trail would close the corridor.
+  for (; t < 2.0 - 1e-9; t += 0.1) {
+    const LaserScan scan = scanOf(map, robot, {{{5.0, -0.8 + 0.5 * t}, 0.25}});
+    blocked.clearSeenThrough(scan, robot);
+    EXPECT_FALSE(blocked.observe(t, scan, robot, pathAhead(robot), {})) << t;
+  }
+  // Standing there, it is.
+  EXPECT_EQ(watch(blocked, map, robot, {{{5.0, 0.2}, 0.25}}, 1.5, t).size(), 1u);
+}
+
 TEST(BlockedPassages, AClosedDoorSeenFromASlantStaysMarked) {
   const OccupancyGrid map = corridor();
   const OccupancyGrid world = withDoorAt(map, 15.0);

@@ -230,6 +230,33 @@ TEST(People, PolitePersonStandsBeforeAStoppedRobot) {
   EXPECT_EQ(sim.collisionCount(), 0);
 }
 
+// A corridor 1.3 m wide (walls 0.15 m thick) and 20 m long; the robot stops in its middle, where
+// a person (radius 0.25, clearance 0.35 from the walls) cannot pass it. A person sent past it
+// stands the patience (5 s), then walks elsewhere on its own side; standing again before the
+// robot each time one of its new places lay beyond it is what it must not do.
+TEST(People, APersonTheRobotBlocksInACorridorWalksElsewhereOnItsOwnSide) {
+  const Config c = peopleConfig(1);
+  OccupancyGrid corridor = hall(20.0, 1.6);
+  wall(corridor, 0.0, 0.0, 20.0, 0.15);
+  wall(corridor, 0.0, 1.45, 20.0, 1.6);
+  const Pose2 robot{10.0, 0.8, 0.0};
+  Simulator sim(corridor, c, robot);
+  sim.routePerson(0, {{14.0, 0.8}, {2.0, 0.8}});
+  const double near = c.robot.radius_m + c.world.person_radius_m + 0.6 + 0.1;  // standing gap
+  double near_s = 0.0, farthest_x = 0.0;
+  for (int tick = 0; tick < 60 * 100; ++tick) {  // 60 s
+    sim.step({0.0, 0.0});
+    const Point2 p = sim.people()[0].position;
+    if (distance(p, Point2{robot.x, robot.y}) < near) near_s += c.sim.dt_s;
+    farthest_x = std::max(farthest_x, p.x);
+    ASSERT_GT(p.x, robot.x);  // never past the robot
+  }
+  EXPECT_GE(near_s, 5.0);        // the patience, once
+  EXPECT_LT(near_s, 5.0 + 1.0);  // and not again
+  EXPECT_GT(farthest_x, 14.0);   // it walked away along its side
+  EXPECT_EQ(sim.personContactCount(), 0);
+}
+
 TEST(People, RobotDrivingIntoAStandingPersonIsACollision) {
   const Config c = peopleConfig(1);
   Simulator sim(hall(20, 10), c, {3.0, 5.0, 0.0});
