@@ -222,6 +222,8 @@ mission:
   blocked_marble_rms_m: 0.02  # blocked passages: returns this close (RMS) to a circle of the marble's radius are a marble not mapped yet, not a blockage (m)
   blocked_marble_radius_tolerance_m: 0.15  # blocked passages: ... of the marble's radius +- this (m)
   blocked_min_returns: 3  # blocked passages: returns in the path's corridor, at least
+  reject_unround_marbles: false  # a mapped marble whose lidar returns are not a circle of its radius is dropped from the marble map (a red box or cylinder the detector took for a marble)
+  reject_unround_scans: 10  # reject_unround_marbles: on this many scans in a row
   blocked_wait_s: 10.0  # blocked passages: with no path once a new one is marked, stand this long for it to clear (sim s; 0: no wait)
   blocked_persist_s: 1.0  # blocked passages: seen on every scan this long before it is marked (sim s)
   blocked_min_map_distance_m: 0.1  # blocked passages: returns this close to a wall of the planning map are the map's (m)

@@ -12,6 +12,10 @@ mission:
   # nothing new, and avoidance engaging on what stands beside the robot held it turning to and
   # fro for the rest of a run.
   avoidance_on_spot_turns: false
+  # A mapped marble whose lidar returns are not a circle of its radius on 10 scans in a row is
+  # dropped from the marble map: a red box the detector took for a marble (the avoidance gate
+  # and the blocked passages no longer mask it, and it is not fetched).
+  reject_unround_marbles: true
 vision:
   # Detections whose shape and footing do not fit a marble on the floor are dropped
   # (distractors: red boxes and cylinders).

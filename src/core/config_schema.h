@@ -451,6 +451,11 @@ void visitConfig(ConfigT& c, Visitor& v) {
           between(0.0, 10.0), "blocked passages: ... of the marble's radius +- this (m)");
   v.field("blocked_min_returns", c.mission.blocked_min_returns, between(2, 10000),
           "blocked passages: returns in the path's corridor, at least");
+  v.field("reject_unround_marbles", c.mission.reject_unround_marbles, anyValue(),
+          "a mapped marble whose lidar returns are not a circle of its radius is dropped from the "
+          "marble map (a red box or cylinder the detector took for a marble)");
+  v.field("reject_unround_scans", c.mission.reject_unround_scans, between(1, 100000),
+          "reject_unround_marbles: on this many scans in a row");
   v.field(
       "blocked_wait_s", c.mission.blocked_wait_s, between(0.0, 1e4),
       "blocked passages: with no path once a new one is marked, stand this long for it to clear "

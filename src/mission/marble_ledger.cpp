@@ -12,6 +12,19 @@ void MarbleLedger::track(const std::vector<MappedMarble>& mapped) {
   if (mapped.size() <= tasks_.size()) return;
   tasks_.resize(mapped.size(), MarbleTask::kPending);
   done_observations_.resize(mapped.size(), 0);
+  unround_.resize(mapped.size(), 0);
+}
+
+void MarbleLedger::reject(int marble) {
+  tasks_[static_cast<std::size_t>(marble)] = MarbleTask::kRejected;
+}
+
+int MarbleLedger::addUnround(int marble) {
+  return ++unround_[static_cast<std::size_t>(marble)];
+}
+
+void MarbleLedger::round(int marble) {
+  unround_[static_cast<std::size_t>(marble)] = 0;
 }
 
 MarbleTask MarbleLedger::task(std::size_t marble) const {

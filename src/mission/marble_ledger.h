@@ -14,7 +14,7 @@
 
 namespace marblebot::mission_detail {
 
-enum class MarbleTask { kPending, kDone, kGivenUp };
+enum class MarbleTask { kPending, kDone, kGivenUp, kRejected };
 
 class MarbleLedger {
  public:
@@ -41,6 +41,12 @@ class MarbleLedger {
   /// Counted collected, remembering how often it had been seen.
   void markDone(const std::vector<MappedMarble>& mapped, int marble);
   void giveUp(int marble);
+  /// Not a marble (mission.reject_unround_marbles): never pending again.
+  void reject(int marble);
+  /// One more scan in a row on which the marble's lidar returns were not round (returns how
+  /// many), or a round one (the count starts over).
+  int addUnround(int marble);
+  void round(int marble);
   /// A marble given up is pending again.
   void reopen(int marble);
   /// Marbles counted collected that have been seen fetch_min_observations + 1 more times since
@@ -55,6 +61,7 @@ class MarbleLedger {
   int fetch_min_observations_;
   std::vector<MarbleTask> tasks_;
   std::vector<int> done_observations_;  // per marble: its observations when counted done
+  std::vector<int> unround_;            // per marble: scans in a row its returns were not round
 };
 
 }  // namespace marblebot::mission_detail

@@ -91,6 +91,17 @@ enum class GoalKind { kNone, kNode, kMarble };
 // corridor's half width, so the sampled corridor has no gaps worth a return.
 constexpr double kPassageSampleStepM = 0.1;
 
+// mission.reject_unround_marbles: a mapped marble is checked with the scanner within this of it
+// (m; the beams 1.35 degrees apart still put a dozen returns on it), returns within its radius
+// plus kRoundCheckNearM of it count (m), at least this many, and this share of them must lie
+// within kRoundCheckSurfaceM of its surface (m: the lidar's noise and the map's position error
+// are centimetres).
+constexpr double kRoundCheckRangeM = 3.0;
+constexpr double kRoundCheckNearM = 0.3;
+constexpr int kRoundCheckMinReturns = 5;
+constexpr double kRoundCheckSurfaceM = 0.1;
+constexpr double kRoundCheckMinShare = 0.5;
+
 AvoidanceGateOptions gateOptions(const MissionSetup& s) {
   AvoidanceGateOptions o;
   o.centre_fraction = s.avoidance.centre_fraction;
@@ -439,6 +450,8 @@ struct Mission::Impl {
     if (phase == MissionPhase::kDone) return {};
     if (isLost(belief) && phase != MissionPhase::kRelocalize) stopToRelocalize(t, belief);
     if (blocked && !isLost(belief)) takeBackSeenThrough(t, belief, scan);
+    if (rules().reject_unround_marbles && marble_map && !isLost(belief))
+      rejectUnroundMarbles(t, belief, scan);
     switch (phase) {
       case MissionPhase::kRelocalize:
         return relocalize(t, belief);
@@ -715,6 +728,61 @@ struct Mission::Impl {
     return true;
   }
 
+  // mission.reject_unround_marbles: each pending marble near enough to the scanner is checked
+  // against its lidar returns; one whose returns are not round scan after scan is not a marble.
+  void rejectUnroundMarbles(double t, const PoseBelief& belief, const LaserScan& scan) {
+    const std::vector<MappedMarble>& mapped = marble_map->marbles();
+    ledger.track(mapped);
+    const Pose2 scanner = belief.pose.compose(scan.mount);
+    for (std::size_t i = 0; i < mapped.size(); ++i) {
+      if (ledger.task(i) != mission_detail::MarbleTask::kPending) continue;
+      const std::optional<bool> round = returnsRound(scan, scanner, mapped[i].position);
+      if (!round) continue;  // cannot tell from here
+      const int marble = static_cast<int>(i);
+      if (*round) {
+        ledger.round(marble);
+        continue;
+      }
+      if (ledger.addUnround(marble) < rules().reject_unround_scans) continue;
+      ledger.reject(marble);
+      ++counters.marbles_rejected;
+      addEvent(t, "marble at " + pointText(mapped[i].position) + ": its lidar returns are not " +
+                      "round on " + std::to_string(rules().reject_unround_scans) +
+                      " scans in a row: dropped from the marble map, not a marble");
+      if (goal_kind == GoalKind::kMarble && goal_id == marble) goal_kind = GoalKind::kNone;
+    }
+  }
+
+  // Whether the returns of `scan` (from `scanner`) near a marble at `at` (world m) lie on its
+  // surface, kRoundCheckMinShare of them within kRoundCheckSurfaceM of its radius from `at` (a
+  // share, not a fit: mixed pixels and spurious returns are outliers); empty when the scanner is
+  // too far or too close, or too few returns (the map's walls left out) are near it.
+  std::optional<bool> returnsRound(const LaserScan& scan, const Pose2& scanner, Point2 at) const {
+    const double r = setup.vision.marble_radius_m;
+    const double d = distance(Point2{scanner.x, scanner.y}, at);
+    if (d > kRoundCheckRangeM || d < r + kRoundCheckNearM) return std::nullopt;
+    const DistanceField& walls = blocked ? blocked->field() : field;
+    std::vector<Point2> near;
+    for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
+      const double range = scan.ranges[k];
+      if (!std::isfinite(range) || range >= scan.range_max_m) continue;
+      const double a = scanner.theta + scan.beamAngle(k);
+      const Point2 p{scanner.x + range * std::cos(a), scanner.y + range * std::sin(a)};
+      if (distance(p, at) > r + kRoundCheckNearM) continue;
+      if (walls.atWorld(p) < rules().blocked_min_map_distance_m) continue;  // the map's
+      near.push_back(p);
+    }
+    if (static_cast<int>(near.size()) < kRoundCheckMinReturns) return std::nullopt;
+    std::vector<Point2> on_surface;
+    for (const Point2& p : near)
+      if (std::abs(distance(p, at) - r) <= kRoundCheckSurfaceM) on_surface.push_back(p);
+    if (static_cast<double>(on_surface.size()) < kRoundCheckMinShare * near.size()) return false;
+    // Those on the surface are a circle of the marble's radius, not the face of something smaller
+    // (a red cylinder taken for a marble is mapped beyond its centre, its face near the radius).
+    const std::optional<mission_detail::CircleFit> fit = mission_detail::fitCircle(on_surface);
+    return !fit || std::abs(fit->radius_m - r) <= rules().blocked_marble_radius_tolerance_m;
+  }
+
   // mission.blocked_passages: blockages the lidar now sees through (someone who stood in the way)
   // are taken back; the leg being followed keeps its path (it was planned round them).
   void takeBackSeenThrough(double t, const PoseBelief& belief, const LaserScan& scan) {
@@ -903,6 +971,10 @@ void Mission::frameTaken(const Perception& now, const std::vector<MarbleDetectio
   impl_->marble_map = now.marbles;
   impl_->frameTaken(now.t_s, now.belief, kept);
 }
+bool Mission::marbleRejected(std::size_t index) const {
+  return impl_->ledger.task(index) == mission_detail::MarbleTask::kRejected;
+}
+
 bool Mission::finished() const {
   return impl_->phase == MissionPhase::kDone;
 }

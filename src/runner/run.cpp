@@ -69,8 +69,9 @@ constexpr double kMarbleTolerance = 0.3;
 MissionOutputs missionOutputs(const Mission& mission, const MarbleVision* vision,
                               const Pose2& start, std::vector<MarbleRecord>& marbles) {
   MissionOutputs o;
-  if (vision)
-    for (const MappedMarble& m : vision->map().marbles()) o.mapped.push_back(m.position);
+  if (vision)  // the robot's marble map, less what the mission found is not a marble
+    for (std::size_t i = 0; i < vision->map().marbles().size(); ++i)
+      if (!mission.marbleRejected(i)) o.mapped.push_back(vision->map().marbles()[i].position);
   for (int i : matchMappedMarbles(marbles, o.mapped, kMarbleMatchGate))
     o.false_marbles.push_back(o.mapped[i]);
   o.route.push_back({start.x, start.y});
@@ -133,6 +134,7 @@ void summariseMission(const Mission& mission, const MarbleVision* vision, const 
   if (rules.view_turns || rules.skip_seen_nodes)
     s.mission.emplace_back("view_covered_share", mission.viewCoveredShare());
   if (rules.fetch_on_the_way) s.mission.emplace_back("fetched_on_the_way", c.fetched_on_the_way);
+  if (rules.reject_unround_marbles) s.mission.emplace_back("marbles_rejected", c.marbles_rejected);
   if (c.passages_blocked > 0 || config.world.realistic()) {
     s.mission.emplace_back("passages_blocked", c.passages_blocked);
     s.mission.emplace_back("goals_left_for_later", c.goals_left_for_later);

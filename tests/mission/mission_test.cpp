@@ -495,6 +495,50 @@ TEST(Mission, ATurnOnTheSpotIsLeftAloneWhenAvoidanceOnSpotTurnsIsOff) {
   }
 }
 
+// The room's scan from the estimate with a disc (a marble, a cylinder) added: each beam ends at
+// the nearer of the wall and the disc.
+LaserScan scanWithDisc(const OccupancyGrid& grid, const Pose2& pose, Point2 centre, double radius) {
+  LaserScan s = scanOn(grid, pose);
+  const Pose2 scanner = pose.compose(s.mount);
+  for (std::size_t i = 0; i < s.ranges.size(); ++i) {
+    const double a = scanner.theta + s.beamAngle(i);
+    const double fx = scanner.x - centre.x, fy = scanner.y - centre.y;
+    const double b = fx * std::cos(a) + fy * std::sin(a);
+    const double disc = b * b - (fx * fx + fy * fy - radius * radius);
+    if (disc < 0.0) continue;
+    const double t = -b - std::sqrt(disc);
+    if (t > 0.0 && t < s.ranges[i]) s.ranges[i] = t;
+  }
+  return s;
+}
+
+// A marble mapped 2 m ahead (seen twice: worth fetching). With mission.reject_unround_marbles,
+// lidar returns of a marble there keep it; those of a red cylinder of radius 0.25 whose centre
+// lies 0.25 m short of it (the detector, taking it for a marble of radius 0.5, put it beyond:
+// its face is about the marble's radius from the mapped point) drop it after
+// reject_unround_scans scans, with an event.
+TEST(Mission, AMappedMarbleWhoseLidarReturnsAreNotRoundIsDropped) {
+  for (const bool cylinder : {false, true}) {
+    MissionSetup s = setup();
+    s.mission.reject_unround_marbles = true;
+    Harness h(straightOnly(), s);
+    const Point2 marble{3.0, 1.0};
+    h.frame({marble});
+    h.frame({marble});
+    ASSERT_EQ(h.marbles.marbles().size(), 1u);
+    const Point2 mapped = h.marbles.marbles()[0].position;
+    const LaserScan scan = cylinder
+                               ? scanWithDisc(h.grid, h.pose, {mapped.x - 0.25, mapped.y}, 0.25)
+                               : scanWithDisc(h.grid, h.pose, mapped, 0.5);
+    for (int k = 0; k < s.mission.reject_unround_scans - 1; ++k) h.decideOn(scan);
+    EXPECT_FALSE(h.mission.marbleRejected(0)) << cylinder;  // not yet
+    for (int k = 0; k < 5; ++k) h.decideOn(scan);
+    EXPECT_EQ(h.mission.marbleRejected(0), cylinder);
+    EXPECT_EQ(h.mission.counters().marbles_rejected, cylinder ? 1 : 0);
+    EXPECT_EQ(hasEvent(h.mission, "are not round on 10 scans in a row"), cylinder);
+  }
+}
+
 // ---- issue #18's strategies ----
 
 MissionSetup setupWith(void (*change)(MissionConfig&)) {

@@ -367,6 +367,13 @@ struct MissionConfig {
   /// case the blockage is someone who walks on (taken back when seen through), before the goal
   /// is left for later (s; 0: no wait).
   double blocked_wait_s = 10.0;
+  /// A mapped marble still to fetch whose lidar returns (those within its radius + 0.3 m, the
+  /// map's walls left out, at least 5, the scanner within 3 m) are not a circle of its radius
+  /// (Kasa's fit, as for the blocked passages) on reject_unround_scans scans in a row is dropped
+  /// from the robot's marble map: a red box or cylinder the detector took for a marble. Off by
+  /// default: it changes clean runs (issue #19).
+  bool reject_unround_marbles = false;
+  int reject_unround_scans = 10;
   double marble_mask_margin_m =
       0.2;                       ///< lidar returns this close to a mapped marble are not obstacles
   double stuck_window_s = 10.0;  ///< moved less than stuck_distance_m in this: stuck

@@ -99,6 +99,7 @@ struct MissionCounters {
   int view_turns_skipped = 0;  ///< mission.view_turns: nodes reached with nothing to turn for
   int fetched_on_the_way = 0;  ///< mission.fetch_on_the_way: marbles fetched before the route's end
   int passages_blocked = 0;    ///< mission.blocked_passages: passages marked blocked
+  int marbles_rejected = 0;    ///< mission.reject_unround_marbles: dropped, not marbles
   int goals_left_for_later = 0;  ///< nodes and marbles behind a blockage, tried again at the end
 };
 
@@ -171,6 +172,9 @@ class Mission final : public Behaviour {
   double planningSeconds() const;
   /// The passages marked blocked, in the order they were found (those taken back too).
   std::vector<PassageRecord> blockedPassages() const;
+  /// Whether the marble map's marble `index` was dropped as not a marble
+  /// (mission.reject_unround_marbles).
+  bool marbleRejected(std::size_t index) const;
 
  private:
   struct Impl;
