@@ -261,7 +261,9 @@ std::optional<std::pair<double, double>> pngSize(const std::vector<std::uint8_t>
 }
 
 cv::Mat decodeImage(const std::string& path, std::string_view what, double resolution_m) {
-  if (fs::is_directory(path)) fail(what, path, "is a directory, expected an image file");
+  std::error_code unreadable;  // a name too long to look up fails below as unreadable
+  if (fs::is_directory(path, unreadable))
+    fail(what, path, "is a directory, expected an image file");
   const std::vector<std::uint8_t> bytes = readBytes(path, what);
   if (bytes.empty()) {
     fail(what, path, "is empty (expected a " + std::string(kImageFormats) + " image)");
@@ -432,7 +434,9 @@ bool readNegate(const YAML::Node& node, const std::string& path) {
 }
 
 YAML::Node parseYamlFile(const std::string& path) {
-  if (fs::is_directory(path)) fail(kYaml, path, "is a directory, expected a map YAML file");
+  std::error_code unreadable;  // a name too long to look up fails below as unreadable
+  if (fs::is_directory(path, unreadable))
+    fail(kYaml, path, "is a directory, expected a map YAML file");
   std::ifstream in(path);
   if (!in) fail(kYaml, path, "cannot be opened for reading");
   try {
@@ -476,10 +480,11 @@ std::string resolveImageKey(const YAML::Node& node, const std::string& path, std
   if (!node.IsScalar() || node.Scalar().empty()) failKey(path, key, node, "an image file name");
   const fs::path image(node.Scalar());
   const fs::path resolved = image.is_absolute() ? image : fs::path(path).parent_path() / image;
-  if (!fs::exists(resolved)) {
+  std::error_code error;  // a name too long for the file system is an error, not a throw
+  if (!fs::exists(resolved, error)) {
     fail(kYaml, path,
          std::string(key) + " '" + node.Scalar() + "' does not exist (looked for '" +
-             resolved.string() + "')");
+             resolved.string() + "'" + (error ? ": " + error.message() : std::string()) + ")");
   }
   return resolved.string();
 }

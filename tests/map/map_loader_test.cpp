@@ -639,6 +639,15 @@ TEST_F(MapLoaderTest, BadGlassImagesNameTheFile) {
                                    "gone.yaml", "nothere.png");
   EXPECT_NE(m.find("glass_image"), std::string::npos) << m;
   EXPECT_NE(m.find("does not exist"), std::string::npos) << m;
+  // A name longer than the file system allows (found by fuzz_map_loader: it threw).
+  const std::string too_long(300, 'g');
+  m = expectInputError(writeYaml("long.yaml", head + "glass_image: " + too_long + ".png\n"),
+                       "long.yaml", "glass_image");
+  EXPECT_NE(m.find("does not exist"), std::string::npos) << m;
+  m = expectInputError(
+      writeYaml("long_image.yaml",
+                "image: " + too_long + ".png\nresolution: 0.1\norigin: [0, 0, 0]\n"),
+      "long_image.yaml", "image");
 
   writeImage("big.png", cv::Mat(3, 3, CV_8UC1, cv::Scalar(0)));
   m = expectInputError(writeYaml("size.yaml", head + "glass_image: big.png\n"), "size.yaml",
