@@ -191,7 +191,7 @@ std::vector<int> Crowd::shortestPath(int from, int to, const KeepOut& keep_out) 
     for (int d = 0; d < 8; ++d) {
       if (!(edges_[node] & (1u << d))) continue;
       const int other = (j + kDirRow[d]) * node_cols_ + (i + kDirCol[d]);
-      if (keep_out.contains(nodeCentre(other))) continue;
+      if (keep_out.entered(nodeCentre(node), nodeCentre(other))) continue;
       const double c = cost[node] + stepLength(d);
       if (c >= cost[other]) continue;
       cost[other] = c;
@@ -222,7 +222,8 @@ std::vector<Point2> Crowd::plan(Point2 from, int to_node, const KeepOut& keep_ou
     const std::size_t last = std::min(points.size() - 1, anchor + kShortcutLookahead);
     for (std::size_t k = last; k > anchor + 1; --k)
       if (segmentClear(points[anchor], points[k]) &&
-          distanceToSegment(keep_out.centre, points[anchor], points[k]) >= keep_out.radius_m) {
+          distanceToSegment(keep_out.centre, points[anchor], points[k]) >=
+              std::min(keep_out.radius_m, distance(keep_out.centre, points[anchor]))) {
         reach = k;
         break;
       }

@@ -7,8 +7,9 @@
 // kYieldGapM of it ahead on its path, and after kPatienceS of standing so it chooses another
 // place. A new place's path keeps clear of the robot where it stands then (its radius, the
 // person's and kYieldLateralSlackM + half a walk cell): a person steps round the robot, or, when
-// the robot stands in the only way, walks elsewhere on its own side, as people do. No Box2D
-// here; the simulator moves a kinematic body with each person.
+// the robot stands in the only way, walks elsewhere on its own side, as people do; one who stands
+// beside the robot walks away from it (never nearer). No Box2D here; the simulator moves a
+// kinematic body with each person.
 //
 // Walk graph: the grid coarsened to cells of about kWalkCellM; a node is walkable when the map
 // cell at its centre has clearance >= radius + kWallMarginM and no marble within that much,
@@ -69,11 +70,16 @@ class Crowd {
   int nearestWalkableNode(Point2 p) const;
   void buildGraph();
   void markReachable(int from);
-  /// The robot where a new path is planned: a disc the path keeps out of (world m).
+  /// The robot where a new path is planned: a disc the path keeps out of (world m). A person
+  /// already in it (standing beside the robot) may walk out of it, never nearer the robot.
   struct KeepOut {
     Point2 centre;
     double radius_m = 0.0;
     bool contains(Point2 p) const { return distance(p, centre) < radius_m; }
+    /// A step from `from` to `to` that ends in the disc nearer the robot than it started.
+    bool entered(Point2 from, Point2 to) const {
+      return contains(to) && distance(to, centre) < distance(from, centre);
+    }
   };
   std::vector<int> shortestPath(int from, int to, const KeepOut& keep_out) const;
   std::vector<Point2> plan(Point2 from, int to_node, const KeepOut& keep_out) const;

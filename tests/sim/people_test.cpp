@@ -257,6 +257,26 @@ TEST(People, APersonTheRobotBlocksInACorridorWalksElsewhereOnItsOwnSide) {
   EXPECT_EQ(sim.personContactCount(), 0);
 }
 
+// A person who stands for the robot right beside it (inside the disc new paths keep out of) walks
+// away once its patience is over; it used to find no path out and stand there for good.
+TEST(People, APersonStandingBesideTheRobotWalksAwayFromIt) {
+  const Config c = peopleConfig(1);
+  const Pose2 robot{10.0, 5.0, 0.0};
+  Simulator sim(hall(20.0, 10.0), c, robot);
+  const double beside = c.robot.radius_m + c.world.person_radius_m + 0.05;  // 5 cm apart
+  sim.routePerson(0, {{robot.x + beside, robot.y}, {2.0, robot.y}});        // through the robot
+  double farthest = 0.0, nearest = 1e9;
+  for (int tick = 0; tick < 30 * 100; ++tick) {  // 30 s
+    sim.step({0.0, 0.0});
+    const double d = distance(sim.people()[0].position, Point2{robot.x, robot.y});
+    farthest = std::max(farthest, d);
+    nearest = std::min(nearest, d);
+  }
+  EXPECT_GT(farthest, 3.0);           // it left
+  EXPECT_GE(nearest, beside - 1e-9);  // never nearer the robot than it stood
+  EXPECT_EQ(sim.personContactCount(), 0);
+}
+
 TEST(People, RobotDrivingIntoAStandingPersonIsACollision) {
   const Config c = peopleConfig(1);
   Simulator sim(hall(20, 10), c, {3.0, 5.0, 0.0});
