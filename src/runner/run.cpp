@@ -307,6 +307,12 @@ void summariseRun(const RunRequest& request, const Episode& episode, const RunMe
     if (mission)
       s.world.emplace_back("realistic_closed_doors_found",
                            closedDoorsFound(w->closed_doors, mission->blockedPassages()));
+    // Marbles the robot can touch in this world at all (closed doors can shut some in).
+    std::vector<Point2> marbles;
+    for (const Marble& m : sim.marbles()) marbles.push_back(m.position);
+    s.world.emplace_back("realistic_marbles_reachable",
+                         reachableMarbles(w->body_grid, config.robot.radius_m, request.start,
+                                          marbles, config.marbles.radius_m));
     // People (issue #19): a contact a person began with a robot that was not driving into it
     // is not a collision (person_contacts); person_collisions: the collisions (of `collisions`)
     // in which the robot drove into a person.

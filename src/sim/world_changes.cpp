@@ -182,16 +182,16 @@ void closeDoorPlaces(std::vector<std::uint8_t>& places, const OccupancyGrid& gri
     }
 }
 
-// Places 4-connected to `start` (0 when it is not one).
-int reachablePlaces(const std::vector<std::uint8_t>& places, const OccupancyGrid& grid,
-                    CellIndex start) {
+// The places 4-connected to `start` (none when it is not one), and how many they are.
+std::vector<std::uint8_t> connectedPlaces(const std::vector<std::uint8_t>& places,
+                                          const OccupancyGrid& grid, CellIndex start, int& count) {
   const int cols = grid.cols();
   auto at = [&](CellIndex c) { return static_cast<std::size_t>(c.row) * cols + c.col; };
-  if (!grid.contains(start) || !places[at(start)]) return 0;
   std::vector<std::uint8_t> seen(places.size(), 0);
+  count = 0;
+  if (!grid.contains(start) || !places[at(start)]) return seen;
   std::vector<CellIndex> stack{start};
   seen[at(start)] = 1;
-  int count = 0;
   while (!stack.empty()) {
     const CellIndex c = stack.back();
     stack.pop_back();
@@ -204,6 +204,13 @@ int reachablePlaces(const std::vector<std::uint8_t>& places, const OccupancyGrid
       stack.push_back(n);
     }
   }
+  return seen;
+}
+
+int reachablePlaces(const std::vector<std::uint8_t>& places, const OccupancyGrid& grid,
+                    CellIndex start) {
+  int count = 0;
+  connectedPlaces(places, grid, start, count);
   return count;
 }
 
@@ -482,6 +489,31 @@ std::vector<ClosedDoor> findDoors(const OccupancyGrid& map) {
   std::vector<ClosedDoor> ends;
   for (const Door& d : mapDoors(map)) ends.push_back(doorEnds(map, d));
   return ends;
+}
+
+int reachableMarbles(const OccupancyGrid& world, double robot_radius_m, const Pose2& start,
+                     const std::vector<Point2>& marbles, double marble_radius_m) {
+  const DistanceField field(world);
+  std::vector<std::uint8_t> places =
+      robotPlaces(world, field, robot_radius_m + kDoorPassageMarginM);
+  int count = 0;
+  places = connectedPlaces(places, world, world.worldToCell({start.x, start.y}), count);
+  const double touch = robot_radius_m + marble_radius_m + kDoorPassageMarginM;
+  const int reach = static_cast<int>(std::ceil(touch / world.resolution()));
+  int reachable = 0;
+  for (const Point2& m : marbles) {
+    const CellIndex centre = world.worldToCell(m);
+    bool touched = false;
+    for (int dr = -reach; dr <= reach && !touched; ++dr)
+      for (int dc = -reach; dc <= reach && !touched; ++dc) {
+        const CellIndex c{centre.col + dc, centre.row + dr};
+        touched = world.contains(c) &&
+                  places[static_cast<std::size_t>(c.row) * world.cols() + c.col] &&
+                  distance(world.cellCentre(c), m) <= touch;
+      }
+    reachable += touched;
+  }
+  return reachable;
 }
 
 WorldChanges makeRealisticWorld(const OccupancyGrid& map, const DistanceField& field,

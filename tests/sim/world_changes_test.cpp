@@ -119,6 +119,29 @@ TEST(WorldChanges, ASlitTheRobotCannotUseDoesNotKeepARoomReachable) {
             1u);
 }
 
+// Ground truth for evaluation: a marble behind a closed door is not one the robot can reach;
+// one the robot can touch (a wall between them no thicker than the touching distance does not
+// count) is.
+TEST(WorldChanges, MarblesBehindAClosedDoorAreNotReachable) {
+  const Pose2 start{2.0, 3.0, 0.0};
+  const std::vector<Point2> marbles{{3.0, 1.0}, {5.0, 5.0}, {9.0, 3.0}, {11.5, 5.5}};
+  const double robot = 0.25, marble = 0.1;
+  const OccupancyGrid open = twoRooms(0.9);
+  EXPECT_EQ(reachableMarbles(open, robot, start, marbles, marble), 4);
+  OccupancyGrid closed = open;
+  for (int r = 0; r < closed.rows(); ++r)
+    for (int c = 0; c < closed.cols(); ++c) {
+      const Point2 p = closed.cellCentre({c, r});
+      if (p.x > 6.1 && p.x < 6.35) closed.set({c, r}, CellState::kOccupied);
+    }
+  EXPECT_EQ(reachableMarbles(closed, robot, start, marbles, marble), 2);
+  // A marble just beyond the wall from the start's room: its centre 0.6 m from the left room's
+  // places (x <= 6.15 - 0.35), more than the two radii + 0.1 m: not reachable either.
+  EXPECT_EQ(reachableMarbles(closed, robot, start, {{6.3 + 0.1, 3.0}}, marble), 0);
+  // The robot's start in a wall: nothing is.
+  EXPECT_EQ(reachableMarbles(closed, robot, {6.2, 3.0, 0.0}, marbles, marble), 0);
+}
+
 TEST(WorldChanges, BoxesStayClearOfWallsOfEachOtherAndOfTheStart) {
   const OccupancyGrid map = twoRooms(0.9);
   const DistanceField field(map);

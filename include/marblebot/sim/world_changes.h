@@ -84,6 +84,14 @@ WorldChanges makeRealisticWorld(const OccupancyGrid& map, const DistanceField& f
                                 const WorldConfig& world, double robot_radius_m, const Pose2& start,
                                 std::uint64_t seed);
 
+/// How many of `marbles` (centres, m; radius marble_radius_m) a robot of radius robot_radius_m
+/// starting at `start` can touch in `world` (its body grid): a marble whose centre lies within
+/// the two radii + 0.1 m of a place connected to the start, a place as for closed doors (the
+/// radius + 0.1 m from every wall). Ground truth: for evaluation only (a marble behind a closed
+/// door is not one the robot can be asked to collect).
+int reachableMarbles(const OccupancyGrid& world, double robot_radius_m, const Pose2& start,
+                     const std::vector<Point2>& marbles, double marble_radius_m);
+
 /// The map's doors (as in the header's definition), each once, in row-major order of their
 /// first gap cell. Exposed for tests.
 std::vector<ClosedDoor> findDoors(const OccupancyGrid& map);
