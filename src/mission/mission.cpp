@@ -8,6 +8,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <utility>
@@ -90,6 +91,15 @@ enum class GoalKind { kNone, kNode, kMarble };
 // The path ahead is sampled this often for the blocked-passage corridor (m): well under the
 // corridor's half width, so the sampled corridor has no gaps worth a return.
 constexpr double kPassageSampleStepM = 0.1;
+
+// Waiting for a blockage to clear, the robot turns until the nearest one it cannot see is this
+// far inside the lidar's field of view (rad): the beams through it judge it seen through.
+constexpr double kWaitViewMarginRad = 0.35;
+
+// A goal with no path while blockages are marked is left for the route's end up to this many
+// times (each time the route is done the marks are forgotten and the goals left tried again):
+// people who stood in the way the first time have walked on by the second or third.
+constexpr int kLaterRounds = 3;
 
 // mission.reject_unround_marbles: a mapped marble is checked with the scanner within this of it
 // (m; the beams 1.35 degrees apart still put a dozen returns on it), returns within its radius
@@ -257,23 +267,45 @@ struct Mission::Impl {
     return true;
   }
 
-  VelocityCommand waitForPassage(double t, const PoseBelief& belief) {
-    if (!passage_taken_back && t < wait_until) return {};
+  VelocityCommand waitForPassage(double t, const PoseBelief& belief, const LaserScan& scan) {
+    if (!passage_taken_back && t < wait_until) return turnToUnseenBlockage(belief, scan);
     if (passage_taken_back) addEvent(t, "a blockage cleared: planning again");
     resumeGoal(t, belief);
     return {};
   }
 
+  // While waiting, the robot turns on the spot (at look_turn_rate_rad_s) towards the nearest
+  // marked blockage within the lidar's range that its field of view leaves out (a lidar of less
+  // than 360 degrees cannot see a blockage behind it taken back); it stands once that is in view
+  // with kWaitViewMarginRad to spare.
+  VelocityCommand turnToUnseenBlockage(const PoseBelief& belief, const LaserScan& scan) const {
+    if (scan.ranges.empty()) return {};
+    const Pose2 scanner = belief.pose.compose(scan.mount);
+    const double first = scan.angle_min_rad + kWaitViewMarginRad;
+    const double last = scan.beamAngle(scan.ranges.size() - 1) - kWaitViewMarginRad;
+    std::optional<double> turn;  // bearing of the nearest blockage out of view, scanner frame
+    double nearest = scan.range_max_m;
+    for (const BlockedPassage& p : blocked->passages()) {
+      const Point2 m = p.middle();
+      const double d = distance(m, Point2{scanner.x, scanner.y});
+      const double bearing =
+          normalizeAngle(std::atan2(m.y - scanner.y, m.x - scanner.x) - scanner.theta);
+      if (d >= nearest || (bearing >= first && bearing <= last)) continue;
+      nearest = d;
+      turn = bearing;
+    }
+    if (!turn) return {};
+    return {0.0, std::copysign(rules().look_turn_rate_rad_s, *turn)};
+  }
+
   // A goal the planning map has no path to while blockages are marked (every goal left after the
-  // setup was reachable on the map) is left for the route's end, once: a blockage may be someone
-  // standing in the way, taken back when seen through. Returns whether it was.
+  // setup was reachable on the map) is left for the route's end, up to kLaterRounds times: a
+  // blockage may be someone standing in the way, taken back when seen through. Returns whether
+  // it was.
   bool leaveForLater(double t) {
     if (!blocked || blocked->passages().empty() || goal_kind == GoalKind::kNone) return false;
     const std::pair<bool, int> key{goal_kind == GoalKind::kNode, goal_id};
-    if (std::find(left_for_later_once.begin(), left_for_later_once.end(), key) !=
-        left_for_later_once.end())
-      return false;
-    left_for_later_once.push_back(key);
+    if (++times_left_for_later[key] > kLaterRounds) return false;
     ++counters.goals_left_for_later;
     const std::string what =
         goal_kind == GoalKind::kNode ? "node " + std::to_string(goal_id) + " at " : "marble at ";
@@ -458,7 +490,7 @@ struct Mission::Impl {
       case MissionPhase::kBackOff:
         return backOff(t, belief);
       case MissionPhase::kWaitForPassage:
-        return waitForPassage(t, belief);
+        return waitForPassage(t, belief, scan);
       case MissionPhase::kLookAround:
         return lookAround(t, belief);
       case MissionPhase::kDriveToNode:
@@ -905,7 +937,7 @@ struct Mission::Impl {
   double planning_s_before = 0.0;  ///< wall seconds planned by the leg planners replaced
   std::vector<int> later_nodes;    ///< left for the route's end (behind a blockage)
   std::vector<int> later_marbles;
-  std::vector<std::pair<bool, int>> left_for_later_once;  ///< (node?, id) left for later once
+  std::map<std::pair<bool, int>, int> times_left_for_later;  ///< (node?, id): times left
   std::unique_ptr<FuzzyAvoidance> avoidance;
   mission_detail::ViewCoverageOptions view_options = viewCoverageOptions(setup);
   std::unique_ptr<ViewCoverage> coverage;  ///< view_turns, skip_seen_nodes

@@ -34,6 +34,9 @@ constexpr std::size_t kShortcutLookahead = 60;
 constexpr double kYieldLateralSlackM = 0.1;
 // Places drawn for a new walk until one has a path (most are far enough and have one).
 constexpr int kPlaceAttempts = 50;
+// A polite person never steps nearer the robot than this beyond the two radii (m): whatever its
+// path, it does not walk into the robot (nor shove it; its body is kinematic).
+constexpr double kTouchGapM = 0.05;
 
 }  // namespace
 
@@ -308,12 +311,20 @@ void Crowd::advance(double now_s, double dt_s, Point2 robot, double robot_radius
     if (at_place && now_s + 1e-9 >= w.stand_until_s) chooseNextPlace(index, now_s, keep_out);
     person.standing = true;
     if (w.next < w.path.size()) {
-      if (w.yields && robotAhead(person, w, robot, robot_radius_m)) {
+      // The step this tick; a polite person does not take one that would touch the robot.
+      Person moved = person;
+      Walk stepped = w;
+      walk(moved, stepped, now_s, dt_s);
+      const double touching = person.radius_m + robot_radius_m + kTouchGapM;
+      const bool would_touch = distance(moved.position, robot) < touching &&
+                               distance(moved.position, robot) < distance(person.position, robot);
+      if (w.yields && (would_touch || robotAhead(person, w, robot, robot_radius_m))) {
         w.waited_s += dt_s;
         if (w.waited_s >= kPatienceS) chooseNextPlace(index, now_s, keep_out);
       } else {
+        person = moved;
+        w = std::move(stepped);
         w.waited_s = 0.0;
-        walk(person, w, now_s, dt_s);
         person.standing = false;
       }
     }

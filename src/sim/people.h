@@ -4,7 +4,8 @@
 // world.person_pause_s at each place before choosing the next. Kinematic: a person moves by
 // its speed along its path, whatever it meets (walls are kept clear by the paths; people pass
 // through each other). It is polite to the robot: it stands while the robot is within
-// kYieldGapM of it ahead on its path, and after kPatienceS of standing so it chooses another
+// kYieldGapM of it ahead on its path, never takes a step that would touch the robot (closer than
+// the two radii + 5 cm), and after kPatienceS of standing so it chooses another
 // place. A new place's path keeps clear of the robot where it stands then (its radius, the
 // person's and kYieldLateralSlackM + half a walk cell): a person steps round the robot, or, when
 // the robot stands in the only way, walks elsewhere on its own side, as people do; one who stands

@@ -303,18 +303,19 @@ TEST(Mission, ReturnsTheMapDoesNotExplainAcrossThePathAreMarkedAndTheNodesBehind
   EXPECT_NEAR(decisions * kTick, h.config.mission.blocked_wait_s, 2 * kTick);
   // Every node lies beyond the ring: each is left for the route's end. There the marks are
   // forgotten and the goals tried again; the ring, still there, is found again after the
-  // persistence, the robot waits again, and then every node is skipped with the reason.
+  // persistence and the robot waits again. Three rounds of that (the ring could have been people
+  // standing), then every node is skipped with the reason.
   const int nodes = static_cast<int>(h.mission.nodes().size());
   EXPECT_EQ(h.mission.counters().goals_left_for_later, nodes);
   EXPECT_TRUE(hasEvent(h.mission, "left for the route's end"));
   EXPECT_TRUE(hasEvent(h.mission, "trying again the " + std::to_string(nodes) + " node(s)"));
   EXPECT_FALSE(h.mission.finished());
-  for (decisions = 0; !h.mission.finished() && decisions < 400; ++decisions) h.decideOn(scan);
+  for (decisions = 0; !h.mission.finished() && decisions < 1000; ++decisions) h.decideOn(scan);
   EXPECT_TRUE(h.mission.finished());
-  EXPECT_GE(decisions * kTick, h.config.mission.blocked_wait_s);
-  EXPECT_EQ(h.mission.counters().passages_blocked, 2);
+  EXPECT_GE(decisions * kTick, 3 * h.config.mission.blocked_wait_s);
+  EXPECT_EQ(h.mission.counters().passages_blocked, 4);
   EXPECT_EQ(h.mission.counters().skipped_nodes, nodes);
-  EXPECT_EQ(h.mission.counters().goals_left_for_later, nodes);
+  EXPECT_EQ(h.mission.counters().goals_left_for_later, 3 * nodes);
   EXPECT_TRUE(hasEvent(h.mission, "no path on the planning map with 1 passage marked blocked"));
   EXPECT_EQ(h.mission.counters().stuck_backoffs, 0);
 }
@@ -709,6 +710,35 @@ TEST(Mission, WhenTheRouteIsDoneAMarbleSeenOnceIsFetchedToo) {
   ASSERT_EQ(h.mission.phase(), MissionPhase::kFetchMarble);
   EXPECT_NEAR(h.goal().x, once.x, 1e-6);
   EXPECT_NEAR(h.goal().y, once.y, 1e-6);
+}
+
+// The lidar sees 270 degrees: waiting for a blockage behind it, the robot turns on the spot until
+// the blockage is in view (the beams through it tell whether it cleared), then stands.
+TEST(Mission, WaitingForABlockageBehindItTheRobotTurnsToIt) {
+  Harness h;
+  LaserScan ring = scanOn(h.grid, h.pose);
+  for (double& r : ring.ranges) r = 1.0;
+  for (int k = 0; h.mission.phase() != MissionPhase::kWaitForPassage && k < 100; ++k)
+    h.decideOn(ring);
+  ASSERT_EQ(h.mission.phase(), MissionPhase::kWaitForPassage);
+  ASSERT_EQ(h.mission.blockedPassages().size(), 1u);
+  const PassageRecord p = h.mission.blockedPassages()[0];
+  const Point2 m{(p.a.x + p.b.x) / 2, (p.a.y + p.b.y) / 2};
+  // From here on what blocks the way is a drum on the blockage: still there, seen where in view.
+  const auto drum = [&h, m] { return scanWithDisc(h.grid, h.pose, m, 0.5); };
+  const double towards = std::atan2(m.y - h.pose.y, m.x - h.pose.x);
+  h.pose.theta = normalizeAngle(towards - (kPi - 0.3));  // it lies 0.3 rad left of behind
+  VelocityCommand c = h.decideOn(drum());
+  EXPECT_EQ(c.speed_m_s, 0.0);
+  EXPECT_DOUBLE_EQ(c.turn_rate_rad_s, h.config.mission.look_turn_rate_rad_s);  // to the left
+  h.pose.theta = normalizeAngle(towards + (kPi - 0.3));                        // 0.3 rad right
+  c = h.decideOn(drum());
+  EXPECT_DOUBLE_EQ(c.turn_rate_rad_s, -h.config.mission.look_turn_rate_rad_s);
+  h.pose.theta = normalizeAngle(towards + 1.0);  // in view
+  c = h.decideOn(drum());
+  EXPECT_EQ(c.speed_m_s, 0.0);
+  EXPECT_EQ(c.turn_rate_rad_s, 0.0);
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kWaitForPassage);
 }
 
 }  // namespace

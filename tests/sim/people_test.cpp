@@ -230,6 +230,24 @@ TEST(People, PolitePersonStandsBeforeAStoppedRobot) {
   EXPECT_EQ(sim.collisionCount(), 0);
 }
 
+// A place right beside the robot: the path ends past where the yield test looks, and the person
+// used to walk on into the robot and shove it (its body is kinematic). It stops short.
+TEST(People, APolitePersonNeverWalksIntoTheRobot) {
+  const Config c = peopleConfig(1);
+  const Pose2 robot{5.0, 5.0, 0.0};
+  Simulator sim(hall(20, 10), c, robot);
+  const double contact = c.world.person_radius_m + c.robot.radius_m;
+  sim.routePerson(0, {{robot.x, robot.y + 3.0}, {robot.x, robot.y + contact - 0.1}});
+  double closest = 1e9;
+  for (int tick = 0; tick < 400; ++tick) {  // 4 s: under the patience
+    sim.step({0.0, 0.0});
+    closest = std::min(closest, distance(sim.people()[0].position, Point2{robot.x, robot.y}));
+  }
+  EXPECT_GE(closest, contact);
+  EXPECT_EQ(sim.personContactCount(), 0);
+  EXPECT_NEAR(sim.truePose().y, robot.y, 1e-9);  // not pushed
+}
+
 // A corridor 1.3 m wide (walls 0.15 m thick) and 20 m long; the robot stops in its middle, where
 // a person (radius 0.25, clearance 0.35 from the walls) cannot pass it. A person sent past it
 // stands the patience (5 s), then walks elsewhere on its own side; standing again before the
