@@ -78,6 +78,7 @@ int runEvalMission(const EvalMissionOptions& o) {
   // The parent folder holds the tables; each run is a child `marblebot run` into runs/ with
   // its own staging, so a stopped eval keeps every finished run (a rerun skips them).
   OutputDirectory out(o.out_dir, withStatus(eval::missionOutputFiles()));
+  freezeConfigs(runs, o.out_dir);
   writeManifest(runs, out);
   const auto line = [&](const eval::SweepRun& r, const eval::RunStatus& s) {
     if (o.quiet || s.exit_code != 0) return;

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -16,6 +17,7 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "marblebot/core/error.h"
+#include "marblebot/core/random.h"
 #include "marblebot/eval/sweep.h"
 #include "marblebot/eval/sweep_executor.h"
 #include "marblebot/eval/sweep_report.h"
@@ -115,6 +117,7 @@ int runSweep(const SweepOptions& o) {
   std::vector<std::string> owned{"manifest.json", "manifest.csv"};
   if (o.slurm) owned.push_back("sweep.sbatch");
   OutputDirectory out(dir, owned);
+  freezeConfigs(runs, dir);
   writeManifest(runs, out);
   if (o.slurm) return writeSlurmJob(o, runs, dir, out);
   out.publish();
@@ -170,6 +173,59 @@ eval::SweepOutcome executeRuns(
 
 std::string readTextFile(const std::string& path) {
   return readText(path);
+}
+
+namespace {
+
+// DIR/configs/<stem>-<fingerprint>.yaml holding `text`, written once (to a temporary file
+// renamed into place, so a run never reads half a file); its path.
+std::string frozenConfigPath(const std::string& dir, const std::string& source,
+                             const std::string& text) {
+  // deriveSeed is FNV-1a mixed by splitmix64: a fingerprint stable across machines and builds.
+  char fingerprint[17];
+  std::snprintf(fingerprint, sizeof fingerprint, "%016llx",
+                static_cast<unsigned long long>(deriveSeed(0, text)));
+  const fs::path folder = fs::path(dir) / "configs";
+  const fs::path path = folder / (fs::path(source).stem().string() + "-" + fingerprint + ".yaml");
+  std::error_code error;
+  fs::create_directories(folder, error);
+  if (fs::is_regular_file(path, error) && readText(path.string()) == text) return path.string();
+  const fs::path temporary = folder / (path.filename().string() + ".tmp");
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    out << text;
+    if (!out.flush()) throw RunError(temporary.string() + ": cannot be written");
+  }
+  fs::rename(temporary, path, error);
+  if (error) throw RunError(path.string() + ": cannot be written (" + error.message() + ")");
+  return path.string();
+}
+
+// Replaces the path after every "--config" in `args` by its frozen copy.
+void pointAtCopies(std::vector<std::string>& args,
+                   const std::map<std::string, std::string>& copies) {
+  for (std::size_t i = 0; i + 1 < args.size(); ++i)
+    if (args[i] == "--config") args[i + 1] = copies.at(args[i + 1]);
+}
+
+}  // namespace
+
+void freezeConfigs(std::vector<eval::SweepRun>& runs, const std::string& dir) {
+  std::map<std::string, std::string> copies;  // as given -> frozen copy
+  for (const eval::SweepRun& r : runs)
+    for (std::size_t i = 0; i + 1 < r.args.size(); ++i) {
+      if (r.args[i] != "--config" || copies.count(r.args[i + 1])) continue;
+      const std::string& given = r.args[i + 1];
+      const std::string resolved = resolveDataPath(given);
+      std::error_code error;
+      if (!fs::is_regular_file(resolved, error))
+        throw InputError("--config " + given + ": not a readable file");
+      copies[given] = frozenConfigPath(dir, resolved, readText(resolved));
+    }
+  for (eval::SweepRun& r : runs) {
+    pointAtCopies(r.args, copies);
+    pointAtCopies(r.command, copies);
+  }
 }
 
 void writeEvalReport(const std::string& dir) {

@@ -17,6 +17,13 @@ void writeManifest(const std::vector<eval::SweepRun>& runs, const OutputDirector
 /// does (once per map and variant); throws InputError "SOURCE: run ID: what is wrong".
 void prepareCommands(std::vector<eval::SweepRun>& runs, const std::string& source);
 
+/// Copies every config file the runs name (--config) into `dir`/configs/, named by its stem and
+/// its content's fingerprint, and points the runs' arguments and commands at the copies: a
+/// config edited while the runs go on cannot change the runs made after the edit, and a rerun
+/// with an edited config redoes the runs (their command differs). Call once `dir` is locked.
+/// Throws InputError for a config that is not a readable file.
+void freezeConfigs(std::vector<eval::SweepRun>& runs, const std::string& dir);
+
 /// Makes the runs not finished yet in `dir` with `jobs` children at once (progress on a
 /// terminal unless quiet); failures get a line on stderr, `on_made` sees every run made.
 eval::SweepOutcome executeRuns(

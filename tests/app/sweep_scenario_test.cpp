@@ -171,6 +171,42 @@ TEST_F(SweepScenario, EveryRunOfAParallelSweepIsTheSameAsItsCommandAloneAndRerun
   EXPECT_EQ(readFile(work_ / "s/runs/l_room_vision-off_2/summary.json"), before);
 }
 
+// The config a sweep names is copied when the sweep starts, and the runs read the copy: editing
+// the file while runs go on changes none of them. A rerun after the edit redoes the runs (their
+// command names the new copy); one without an edit skips them.
+TEST_F(SweepScenario, TheConfigIsFrozenWhenTheSweepStartsAndAnEditedOneRedoesTheRuns) {
+  writeFile(work_ / "cfg.yaml", "marbles:\n  count: 2\n");
+  writeFile(work_ / "sweep.yaml",
+            "maps: [maps/fixtures/l_room.yaml]\nseeds: [1]\nduration: 10\nconfig: cfg.yaml\n"
+            "variants:\n  - name: base\n");
+  const auto summary = [this] {
+    return json::parse(readFile(work_ / "s/runs/l_room_base_1/summary.json"));
+  };
+  const auto configArgument = [](const json& s) {
+    const std::vector<std::string> args = s.at("command").get<std::vector<std::string>>();
+    const auto at = std::find(args.begin(), args.end(), "--config");
+    return at != args.end() && at + 1 != args.end() ? *(at + 1) : std::string();
+  };
+  const Result first = run({"sweep", "sweep.yaml", "--out", "s"}, work_);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const std::string copy = configArgument(summary());
+  EXPECT_EQ(copy.rfind("s/configs/cfg-", 0), 0u) << copy;
+  EXPECT_EQ(readFile(work_ / copy), "marbles:\n  count: 2\n");
+  EXPECT_EQ(summary().at("marbles").at("total"), 2);
+
+  writeFile(work_ / "cfg.yaml", "marbles:\n  count: 3\n");
+  const Result edited = run({"sweep", "sweep.yaml", "--out", "s"}, work_);
+  ASSERT_EQ(edited.exit_code, 0) << edited.err;
+  EXPECT_NE(edited.err.find("1 made, 0 already finished"), std::string::npos) << edited.err;
+  EXPECT_EQ(summary().at("marbles").at("total"), 3);
+  EXPECT_NE(configArgument(summary()), copy);
+  EXPECT_EQ(readFile(work_ / copy), "marbles:\n  count: 2\n");  // the first copy is kept
+
+  const Result again = run({"sweep", "sweep.yaml", "--out", "s"}, work_);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("0 made, 1 already finished"), std::string::npos) << again.err;
+}
+
 TEST_F(SweepScenario, ReportGivesStatisticsPerVariantAndIsTheSameForTheSameRuns) {
   writeFile(work_ / "sweep.yaml", kSmallSweep);
   ASSERT_EQ(run({"sweep", "sweep.yaml", "--jobs", "2", "--out", "s", "--quiet"}, work_).exit_code,
