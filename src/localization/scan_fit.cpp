@@ -81,8 +81,9 @@ double ScanFit::inlierFractionOfMapBeams(const Pose2& p, const OccupancyGrid& ma
     ++judged;
   }
   // Returns from behind the map's walls are what a wrong pose gives and an unmapped obstacle
-  // never does: with many of them, or too few beams left to judge, every beam counts.
-  if (4 * judged < count || 5 * long_beams > count) return inlierFraction(p);
+  // never does: with many of them, or under half of the beams left to judge, every beam counts
+  // (with a quarter, 5 of 10 kidnapped robots on a realistic office_1 scan never noticed).
+  if (2 * judged < count || 5 * long_beams > count) return inlierFraction(p);
   return static_cast<double>(inliers) / judged;
 }
 
