@@ -30,17 +30,20 @@ inline Range anyValue() {
   return {};
 }
 
-/// Calls visitor.section(name) then visitor.field(key, member, range, description) for each key.
-/// Members may be double, int, std::uint64_t, bool or std::string (strings take anyValue()).
+// One function per config section, in the order of the sections in a config file.
+
 template <class Visitor, class ConfigT>
-void visitConfig(ConfigT& c, Visitor& v) {
+void visitSimSection(ConfigT& c, Visitor& v) {
   v.section("sim");
   v.field("dt_s", c.sim.dt_s, aboveUpTo(0.0, 0.1), "fixed tick (s of sim time)");
   v.field("duration_s", c.sim.duration_s, between(0.0, 1e7),
           "time limit of a run (sim s); 0: the mission's own (mission.time_limit_factor), "
           "3600 s without a mission");
   v.field("seed", c.sim.seed, anyValue(), "run seed; every random stream derives from it");
+}
 
+template <class Visitor, class ConfigT>
+void visitRobotSection(ConfigT& c, Visitor& v) {
   v.section("robot");
   v.field("radius_m", c.robot.radius_m, aboveUpTo(0.0, 5.0), "collision circle radius (m)");
   v.field("wheel_radius_m", c.robot.wheel_radius_m, aboveUpTo(0.0, 1.0), "wheel radius (m)");
@@ -50,7 +53,10 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.field("max_turn_rate_rad_s", c.robot.max_turn_rate_rad_s, aboveUpTo(0.0, 50.0),
           "turn rate limit (rad/s)");
   v.field("mass_kg", c.robot.mass_kg, aboveUpTo(0.0, 1000.0), "body mass (kg)");
+}
 
+template <class Visitor, class ConfigT>
+void visitMotorSection(ConfigT& c, Visitor& v) {
   v.section("motor");
   v.field("resistance_ohm", c.motor.resistance_ohm, aboveUpTo(0.0, 1e6),
           "armature resistance R (ohm)");
@@ -67,7 +73,10 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "driver voltage limit (V)");
   v.field("relative_tolerance", c.motor.relative_tolerance, aboveUpTo(0.0, 0.1), "CVODE rtol");
   v.field("absolute_tolerance", c.motor.absolute_tolerance, aboveUpTo(0.0, 0.1), "CVODE atol");
+}
 
+template <class Visitor, class ConfigT>
+void visitOdometrySection(ConfigT& c, Visitor& v) {
   v.section("odometry");
   v.field("wheel_radius_error_stddev", c.odometry.wheel_radius_error_stddev, between(0.0, 0.2),
           "relative wheel radius error, drawn once per run");
@@ -75,7 +84,10 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "relative track width error, drawn once per run");
   v.field("noise_per_sqrt_m", c.odometry.noise_per_sqrt_m, between(0.0, 1.0),
           "wheel travel noise (m per sqrt(m))");
+}
 
+template <class Visitor, class ConfigT>
+void visitLidarSection(ConfigT& c, Visitor& v) {
   v.section("lidar");
   v.field("beams", c.lidar.beams, between(1, 10000), "number of beams");
   v.field("fov_deg", c.lidar.fov_deg, aboveUpTo(0.0, 360.0), "field of view (deg)");
@@ -89,7 +101,10 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "cast beams with Box2D (faster) instead of the equal grid traversal");
   v.field("caster_by_cost", c.lidar.caster_by_cost, anyValue(),
           "with box2d_ray_cast: per map, the caster with the lower estimated cost per beam");
+}
 
+template <class Visitor, class ConfigT>
+void visitMarblesSection(ConfigT& c, Visitor& v) {
   v.section("marbles");
   v.field("count", c.marbles.count, between(0, 10000), "marbles spawned");
   v.field("radius_m", c.marbles.radius_m, aboveUpTo(0.0, 10.0), "marble radius (m)");
@@ -97,7 +112,10 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "gap between a marble and the nearest wall (m)");
   v.field("min_spacing_m", c.marbles.min_spacing_m, between(0.0, 1000.0),
           "gap between two marbles' surfaces (m)");
+}
 
+template <class Visitor, class ConfigT>
+void visitMapSection(ConfigT& c, Visitor& v) {
   v.section("map");
   v.field("resolution_m", c.map.resolution_m, aboveUpTo(0.0, 100.0),
           "metres per pixel of a bare PNG");
@@ -107,7 +125,10 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "bare PNG: occupancy above this is a wall");
   v.field("free_thresh", c.map.free_thresh, between(0.0, 1.0),
           "bare PNG: occupancy below this is free");
+}
 
+template <class Visitor, class ConfigT>
+void visitWanderSection(ConfigT& c, Visitor& v) {
   v.section("wander");
   v.field("cruise_speed_m_s", c.wander.cruise_speed_m_s, aboveUpTo(0.0, 20.0),
           "forward speed (m/s)");
@@ -127,12 +148,19 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "mean time between changes of the preferred direction (sim s)");
   v.field("explore_random_share", c.wander.explore_random_share, between(0.0, 1.0),
           "share of side openings chosen at random, not by the preferred direction");
+}
 
+template <class Visitor, class ConfigT>
+void visitOutputSection(ConfigT& c, Visitor& v) {
   v.section("output");
   v.field("trajectory_rate_hz", c.output.trajectory_rate_hz, aboveUpTo(0.0, 1000.0),
           "trajectory rows per sim second");
   v.field("overview_max_px", c.output.overview_max_px, between(100, 20000),
           "longest side of overview.png (px)");
+}
+
+template <class Visitor, class ConfigT>
+void visitCameraSection(ConfigT& c, Visitor& v) {
   v.section("camera");
   v.field("width_px", c.camera.width_px, between(8, 4096), "image width (px)");
   v.field("height_px", c.camera.height_px, between(8, 4096), "image height (px)");
@@ -159,7 +187,10 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.field("marble_b", c.camera.marble_b, between(0, 255), "marble colour, blue");
   v.field("marble_g", c.camera.marble_g, between(0, 255), "marble colour, green");
   v.field("marble_r", c.camera.marble_r, between(0, 255), "marble colour, red");
+}
 
+template <class Visitor, class ConfigT>
+void visitVisionSection(ConfigT& c, Visitor& v) {
   v.section("vision");
   v.field("hough_gradient_alt", c.vision.hough_gradient_alt, anyValue(),
           "use HOUGH_GRADIENT_ALT instead of HOUGH_GRADIENT");
@@ -210,6 +241,10 @@ void visitConfig(ConfigT& c, Visitor& v) {
           aboveUpTo(0.0, 100.0),
           "largest error of the fitted centre's height above the floor, as a share of the marble "
           "radius");
+}
+
+template <class Visitor, class ConfigT>
+void visitLocalizationSection(ConfigT& c, Visitor& v) {
   v.section("localization");
   v.field("min_particles", c.localization.min_particles, between(1, 1000000),
           "KLD-sampling lower bound on particles");
@@ -332,6 +367,10 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.field("hypothesis_floor_share", c.localization.hypothesis_floor_share, aboveUpTo(0.0, 1.0),
           "after a global search: the hypotheses' particle floors take at most this share of "
           "max_particles");
+}
+
+template <class Visitor, class ConfigT>
+void visitRoomsSection(ConfigT& c, Visitor& v) {
   v.section("rooms");
   v.field("node_merge_distance_m", c.rooms.node_merge_distance_m, between(0.0, 100.0),
           "nodes closer than this merge (m)");
@@ -348,7 +387,10 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.field("tsp_restarts", c.rooms.tsp_restarts, between(1, 10000), "multi-start count of tsp");
   v.field("prune_redundant_nodes", c.rooms.prune_redundant_nodes, anyValue(),
           "drop nodes whose view adds nothing to the other nodes'");
+}
 
+template <class Visitor, class ConfigT>
+void visitPlanningSection(ConfigT& c, Visitor& v) {
   v.section("planning");
   v.field("algorithm", c.planning.algorithm, anyValue(),
           "grid (A* on the clearance lattice, pulled taut), rrt_connect or lazy_prm_star");
@@ -358,6 +400,10 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "rrt_connect / lazy_prm_star: planner iterations per query");
   v.field("simplify", c.planning.simplify, anyValue(),
           "rrt_connect / lazy_prm_star: OMPL's shortcutting");
+}
+
+template <class Visitor, class ConfigT>
+void visitControlSection(ConfigT& c, Visitor& v) {
   v.section("control");
   v.field("settle_s", c.control.settle_s, between(0.0, 10.0),
           "open loop: coasting time measured after a command's end (s)");
@@ -382,7 +428,10 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "driven to its first vertex, not cut (deg)");
   v.field("heading_gain", c.control.heading_gain, aboveUpTo(0.0, 100.0),
           "path follower: turn rate per rad of heading error on the spot (1/s)");
+}
 
+template <class Visitor, class ConfigT>
+void visitAvoidanceSection(ConfigT& c, Visitor& v) {
   v.section("avoidance");
   v.field("rules_file", c.avoidance.rules_file, anyValue(),
           "fuzzylite FLL rule base (relative: against the data directory)");
@@ -394,7 +443,10 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "centre range that ends turning in place (m)");
   v.field("escape_turn_rate_rad_s", c.avoidance.escape_turn_rate_rad_s, aboveUpTo(0.0, 50.0),
           "turn rate while escaping (rad/s)");
+}
 
+template <class Visitor, class ConfigT>
+void visitMissionSection(ConfigT& c, Visitor& v) {
   v.section("mission");
   v.field("look_turn_deg", c.mission.look_turn_deg, between(0.0, 720.0),
           "turn on the spot at each node (deg)");
@@ -519,7 +571,10 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.field("view_min_unseen_m2", c.mission.view_min_unseen_m2, between(0.0, 100.0),
           "view_turns, skip_seen_nodes: unseen area of a 5-degree bearing bin worth turning or "
           "driving for (m^2)");
+}
 
+template <class Visitor, class ConfigT>
+void visitEnvSection(ConfigT& c, Visitor& v) {
   v.section("env");
   v.field("decision_period_s", c.env.decision_period_s, aboveUpTo(0.0, 60.0),
           "Python Env: an action is held this long (s, rounded to whole ticks, at least one)");
@@ -535,7 +590,10 @@ void visitConfig(ConfigT& c, Visitor& v) {
           "Python Env: a collision ends the episode (terminated)");
   v.field("max_detections", c.env.max_detections, between(0, 100),
           "Python Env: rows of the detections observation (nearest first)");
+}
 
+template <class Visitor, class ConfigT>
+void visitWorldSection(ConfigT& c, Visitor& v) {
   v.section("world");
   v.field("profile", c.world.profile, anyValue(),
           "clean: the world is the map; realistic: the keys below apply (issue #19)");
@@ -582,6 +640,31 @@ void visitConfig(ConfigT& c, Visitor& v) {
   v.field("distractor_spheres", c.world.distractor_spheres, between(0, 1000),
           "realistic: spheres of another colour than the marbles'");
   // ---- module sections: each module adds its section above this line ----
+}
+
+/// Calls visitor.section(name) then visitor.field(key, member, range, description) for each key.
+/// Members may be double, int, std::uint64_t, bool or std::string (strings take anyValue()).
+template <class Visitor, class ConfigT>
+void visitConfig(ConfigT& c, Visitor& v) {
+  visitSimSection(c, v);
+  visitRobotSection(c, v);
+  visitMotorSection(c, v);
+  visitOdometrySection(c, v);
+  visitLidarSection(c, v);
+  visitMarblesSection(c, v);
+  visitMapSection(c, v);
+  visitWanderSection(c, v);
+  visitOutputSection(c, v);
+  visitCameraSection(c, v);
+  visitVisionSection(c, v);
+  visitLocalizationSection(c, v);
+  visitRoomsSection(c, v);
+  visitPlanningSection(c, v);
+  visitControlSection(c, v);
+  visitAvoidanceSection(c, v);
+  visitMissionSection(c, v);
+  visitEnvSection(c, v);
+  visitWorldSection(c, v);
 }
 
 }  // namespace marblebot::config_schema
