@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "marblebot/map/raster.h"
+#include "test_scans.h"
 
 namespace marblebot::mission_detail {
 namespace {
@@ -40,43 +41,8 @@ OccupancyGrid withDoorAt(OccupancyGrid grid, double x0) {
   return grid;
 }
 
-struct Disc {
-  Point2 centre;
-  double radius_m;
-};
-
-// Distance along a ray from `from` at `angle` to a disc, if it hits it.
-std::optional<double> rayToDisc(Point2 from, double angle, const Disc& disc) {
-  const double dx = std::cos(angle), dy = std::sin(angle);
-  const double fx = from.x - disc.centre.x, fy = from.y - disc.centre.y;
-  const double b = fx * dx + fy * dy, c = fx * fx + fy * fy - disc.radius_m * disc.radius_m;
-  const double disc_sq = b * b - c;
-  if (disc_sq < 0.0) return std::nullopt;
-  const double t = -b - std::sqrt(disc_sq);
-  if (t < 0.0) return std::nullopt;
-  return t;
-}
-
-// A 270-degree, 200-beam scan (the default lidar) of `world` and the discs, from `robot`, the
-// scanner 0.1 m ahead of the centre.
-LaserScan scanOf(const OccupancyGrid& world, const Pose2& robot, const std::vector<Disc>& discs) {
-  LaserScan scan;
-  scan.angle_min_rad = -degToRad(135.0);
-  scan.angle_increment_rad = degToRad(270.0) / 199.0;
-  scan.range_min_m = 0.08;
-  scan.range_max_m = 10.0;
-  scan.mount = {0.1, 0.0, 0.0};
-  const Pose2 scanner = robot.compose(scan.mount);
-  for (int i = 0; i < 200; ++i) {
-    const double angle = scanner.theta + scan.beamAngle(i);
-    std::optional<double> r = castRayOnGrid(world, {scanner.x, scanner.y}, angle, 10.0);
-    for (const Disc& d : discs)
-      if (const std::optional<double> t = rayToDisc({scanner.x, scanner.y}, angle, d))
-        if (!r || *t < *r) r = t;
-    scan.ranges.push_back(r ? *r : std::numeric_limits<double>::infinity());
-  }
-  return scan;
-}
+using test_scans::Disc;
+using test_scans::scanOf;
 
 BlockedPassageOptions options() {
   BlockedPassageOptions o;  // the defaults: robot radius 0.25 + 0.1, marble radius 0.5

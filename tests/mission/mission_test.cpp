@@ -13,6 +13,7 @@
 
 #include "marblebot/map/raster.h"
 #include "marblebot/vision/marble_map.h"
+#include "test_scans.h"
 
 namespace marblebot {
 namespace {
@@ -48,19 +49,7 @@ MissionOptions straightOnly(bool avoidance = false) {
 // The default lidar (200 beams over 270 deg, 0.1 m ahead of the centre) cast on the grid: every
 // return is one the map explains.
 LaserScan scanOn(const OccupancyGrid& grid, const Pose2& pose) {
-  LaserScan s;
-  s.angle_min_rad = -degToRad(135.0);
-  s.angle_increment_rad = degToRad(270.0) / 199.0;
-  s.range_min_m = 0.08;
-  s.range_max_m = 10.0;
-  s.mount = {0.1, 0.0, 0.0};
-  const Pose2 scanner = pose.compose(s.mount);
-  for (int i = 0; i < 200; ++i) {
-    const auto r =
-        castRayOnGrid(grid, {scanner.x, scanner.y}, scanner.theta + s.beamAngle(i), 10.0);
-    s.ranges.push_back(r ? *r : kInf);
-  }
-  return s;
+  return test_scans::scanOf(grid, pose);
 }
 
 // A detection made by hand: bearing and range of the sphere centre from the optical centre.
@@ -499,18 +488,7 @@ TEST(Mission, ATurnOnTheSpotIsLeftAloneWhenAvoidanceOnSpotTurnsIsOff) {
 // The room's scan from the estimate with a disc (a marble, a cylinder) added: each beam ends at
 // the nearer of the wall and the disc.
 LaserScan scanWithDisc(const OccupancyGrid& grid, const Pose2& pose, Point2 centre, double radius) {
-  LaserScan s = scanOn(grid, pose);
-  const Pose2 scanner = pose.compose(s.mount);
-  for (std::size_t i = 0; i < s.ranges.size(); ++i) {
-    const double a = scanner.theta + s.beamAngle(i);
-    const double fx = scanner.x - centre.x, fy = scanner.y - centre.y;
-    const double b = fx * std::cos(a) + fy * std::sin(a);
-    const double disc = b * b - (fx * fx + fy * fy - radius * radius);
-    if (disc < 0.0) continue;
-    const double t = -b - std::sqrt(disc);
-    if (t > 0.0 && t < s.ranges[i]) s.ranges[i] = t;
-  }
-  return s;
+  return test_scans::scanOf(grid, pose, {{centre, radius}});
 }
 
 // A marble mapped 2 m ahead (seen twice: worth fetching). With mission.reject_unround_marbles,
