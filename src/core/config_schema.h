@@ -487,6 +487,11 @@ void visitMissionSection(ConfigT& c, Visitor& v) {
   v.field("avoidance_on_spot_turns", c.mission.avoidance_on_spot_turns, anyValue(),
           "false: a turn on the spot is left as the path follower commands it (turning in place "
           "touches nothing new); true: avoidance shapes it too");
+  v.field("near_wall_margin_m", c.mission.near_wall_margin_m, between(0.0, 5.0),
+          "> 0: closer than the robot's radius + this to a planning-map wall, the follower's "
+          "command is slowed to near_wall_speed_m_s, its curvature kept (m); 0: off");
+  v.field("near_wall_speed_m_s", c.mission.near_wall_speed_m_s, aboveUpTo(0.0, 20.0),
+          "the speed there (m/s)");
   v.field("blocked_passages", c.mission.blocked_passages, anyValue(),
           "unexplained lidar returns across the path ahead, seen there a while (a closed door, a "
           "box; not a marble), are marked blocked in the planning map and the leg replanned");

@@ -154,6 +154,9 @@ bool BlockedPassages::blocksTheWay(const std::vector<Point2>& ahead) const {
   if (static_cast<int>(ahead.size()) < options_.min_returns) return false;
   const auto [a, b] = farthestPair(ahead);
   if (distance(a, b) < options_.min_width_m) return false;
+  // Near something the mission found is not a marble, a marble-sized round shape is that thing.
+  if (distanceToNearest(centroid(ahead), not_marbles_) <= options_.marble_radius_m + kSameBlockageM)
+    return true;
   const std::optional<CircleFit> circle = fitCircle(ahead);
   const bool marble =
       circle &&

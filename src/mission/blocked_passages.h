@@ -103,6 +103,10 @@ class BlockedPassages {
   /// Takes the last blockage back (the mission found that it would cut the robot off from where
   /// it has been: the marks, not the world, are wrong) and never confirms one there again.
   void undoLast();
+  /// What looked like a marble at `at` (world m) is not one (mission.reject_unround_marbles):
+  /// returns near it are no longer spared as a marble's (a red cylinder of about the marble's
+  /// radius fits its circle; spared, it was never marked and the robot pushed against it).
+  void notAMarble(Point2 at) { not_marbles_.push_back(at); }
   /// Takes back every blockage marked (they are found again where they still are).
   void forgetAll();
   /// Takes back every blockage but the last one marked; returns how many.
@@ -147,6 +151,7 @@ class BlockedPassages {
   std::vector<BlockedPassage> passages_;
   std::vector<std::vector<CellIndex>> marked_;  ///< per passage, the cells it marked
   std::vector<Point2> rejected_;                ///< centres of the blockages undone
+  std::vector<Point2> not_marbles_;             ///< see notAMarble
   std::vector<BlockedPassage> history_;
 };
 

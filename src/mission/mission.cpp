@@ -708,6 +708,7 @@ struct Mission::Impl {
       progress.clear();
       return {};
     }
+    if (rules().near_wall_margin_m > 0.0) command = slowNearWalls(command, here);
     if (avoidance) command = shapeWithAvoidance(command, belief, scan);
     return command;
   }
@@ -777,6 +778,7 @@ struct Mission::Impl {
       }
       if (ledger.addUnround(marble) < rules().reject_unround_scans) continue;
       ledger.reject(marble);
+      if (blocked) blocked->notAMarble(mapped[i].position);
       ++counters.marbles_rejected;
       addEvent(t, "marble at " + pointText(mapped[i].position) + ": its lidar returns are not " +
                       "round on " + std::to_string(rules().reject_unround_scans) +
@@ -829,6 +831,18 @@ struct Mission::Impl {
 
   // Fuzzy avoidance takes over when something close ahead is not explained by the map
   // (avoidance_gate.h); the mapped marbles still to fetch are masked from its scan.
+  // mission.near_wall_margin_m: near a wall of the planning map the command is slowed to
+  // near_wall_speed_m_s; the turn rate scales with it, so the arc (the pursuit's curvature) stays.
+  VelocityCommand slowNearWalls(const VelocityCommand& command, Point2 here) const {
+    const DistanceField& planning = blocked ? blocked->field() : field;
+    const double slow = rules().near_wall_speed_m_s;
+    if (command.speed_m_s <= slow ||
+        planning.atWorld(here) >= setup.robot.radius_m + rules().near_wall_margin_m)
+      return command;
+    const double share = slow / command.speed_m_s;
+    return {slow, command.turn_rate_rad_s * share};
+  }
+
   // mission.avoidance_on_spot_turns false: a turn on the spot is left as it is. A round robot
   // turning in place touches nothing new, while the gate, whose sector and corridor sweep with
   // the heading, engages on whatever stands beside it and turns it back, over and over (the

@@ -143,6 +143,20 @@ TEST(BlockedPassages, AMarbleNotMappedYetAndTheMapsOwnWallsAreNotBlockages) {
   EXPECT_EQ(watch(blocked, map, {3.0, 0.0, 0.0}, {{{5.0, 0.2}, 0.2}}, 1.5, t).size(), 1u);
 }
 
+// A drum of about a marble's radius is spared as a marble, until the mission says what stands
+// there is not one (mission.reject_unround_marbles): then it blocks the way and is marked.
+TEST(BlockedPassages, ADrumFoundNotToBeAMarbleIsABlockage) {
+  const OccupancyGrid map = corridor();
+  BlockedPassages blocked(map, DistanceField(map), options());
+  double t = 0.0;
+  const Disc drum{{5.0, 0.2}, 0.4};  // within marble_radius_tolerance_m of the marble's 0.5
+  EXPECT_TRUE(watch(blocked, map, {3.0, 0.0, 0.0}, {drum}, 3.0, t).empty());
+  blocked.notAMarble({5.1, 0.25});  // where the camera put it: near, not exact
+  const std::vector<BlockedPassage> found = watch(blocked, map, {3.0, 0.0, 0.0}, {drum}, 1.5, t);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_LT(distance(found[0].middle(), drum.centre), drum.radius_m + 0.05);
+}
+
 TEST(BlockedPassages, ABlockageThatWalksAwayIsTakenBackWhenSeenThrough) {
   const OccupancyGrid map = corridor();
   BlockedPassages blocked(map, DistanceField(map), options());

@@ -719,5 +719,40 @@ TEST(Mission, WaitingForABlockageBehindItTheRobotTurnsToIt) {
   EXPECT_EQ(h.mission.phase(), MissionPhase::kWaitForPassage);
 }
 
+// mission.near_wall_margin_m: with the estimate closer than the robot's radius + the margin to a
+// wall, the follower's command is slowed to near_wall_speed_m_s and its turn rate with it (the
+// same arc); away from walls, and with the key off, the speed is the follower's own.
+TEST(Mission, NearAWallTheCommandIsSlowedOnTheSameArc) {
+  const auto fastest = [](double margin, Pose2 start) {
+    MissionSetup s = setup();
+    s.mission.near_wall_margin_m = margin;
+    Harness h(straightOnly(), s, start);
+    h.decide();  // the first decision starts the route
+    for (int k = 0; k < 100 && h.mission.phase() != MissionPhase::kDriveToNode; ++k) h.decide();
+    EXPECT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+    if (!h.mission.currentPath() || h.mission.currentPath()->size() < 2) {
+      ADD_FAILURE() << "no leg to drive";
+      return VelocityCommand{};
+    }
+    const std::vector<Point2> path = *h.mission.currentPath();  // facing along its first leg
+    h.pose.theta = std::atan2(path[1].y - path[0].y, path[1].x - path[0].x);
+    VelocityCommand best;
+    for (int k = 0; k < 5; ++k) {
+      const VelocityCommand c = h.decide();
+      if (c.speed_m_s > best.speed_m_s) best = c;
+    }
+    return best;
+  };
+  // The start (1, 1) is 1 m from the room's walls: within 0.25 + 0.8 of one, not 0.25 + 0.7.
+  const Pose2 start{1.0, 1.0, 0.0};
+  const VelocityCommand free = fastest(0.0, start);
+  ASSERT_GT(free.speed_m_s, 0.5);
+  const VelocityCommand slowed = fastest(0.8, start);
+  EXPECT_NEAR(slowed.speed_m_s, setup().mission.near_wall_speed_m_s, 1e-9);
+  EXPECT_NEAR(slowed.turn_rate_rad_s / slowed.speed_m_s, free.turn_rate_rad_s / free.speed_m_s,
+              1e-6);                                                  // the same arc
+  EXPECT_NEAR(fastest(0.7, start).speed_m_s, free.speed_m_s, 1e-12);  // not slowed
+}
+
 }  // namespace
 }  // namespace marblebot

@@ -347,6 +347,12 @@ struct MissionConfig {
   /// in place touches nothing new; the gate, sweeping with the heading, engaging on what stands
   /// beside the robot can hold it turning to and fro for good; issue #19). true: shaped too.
   bool avoidance_on_spot_turns = true;
+  /// > 0: where the estimate is closer than the robot's radius + this to a wall of the planning
+  /// map (a doorway, a corner the path passes at the planner's bare clearance), the follower's
+  /// command is slowed to near_wall_speed_m_s, its curvature kept: at cruise speed its tracking
+  /// error grazed such corners (issue #19). 0: off (the default: it changes clean runs).
+  double near_wall_margin_m = 0.0;
+  double near_wall_speed_m_s = 0.4;  ///< the speed there (m/s)
   /// Lidar returns the map does not explain across the path ahead, seen there for a while (a door
   /// closed in the world, a box, a standing person; not a marble) are marked blocked in the
   /// mission's planning map and the leg replanned; what only that passage led to is skipped with
