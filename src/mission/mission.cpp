@@ -791,6 +791,27 @@ struct Mission::Impl {
   // surface, kRoundCheckMinShare of them within kRoundCheckSurfaceM of its radius from `at` (a
   // share, not a fit: mixed pixels and spurious returns are outliers); empty when the scanner is
   // too far or too close, or too few returns (the map's walls left out) are near it.
+  // The centre of the circle the returns near a mapped marble lie on (Kasa's fit, then again on
+  // the returns within kRoundCheckSurfaceM of that circle: mixed pixels and a neighbour's
+  // returns left out), when its radius is the marble's (within blocked_marble_radius_tolerance_m);
+  // else the mapped position `at`.
+  Point2 returnsCentre(const std::vector<Point2>& near, Point2 at) const {
+    const double r = setup.vision.marble_radius_m;
+    const double tolerance = rules().blocked_marble_radius_tolerance_m;
+    std::optional<mission_detail::CircleFit> fit = mission_detail::fitCircle(near);
+    if (!fit) return at;
+    std::vector<Point2> close;
+    for (const Point2& p : near)
+      if (std::abs(distance(p, fit->centre) - fit->radius_m) <= kRoundCheckSurfaceM)
+        close.push_back(p);
+    if (static_cast<int>(close.size()) >= kRoundCheckMinReturns)
+      fit = mission_detail::fitCircle(close);
+    if (!fit || std::abs(fit->radius_m - r) > tolerance ||
+        distance(fit->centre, at) > kRoundCheckNearM)
+      return at;
+    return fit->centre;
+  }
+
   std::optional<bool> returnsRound(const LaserScan& scan, const Pose2& scanner, Point2 at) const {
     const double r = setup.vision.marble_radius_m;
     const double d = distance(Point2{scanner.x, scanner.y}, at);
@@ -807,9 +828,12 @@ struct Mission::Impl {
       near.push_back(p);
     }
     if (static_cast<int>(near.size()) < kRoundCheckMinReturns) return std::nullopt;
+    // The marble map's position is a few camera sightings: up to 0.3 m off. The returns' own
+    // circle, when it is of the marble's radius, says where the surface is.
+    const Point2 centre = returnsCentre(near, at);
     std::vector<Point2> on_surface;
     for (const Point2& p : near)
-      if (std::abs(distance(p, at) - r) <= kRoundCheckSurfaceM) on_surface.push_back(p);
+      if (std::abs(distance(p, centre) - r) <= kRoundCheckSurfaceM) on_surface.push_back(p);
     if (static_cast<double>(on_surface.size()) < kRoundCheckMinShare * near.size()) return false;
     // Those on the surface are a circle of the marble's radius, not the face of something smaller
     // (a red cylinder taken for a marble is mapped beyond its centre, its face near the radius).

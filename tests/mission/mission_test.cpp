@@ -518,6 +518,23 @@ TEST(Mission, AMappedMarbleWhoseLidarReturnsAreNotRoundIsDropped) {
   }
 }
 
+// The marble map's position can be 0.3 m off (a few camera sightings): a marble whose returns
+// lie on a circle of its radius 0.2 m from where it was mapped is still round (checked against
+// its mapped position alone, hardly any return lay within 0.1 m of that surface).
+TEST(Mission, AMarbleMappedSomewhatOffItsPlaceIsStillRound) {
+  MissionSetup s = setup();
+  s.mission.reject_unround_marbles = true;
+  Harness h(straightOnly(), s);
+  h.frame({{3.0, 1.0}});
+  h.frame({{3.0, 1.0}});
+  ASSERT_EQ(h.marbles.marbles().size(), 1u);
+  const Point2 mapped = h.marbles.marbles()[0].position;
+  const LaserScan scan = scanWithDisc(h.grid, h.pose, {mapped.x + 0.2, mapped.y + 0.1}, 0.5);
+  for (int k = 0; k < 3 * s.mission.reject_unround_scans; ++k) h.decideOn(scan);
+  EXPECT_FALSE(h.mission.marbleRejected(0));
+  EXPECT_EQ(h.mission.counters().marbles_rejected, 0);
+}
+
 // ---- issue #18's strategies ----
 
 MissionSetup setupWith(void (*change)(MissionConfig&)) {
