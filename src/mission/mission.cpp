@@ -111,6 +111,8 @@ constexpr double kRoundCheckNearM = 0.3;
 constexpr int kRoundCheckMinReturns = 5;
 constexpr double kRoundCheckSurfaceM = 0.1;
 constexpr double kRoundCheckMinShare = 0.5;
+// Returns spanning less than this (m) are too short an arc to tell a circle's radius by.
+constexpr double kRoundCheckMinChordM = 0.3;
 
 AvoidanceGateOptions gateOptions(const MissionSetup& s) {
   AvoidanceGateOptions o;
@@ -804,12 +806,19 @@ struct Mission::Impl {
     for (const Point2& p : near)
       if (std::abs(distance(p, fit->centre) - fit->radius_m) <= kRoundCheckSurfaceM)
         close.push_back(p);
-    if (static_cast<int>(close.size()) >= kRoundCheckMinReturns)
-      fit = mission_detail::fitCircle(close);
+    if (static_cast<int>(close.size()) < kRoundCheckMinReturns || !longArc(close)) return at;
+    fit = mission_detail::fitCircle(close);
     if (!fit || std::abs(fit->radius_m - r) > tolerance ||
         distance(fit->centre, at) > kRoundCheckNearM)
       return at;
     return fit->centre;
+  }
+
+  // Whether points span kRoundCheckMinChordM: on a shorter arc a circle's radius is not
+  // determined (and a straight face lies within the surface margin of it).
+  static bool longArc(const std::vector<Point2>& points) {
+    const auto [a, b] = mission_detail::farthestPair(points);
+    return distance(a, b) >= kRoundCheckMinChordM;
   }
 
   std::optional<bool> returnsRound(const LaserScan& scan, const Pose2& scanner, Point2 at) const {
@@ -836,7 +845,9 @@ struct Mission::Impl {
       if (std::abs(distance(p, centre) - r) <= kRoundCheckSurfaceM) on_surface.push_back(p);
     if (static_cast<double>(on_surface.size()) < kRoundCheckMinShare * near.size()) return false;
     // Those on the surface are a circle of the marble's radius, not the face of something smaller
-    // (a red cylinder taken for a marble is mapped beyond its centre, its face near the radius).
+    // (a red cylinder taken for a marble is mapped beyond its centre, its face near the radius);
+    // from a short arc that cannot be told (a marble beside a wall shows a sliver).
+    if (!longArc(on_surface)) return std::nullopt;
     const std::optional<mission_detail::CircleFit> fit = mission_detail::fitCircle(on_surface);
     return !fit || std::abs(fit->radius_m - r) <= rules().blocked_marble_radius_tolerance_m;
   }
