@@ -9,6 +9,13 @@
 #include "marblebot/map/raster.h"
 
 namespace marblebot::localization_detail {
+namespace {
+
+// Unmapped obstacles that hide most of the lidar's view must stand this close (m): a box or a
+// person a metre away hides a sector of some 30 degrees.
+constexpr double kNearObstacleM = 1.0;
+
+}  // namespace
 
 ScanFit::ScanFit(const OccupancyGrid& grid, const DistanceField& field,
                  const LocalizationOptions& o)
@@ -66,7 +73,7 @@ double ScanFit::inlierFractionOfMapBeams(const Pose2& p, const OccupancyGrid& ma
   if (short_gate_m <= 0.0 || count == 0) return inlierFraction(p);
   const Pose2 scanner = p.compose(mount_);
   const double reach = std::isfinite(range_max_m_) ? range_max_m_ : 1e3;
-  int inliers = 0, judged = 0, long_beams = 0;
+  int inliers = 0, judged = 0, long_beams = 0, far_short = 0;
   for (int b = 0; b < count; ++b) {
     const Point2 end = p.transform({beam_x_[b], beam_y_[b]});
     if (field_.logLikelihoodAt(end.x, end.y) > inlier_log_likelihood_) {
@@ -76,14 +83,20 @@ double ScanFit::inlierFractionOfMapBeams(const Pose2& p, const OccupancyGrid& ma
     const double expected =
         castRayOnGrid(map, {scanner.x, scanner.y}, scanner.theta + beam_angle_[b], reach)
             .value_or(std::numeric_limits<double>::infinity());
-    if (beam_range_[b] < expected - short_gate_m) continue;  // an unmapped obstacle
+    if (beam_range_[b] < expected - short_gate_m) {  // an unmapped obstacle
+      far_short += beam_range_[b] > kNearObstacleM;
+      continue;
+    }
     long_beams += beam_range_[b] > expected + short_gate_m;
     ++judged;
   }
   // Returns from behind the map's walls are what a wrong pose gives and an unmapped obstacle
-  // never does: with many of them, or under half of the beams left to judge, every beam counts
-  // (with a quarter, 5 of 10 kidnapped robots on a realistic office_1 scan never noticed).
-  if (2 * judged < count || 5 * long_beams > count) return inlierFraction(p);
+  // never does: with many of them, or under a quarter of the beams left to judge, every beam
+  // counts. Obstacles can hide most of the view only from close by: under half of the beams
+  // left with a quarter short beyond kNearObstacleM is a wrong pose too (without it, 5 of 10
+  // kidnapped robots on a realistic office_1 scan never noticed).
+  if (4 * judged < count || 5 * long_beams > count || (2 * judged < count && 4 * far_short > count))
+    return inlierFraction(p);
   return static_cast<double>(inliers) / judged;
 }
 

@@ -48,10 +48,11 @@ class ScanFit {
   /// not fit and ends more than `short_gate_m` before the first wall of `map` along it (seen
   /// from `p`; a return where the map has no wall within range counts as short) is taken for an
   /// unmapped obstacle and left out (likelihood-field models explain such readings by z_short;
-  /// Thrun et al., Probabilistic Robotics, section 6.3). When under half of the beams are left
-  /// (unmapped obstacles near the robot hide a sector, not most of the view: a kidnapped robot's
-  /// wrong pose is what leaves most beams short), or over a fifth end beyond the map's wall by
-  /// short_gate_m (what a wrong pose gives, and an unmapped obstacle never), inlierFraction(p).
+  /// Thrun et al., Probabilistic Robotics, section 6.3). When under a quarter of the beams are
+  /// left, or under half with a quarter of them short beyond 1 m (only obstacles close by can
+  /// hide most of the view: a kidnapped robot's wrong pose leaves beams short at any range), or
+  /// over a fifth end beyond the map's wall by short_gate_m (what a wrong pose gives, and an
+  /// unmapped obstacle never), inlierFraction(p).
   double inlierFractionOfMapBeams(const Pose2& p, const OccupancyGrid& map,
                                   double short_gate_m) const;
 
