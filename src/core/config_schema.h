@@ -243,44 +243,9 @@ void visitVisionSection(ConfigT& c, Visitor& v) {
           "radius");
 }
 
+// localization: the sensor model, updates, resampling, recovery and the tracking status.
 template <class Visitor, class ConfigT>
-void visitLocalizationSection(ConfigT& c, Visitor& v) {
-  v.section("localization");
-  v.field("min_particles", c.localization.min_particles, between(1, 1000000),
-          "KLD-sampling lower bound on particles");
-  v.field("max_particles", c.localization.max_particles, between(1, 1000000),
-          "KLD-sampling upper bound on particles (and the size of a global start)");
-  v.field("global_candidates", c.localization.global_candidates, between(1, 100000000),
-          "uniform poses scored against the first scan for a global start");
-  v.field(
-      "global_sigma_hit_m", c.localization.global_sigma_hit_m, aboveUpTo(0.0, 10.0),
-      "wide likelihood field that finds global and recovery candidates and starts their climb (m)");
-  v.field("global_coarse_stride", c.localization.global_coarse_stride, between(1, 10000),
-          "global search: every candidate is first scored on every this-many-th beam");
-  v.field(
-      "global_shortlist_factor", c.localization.global_shortlist_factor, between(1, 1000),
-      "global search: the best (this x max_particles) candidates are scored again on all beams");
-  v.field("climb_step_m", c.localization.climb_step_m, aboveUpTo(0.0, 10.0),
-          "coordinate ascent to the best fit nearby: first x-y step, halved at each level (m)");
-  v.field("climb_levels", c.localization.climb_levels, between(0, 30),
-          "coordinate ascent: number of step sizes (0 disables the climb)");
-  v.field("climb_fine_step_m", c.localization.climb_fine_step_m, between(0.0, 10.0),
-          "coordinate ascent: steps up to this climb on the narrow field, longer on the wide (m)");
-  v.field("climb_turn_rad_per_m", c.localization.climb_turn_rad_per_m, between(0.0, 100.0),
-          "coordinate ascent: heading step per metre of x-y step (rad/m)");
-  v.field("climb_max_moves", c.localization.climb_max_moves, between(0, 1000),
-          "coordinate ascent: moves at most per step size");
-  v.field("alpha1", c.localization.alpha1, between(0.0, 10.0),
-          "odometry model: rotation noise from rotation");
-  v.field("alpha2", c.localization.alpha2, between(0.0, 10.0),
-          "odometry model: rotation noise from translation (rad^2/m^2)");
-  v.field("alpha3", c.localization.alpha3, between(0.0, 10.0),
-          "odometry model: translation noise from translation");
-  v.field("alpha4", c.localization.alpha4, between(0.0, 10.0),
-          "odometry model: translation noise from rotation (m^2/rad^2)");
-  v.field(
-      "motion_min_translation_m", c.localization.motion_min_translation_m, between(0.0, 10.0),
-      "odometry model: a shorter move has no direction of its own (all rotation, rot1 = 0) (m)");
+void visitLocalizationSensorKeys(ConfigT& c, Visitor& v) {
   v.field("max_beams", c.localization.max_beams, between(1, 10000), "beams used per update");
   v.field("sigma_hit_m", c.localization.sigma_hit_m, aboveUpTo(0.0, 10.0),
           "likelihood field: Gaussian width (m)");
@@ -331,6 +296,11 @@ void visitLocalizationSection(ConfigT& c, Visitor& v) {
   v.field("tracking_heading_spread_rad", c.localization.tracking_heading_spread_rad,
           aboveUpTo(0.0, 10.0),
           "status tracking: ... its heading standard deviation is below this (rad)");
+}
+
+// localization: relocalization and the global search.
+template <class Visitor, class ConfigT>
+void visitLocalizationRecoveryKeys(ConfigT& c, Visitor& v) {
   v.field("relocalize_inlier_m", c.localization.relocalize_inlier_m, aboveUpTo(0.0, 10.0),
           "relocalization: a beam fits when its endpoint lies this near a wall (m)");
   v.field("relocalize_fraction", c.localization.relocalize_fraction, between(0.0, 1.0),
@@ -367,6 +337,48 @@ void visitLocalizationSection(ConfigT& c, Visitor& v) {
   v.field("hypothesis_floor_share", c.localization.hypothesis_floor_share, aboveUpTo(0.0, 1.0),
           "after a global search: the hypotheses' particle floors take at most this share of "
           "max_particles");
+}
+
+template <class Visitor, class ConfigT>
+void visitLocalizationSection(ConfigT& c, Visitor& v) {
+  v.section("localization");
+  v.field("min_particles", c.localization.min_particles, between(1, 1000000),
+          "KLD-sampling lower bound on particles");
+  v.field("max_particles", c.localization.max_particles, between(1, 1000000),
+          "KLD-sampling upper bound on particles (and the size of a global start)");
+  v.field("global_candidates", c.localization.global_candidates, between(1, 100000000),
+          "uniform poses scored against the first scan for a global start");
+  v.field(
+      "global_sigma_hit_m", c.localization.global_sigma_hit_m, aboveUpTo(0.0, 10.0),
+      "wide likelihood field that finds global and recovery candidates and starts their climb (m)");
+  v.field("global_coarse_stride", c.localization.global_coarse_stride, between(1, 10000),
+          "global search: every candidate is first scored on every this-many-th beam");
+  v.field(
+      "global_shortlist_factor", c.localization.global_shortlist_factor, between(1, 1000),
+      "global search: the best (this x max_particles) candidates are scored again on all beams");
+  v.field("climb_step_m", c.localization.climb_step_m, aboveUpTo(0.0, 10.0),
+          "coordinate ascent to the best fit nearby: first x-y step, halved at each level (m)");
+  v.field("climb_levels", c.localization.climb_levels, between(0, 30),
+          "coordinate ascent: number of step sizes (0 disables the climb)");
+  v.field("climb_fine_step_m", c.localization.climb_fine_step_m, between(0.0, 10.0),
+          "coordinate ascent: steps up to this climb on the narrow field, longer on the wide (m)");
+  v.field("climb_turn_rad_per_m", c.localization.climb_turn_rad_per_m, between(0.0, 100.0),
+          "coordinate ascent: heading step per metre of x-y step (rad/m)");
+  v.field("climb_max_moves", c.localization.climb_max_moves, between(0, 1000),
+          "coordinate ascent: moves at most per step size");
+  v.field("alpha1", c.localization.alpha1, between(0.0, 10.0),
+          "odometry model: rotation noise from rotation");
+  v.field("alpha2", c.localization.alpha2, between(0.0, 10.0),
+          "odometry model: rotation noise from translation (rad^2/m^2)");
+  v.field("alpha3", c.localization.alpha3, between(0.0, 10.0),
+          "odometry model: translation noise from translation");
+  v.field("alpha4", c.localization.alpha4, between(0.0, 10.0),
+          "odometry model: translation noise from rotation (m^2/rad^2)");
+  v.field(
+      "motion_min_translation_m", c.localization.motion_min_translation_m, between(0.0, 10.0),
+      "odometry model: a shorter move has no direction of its own (all rotation, rot1 = 0) (m)");
+  visitLocalizationSensorKeys(c, v);
+  visitLocalizationRecoveryKeys(c, v);
 }
 
 template <class Visitor, class ConfigT>
@@ -445,35 +457,9 @@ void visitAvoidanceSection(ConfigT& c, Visitor& v) {
           "turn rate while escaping (rad/s)");
 }
 
+// mission: avoidance, the near-wall speed, blocked passages and the marble check (issue #19).
 template <class Visitor, class ConfigT>
-void visitMissionSection(ConfigT& c, Visitor& v) {
-  v.section("mission");
-  v.field("look_turn_deg", c.mission.look_turn_deg, between(0.0, 720.0),
-          "turn on the spot at each node (deg)");
-  v.field("look_turn_rate_rad_s", c.mission.look_turn_rate_rad_s, aboveUpTo(0.0, 10.0),
-          "turn rate while looking around (rad/s)");
-  v.field("frame_rate_turning_hz", c.mission.frame_rate_turning_hz, between(0.0, 100.0),
-          "camera frames per sim second while looking around a node");
-  v.field("frame_rate_approach_hz", c.mission.frame_rate_approach_hz, between(0.0, 100.0),
-          "camera frames per sim second while driving to a marble");
-  v.field("frame_rate_driving_hz", c.mission.frame_rate_driving_hz, between(0.0, 100.0),
-          "camera frames per sim second while driving between nodes");
-  v.field("fetch_min_observations", c.mission.fetch_min_observations, between(1, 1000),
-          "detections of a mapped marble before it is worth fetching");
-  v.field("fetch_radius_m", c.mission.fetch_radius_m, between(0.0, 1e4),
-          "after a look-around, fetch mapped marbles this close (m); the rest at the end");
-  v.field("fetch_reach_m", c.mission.fetch_reach_m, aboveUpTo(0.0, 10.0),
-          "a marble counts as fetched when the estimate is this close to it (m)");
-  v.field("collector_reach_allowance_m", c.mission.collector_reach_allowance_m, between(0.0, 10.0),
-          "the collector's report counts for a pending marble within touching distance + this (m)");
-  v.field("max_attempts", c.mission.max_attempts, between(1, 100),
-          "plans per goal (node or marble) before it is skipped");
-  v.field("wide_clearance_margin_m", c.mission.wide_clearance_margin_m, between(0.0, 10.0),
-          "paths first try to keep robot radius + this from walls (m)");
-  v.field("comfortable_margin_share", c.mission.comfortable_margin_share, between(0.0, 1.0),
-          "second try and look-out points keep robot radius + this share of the wide margin");
-  v.field("valid_place_search_m", c.mission.valid_place_search_m, between(0.0, 10.0),
-          "a start, goal or look-out point inside its clearance moves up to this far (m)");
+void visitMissionAvoidanceKeys(ConfigT& c, Visitor& v) {
   v.field("avoidance_engage_m", c.mission.avoidance_engage_m, between(0.0, 10.0),
           "front lidar range under which fuzzy avoidance shapes the command (m)");
   v.field("avoidance_unexplained_m", c.mission.avoidance_unexplained_m, between(0.0, 10.0),
@@ -523,6 +509,11 @@ void visitMissionSection(ConfigT& c, Visitor& v) {
           "blocked passages: returns this close to a wall of the planning map are the map's (m)");
   v.field("marble_mask_margin_m", c.mission.marble_mask_margin_m, between(0.0, 10.0),
           "lidar returns this close to a mapped marble's surface are not obstacles (m)");
+}
+
+// mission: stuck recovery, relocalization, Q-learning, video and the time limit.
+template <class Visitor, class ConfigT>
+void visitMissionRecoveryKeys(ConfigT& c, Visitor& v) {
   v.field("stuck_window_s", c.mission.stuck_window_s, aboveUpTo(0.0, 1e4),
           "window of the stuck test (sim s)");
   v.field("stuck_distance_m", c.mission.stuck_distance_m, between(0.0, 100.0),
@@ -553,6 +544,11 @@ void visitMissionSection(ConfigT& c, Visitor& v) {
   v.field("time_limit_factor", c.mission.time_limit_factor, between(1.0, 100.0),
           "sim.duration_s 0: the mission's time limit is this x its route's nominal time "
           "(geodesic length at half the cruise speed + a look-around per node), at least 3600 s");
+}
+
+// mission: issue #18's strategies.
+template <class Visitor, class ConfigT>
+void visitMissionStrategyKeys(ConfigT& c, Visitor& v) {
   v.field("view_turns", c.mission.view_turns, anyValue(),
           "at a node turn only as far as the places in view no frame has covered require, not "
           "look_turn_deg");
@@ -576,6 +572,40 @@ void visitMissionSection(ConfigT& c, Visitor& v) {
   v.field("view_min_unseen_m2", c.mission.view_min_unseen_m2, between(0.0, 100.0),
           "view_turns, skip_seen_nodes: unseen area of a 5-degree bearing bin worth turning or "
           "driving for (m^2)");
+}
+
+template <class Visitor, class ConfigT>
+void visitMissionSection(ConfigT& c, Visitor& v) {
+  v.section("mission");
+  v.field("look_turn_deg", c.mission.look_turn_deg, between(0.0, 720.0),
+          "turn on the spot at each node (deg)");
+  v.field("look_turn_rate_rad_s", c.mission.look_turn_rate_rad_s, aboveUpTo(0.0, 10.0),
+          "turn rate while looking around (rad/s)");
+  v.field("frame_rate_turning_hz", c.mission.frame_rate_turning_hz, between(0.0, 100.0),
+          "camera frames per sim second while looking around a node");
+  v.field("frame_rate_approach_hz", c.mission.frame_rate_approach_hz, between(0.0, 100.0),
+          "camera frames per sim second while driving to a marble");
+  v.field("frame_rate_driving_hz", c.mission.frame_rate_driving_hz, between(0.0, 100.0),
+          "camera frames per sim second while driving between nodes");
+  v.field("fetch_min_observations", c.mission.fetch_min_observations, between(1, 1000),
+          "detections of a mapped marble before it is worth fetching");
+  v.field("fetch_radius_m", c.mission.fetch_radius_m, between(0.0, 1e4),
+          "after a look-around, fetch mapped marbles this close (m); the rest at the end");
+  v.field("fetch_reach_m", c.mission.fetch_reach_m, aboveUpTo(0.0, 10.0),
+          "a marble counts as fetched when the estimate is this close to it (m)");
+  v.field("collector_reach_allowance_m", c.mission.collector_reach_allowance_m, between(0.0, 10.0),
+          "the collector's report counts for a pending marble within touching distance + this (m)");
+  v.field("max_attempts", c.mission.max_attempts, between(1, 100),
+          "plans per goal (node or marble) before it is skipped");
+  v.field("wide_clearance_margin_m", c.mission.wide_clearance_margin_m, between(0.0, 10.0),
+          "paths first try to keep robot radius + this from walls (m)");
+  v.field("comfortable_margin_share", c.mission.comfortable_margin_share, between(0.0, 1.0),
+          "second try and look-out points keep robot radius + this share of the wide margin");
+  v.field("valid_place_search_m", c.mission.valid_place_search_m, between(0.0, 10.0),
+          "a start, goal or look-out point inside its clearance moves up to this far (m)");
+  visitMissionAvoidanceKeys(c, v);
+  visitMissionRecoveryKeys(c, v);
+  visitMissionStrategyKeys(c, v);
 }
 
 template <class Visitor, class ConfigT>

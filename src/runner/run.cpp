@@ -238,6 +238,34 @@ int closedDoorsFound(const std::vector<ClosedDoor>& doors,
   return found;
 }
 
+// The realistic profile's world against the map (issue #19; ground truth), into s.world.
+void summariseRealisticWorld(const RunRequest& request, const Simulator& sim, const WorldChanges& w,
+                             const Mission* mission, RunSummary& s) {
+  const Config& config = request.config;
+  s.world.emplace_back("realistic_unmapped_boxes", w.unmapped_boxes.size());
+  s.world.emplace_back("realistic_moved_obstacles", w.moved_obstacles.size());
+  s.world.emplace_back("realistic_doors_in_map", w.doors_found);
+  s.world.emplace_back("realistic_closed_doors", w.closed_doors.size());
+  if (mission)
+    s.world.emplace_back("realistic_closed_doors_found",
+                         closedDoorsFound(w.closed_doors, mission->blockedPassages()));
+  // Marbles the robot can touch in this world at all (closed doors can shut some in).
+  std::vector<Point2> marbles;
+  for (const Marble& m : sim.marbles()) marbles.push_back(m.position);
+  s.world.emplace_back("realistic_marbles_reachable",
+                       reachableMarbles(w.body_grid, config.robot.radius_m, request.start, marbles,
+                                        config.marbles.radius_m));
+  // People (issue #19): a contact a person began with a robot that was not driving into it
+  // is not a collision (person_contacts); person_collisions: the collisions (of `collisions`)
+  // in which the robot drove into a person.
+  s.world.emplace_back("realistic_people", sim.people().size());
+  s.world.emplace_back("realistic_person_contacts", sim.personContactCount());
+  s.world.emplace_back("realistic_person_collisions", sim.personCollisionCount());
+  // Only with glass, so a map without it writes what it wrote before.
+  if (sim.info().glass_cells > 0)
+    s.world.emplace_back("realistic_glass_cells", sim.info().glass_cells);
+}
+
 // What summary.json says of the run itself, the world and the profile.
 void summariseRun(const RunRequest& request, const Episode& episode, const RunMetrics& metrics,
                   const Mission* mission, RunSummary& s) {
@@ -298,31 +326,8 @@ void summariseRun(const RunRequest& request, const Episode& episode, const RunMe
              {"motor_reinitialisations", static_cast<double>(ms.reinitialisations)},
              {"motor_internal_steps", static_cast<double>(ms.internal_steps)},
              {"motor_skipped_at_rest", static_cast<double>(ms.skipped_at_rest)}};
-  if (const WorldChanges* w = episode.worldChanges()) {
-    // The realistic profile's world against the map (issue #19; ground truth).
-    s.world.emplace_back("realistic_unmapped_boxes", w->unmapped_boxes.size());
-    s.world.emplace_back("realistic_moved_obstacles", w->moved_obstacles.size());
-    s.world.emplace_back("realistic_doors_in_map", w->doors_found);
-    s.world.emplace_back("realistic_closed_doors", w->closed_doors.size());
-    if (mission)
-      s.world.emplace_back("realistic_closed_doors_found",
-                           closedDoorsFound(w->closed_doors, mission->blockedPassages()));
-    // Marbles the robot can touch in this world at all (closed doors can shut some in).
-    std::vector<Point2> marbles;
-    for (const Marble& m : sim.marbles()) marbles.push_back(m.position);
-    s.world.emplace_back("realistic_marbles_reachable",
-                         reachableMarbles(w->body_grid, config.robot.radius_m, request.start,
-                                          marbles, config.marbles.radius_m));
-    // People (issue #19): a contact a person began with a robot that was not driving into it
-    // is not a collision (person_contacts); person_collisions: the collisions (of `collisions`)
-    // in which the robot drove into a person.
-    s.world.emplace_back("realistic_people", sim.people().size());
-    s.world.emplace_back("realistic_person_contacts", sim.personContactCount());
-    s.world.emplace_back("realistic_person_collisions", sim.personCollisionCount());
-    // Only with glass, so a map without it writes what it wrote before.
-    if (sim.info().glass_cells > 0)
-      s.world.emplace_back("realistic_glass_cells", sim.info().glass_cells);
-  }
+  if (const WorldChanges* w = episode.worldChanges())
+    summariseRealisticWorld(request, sim, *w, mission, s);
 }
 
 }  // namespace
