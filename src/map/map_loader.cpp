@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <initializer_list>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -174,6 +175,21 @@ bool hasPngSignature(const std::vector<std::uint8_t>& bytes) {
          std::equal(kPngSignature.begin(), kPngSignature.end(), bytes.begin());
 }
 
+/// Whether the file starts with the signature of one of the formats the loader documents
+/// (kImageFormats): PNG, PGM/PPM/PBM (netpbm "P1".."P6", map_server's default), BMP, TIFF
+/// (either byte order) or JPEG. cv::imdecode picks its decoder by signature and also hands
+/// DICOM, OpenEXR, JPEG 2000 and others to their libraries, some of which abort on damaged
+/// files (GDCM asserts on a garbage file with "DICM" at byte 128), so nothing else reaches it.
+bool hasDocumentedImageSignature(const std::vector<std::uint8_t>& bytes) {
+  const auto starts_with = [&bytes](std::initializer_list<std::uint8_t> prefix) {
+    return bytes.size() >= prefix.size() && std::equal(prefix.begin(), prefix.end(), bytes.begin());
+  };
+  const bool netpbm = bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '6';
+  return hasPngSignature(bytes) || netpbm || starts_with({'B', 'M'}) ||
+         starts_with({'I', 'I', 0x2A, 0x00}) || starts_with({'M', 'M', 0x00, 0x2A}) ||
+         starts_with({0xFF, 0xD8, 0xFF});
+}
+
 /// Walks the PNG's chunks (length, type, data, CRC) up to IEND; a file cut short or damaged
 /// fails here with a clear message instead of decoding to a partial image.
 void checkPngChunks(const std::vector<std::uint8_t>& bytes, std::string_view what,
@@ -267,6 +283,11 @@ cv::Mat decodeImage(const std::string& path, std::string_view what, double resol
   const std::vector<std::uint8_t> bytes = readBytes(path, what);
   if (bytes.empty()) {
     fail(what, path, "is empty (expected a " + std::string(kImageFormats) + " image)");
+  }
+  if (!hasDocumentedImageSignature(bytes)) {
+    fail(what, path,
+         "is not a " + std::string(kImageFormats) +
+             " image (its first bytes are none of these formats' signatures)");
   }
   if (hasPngSignature(bytes)) {
     checkPngChunks(bytes, what, path);

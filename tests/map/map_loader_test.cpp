@@ -327,9 +327,36 @@ TEST_F(MapLoaderTest, DirectoryIsNotAMap) {
 
 TEST_F(MapLoaderTest, FileThatIsNotAnImage) {
   expectInputError(writeText("notes.png", "hello, not a picture\n"), "notes.png",
-                   "is not an image OpenCV can read");
+                   "none of these formats' signatures");
   expectInputError(writeText("notes.txt", "hello, not a picture\n"), "notes.txt",
-                   "is not an image OpenCV can read");
+                   "none of these formats' signatures");
+  // A documented signature with nothing decodable after it.
+  expectInputError(writeText("short.bmp", "BM not really\n"), "short.bmp", "could not be decoded");
+}
+
+// The fuzzer's finding (tests/fuzz/map_loader/dicom_signature): garbage with "DICM" at byte
+// 128 is a DICOM file to cv::imdecode, whose GDCM reader asserts and aborts on it.
+TEST_F(MapLoaderTest, AFileWithADicomSignatureIsRefusedBeforeAnyDecoderSeesIt) {
+  std::vector<char> bytes(128, 'p');
+  for (const char c : std::string("DICMB`\x82")) bytes.push_back(c);
+  expectInputError(writeBytes("scan.png", bytes), "scan.png", "none of these formats' signatures");
+}
+
+// A map in each documented format still loads when its pixel data happens to hold "DICM" at
+// byte 128 (a decoder picked by signature must be the file's own).
+TEST_F(MapLoaderTest, DocumentedFormatsWithDicomBytesInTheirPixelsStillLoad) {
+  for (const std::string name : {"dicm.pgm", "dicm.bmp"}) {
+    cv::Mat image(20, 20, name == "dicm.pgm" ? CV_8UC1 : CV_8UC3, cv::Scalar::all(254));
+    const std::vector<char> clean = readBytes(writeImage(name, image));
+    std::vector<char> bytes = clean;
+    ASSERT_GT(bytes.size(), 140u) << name;
+    const std::size_t header = bytes.size() - image.total() * image.elemSize();
+    ASSERT_LT(header, 128u) << name;  // byte 128 is a pixel byte, so this only changes pixels
+    std::copy_n("DICM", 4, bytes.begin() + 128);
+    const LoadedMap map = loadMap(writeBytes(name, bytes).string(), {});
+    EXPECT_EQ(map.grid.cols(), 20) << name;
+    EXPECT_EQ(map.grid.rows(), 20) << name;
+  }
 }
 
 TEST_F(MapLoaderTest, EmptyImage) {
@@ -481,7 +508,7 @@ TEST_F(MapLoaderTest, MissingOrBadImageNamesYamlAndImage) {
   EXPECT_NE(m.find("does not exist"), std::string::npos) << m;
   writeText("notes.txt", "not a picture");
   m = expectInputError(writeYaml("txt.yaml", "image: notes.txt" + tail), "txt.yaml", "notes.txt");
-  EXPECT_NE(m.find("is not an image OpenCV can read"), std::string::npos) << m;
+  EXPECT_NE(m.find("none of these formats' signatures"), std::string::npos) << m;
   const cv::Mat image(10, 10, CV_8UC1, cv::Scalar(254));
   const std::vector<char> bytes = readBytes(writeImage("whole.png", image));
   writeBytes("cut.png", std::vector<char>(bytes.begin(), bytes.end() - 20));
