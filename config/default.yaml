@@ -209,6 +209,7 @@ mission:
   max_attempts: 3  # plans per goal (node or marble) before it is skipped
   wide_clearance_margin_m: 0.25  # paths first try to keep robot radius + this from walls (m)
   comfortable_margin_share: 0.4  # second try and look-out points keep robot radius + this share of the wide margin
+  clearance_cost_weight: 0.0  # narrower legs keep toward the wide clearance: a metre at the bare one costs 1 + this (0: off)
   valid_place_search_m: 0.75  # a start, goal or look-out point inside its clearance moves up to this far (m)
   avoidance_engage_m: 0.45  # front lidar range under which fuzzy avoidance shapes the command (m)
   avoidance_unexplained_m: 0.3  # a return this much shorter than the map's ray is not explained by the map (m)

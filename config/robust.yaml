@@ -16,6 +16,10 @@ mission:
   # dropped from the marble map: a red box the detector took for a marble (the avoidance gate
   # and the blocked passages no longer mask it, and it is not fetched).
   reject_unround_marbles: true
+  # A leg that cannot keep the wide clearance everywhere (one narrow door on the way) still keeps
+  # toward it wherever the map allows: a metre at the bare clearance costs 3 m, so paths take the
+  # middle of doors and round corners wide instead of grazing them at robot radius + 0.05 m.
+  clearance_cost_weight: 2.0
 vision:
   # Detections whose shape and footing do not fit a marble on the floor are dropped
   # (distractors: red boxes and cylinders).

@@ -601,6 +601,9 @@ void visitMissionSection(ConfigT& c, Visitor& v) {
           "paths first try to keep robot radius + this from walls (m)");
   v.field("comfortable_margin_share", c.mission.comfortable_margin_share, between(0.0, 1.0),
           "second try and look-out points keep robot radius + this share of the wide margin");
+  v.field("clearance_cost_weight", c.mission.clearance_cost_weight, between(0.0, 100.0),
+          "narrower legs keep toward the wide clearance: a metre at the bare one costs 1 + this "
+          "(0: off)");
   v.field("valid_place_search_m", c.mission.valid_place_search_m, between(0.0, 10.0),
           "a start, goal or look-out point inside its clearance moves up to this far (m)");
   visitMissionAvoidanceKeys(c, v);

@@ -33,6 +33,8 @@ LegPlannerOptions legPlannerOptions(const MissionSetup& s, bool ompl) {
   o.robot_radius_m = s.robot.radius_m;
   o.wide_margin_m = s.mission.wide_clearance_margin_m;
   o.comfortable_share = s.mission.comfortable_margin_share;
+  o.planner.preferred_clearance_m = s.robot.radius_m + s.mission.wide_clearance_margin_m;
+  o.planner.clearance_cost_weight = s.mission.clearance_cost_weight;
   o.valid_place_search_m = s.mission.valid_place_search_m;
   return o;
 }

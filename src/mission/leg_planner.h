@@ -8,7 +8,10 @@
 //  2. the planner's own clearance, with a start or goal just inside it moved to the nearest
 //     valid place within mission.valid_place_search_m (nodes may sit at the bare minimum, and
 //     the estimate drifts); the leg then heads from the robot straight for the path's next
-//     waypoint when that gets no closer to the walls, so it does not double back;
+//     waypoint when that gets no closer to the walls, so it does not double back; with
+//     mission.clearance_cost_weight the grid planner of this level (and of level 1's second
+//     try) still keeps toward the wide clearance wherever the map allows it (one narrow door
+//     no longer puts the whole leg at the bare clearance, nor the door's jambs);
 //  3. when the planner finds no path (OMPL's budget), the straight segment if it keeps the
 //     clearance;
 //  4. --planner straight: a blocked straight segment becomes a chain of clear straight

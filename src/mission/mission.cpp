@@ -202,11 +202,14 @@ struct Mission::Impl {
 
   void addEvent(double t, std::string text) { events.push_back({t, std::move(text)}); }
 
-  // The legs are planned on the planning map: the map, with the passages found blocked.
+  // The planning map: the map, with the passages found blocked (mission.blocked_passages).
+  const OccupancyGrid& planningGrid() const { return blocked ? blocked->grid() : grid; }
+  const DistanceField& planningField() const { return blocked ? blocked->field() : field; }
+
+  // The legs are planned on the planning map.
   void makeLegPlanner() {
     if (legs) planning_s_before += legs->planningSeconds();
-    legs = std::make_unique<LegPlanner>(blocked ? blocked->grid() : grid,
-                                        blocked ? blocked->field() : field, rooms,
+    legs = std::make_unique<LegPlanner>(planningGrid(), planningField(), rooms,
                                         mission_detail::legPlannerOptions(setup, options.ompl));
   }
   const MissionConfig& rules() const { return setup.mission; }
@@ -825,7 +828,7 @@ struct Mission::Impl {
     const double r = setup.vision.marble_radius_m;
     const double d = distance(Point2{scanner.x, scanner.y}, at);
     if (d > kRoundCheckRangeM || d < r + kRoundCheckNearM) return std::nullopt;
-    const DistanceField& walls = blocked ? blocked->field() : field;
+    const DistanceField& walls = planningField();
     std::vector<Point2> near;
     for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
       const double range = scan.ranges[k];
@@ -869,10 +872,9 @@ struct Mission::Impl {
   // mission.near_wall_margin_m: near a wall of the planning map the command is slowed to
   // near_wall_speed_m_s; the turn rate scales with it, so the arc (the pursuit's curvature) stays.
   VelocityCommand slowNearWalls(const VelocityCommand& command, Point2 here) const {
-    const DistanceField& planning = blocked ? blocked->field() : field;
     const double slow = rules().near_wall_speed_m_s;
     if (command.speed_m_s <= slow ||
-        planning.atWorld(here) >= setup.robot.radius_m + rules().near_wall_margin_m)
+        planningField().atWorld(here) >= setup.robot.radius_m + rules().near_wall_margin_m)
       return command;
     const double share = slow / command.speed_m_s;
     return {slow, command.turn_rate_rad_s * share};
@@ -901,10 +903,10 @@ struct Mission::Impl {
   LaserScan clippedAtMappedWalls(const LaserScan& scan, const Pose2& pose) const {
     LaserScan clipped = scan;
     const Pose2 scanner = pose.compose(scan.mount);
-    const OccupancyGrid& map = blocked ? blocked->grid() : grid;
     for (std::size_t i = 0; i < clipped.ranges.size(); ++i) {
-      const std::optional<double> wall = castRayOnGrid(
-          map, {scanner.x, scanner.y}, scanner.theta + scan.beamAngle(i), scan.range_max_m);
+      const std::optional<double> wall =
+          castRayOnGrid(planningGrid(), {scanner.x, scanner.y}, scanner.theta + scan.beamAngle(i),
+                        scan.range_max_m);
       const double r = clipped.ranges[i];
       if (wall && !(r <= *wall + rules().avoidance_unexplained_m)) clipped.ranges[i] = *wall;
     }

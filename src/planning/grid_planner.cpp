@@ -20,8 +20,12 @@ constexpr int kEntryReach = 2;
 }  // namespace
 
 GridPlanner::GridPlanner(const OccupancyGrid& grid, const DistanceField& field, double clearance_m,
-                         int stride)
-    : grid_(grid), field_(field), clearance_m_(clearance_m), stride_(std::max(1, stride)) {
+                         int stride, ClearancePreference preference)
+    : grid_(grid),
+      field_(field),
+      clearance_m_(clearance_m),
+      stride_(std::max(1, stride)),
+      preference_(preference) {
   const int offset = stride_ / 2;
   cols_ = grid.cols() > offset ? (grid.cols() - offset + stride_ - 1) / stride_ : 0;
   rows_ = grid.rows() > offset ? (grid.rows() - offset + stride_ - 1) / stride_ : 0;
@@ -36,6 +40,16 @@ GridPlanner::GridPlanner(const OccupancyGrid& grid, const DistanceField& field, 
       level_[static_cast<std::size_t>(j) * cols_ + i] = f >= diagonal ? 2 : f >= orthogonal ? 1 : 0;
     }
   labelComponents();
+  if (preference_.weight > 0 && preference_.clearance_m > clearance_m_) {
+    const double span = preference_.clearance_m - clearance_m_;
+    shortfall_.resize(level_.size());
+    for (int j = 0; j < rows_; ++j)
+      for (int i = 0; i < cols_; ++i) {
+        const double f = field.at({offset + i * stride_, offset + j * stride_});
+        shortfall_[static_cast<std::size_t>(j) * cols_ + i] =
+            static_cast<float>(std::clamp((preference_.clearance_m - f) / span, 0.0, 1.0));
+      }
+  }
   g_.assign(level_.size() + 1, 0.0);
   parent_.assign(level_.size() + 1, -1);
   seen_.assign(level_.size() + 1, 0);
@@ -79,7 +93,16 @@ void GridPlanner::labelComponents() {
 }
 
 bool GridPlanner::segmentClear(Point2 a, Point2 b) const {
-  return segmentClearanceBound(grid_, field_, a, b, clearance_m_) >= clearance_m_;
+  return segmentKeeps(a, b, clearance_m_);
+}
+
+bool GridPlanner::segmentKeeps(Point2 a, Point2 b, double clearance_m) const {
+  return segmentClearanceBound(grid_, field_, a, b, clearance_m) >= clearance_m;
+}
+
+double GridPlanner::shortcutClearance(double stretch_m) const {
+  if (!prefersClearance()) return clearance_m_;
+  return std::max(clearance_m_, std::min(preference_.clearance_m, stretch_m) - grid_.resolution());
 }
 
 bool GridPlanner::joinClear(Point2 end, Point2 lattice_point) const {
@@ -146,8 +169,11 @@ std::optional<std::vector<int>> GridPlanner::search(const std::vector<Entry>& so
     for (int dj = -1; dj <= 1; ++dj)
       for (int di = -1; di <= 1; ++di) {
         if ((di == 0 && dj == 0) || !edgeValid(u, di, dj)) continue;
-        push((u / cols_ + dj) * cols_ + u % cols_ + di, g_[u] + (di && dj ? diagonal : spacing_m_),
-             u);
+        const int v = (u / cols_ + dj) * cols_ + u % cols_ + di;
+        const double length = di && dj ? diagonal : spacing_m_;
+        const double penalty =
+            prefersClearance() ? preference_.weight * 0.5 * (shortfall_[u] + shortfall_[v]) : 0.0;
+        push(v, g_[u] + length * (1.0 + penalty), u);
       }
   }
   if (closed_[goal_node] != query_) return std::nullopt;
@@ -175,15 +201,20 @@ bool GridPlanner::connected(Point2 from, Point2 to) const {
 
 std::optional<std::vector<Point2>> GridPlanner::latticePath(Point2 from, Point2 to,
                                                             GridSearchStats* stats) const {
-  if (segmentClear(from, to)) return std::vector<Point2>{from, to};
+  const double ends = std::min(field_.atWorld(from), field_.atWorld(to));
+  if (segmentKeeps(from, to, shortcutClearance(ends))) return std::vector<Point2>{from, to};
   const std::vector<Entry> sources = entries(from), targets = entries(to);
   // Feasibility first: the components the two ends join.
+  // (With a preference, a straight segment at the bare clearance was not taken above; it is
+  // still the path when the lattice has none.)
+  const bool straight = prefersClearance() && segmentClear(from, to);
   if (!shareAComponent(component_, sources, targets)) {
+    if (straight) return std::vector<Point2>{from, to};
     if (stats) stats->disconnected = true;
     return std::nullopt;
   }
   const std::optional<std::vector<int>> points = search(sources, targets, to, stats);
-  if (!points) return std::nullopt;
+  if (!points) return straight ? std::optional(std::vector<Point2>{from, to}) : std::nullopt;
   std::vector<Point2> path{from};
   for (int p : *points) path.push_back(position(p));
   path.push_back(to);
@@ -196,7 +227,14 @@ std::vector<Point2> GridPlanner::pullTaut(const std::vector<Point2>& path) const
   std::size_t i = 0;
   while (i + 1 < path.size()) {
     std::size_t j = i + 1;
-    while (j + 1 < path.size() && segmentClear(path[i], path[j + 1])) ++j;
+    // The least clearance of the vertices path[i .. j + 1] (only with a preference).
+    double stretch =
+        prefersClearance() ? std::min(field_.atWorld(path[i]), field_.atWorld(path[j])) : kInfinity;
+    while (j + 1 < path.size()) {
+      if (prefersClearance()) stretch = std::min(stretch, field_.atWorld(path[j + 1]));
+      if (!segmentKeeps(path[i], path[j + 1], shortcutClearance(stretch))) break;
+      ++j;
+    }
     taut.push_back(path[j]);
     i = j;
   }

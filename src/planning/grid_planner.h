@@ -20,6 +20,14 @@
 //    segment keeps the clearance (segmentClearanceBound, never optimistic). The result has no
 //    loops and no reversal, and is within a few per cent of the shortest path at that
 //    clearance.
+//  - Preferred clearance (optional, off by default): an edge costs its length times
+//    1 + weight x shortfall, the shortfall of its ends' clearance below the preferred one as a
+//    share of (preferred - clearance), so the search keeps off walls where the room allows it
+//    (the middle of a door, wide round a corner) and hugs them only where it must; the octile
+//    heuristic stays admissible (no edge costs less than its length). String pulling then keeps,
+//    on each segment, the least clearance of the lattice vertices it replaces (up to the
+//    preferred one, less one cell for the bound's pessimism), so it cannot cut those corners
+//    back to the bare clearance.
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -35,11 +43,18 @@ struct GridSearchStats {
   bool disconnected = false;     ///< decided by the components, no search
 };
 
+/// The preferred clearance (m) and its cost weight; off when clearance_m is not above the
+/// planner's clearance or the weight is 0.
+struct ClearancePreference {
+  double clearance_m = 0.0;
+  double weight = 0.0;
+};
+
 class GridPlanner {
  public:
   /// Keeps references to grid and field. stride: lattice spacing in cells (>= 1).
-  GridPlanner(const OccupancyGrid& grid, const DistanceField& field, double clearance_m,
-              int stride);
+  GridPlanner(const OccupancyGrid& grid, const DistanceField& field, double clearance_m, int stride,
+              ClearancePreference preference = {});
   /// The taut path from `from` to `to` (both must keep the clearance), or none when they are
   /// not connected at this clearance. `stats` (optional) says what it cost.
   std::optional<std::vector<Point2>> plan(Point2 from, Point2 to,
@@ -73,6 +88,11 @@ class GridPlanner {
   /// Whether the lattice edge from point u to its neighbour (u + di, u + dj) keeps the
   /// clearance (both ends in the lattice).
   bool edgeValid(int u, int di, int dj) const;
+  bool prefersClearance() const { return !shortfall_.empty(); }
+  /// The clearance a shortcut must keep to replace a stretch whose least clearance is
+  /// `stretch_m`: the bare clearance, or with a preference as much of the stretch's as preferred.
+  double shortcutClearance(double stretch_m) const;
+  bool segmentKeeps(Point2 a, Point2 b, double clearance_m) const;
 
   const OccupancyGrid& grid_;
   const DistanceField& field_;
@@ -82,6 +102,8 @@ class GridPlanner {
   double spacing_m_ = 0.0;               ///< between lattice points
   std::vector<std::uint8_t> level_;      ///< 0: none, 1: orthogonal edges, 2: diagonal too
   std::vector<std::int32_t> component_;  ///< -1 for points with no edge
+  ClearancePreference preference_;
+  std::vector<float> shortfall_;  ///< per point, in [0, 1]; empty without a preference
   // Search workspace, reused across queries (a query's entries carry its stamp).
   mutable std::vector<double> g_;
   mutable std::vector<std::int32_t> parent_;

@@ -154,6 +154,10 @@ void PlannerOptions::validate() const {
     s << "planning.grid_cell_m = " << grid_cell_m << ": expected (0, 10]";
   else if (max_iterations < 1 || max_iterations > 100000000)
     s << "planning.max_iterations = " << max_iterations << ": expected 1 .. 1e8";
+  else if (!(preferred_clearance_m >= 0 && preferred_clearance_m <= 10))
+    s << "planner preferred clearance " << preferred_clearance_m << " m: expected [0, 10]";
+  else if (!(clearance_cost_weight >= 0 && clearance_cost_weight <= 100))
+    s << "planner clearance cost weight " << clearance_cost_weight << ": expected [0, 100]";
   if (!s.str().empty()) throw InputError(s.str());
 }
 
@@ -222,7 +226,8 @@ struct PathPlanner::Impl {
         field(f),
         options(o),
         lattice(g, field, o.clearance_m,
-                std::max(1, static_cast<int>(std::lround(o.grid_cell_m / g.resolution())))) {
+                std::max(1, static_cast<int>(std::lround(o.grid_cell_m / g.resolution()))),
+                {o.preferred_clearance_m, o.clearance_cost_weight}) {
     if (options.kind == PlannerKind::kOmpl && options.algorithm != PlanningAlgorithm::kGrid)
       makeOmplSetup();
   }

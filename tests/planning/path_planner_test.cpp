@@ -214,6 +214,47 @@ TEST(PathPlanner, DisconnectedIsDecidedWithoutASearch) {
   }
 }
 
+// Two rooms joined by a 1.2 m door (a 0.05 m grid as scans have, wall at x 4.0-4.1 m, door
+// y 1.4-2.6 m); the leg runs from below the door on one side to below it on the other. The
+// shortest path at 0.3 m rounds the door's lower jamb within the lattice's half spacing of
+// that; preferring 0.55 m (the door's half-width is 0.6 m) the path keeps 0.55 m less the
+// one-cell shortcut slack everywhere, and is still short.
+TEST(PathPlanner, APreferredClearanceKeepsThePathOffTheDoorJamb) {
+  OccupancyGrid grid(160, 80, 0.05, {0.0, 0.0});
+  for (int r = 0; r < 80; ++r)
+    for (int c = 80; c < 82; ++c)
+      if (r < 28 || r >= 52) grid.set({c, r}, CellState::kOccupied);
+  const DistanceField field(grid);
+  const Point2 from{2.0, 0.9}, to{6.0, 0.9};
+  PlannerOptions options;
+  options.clearance_m = 0.3;
+  PathPlanner shortest(grid, field, options);
+  const PlanResult bare = shortest.plan(from, to);
+  ASSERT_TRUE(bare.ok());
+  EXPECT_LT(denseClearance(field, bare.waypoints), 0.45);  // it hugs the jamb
+  options.preferred_clearance_m = 0.55;
+  options.clearance_cost_weight = 2.0;
+  PathPlanner preferring(grid, field, options);
+  const PlanResult wide = preferring.plan(from, to);
+  ASSERT_TRUE(wide.ok());
+  EXPECT_GE(denseClearance(field, wide.waypoints), 0.55 - 0.05 - 1e-9);
+  EXPECT_LT(wide.length_m, 1.15 * bare.length_m);
+  EXPECT_FALSE(crossesItself(wide.waypoints));
+  // A 0.8 m door leaves no room for the preference: the path still goes through it.
+  OccupancyGrid narrow = grid;
+  for (int r = 28; r < 52; ++r)
+    if (r < 32 || r >= 48) narrow.set({80, r}, CellState::kOccupied);
+  const DistanceField narrow_field(narrow);
+  PathPlanner through(narrow, narrow_field, options);
+  const PlanResult squeezed = through.plan(from, to);
+  ASSERT_TRUE(squeezed.ok());
+  EXPECT_GE(denseClearance(narrow_field, squeezed.waypoints), 0.3 - 1e-9);
+  // Open floor: the straight segment, as without a preference.
+  const PlanResult open = through.plan({1.0, 3.0}, {3.0, 3.2});
+  ASSERT_TRUE(open.ok());
+  EXPECT_EQ(open.waypoints.size(), 2u);
+}
+
 TEST(PathPlanner, StraightModeAndBadEndpoints) {
   const LoadedMap map = loadMap(mapPath("fixtures/maze.yaml"));
   const DistanceField field(map.grid);

@@ -327,6 +327,10 @@ struct MissionConfig {
   /// The second try keeps radius + this share of wide_clearance_margin_m, and so does the
   /// look-out point of a node (a comfortable clearance; share, -).
   double comfortable_margin_share = 0.4;
+  /// A leg that cannot keep a wider clearance still keeps off the walls where it can: with the
+  /// grid planner, each metre at the bare clearance costs 1 + this, less the nearer it keeps
+  /// to the wide clearance (0: off, the shortest path at the bare clearance; issue #19).
+  double clearance_cost_weight = 0.0;
   /// A start, goal or look-out point inside its clearance moves to the nearest valid place
   /// within this distance (m).
   double valid_place_search_m = 0.75;

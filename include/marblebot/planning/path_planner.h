@@ -51,6 +51,11 @@ struct PlannerOptions {
   int max_iterations = 20000;  ///< rrt_connect / lazy_prm_star: planner iterations per query
   bool simplify = true;        ///< rrt_connect / lazy_prm_star: OMPL's shortcutting
   std::uint64_t seed = 1;      ///< OMPL's process-wide seed (first planner only) and per query
+  /// grid: paths keep this clearance (m) where the map allows it, at a cost: every metre of
+  /// lattice path at clearance_m costs 1 + clearance_cost_weight, falling linearly to 1 at
+  /// preferred_clearance_m. 0 (or <= clearance_m): off, the shortest path at clearance_m.
+  double preferred_clearance_m = 0.0;
+  double clearance_cost_weight = 0.0;
   void validate() const;
 };
 /// Options from the robot, rooms (clearance margin) and planning sections; `seed` is the run's.
