@@ -113,6 +113,14 @@ constexpr double kRoundCheckSurfaceM = 0.1;
 constexpr double kRoundCheckMinShare = 0.5;
 // Returns spanning less than this (m) are too short an arc to tell a circle's radius by.
 constexpr double kRoundCheckMinChordM = 0.3;
+// A marble is solid: this many beams that pass through the disc its radius less
+// kSeeThroughMarginM (m: the marble map's position error) round the centre, and return more than
+// kSeeThroughSlackM (m: noise, mixed pixels) beyond where they enter it, say there is none there,
+// whatever its sliver of returns looks like (a small red box taken for a marble: its face is too
+// short an arc to judge, and the beams beside it pass where the marble would be).
+constexpr int kSeeThroughMinBeams = 2;
+constexpr double kSeeThroughMarginM = 0.3;
+constexpr double kSeeThroughSlackM = 0.1;
 
 AvoidanceGateOptions gateOptions(const MissionSetup& s) {
   AvoidanceGateOptions o;
@@ -824,6 +832,26 @@ struct Mission::Impl {
     return distance(a, b) >= kRoundCheckMinChordM;
   }
 
+  // The beams of `scan` (max-range readings left out: dropouts) that pass through the disc of
+  // `radius_m` round `centre` and return more than kSeeThroughSlackM beyond where they enter it.
+  static int beamsThrough(const LaserScan& scan, const Pose2& scanner, Point2 centre,
+                          double radius_m) {
+    if (radius_m <= 0.0) return 0;
+    const Point2 to{centre.x - scanner.x, centre.y - scanner.y};
+    int count = 0;
+    for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
+      const double range = scan.ranges[k];
+      if (!std::isfinite(range) || range >= scan.range_max_m) continue;
+      const double a = scanner.theta + scan.beamAngle(k);
+      const double along = to.x * std::cos(a) + to.y * std::sin(a);
+      const double across = to.x * std::sin(a) - to.y * std::cos(a);
+      if (along <= 0.0 || std::abs(across) >= radius_m) continue;
+      const double entry = along - std::sqrt(radius_m * radius_m - across * across);
+      if (range > entry + kSeeThroughSlackM) ++count;
+    }
+    return count;
+  }
+
   std::optional<bool> returnsRound(const LaserScan& scan, const Pose2& scanner, Point2 at) const {
     const double r = setup.vision.marble_radius_m;
     const double d = distance(Point2{scanner.x, scanner.y}, at);
@@ -839,10 +867,13 @@ struct Mission::Impl {
       if (walls.atWorld(p) < rules().blocked_min_map_distance_m) continue;  // the map's
       near.push_back(p);
     }
-    if (static_cast<int>(near.size()) < kRoundCheckMinReturns) return std::nullopt;
     // The marble map's position is a few camera sightings: up to 0.3 m off. The returns' own
     // circle, when it is of the marble's radius, says where the surface is.
-    const Point2 centre = returnsCentre(near, at);
+    const bool enough = static_cast<int>(near.size()) >= kRoundCheckMinReturns;
+    const Point2 centre = enough ? returnsCentre(near, at) : at;
+    if (beamsThrough(scan, scanner, centre, r - kSeeThroughMarginM) >= kSeeThroughMinBeams)
+      return false;
+    if (!enough) return std::nullopt;
     std::vector<Point2> on_surface;
     for (const Point2& p : near)
       if (std::abs(distance(p, centre) - r) <= kRoundCheckSurfaceM) on_surface.push_back(p);

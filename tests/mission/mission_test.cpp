@@ -535,6 +535,29 @@ TEST(Mission, AMarbleMappedSomewhatOffItsPlaceIsStillRound) {
   EXPECT_EQ(h.mission.counters().marbles_rejected, 0);
 }
 
+// A small red cylinder (radius 0.1 m, its face 0.5 m short of where it was mapped, as the
+// detector places a marble of radius 0.5 m behind what it saw) shows too short an arc to judge;
+// the beams beside it pass through where the marble would be, so it is dropped. A true marble
+// mostly hidden behind a person (radius 0.3 m, 1 m in front of it) shows a sliver too, and the
+// beams beside the person end on the marble: it stays.
+TEST(Mission, AMarbleTheLidarSeesThroughIsDroppedAndAHiddenOneIsNot) {
+  for (const bool hidden : {false, true}) {
+    MissionSetup s = setup();
+    s.mission.reject_unround_marbles = true;
+    Harness h(straightOnly(), s);
+    h.frame({{3.0, 1.0}});
+    h.frame({{3.0, 1.0}});
+    ASSERT_EQ(h.marbles.marbles().size(), 1u);
+    const Point2 mapped = h.marbles.marbles()[0].position;
+    const LaserScan scan =
+        hidden ? test_scans::scanOf(h.grid, h.pose,
+                                    {{mapped, 0.5}, {{mapped.x - 1.0, mapped.y + 0.05}, 0.3}})
+               : scanWithDisc(h.grid, h.pose, {mapped.x - 0.4, mapped.y}, 0.1);
+    for (int k = 0; k < 2 * s.mission.reject_unround_scans; ++k) h.decideOn(scan);
+    EXPECT_EQ(h.mission.marbleRejected(0), !hidden) << hidden;
+  }
+}
+
 // ---- issue #18's strategies ----
 
 MissionSetup setupWith(void (*change)(MissionConfig&)) {
