@@ -518,21 +518,31 @@ TEST(Mission, AMappedMarbleWhoseLidarReturnsAreNotRoundIsDropped) {
   }
 }
 
-// The marble map's position can be 0.3 m off (a few camera sightings): a marble whose returns
-// lie on a circle of its radius 0.2 m from where it was mapped is still round (checked against
-// its mapped position alone, hardly any return lay within 0.1 m of that surface).
-TEST(Mission, AMarbleMappedSomewhatOffItsPlaceIsStillRound) {
+// A marble mapped at (3, 1), seen twice (worth fetching), under the marble check
+// (mission.reject_unround_marbles) for `scans` decisions on the scan `scan_of(grid, pose,
+// mapped)` casts; whether it was dropped.
+template <class ScanOf>
+bool droppedAfter(int scans, ScanOf scan_of) {
   MissionSetup s = setup();
   s.mission.reject_unround_marbles = true;
   Harness h(straightOnly(), s);
   h.frame({{3.0, 1.0}});
   h.frame({{3.0, 1.0}});
-  ASSERT_EQ(h.marbles.marbles().size(), 1u);
-  const Point2 mapped = h.marbles.marbles()[0].position;
-  const LaserScan scan = scanWithDisc(h.grid, h.pose, {mapped.x + 0.2, mapped.y + 0.1}, 0.5);
-  for (int k = 0; k < 3 * s.mission.reject_unround_scans; ++k) h.decideOn(scan);
-  EXPECT_FALSE(h.mission.marbleRejected(0));
-  EXPECT_EQ(h.mission.counters().marbles_rejected, 0);
+  EXPECT_EQ(h.marbles.marbles().size(), 1u);
+  const LaserScan scan = scan_of(h.grid, h.pose, h.marbles.marbles().at(0).position);
+  for (int k = 0; k < scans; ++k) h.decideOn(scan);
+  EXPECT_EQ(h.mission.counters().marbles_rejected, h.mission.marbleRejected(0) ? 1 : 0);
+  return h.mission.marbleRejected(0);
+}
+
+// The marble map's position can be 0.3 m off (a few camera sightings): a marble whose returns
+// lie on a circle of its radius 0.2 m from where it was mapped is still round (checked against
+// its mapped position alone, hardly any return lay within 0.1 m of that surface).
+TEST(Mission, AMarbleMappedSomewhatOffItsPlaceIsStillRound) {
+  const int scans = 3 * setup().mission.reject_unround_scans;
+  EXPECT_FALSE(droppedAfter(scans, [](const OccupancyGrid& grid, const Pose2& pose, Point2 at) {
+    return scanWithDisc(grid, pose, {at.x + 0.2, at.y + 0.1}, 0.5);
+  }));
 }
 
 // A small red cylinder (radius 0.1 m, its face 0.5 m short of where it was mapped, as the
@@ -541,21 +551,13 @@ TEST(Mission, AMarbleMappedSomewhatOffItsPlaceIsStillRound) {
 // mostly hidden behind a person (radius 0.3 m, 1 m in front of it) shows a sliver too, and the
 // beams beside the person end on the marble: it stays.
 TEST(Mission, AMarbleTheLidarSeesThroughIsDroppedAndAHiddenOneIsNot) {
-  for (const bool hidden : {false, true}) {
-    MissionSetup s = setup();
-    s.mission.reject_unround_marbles = true;
-    Harness h(straightOnly(), s);
-    h.frame({{3.0, 1.0}});
-    h.frame({{3.0, 1.0}});
-    ASSERT_EQ(h.marbles.marbles().size(), 1u);
-    const Point2 mapped = h.marbles.marbles()[0].position;
-    const LaserScan scan =
-        hidden ? test_scans::scanOf(h.grid, h.pose,
-                                    {{mapped, 0.5}, {{mapped.x - 1.0, mapped.y + 0.05}, 0.3}})
-               : scanWithDisc(h.grid, h.pose, {mapped.x - 0.4, mapped.y}, 0.1);
-    for (int k = 0; k < 2 * s.mission.reject_unround_scans; ++k) h.decideOn(scan);
-    EXPECT_EQ(h.mission.marbleRejected(0), !hidden) << hidden;
-  }
+  const int scans = 2 * setup().mission.reject_unround_scans;
+  EXPECT_TRUE(droppedAfter(scans, [](const OccupancyGrid& grid, const Pose2& pose, Point2 at) {
+    return scanWithDisc(grid, pose, {at.x - 0.4, at.y}, 0.1);
+  }));
+  EXPECT_FALSE(droppedAfter(scans, [](const OccupancyGrid& grid, const Pose2& pose, Point2 at) {
+    return test_scans::scanOf(grid, pose, {{at, 0.5}, {{at.x - 1.0, at.y + 0.05}, 0.3}});
+  }));
 }
 
 // ---- issue #18's strategies ----
