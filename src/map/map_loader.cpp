@@ -17,8 +17,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <initializer_list>
 #include <fstream>
+#include <initializer_list>
 #include <iostream>
 #include <iterator>
 #include <opencv2/core.hpp>
