@@ -225,6 +225,7 @@ mission:
   blocked_min_returns: 3  # blocked passages: returns in the path's corridor, at least
   reject_unround_marbles: false  # a mapped marble whose lidar returns are not a circle of its radius is dropped from the marble map (a red box or cylinder the detector took for a marble)
   reject_unround_scans: 10  # reject_unround_marbles: on this many scans in a row
+  mask_only_round_marbles: false  # reject_unround_marbles: avoidance masks only the goal marble and those whose returns were round once; the rest are avoided like any obstacle
   blocked_wait_s: 10.0  # blocked passages: with no path once a new one is marked, stand this long for it to clear (sim s; 0: no wait)
   blocked_persist_s: 1.0  # blocked passages: seen on every scan this long before it is marked (sim s)
   blocked_min_map_distance_m: 0.1  # blocked passages: returns this close to a wall of the planning map are the map's (m)
@@ -251,6 +252,7 @@ mission:
   view_fov_margin_deg: 5.0  # view_turns: the camera field's edges count this much less (deg)
   view_frame_range_m: 12.0  # view_turns, skip_seen_nodes: a frame covers places up to this far (m; at least rooms.coverage_range_m)
   view_min_unseen_m2: 0.25  # view_turns, skip_seen_nodes: unseen area of a 5-degree bearing bin worth turning or driving for (m^2)
+  view_whole_marble: true  # view_turns, skip_seen_nodes: a frame covers a place only when a marble's whole width there is in its field and in line of sight
 env:
   decision_period_s: 0.1  # Python Env: an action is held this long (s, rounded to whole ticks, at least one)
   time_limit_s: 600.0  # Python Env: sim time at which an episode is truncated (s)

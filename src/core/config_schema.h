@@ -499,6 +499,9 @@ void visitMissionAvoidanceKeys(ConfigT& c, Visitor& v) {
           "marble map (a red box or cylinder the detector took for a marble)");
   v.field("reject_unround_scans", c.mission.reject_unround_scans, between(1, 100000),
           "reject_unround_marbles: on this many scans in a row");
+  v.field("mask_only_round_marbles", c.mission.mask_only_round_marbles, anyValue(),
+          "reject_unround_marbles: avoidance masks only the goal marble and those whose returns "
+          "were round once; the rest are avoided like any obstacle");
   v.field(
       "blocked_wait_s", c.mission.blocked_wait_s, between(0.0, 1e4),
       "blocked passages: with no path once a new one is marked, stand this long for it to clear "
@@ -572,6 +575,9 @@ void visitMissionStrategyKeys(ConfigT& c, Visitor& v) {
   v.field("view_min_unseen_m2", c.mission.view_min_unseen_m2, between(0.0, 100.0),
           "view_turns, skip_seen_nodes: unseen area of a 5-degree bearing bin worth turning or "
           "driving for (m^2)");
+  v.field("view_whole_marble", c.mission.view_whole_marble, anyValue(),
+          "view_turns, skip_seen_nodes: a frame covers a place only when a marble's whole width "
+          "there is in its field and in line of sight");
 }
 
 template <class Visitor, class ConfigT>

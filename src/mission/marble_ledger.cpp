@@ -13,6 +13,7 @@ void MarbleLedger::track(const std::vector<MappedMarble>& mapped) {
   tasks_.resize(mapped.size(), MarbleTask::kPending);
   done_observations_.resize(mapped.size(), 0);
   unround_.resize(mapped.size(), 0);
+  judged_round_.resize(mapped.size(), 0);
 }
 
 void MarbleLedger::reject(int marble) {
@@ -25,6 +26,11 @@ int MarbleLedger::addUnround(int marble) {
 
 void MarbleLedger::round(int marble) {
   unround_[static_cast<std::size_t>(marble)] = 0;
+  judged_round_[static_cast<std::size_t>(marble)] = 1;
+}
+
+bool MarbleLedger::judgedRound(std::size_t marble) const {
+  return marble < judged_round_.size() && judged_round_[marble] != 0;
 }
 
 MarbleTask MarbleLedger::task(std::size_t marble) const {

@@ -7,6 +7,7 @@
 // Marbles are the map's indices; the map only grows, and a marble the ledger has not yet been
 // told of (track()) counts as pending.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "marblebot/core/pose.h"
@@ -47,6 +48,8 @@ class MarbleLedger {
   /// many), or a round one (the count starts over).
   int addUnround(int marble);
   void round(int marble);
+  /// Whether the marble's returns were round on some scan (round() was called for it).
+  bool judgedRound(std::size_t marble) const;
   /// A marble given up is pending again.
   void reopen(int marble);
   /// Marbles counted collected that have been seen fetch_min_observations + 1 more times since
@@ -60,8 +63,9 @@ class MarbleLedger {
                      int min_observations) const;
   int fetch_min_observations_;
   std::vector<MarbleTask> tasks_;
-  std::vector<int> done_observations_;  // per marble: its observations when counted done
-  std::vector<int> unround_;            // per marble: scans in a row its returns were not round
+  std::vector<int> done_observations_;      // per marble: its observations when counted done
+  std::vector<int> unround_;                // per marble: scans in a row its returns were not round
+  std::vector<std::uint8_t> judged_round_;  // per marble: its returns were round on some scan
 };
 
 }  // namespace marblebot::mission_detail

@@ -160,6 +160,7 @@ mission_detail::ViewCoverageOptions viewCoverageOptions(const MissionSetup& s) {
   o.half_fov_rad = std::max(0.0, 0.5 * s.camera.hfov_rad - degToRad(s.mission.view_fov_margin_deg));
   o.marble_radius_m = s.vision.marble_radius_m;
   o.min_unseen_m2 = s.mission.view_min_unseen_m2;
+  o.whole_marble = s.mission.view_whole_marble;
   return o;
 }
 
@@ -918,14 +919,28 @@ struct Mission::Impl {
   VelocityCommand shapeWithAvoidance(const VelocityCommand& follow, const PoseBelief& belief,
                                      const LaserScan& scan) {
     if (!rules().avoidance_on_spot_turns && follow.speed_m_s <= 0.0) return follow;
-    const std::vector<Point2> pending =
-        marble_map ? ledger.pendingPositions(marble_map->marbles()) : std::vector<Point2>{};
     // Something beyond the end of the path is not in the way.
     const double goal_range = follower.remainingDistance() + setup.robot.radius_m;
-    if (!gate.engage(scan, belief.pose, pending, goal_range)) return follow;
+    if (!gate.engage(scan, belief.pose, maskedMarbles(), goal_range)) return follow;
     ++counters.avoidance_ticks;
     return avoidance->decide(clippedAtMappedWalls(gate.maskedScan(), belief.pose),
                              follower.lookaheadBearing());
+  }
+
+  // The mapped marbles avoidance leaves out of its scan: those still to fetch, or with
+  // mission.mask_only_round_marbles the goal marble and those the lidar found round.
+  std::vector<Point2> maskedMarbles() const {
+    if (!marble_map) return {};
+    const std::vector<MappedMarble>& mapped = marble_map->marbles();
+    if (!rules().reject_unround_marbles || !rules().mask_only_round_marbles)
+      return ledger.pendingPositions(mapped);
+    std::vector<Point2> masked;
+    for (std::size_t i = 0; i < mapped.size(); ++i) {
+      const bool goal = goal_kind == GoalKind::kMarble && goal_id == static_cast<int>(i);
+      if (ledger.task(i) == mission_detail::MarbleTask::kPending && (goal || ledger.judgedRound(i)))
+        masked.push_back(mapped[i].position);
+    }
+    return masked;
   }
 
   // The scan with every beam that reads past a wall of the planning map (by more than the
@@ -976,8 +991,9 @@ struct Mission::Impl {
     ++counters.frames;
     if (!marble_map) return;
     if (coverage && !isLost(belief)) {
-      coverage->markFrame(belief.pose.compose({setup.camera.mount_x_m, 0.0, 0.0}),
-                          ledger.pendingPositions(marble_map->marbles()));
+      const Pose2 camera_pose = belief.pose.compose({setup.camera.mount_x_m, 0.0, 0.0});
+      coverage->markFrame(camera_pose, ledger.pendingPositions(marble_map->marbles()));
+      if (look_view) coverage->dropFramed(*look_view, camera_pose);
       look_replan = look_view.has_value();
       view_changed = true;
     }

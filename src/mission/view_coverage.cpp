@@ -58,7 +58,8 @@ ViewCoverage::ViewCoverage(const OccupancyGrid& grid, const DistanceField& field
       view_rays_(grid, options.range_m),
       frame_rays_(grid, options.frame_range_m),
       place_(static_cast<std::size_t>(grid.cols()) * grid.rows(), 0),
-      covered_(place_.size(), 0) {
+      covered_(place_.size(), 0),
+      in_frame_(options.whole_marble ? place_.size() : 0, 0) {
   for (int row = 0; row < grid.rows(); ++row)
     for (int col = 0; col < grid.cols(); ++col) {
       const CellIndex c{col, row};
@@ -92,9 +93,36 @@ void ViewCoverage::markFrame(const Pose2& camera_pose, const std::vector<Point2>
         range = std::min(range, s.range_m);
     return range;
   };
-  for (std::uint32_t i : frame_rays_.visibleInFan({camera_pose.x, camera_pose.y}, camera_pose.theta,
-                                                  options_.half_fov_rad, ray_range))
-    if (place_[i] && !covered_[i]) covered_[i] = 1, ++covered_places_;
+  const Point2 camera{camera_pose.x, camera_pose.y};
+  const std::vector<std::uint32_t> seen =
+      frame_rays_.visibleInFan(camera, camera_pose.theta, options_.half_fov_rad, ray_range);
+  if (options_.whole_marble) {
+    ++frame_stamp_;
+    for (std::uint32_t i : seen) in_frame_[i] = frame_stamp_;
+  }
+  for (std::uint32_t i : seen)
+    if (place_[i] && !covered_[i] && (!options_.whole_marble || limbsInFrame(camera, i)))
+      covered_[i] = 1, ++covered_places_;
+}
+
+bool ViewCoverage::limbsInFrame(Point2 camera, std::uint32_t place) const {
+  const int cols = grid_.cols();
+  const Point2 centre =
+      grid_.cellCentre({static_cast<int>(place % cols), static_cast<int>(place / cols)});
+  const double dx = centre.x - camera.x, dy = centre.y - camera.y;
+  const double d = std::hypot(dx, dy);
+  if (d <= 0.0) return false;
+  // Across the line of sight, to the left and to the right of the marble's centre.
+  const double offset = options_.whole_marble_limb_share * options_.marble_radius_m;
+  const double across_x = -dy / d * offset, across_y = dx / d * offset;
+  for (const double side : {1.0, -1.0}) {
+    const CellIndex limb =
+        grid_.worldToCell({centre.x + side * across_x, centre.y + side * across_y});
+    if (!grid_.contains(limb)) return false;
+    if (in_frame_[static_cast<std::size_t>(limb.row) * cols + limb.col] != frame_stamp_)
+      return false;
+  }
+  return true;
 }
 
 ViewFrom ViewCoverage::viewFrom(Point2 p) {
@@ -109,6 +137,29 @@ ViewFrom ViewCoverage::viewFrom(Point2 p) {
     view.bearings_rad.push_back(static_cast<float>(std::atan2(centre.y - p.y, centre.x - p.x)));
   }
   return view;
+}
+
+void ViewCoverage::dropFramed(ViewFrom& view, const Pose2& camera_pose) const {
+  const int cols = grid_.cols();
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < view.places.size(); ++k) {
+    const std::uint32_t i = view.places[k];
+    const Point2 centre =
+        grid_.cellCentre({static_cast<int>(i % cols), static_cast<int>(i / cols)});
+    const double dx = centre.x - camera_pose.x, dy = centre.y - camera_pose.y;
+    const double d = std::hypot(dx, dy);
+    const double half_width =
+        d > options_.marble_radius_m ? std::asin(options_.marble_radius_m / d) : kPi;
+    const bool framed =
+        std::abs(angleDifference(std::atan2(dy, dx), camera_pose.theta)) + half_width <=
+        options_.half_fov_rad;
+    if (framed) continue;
+    view.places[kept] = i;
+    view.bearings_rad[kept] = view.bearings_rad[k];
+    ++kept;
+  }
+  view.places.resize(kept);
+  view.bearings_rad.resize(kept);
 }
 
 std::vector<double> ViewCoverage::unseenBearings(const ViewFrom& view) const {
@@ -127,6 +178,11 @@ std::vector<double> ViewCoverage::unseenBearings(const ViewFrom& view) const {
         unseen_area[binOf(view.bearings_rad[k])] >= options_.min_unseen_m2)
       bearings.push_back(view.bearings_rad[k]);
   return bearings;
+}
+
+bool ViewCoverage::coveredAt(Point2 p) const {
+  const CellIndex c = grid_.worldToCell(p);
+  return grid_.contains(c) && covered_[static_cast<std::size_t>(c.row) * grid_.cols() + c.col];
 }
 
 double ViewCoverage::coveredShare() const {

@@ -28,6 +28,12 @@ struct ViewCoverageOptions {
   /// the rays' aliasing or slivers a marble does not fit in.
   double min_unseen_m2 = 0.25;
   double bin_rad = 0.0873;  ///< bearing bins (rad; 5 degrees)
+  /// A frame covers a place only when a marble's whole width there is in its field and in
+  /// line of sight: the points whole_marble_limb_share x marble_radius_m to either side of
+  /// the place, across the line of sight, are visible too. A marble glimpsed between two wall
+  /// teeth of a scan, or cut by the image's edge, is not detected (its circle is broken).
+  bool whole_marble = true;
+  double whole_marble_limb_share = 1.0;
 };
 
 /// A turn on the spot in at most two parts, counter-clockwise positive (rad): the first, then
@@ -64,8 +70,14 @@ class ViewCoverage {
   /// A camera frame from camera_pose (world frame) covered what its field shows, but for what
   /// the marbles at `marbles` (world m, those still in the world) hide behind them.
   void markFrame(const Pose2& camera_pose, const std::vector<Point2>& marbles = {});
+  /// Whether some frame covered the place at `p` (false where no marble's centre fits).
+  bool coveredAt(Point2 p) const;
   /// The places in view from `p` (360 degrees, within range).
   ViewFrom viewFrom(Point2 p);
+  /// Drops from `view` the places a frame from camera_pose had wholly in its field (the
+  /// marble's width too). Those it did not cover are hidden from here (behind a wall's edge or
+  /// a marble): a turn back to them would be in vain, and again after the next frame.
+  void dropFramed(ViewFrom& view, const Pose2& camera_pose) const;
   /// The bearings (world frame, rad) of the unseen places of `view` in the bearing bins whose
   /// unseen places reach min_unseen_m2; empty when the view has nothing left worth turning for.
   std::vector<double> unseenBearings(const ViewFrom& view) const;
@@ -73,11 +85,17 @@ class ViewCoverage {
   double coveredShare() const;
 
  private:
+  /// whole_marble: both limbs of a marble at `place`, seen from `camera`, were in this frame.
+  bool limbsInFrame(Point2 camera, std::uint32_t place) const;
+
   const OccupancyGrid& grid_;
   ViewCoverageOptions options_;
   VisibilityMap view_rays_, frame_rays_;
   std::vector<std::uint8_t> place_;    ///< per map cell: a marble's centre fits there
   std::vector<std::uint8_t> covered_;  ///< per map cell: some frame covered it
+  std::vector<std::uint32_t>
+      in_frame_;  ///< per map cell: the last frame that saw it (whole_marble)
+  std::uint32_t frame_stamp_ = 0;
   std::size_t places_ = 0, covered_places_ = 0;
 };
 

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "marblebot/map/raster.h"
@@ -518,6 +519,39 @@ TEST(Mission, AMappedMarbleWhoseLidarReturnsAreNotRoundIsDropped) {
   }
 }
 
+// A marble mapped 0.85 m ahead of the scanner on the way to the node (pending, not the goal).
+// What the lidar shows there: a marble's disc (radius 0.5, round), or a red cylinder of radius
+// 0.1 m 0.45 m ahead (the detector put the marble it took it for behind it; too short an arc
+// to judge). Avoidance masks every pending marble by default; with
+// mission.mask_only_round_marbles only those the check found round, so it takes over for the
+// cylinder, whose face is 0.35 m ahead, and not for the marble, whose face is too.
+TEST(Mission, AvoidanceMasksOnlyMarblesFoundRoundWhenAsked) {
+  for (const bool only_round : {false, true})
+    for (const bool cylinder : {false, true}) {
+      MissionSetup s = setup();
+      s.mission.reject_unround_marbles = true;
+      s.mission.mask_only_round_marbles = only_round;
+      Harness h(straightOnly(true), s);
+      h.decide();
+      ASSERT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+      h.pose.theta = std::atan2(h.goal().y - h.pose.y, h.goal().x - h.pose.x);
+      const Pose2 scanner = h.pose.compose(scanOn(h.grid, h.pose).mount);
+      const auto ahead = [&](double d) {
+        return Point2{scanner.x + d * std::cos(h.pose.theta),
+                      scanner.y + d * std::sin(h.pose.theta)};
+      };
+      h.frame({ahead(0.85)});
+      h.frame({ahead(0.85)});
+      ASSERT_EQ(h.marbles.marbles().size(), 1u);
+      const Point2 mapped = h.marbles.marbles()[0].position;
+      const LaserScan scan = cylinder ? scanWithDisc(h.grid, h.pose, ahead(0.45), 0.1)
+                                      : scanWithDisc(h.grid, h.pose, mapped, 0.5);
+      h.decideOn(scan);
+      EXPECT_EQ(h.mission.counters().avoidance_ticks, only_round && cylinder ? 1 : 0)
+          << only_round << cylinder;
+    }
+}
+
 // A marble mapped at (3, 1), seen twice (worth fetching), under the marble check
 // (mission.reject_unround_marbles) for `scans` decisions on the scan `scan_of(grid, pose,
 // mapped)` casts; whether it was dropped.
@@ -589,15 +623,19 @@ TEST(Mission, TheMarblesCountIsOnlyToldWhenTheConfigSaysSo) {
   EXPECT_EQ(missionSetupFromConfig(config).known_marbles, 7);
 }
 
-// Frames from the start (1, 1) looking 0, 45 and 90 deg: with a 25-deg half field (30 less the
-// 5-deg margin) and 8 m of range they cover every place of the 8 x 6 m room but slivers behind
-// the start, under 0.25 m^2 per 5-deg bin (too small to turn for).
+// Frames every 10 degrees from the start (1, 1) over its quarter (-20 to 110 deg) and from the
+// opposite corner (7, 5) over its own (160 to 290 deg): with a 25-deg half field (30 less the
+// 5-deg margin) and 8 m of range, a marble's whole width is in some frame at every place of the
+// 8 x 6 m room but slivers (under 0.25 m^2 per 5-deg bin, too small to turn for). A place
+// within 1.2 m of a camera is never in its frame whole (0.5 m marbles), hence two corners.
 void seeTheRoomFromTheStart(Harness& h) {
-  for (double heading : {0.0, kPi / 4, kPi / 2}) {
-    h.pose.theta = heading;
-    h.frame({});
-  }
-  h.pose.theta = 0.0;
+  const Pose2 start = h.pose;
+  for (const auto& [x, y, from_deg] : {std::tuple{1.0, 1.0, -20.0}, std::tuple{7.0, 5.0, 160.0}})
+    for (double a = 0.0; a <= 130.0; a += 10.0) {
+      h.pose = {x, y, degToRad(from_deg + a)};
+      h.frame({});
+    }
+  h.pose = {start.x, start.y, 0.0};
 }
 
 TEST(Mission, ANodeWhoseViewWasAllSeenIsPassedOver) {

@@ -95,6 +95,7 @@ TEST(ViewCoverage, OneFrameCoversItsFanOfThePlacesAMarbleFits) {
   o.frame_range_m = 8.0;
   o.half_fov_rad = degToRad(26.0);
   o.marble_radius_m = 0.5;
+  o.whole_marble = false;  // the centre's line of sight alone: the fan's area by hand
   ViewCoverage coverage(grid, field, o);
   EXPECT_EQ(coverage.coveredShare(), 0.0);
   // From the centre looking along +x: the places (x, y in [0.5, 7.5] x [0.5, 5.5], 35 m^2) in
@@ -111,6 +112,106 @@ TEST(ViewCoverage, OneFrameCoversItsFanOfThePlacesAMarbleFits) {
   for (int k = 1; k < 8; ++k) coverage.markFrame({4.0, 3.0, k * kPi / 4});
   EXPECT_TRUE(coverage.unseenBearings(view).empty());
   EXPECT_GT(coverage.coveredShare(), 0.99);
+}
+
+// With the whole marble asked, a place is covered when the points a marble radius to either
+// side of it, across the line of sight, are in the fan and within range: counted here on a
+// fine lattice from the geometry alone, against the rays' cells.
+TEST(ViewCoverage, AWholeMarbleFrameCoversThePlacesWhoseBothSidesAreInTheFan) {
+  const OccupancyGrid grid = room();
+  const DistanceField field(grid);
+  ViewCoverageOptions o;
+  o.range_m = 8.0;
+  o.frame_range_m = 8.0;
+  o.half_fov_rad = degToRad(26.0);
+  o.marble_radius_m = 0.5;
+  ViewCoverage coverage(grid, field, o);
+  const Point2 camera{4.0, 3.0};
+  coverage.markFrame({camera.x, camera.y, 0.0});
+  const double r = o.marble_radius_m, step = 0.01;
+  int inside = 0, all = 0;
+  for (double x = 0.5 + step / 2; x < 7.5; x += step)
+    for (double y = 0.5 + step / 2; y < 5.5; y += step) {
+      ++all;
+      const double dx = x - camera.x, dy = y - camera.y, d = std::hypot(dx, dy);
+      if (d <= 0.0) continue;
+      bool both = true;
+      for (double side : {1.0, -1.0}) {
+        const double lx = dx - side * dy / d * r, ly = dy + side * dx / d * r;
+        both = both && std::abs(std::atan2(ly, lx)) <= o.half_fov_rad &&
+               std::hypot(lx, ly) <= o.frame_range_m;
+      }
+      inside += both ? 1 : 0;
+    }
+  const double expected = static_cast<double>(inside) / all;
+  EXPECT_NEAR(coverage.coveredShare(), expected, 0.01);
+  // Narrower than the fan of the centres alone (the 35 m^2 triangle's share).
+  EXPECT_LT(expected, 3.5 * 3.5 * std::tan(o.half_fov_rad) / 35.0 - 0.03);
+  // Straight ahead is covered, a place at the fan's edge (its centre in it, one side out) not.
+  EXPECT_TRUE(coverage.coveredAt({6.0, 3.0}));
+  EXPECT_FALSE(coverage.coveredAt({6.0, 3.0 + 2.0 * std::tan(o.half_fov_rad) - 0.1}));
+}
+
+// A thin pillar hides one side of a marble whose centre the camera still sees: the centre's
+// rule counts the place seen, the whole marble's does not (the detector's circle is broken
+// there, and vision drops such a marble); a place beside with both sides clear is covered.
+TEST(ViewCoverage, APillarHidingOneSideOfAMarbleLeavesItsPlaceUnseen) {
+  OccupancyGrid grid = room();
+  // Camera at (1, 3) looking along +x, place at (5, 3): the line to its upper side (5, 3.5)
+  // crosses x = 3 at y = 3.25, inside the pillar [3.1, 3.6]; the centre's line (y = 3) and
+  // the lower side's (y = 2.75 at x = 3) pass below it.
+  for (double y = 3.125; y < 3.6; y += 0.05)
+    grid.set(grid.worldToCell({3.025, y}), CellState::kOccupied);
+  const DistanceField field(grid);
+  ViewCoverageOptions o;
+  o.range_m = 8.0;
+  o.frame_range_m = 8.0;
+  o.half_fov_rad = degToRad(26.0);
+  o.marble_radius_m = 0.5;
+  const Pose2 camera{1.0, 3.0, 0.0};
+  o.whole_marble = false;
+  ViewCoverage centre_only(grid, field, o);
+  centre_only.markFrame(camera);
+  EXPECT_TRUE(centre_only.coveredAt({5.0, 3.0}));
+  o.whole_marble = true;
+  ViewCoverage whole(grid, field, o);
+  whole.markFrame(camera);
+  EXPECT_FALSE(whole.coveredAt({5.0, 3.0}));
+  EXPECT_TRUE(whole.coveredAt({5.0, 2.4}));  // below: both sides' lines pass under the pillar
+}
+
+// At a view, the places a frame had wholly in its field are dropped from the view: those left
+// unseen are hidden from there, and a turn back to them would be in vain (the view turn
+// replanned after every frame turned back and forth for them until its cap).
+TEST(ViewCoverage, AFramedPlaceIsDroppedFromTheViewWhetherCoveredOrHidden) {
+  OccupancyGrid grid = room();
+  for (double y = 3.125; y < 3.6; y += 0.05)
+    grid.set(grid.worldToCell({3.025, y}), CellState::kOccupied);
+  const DistanceField field(grid);
+  ViewCoverageOptions o;
+  o.range_m = 8.0;
+  o.frame_range_m = 8.0;
+  o.half_fov_rad = degToRad(26.0);
+  o.marble_radius_m = 0.5;
+  ViewCoverage coverage(grid, field, o);
+  const Pose2 camera{1.0, 3.0, 0.0};
+  ViewFrom view = coverage.viewFrom({camera.x, camera.y});
+  coverage.markFrame(camera);
+  // The hidden place behind the pillar is still unseen, and straight ahead.
+  const auto ahead = [&](const std::vector<double>& bearings) {
+    return std::count_if(bearings.begin(), bearings.end(),
+                         [](double b) { return std::abs(b) < degToRad(10.0); });
+  };
+  EXPECT_FALSE(coverage.coveredAt({5.0, 3.0}));
+  EXPECT_GT(ahead(coverage.unseenBearings(view)), 0);
+  const std::size_t before = view.places.size();
+  coverage.dropFramed(view, camera);
+  EXPECT_LT(view.places.size(), before);
+  EXPECT_EQ(ahead(coverage.unseenBearings(view)), 0);
+  // Outside the fan nothing was dropped: the rest of the room is still unseen.
+  const std::vector<double> unseen = coverage.unseenBearings(view);
+  EXPECT_TRUE(std::any_of(unseen.begin(), unseen.end(),
+                          [](double b) { return std::abs(b) > degToRad(35.0); }));
 }
 
 }  // namespace

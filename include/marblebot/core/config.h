@@ -384,6 +384,11 @@ struct MissionConfig {
   /// default: it changes clean runs (issue #19).
   bool reject_unround_marbles = false;
   int reject_unround_scans = 10;
+  /// With reject_unround_marbles: avoidance masks from its scan only the marble being fetched
+  /// and the pending marbles whose returns were round on some scan; one not judged yet (a red
+  /// box or cylinder taken for a marble, mapped from afar) is avoided like any obstacle. Off:
+  /// every pending marble is masked (the robot may touch one it passes, collecting it).
+  bool mask_only_round_marbles = false;
   double marble_mask_margin_m =
       0.2;                       ///< lidar returns this close to a mapped marble are not obstacles
   double stuck_window_s = 10.0;  ///< moved less than stuck_distance_m in this: stuck
@@ -438,6 +443,9 @@ struct MissionConfig {
   /// view_turns / skip_seen_nodes: unseen places of a 5-degree bearing bin worth turning or
   /// driving for (m^2); less is the rays' aliasing or slivers.
   double view_min_unseen_m2 = 0.25;
+  /// view_turns / skip_seen_nodes: a frame covers a place only when a marble's whole width
+  /// there is in the field and in line of sight (its two sides too, not only its centre).
+  bool view_whole_marble = true;
 };
 
 /// The Python Env (issue #16; runner/agent_env.h): an external agent's action held for a
