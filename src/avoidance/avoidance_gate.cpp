@@ -40,7 +40,31 @@ bool inCorridor(const LaserScan& scan, std::size_t i, const AvoidanceGateOptions
          std::abs(end.y) < options.corridor_half_width_m;
 }
 
+// With min_beams 2: a neighbouring beam's return close to return i in range.
+bool backedByAnyNeighbour(const LaserScan& scan, std::size_t i) {
+  for (const std::size_t j : {i - 1, i + 1}) {
+    if (j >= scan.ranges.size()) continue;  // i - 1 wraps round for i = 0
+    if (std::isfinite(scan.ranges[j]) &&
+        std::abs(scan.ranges[j] - scan.ranges[i]) <= kNeighbourRangeM)
+      return true;
+  }
+  return false;
+}
+
 }  // namespace
+
+bool hasReturnAboutToTouch(const LaserScan& scan, const AvoidanceGateOptions& options) {
+  if (options.contact_half_width_m <= 0.0) return false;
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    if (!std::isfinite(scan.ranges[i])) continue;
+    const Point2 end = scan.endpointInRobotFrame(i);
+    if (end.x > 0.0 && end.x < options.contact_length_m &&
+        std::abs(end.y) < options.contact_half_width_m &&
+        (options.min_beams < 2 || backedByAnyNeighbour(scan, i)))
+      return true;
+  }
+  return false;
+}
 
 bool hasUnexplainedReturnAhead(const OccupancyGrid& grid, const LaserScan& scan, const Pose2& robot,
                                double goal_range_m, const AvoidanceGateOptions& options) {
@@ -82,7 +106,8 @@ bool AvoidanceGate::engage(const LaserScan& scan, const Pose2& robot,
                            const std::vector<Point2>& masked_positions, double goal_range_m) {
   masked_ = scan;
   maskReturnsNear(masked_, robot, masked_positions, options_.mask_radius_m);
-  return hasUnexplainedReturnAhead(grid_, masked_, robot, goal_range_m, options_);
+  return hasUnexplainedReturnAhead(grid_, masked_, robot, goal_range_m, options_) ||
+         hasReturnAboutToTouch(masked_, options_);
 }
 
 }  // namespace marblebot

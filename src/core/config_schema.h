@@ -467,6 +467,9 @@ void visitMissionAvoidanceKeys(ConfigT& c, Visitor& v) {
   v.field("avoidance_corridor_margin_m", c.mission.avoidance_corridor_margin_m, between(0.0, 10.0),
           "an unexplained return within the robot's radius plus this of its heading line, ahead "
           "and closer than radius + avoidance_engage_m, engages avoidance too (m; 0: off)");
+  v.field("avoidance_contact_margin_m", c.mission.avoidance_contact_margin_m, between(0.0, 1.0),
+          "any return, mapped or not, within the robot's radius plus this of its heading line and "
+          "closer ahead than radius + 0.15 m engages avoidance: about to touch (m; 0: off)");
   v.field("avoidance_min_beams", c.mission.avoidance_min_beams, between(1, 2),
           "2: an unexplained return engages avoidance only when a neighbouring beam's return "
           "backs it (within 0.1 m in range); 1: any return");

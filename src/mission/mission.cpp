@@ -111,6 +111,11 @@ constexpr double kRoundCheckNearM = 0.3;
 constexpr int kRoundCheckMinReturns = 5;
 constexpr double kRoundCheckSurfaceM = 0.1;
 constexpr double kRoundCheckMinShare = 0.5;
+// The returns' own circle (of the marble's radius) is taken for the marble's place when its
+// centre is at most this far from the mapped one (m): a few sightings at range put a marble up
+// to 0.4 m off (office_8 seed 4 of issue #19's runs), and the see-through check must judge the
+// marble where it is.
+constexpr double kReturnsCentreMaxOffsetM = 0.5;
 // Returns spanning less than this (m) are too short an arc to tell a circle's radius by.
 constexpr double kRoundCheckMinChordM = 0.3;
 // A marble is solid: this many beams that pass through the disc its radius less
@@ -122,6 +127,10 @@ constexpr int kSeeThroughMinBeams = 2;
 constexpr double kSeeThroughMarginM = 0.3;
 constexpr double kSeeThroughSlackM = 0.1;
 
+// mission.avoidance_contact_margin_m: returns this far ahead of the robot's hull (m) may be
+// about to touch it (at cruise speed, 0.15 s of driving).
+constexpr double kContactAheadM = 0.15;
+
 AvoidanceGateOptions gateOptions(const MissionSetup& s) {
   AvoidanceGateOptions o;
   o.centre_fraction = s.avoidance.centre_fraction;
@@ -129,6 +138,10 @@ AvoidanceGateOptions gateOptions(const MissionSetup& s) {
   o.unexplained_margin_m = s.mission.avoidance_unexplained_m;
   o.mask_radius_m = s.vision.marble_radius_m + s.mission.marble_mask_margin_m;
   o.min_beams = s.mission.avoidance_min_beams;
+  if (s.mission.avoidance_contact_margin_m > 0.0) {
+    o.contact_half_width_m = s.robot.radius_m + s.mission.avoidance_contact_margin_m;
+    o.contact_length_m = s.robot.radius_m + kContactAheadM;
+  }
   if (s.mission.avoidance_corridor_margin_m > 0.0) {
     o.corridor_half_width_m = s.robot.radius_m + s.mission.avoidance_corridor_margin_m;
     o.corridor_length_m = s.robot.radius_m + s.mission.avoidance_engage_m;
@@ -821,7 +834,7 @@ struct Mission::Impl {
     if (static_cast<int>(close.size()) < kRoundCheckMinReturns || !longArc(close)) return at;
     fit = mission_detail::fitCircle(close);
     if (!fit || std::abs(fit->radius_m - r) > tolerance ||
-        distance(fit->centre, at) > kRoundCheckNearM)
+        distance(fit->centre, at) > kReturnsCentreMaxOffsetM)
       return at;
     return fit->centre;
   }

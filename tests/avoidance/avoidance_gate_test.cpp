@@ -159,5 +159,45 @@ TEST(AvoidanceGate, ALoneSpuriousReturnEngagesOnlyWhenOneBeamIsEnough) {
   EXPECT_TRUE(hasUnexplainedReturnAhead(grid, box, kRobot, 10.0, o));
 }
 
+// A mapped wall along the robot's left, its face `lateral` (m) from the heading line, seen by
+// the beams from 1 to 150 degrees left of the scanner's axis.
+LaserScan sideWallScan(double lateral) {
+  LaserScan scan = emptyScan();
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double b = scan.beamAngle(i);
+    if (b > degToRad(1.0) && b < degToRad(150.0)) scan.ranges[i] = lateral / std::sin(b);
+  }
+  return scan;
+}
+
+// About to touch: a wall the map has, 0.27 m from the heading line (the hull 2 cm off it),
+// does not engage as unexplained, but engages in a contact strip of radius 0.25 + 0.03 m
+// ahead to 0.4 m; at 0.30 m it does not.
+TEST(AvoidanceGate, AMappedWallAlongsideEngagesOnlyWithinTheContactStrip) {
+  OccupancyGrid grid(200, 200, 0.05, {0.0, 0.0});
+  for (int row = 90; row < 95; ++row)  // y in [5.25, 5.5]
+    for (int col = 0; col < grid.cols(); ++col) grid.set({col, row}, CellState::kOccupied);
+  const Pose2 robot{1.0, 4.98, 0.0};  // the wall's face 0.27 m to its left
+  const LaserScan near = sideWallScan(0.27);
+  AvoidanceGateOptions o = options();
+  o.corridor_half_width_m = 0.35;
+  o.corridor_length_m = 0.7;
+  EXPECT_FALSE(hasUnexplainedReturnAhead(grid, near, robot, 10.0, o));  // the map explains it
+  EXPECT_FALSE(hasReturnAboutToTouch(near, o));                         // off by default
+  AvoidanceGate off(grid, o);
+  EXPECT_FALSE(off.engage(near, robot, {}, 10.0));
+  o.contact_half_width_m = 0.28;
+  o.contact_length_m = 0.4;
+  EXPECT_TRUE(hasReturnAboutToTouch(near, o));
+  AvoidanceGate on(grid, o);
+  EXPECT_TRUE(on.engage(near, robot, {}, 10.0));
+  EXPECT_FALSE(hasReturnAboutToTouch(sideWallScan(0.30), o));
+  // Behind the robot's centre only (beams beyond 112 degrees: 0.1 + 0.27 cot 112 < 0): not ahead.
+  LaserScan behind = near;
+  for (std::size_t i = 0; i < behind.ranges.size(); ++i)
+    if (behind.beamAngle(i) < degToRad(112.0)) behind.ranges[i] = kInf;
+  EXPECT_FALSE(hasReturnAboutToTouch(behind, o));
+}
+
 }  // namespace
 }  // namespace marblebot

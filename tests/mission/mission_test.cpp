@@ -577,6 +577,12 @@ TEST(Mission, AMarbleMappedSomewhatOffItsPlaceIsStillRound) {
   EXPECT_FALSE(droppedAfter(scans, [](const OccupancyGrid& grid, const Pose2& pose, Point2 at) {
     return scanWithDisc(grid, pose, {at.x + 0.2, at.y + 0.1}, 0.5);
   }));
+  // 0.38 m off, across the line of sight (office_8 seed 4 of issue #19's runs): the beams
+  // through the mapped point's disc pass beside the marble, yet its returns' own circle says
+  // where it is.
+  EXPECT_FALSE(droppedAfter(scans, [](const OccupancyGrid& grid, const Pose2& pose, Point2 at) {
+    return scanWithDisc(grid, pose, {at.x + 0.1, at.y + 0.37}, 0.5);
+  }));
 }
 
 // A small red cylinder (radius 0.1 m, its face 0.5 m short of where it was mapped, as the

@@ -29,6 +29,12 @@ struct AvoidanceGateOptions {
   /// 2: a return engages only when a neighbouring beam's return is unexplained too and within
   /// 0.1 m of it in range (a lone spurious return does not; issue #19). 1: any return.
   int min_beams = 1;
+  /// About to touch: any return, explained by the map or not, whose endpoint (robot frame)
+  /// lies within contact_half_width_m of the heading line and 0 < x < contact_length_m engages
+  /// too: a mapped wall or desk edge the robot's tracking error has brought it against (its
+  /// path keeps only a few centimetres more than its radius in tight places). 0 half width: off.
+  double contact_half_width_m = 0.0;
+  double contact_length_m = 0.0;
 };
 
 /// Sets to +infinity (no return) every finite return of `scan`, taken from a robot at `robot`
@@ -45,6 +51,11 @@ void maskReturnsNear(LaserScan& scan, const Pose2& robot, const std::vector<Poin
 bool hasUnexplainedReturnAhead(const OccupancyGrid& grid, const LaserScan& scan, const Pose2& robot,
                                double goal_range_m, const AvoidanceGateOptions& options);
 
+/// Whether a return of `scan` (masked or not) is about to touch the robot: in the strip ahead
+/// of the robot options.contact_* describe (with min_beams 2, backed by a neighbouring beam's
+/// return within 0.1 m in range). False when contact_half_width_m is 0.
+bool hasReturnAboutToTouch(const LaserScan& scan, const AvoidanceGateOptions& options);
+
 /// Both steps, once per scan; keeps the masked scan for the avoidance controller.
 class AvoidanceGate {
  public:
@@ -53,7 +64,7 @@ class AvoidanceGate {
 
   /// Masks the returns near `masked_positions` (world m) and says whether avoidance should
   /// shape the command: a return ahead within goal_range_m (m, e.g. the path left plus the
-  /// robot radius) that the map does not explain.
+  /// robot radius) that the map does not explain, or one about to touch the robot.
   bool engage(const LaserScan& scan, const Pose2& robot,
               const std::vector<Point2>& masked_positions, double goal_range_m);
   /// The scan of the last engage() call with the masked returns removed.

@@ -343,6 +343,11 @@ struct MissionConfig {
   /// avoidance_engage_m (m; 0: only the centre sector counts). Unmapped boxes and people met at
   /// a slant stay out of the centre sector until the robot touches them (issue #19).
   double avoidance_corridor_margin_m = 0.0;
+  /// Any return, mapped or not, ahead of the robot closer than its radius plus
+  /// kContactAheadM (0.15 m) and within its radius plus this of its heading line engages
+  /// avoidance: the robot is about to touch it (m; 0: off). Paths keep a few centimetres more
+  /// than the radius in tight places, and the follower's tracking error grazed desk edges there.
+  double avoidance_contact_margin_m = 0.0;
   /// 2: an unexplained return engages avoidance only when a neighbouring beam's return backs it
   /// (unexplained too, within 0.1 m in range): a lone spurious return does not (issue #19). 1:
   /// any return (the default: 2 changes clean runs a little, at edges the map's ray misses).
