@@ -87,14 +87,28 @@ OccupancyGrid room() {
   return OccupancyGrid(160, 120, 0.05, {0.0, 0.0});
 }
 
-TEST(ViewCoverage, OneFrameCoversItsFanOfThePlacesAMarbleFits) {
-  const OccupancyGrid grid = room();
-  const DistanceField field(grid);
+// The room with a thin pillar: one cell column at x = 3.0-3.05, y from 3.1 to 3.6.
+OccupancyGrid roomWithPillar() {
+  OccupancyGrid grid = room();
+  for (double y = 3.125; y < 3.6; y += 0.05)
+    grid.set(grid.worldToCell({3.025, y}), CellState::kOccupied);
+  return grid;
+}
+
+// 8 m of range for views and frames, a 26-degree half field, marbles of radius 0.5 m.
+ViewCoverageOptions fanOptions() {
   ViewCoverageOptions o;
   o.range_m = 8.0;
   o.frame_range_m = 8.0;
   o.half_fov_rad = degToRad(26.0);
   o.marble_radius_m = 0.5;
+  return o;
+}
+
+TEST(ViewCoverage, OneFrameCoversItsFanOfThePlacesAMarbleFits) {
+  const OccupancyGrid grid = room();
+  const DistanceField field(grid);
+  ViewCoverageOptions o = fanOptions();
   o.whole_marble = false;  // the centre's line of sight alone: the fan's area by hand
   ViewCoverage coverage(grid, field, o);
   EXPECT_EQ(coverage.coveredShare(), 0.0);
@@ -120,11 +134,7 @@ TEST(ViewCoverage, OneFrameCoversItsFanOfThePlacesAMarbleFits) {
 TEST(ViewCoverage, AWholeMarbleFrameCoversThePlacesWhoseBothSidesAreInTheFan) {
   const OccupancyGrid grid = room();
   const DistanceField field(grid);
-  ViewCoverageOptions o;
-  o.range_m = 8.0;
-  o.frame_range_m = 8.0;
-  o.half_fov_rad = degToRad(26.0);
-  o.marble_radius_m = 0.5;
+  ViewCoverageOptions o = fanOptions();
   ViewCoverage coverage(grid, field, o);
   const Point2 camera{4.0, 3.0};
   coverage.markFrame({camera.x, camera.y, 0.0});
@@ -156,18 +166,12 @@ TEST(ViewCoverage, AWholeMarbleFrameCoversThePlacesWhoseBothSidesAreInTheFan) {
 // rule counts the place seen, the whole marble's does not (the detector's circle is broken
 // there, and vision drops such a marble); a place beside with both sides clear is covered.
 TEST(ViewCoverage, APillarHidingOneSideOfAMarbleLeavesItsPlaceUnseen) {
-  OccupancyGrid grid = room();
+  const OccupancyGrid grid = roomWithPillar();
   // Camera at (1, 3) looking along +x, place at (5, 3): the line to its upper side (5, 3.5)
   // crosses x = 3 at y = 3.25, inside the pillar [3.1, 3.6]; the centre's line (y = 3) and
   // the lower side's (y = 2.75 at x = 3) pass below it.
-  for (double y = 3.125; y < 3.6; y += 0.05)
-    grid.set(grid.worldToCell({3.025, y}), CellState::kOccupied);
   const DistanceField field(grid);
-  ViewCoverageOptions o;
-  o.range_m = 8.0;
-  o.frame_range_m = 8.0;
-  o.half_fov_rad = degToRad(26.0);
-  o.marble_radius_m = 0.5;
+  ViewCoverageOptions o = fanOptions();
   const Pose2 camera{1.0, 3.0, 0.0};
   o.whole_marble = false;
   ViewCoverage centre_only(grid, field, o);
@@ -184,15 +188,9 @@ TEST(ViewCoverage, APillarHidingOneSideOfAMarbleLeavesItsPlaceUnseen) {
 // unseen are hidden from there, and a turn back to them would be in vain (the view turn
 // replanned after every frame turned back and forth for them until its cap).
 TEST(ViewCoverage, AFramedPlaceIsDroppedFromTheViewWhetherCoveredOrHidden) {
-  OccupancyGrid grid = room();
-  for (double y = 3.125; y < 3.6; y += 0.05)
-    grid.set(grid.worldToCell({3.025, y}), CellState::kOccupied);
+  const OccupancyGrid grid = roomWithPillar();
   const DistanceField field(grid);
-  ViewCoverageOptions o;
-  o.range_m = 8.0;
-  o.frame_range_m = 8.0;
-  o.half_fov_rad = degToRad(26.0);
-  o.marble_radius_m = 0.5;
+  ViewCoverageOptions o = fanOptions();
   ViewCoverage coverage(grid, field, o);
   const Pose2 camera{1.0, 3.0, 0.0};
   ViewFrom view = coverage.viewFrom({camera.x, camera.y});
