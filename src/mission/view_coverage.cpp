@@ -59,7 +59,7 @@ ViewCoverage::ViewCoverage(const OccupancyGrid& grid, const DistanceField& field
       frame_rays_(grid, options.frame_range_m),
       place_(static_cast<std::size_t>(grid.cols()) * grid.rows(), 0),
       covered_(place_.size(), 0),
-      in_frame_(options.whole_marble ? place_.size() : 0, 0) {
+      in_sight_(options.whole_marble ? place_.size() : 0, 0) {
   for (int row = 0; row < grid.rows(); ++row)
     for (int col = 0; col < grid.cols(); ++col) {
       const CellIndex c{col, row};
@@ -96,16 +96,13 @@ void ViewCoverage::markFrame(const Pose2& camera_pose, const std::vector<Point2>
   const Point2 camera{camera_pose.x, camera_pose.y};
   const std::vector<std::uint32_t> seen =
       frame_rays_.visibleInFan(camera, camera_pose.theta, options_.half_fov_rad, ray_range);
-  if (options_.whole_marble) {
-    ++frame_stamp_;
-    for (std::uint32_t i : seen) in_frame_[i] = frame_stamp_;
-  }
+  if (options_.whole_marble) stampSight(seen);
   for (std::uint32_t i : seen)
-    if (place_[i] && !covered_[i] && (!options_.whole_marble || limbsInFrame(camera, i)))
+    if (place_[i] && !covered_[i] && (!options_.whole_marble || limbsInSight(camera, i)))
       covered_[i] = 1, ++covered_places_;
 }
 
-bool ViewCoverage::limbsInFrame(Point2 camera, std::uint32_t place) const {
+bool ViewCoverage::limbsInSight(Point2 camera, std::uint32_t place) const {
   const int cols = grid_.cols();
   const Point2 centre =
       grid_.cellCentre({static_cast<int>(place % cols), static_cast<int>(place / cols)});
@@ -119,18 +116,25 @@ bool ViewCoverage::limbsInFrame(Point2 camera, std::uint32_t place) const {
     const CellIndex limb =
         grid_.worldToCell({centre.x + side * across_x, centre.y + side * across_y});
     if (!grid_.contains(limb)) return false;
-    if (in_frame_[static_cast<std::size_t>(limb.row) * cols + limb.col] != frame_stamp_)
+    if (in_sight_[static_cast<std::size_t>(limb.row) * cols + limb.col] != sight_stamp_)
       return false;
   }
   return true;
+}
+
+void ViewCoverage::stampSight(const std::vector<std::uint32_t>& cells) {
+  ++sight_stamp_;
+  for (std::uint32_t i : cells) in_sight_[i] = sight_stamp_;
 }
 
 ViewFrom ViewCoverage::viewFrom(Point2 p) {
   ViewFrom view;
   view.point = p;
   const int cols = grid_.cols();
-  for (std::uint32_t i : view_rays_.visibleFrom(p)) {
-    if (!place_[i]) continue;
+  const std::vector<std::uint32_t> in_view = view_rays_.visibleFrom(p);
+  if (options_.whole_marble) stampSight(in_view);
+  for (std::uint32_t i : in_view) {
+    if (!place_[i] || (options_.whole_marble && !limbsInSight(p, i))) continue;
     const Point2 centre =
         grid_.cellCentre({static_cast<int>(i % cols), static_cast<int>(i / cols)});
     view.places.push_back(i);

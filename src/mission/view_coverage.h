@@ -72,7 +72,8 @@ class ViewCoverage {
   void markFrame(const Pose2& camera_pose, const std::vector<Point2>& marbles = {});
   /// Whether some frame covered the place at `p` (false where no marble's centre fits).
   bool coveredAt(Point2 p) const;
-  /// The places in view from `p` (360 degrees, within range).
+  /// The places in view from `p` (360 degrees, within range); with whole_marble only those
+  /// where a marble's whole width is in sight from `p` (a frame from there could cover them).
   ViewFrom viewFrom(Point2 p);
   /// Drops from `view` the places a frame from camera_pose had wholly in its field (the
   /// marble's width too). Those it did not cover are hidden from here (behind a wall's edge or
@@ -85,8 +86,10 @@ class ViewCoverage {
   double coveredShare() const;
 
  private:
-  /// whole_marble: both limbs of a marble at `place`, seen from `camera`, were in this frame.
-  bool limbsInFrame(Point2 camera, std::uint32_t place) const;
+  /// whole_marble: marks `cells` as in sight now (a frame's, or a view point's).
+  void stampSight(const std::vector<std::uint32_t>& cells);
+  /// whole_marble: both sides of a marble at `place`, seen from `camera`, are in sight now.
+  bool limbsInSight(Point2 camera, std::uint32_t place) const;
 
   const OccupancyGrid& grid_;
   ViewCoverageOptions options_;
@@ -94,8 +97,8 @@ class ViewCoverage {
   std::vector<std::uint8_t> place_;    ///< per map cell: a marble's centre fits there
   std::vector<std::uint8_t> covered_;  ///< per map cell: some frame covered it
   std::vector<std::uint32_t>
-      in_frame_;  ///< per map cell: the last frame that saw it (whole_marble)
-  std::uint32_t frame_stamp_ = 0;
+      in_sight_;  ///< per map cell: the last frame or view that saw it (whole_marble)
+  std::uint32_t sight_stamp_ = 0;
   std::size_t places_ = 0, covered_places_ = 0;
 };
 

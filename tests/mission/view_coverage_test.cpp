@@ -182,20 +182,31 @@ TEST(ViewCoverage, APillarHidingOneSideOfAMarbleLeavesItsPlaceUnseen) {
   whole.markFrame(camera);
   EXPECT_FALSE(whole.coveredAt({5.0, 3.0}));
   EXPECT_TRUE(whole.coveredAt({5.0, 2.4}));  // below: both sides' lines pass under the pillar
+  // Nor is the place in the view from there: no frame from (1, 3) could cover it.
+  const auto inView = [&](ViewCoverage& coverage, Point2 place) {
+    const ViewFrom view = coverage.viewFrom({camera.x, camera.y});
+    const std::uint32_t cell =
+        static_cast<std::uint32_t>(grid.worldToCell(place).row) * grid.cols() +
+        static_cast<std::uint32_t>(grid.worldToCell(place).col);
+    return std::find(view.places.begin(), view.places.end(), cell) != view.places.end();
+  };
+  EXPECT_TRUE(inView(centre_only, {5.0, 3.0}));
+  EXPECT_FALSE(inView(whole, {5.0, 3.0}));
+  EXPECT_TRUE(inView(whole, {5.0, 2.4}));
 }
 
 // At a view, the places a frame had wholly in its field are dropped from the view: those left
-// unseen are hidden from there, and a turn back to them would be in vain (the view turn
-// replanned after every frame turned back and forth for them until its cap).
+// unseen are hidden from there (here behind a marble still to fetch at (3, 3), whose shadow the
+// frame does not cover), and a turn back to them would be in vain (the view turn replanned
+// after every frame turned back and forth for them until its cap).
 TEST(ViewCoverage, AFramedPlaceIsDroppedFromTheViewWhetherCoveredOrHidden) {
-  const OccupancyGrid grid = roomWithPillar();
+  const OccupancyGrid grid = room();
   const DistanceField field(grid);
-  ViewCoverageOptions o = fanOptions();
-  ViewCoverage coverage(grid, field, o);
+  ViewCoverage coverage(grid, field, fanOptions());
   const Pose2 camera{1.0, 3.0, 0.0};
   ViewFrom view = coverage.viewFrom({camera.x, camera.y});
-  coverage.markFrame(camera);
-  // The hidden place behind the pillar is still unseen, and straight ahead.
+  coverage.markFrame(camera, {{3.0, 3.0}});
+  // The places behind the marble are still unseen, and straight ahead.
   const auto ahead = [&](const std::vector<double>& bearings) {
     return std::count_if(bearings.begin(), bearings.end(),
                          [](double b) { return std::abs(b) < degToRad(10.0); });
