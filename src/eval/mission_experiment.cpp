@@ -30,15 +30,17 @@ const std::vector<MissionVariant>& knownMissionVariants() {
     for (const char* a : assignments) args.insert(args.end(), {"--set", a});
     return args;
   };
-  // Issue #18's strategy changes all on (each alone is a variant of its own), with the three
+  // Issue #18's strategy changes all on (each alone is a variant of its own), camera frames 3
+  // a second while driving (more of the way covered, fewer nodes to drive to), and the three
   // keys that keep the faster mission off the walls: paths that keep the wide clearance where
   // the map allows, turns on the spot left to the follower, and avoidance for a return about
   // to touch the hull (README, "Efficiency").
-  const std::vector<std::string> issue18 = set(
-      {"mission.view_turns=true", "mission.skip_seen_nodes=true", "mission.fetch_on_the_way=true",
-       "mission.look_turn_rate_rad_s=1.6", "mission.frame_rate_turning_hz=5",
-       "mission.fetch_min_observations_at_end=1", "mission.clearance_cost_weight=2",
-       "mission.avoidance_on_spot_turns=false", "mission.avoidance_contact_margin_m=0.03"});
+  const std::vector<std::string> issue18 =
+      set({"mission.view_turns=true", "mission.skip_seen_nodes=true",
+           "mission.fetch_on_the_way=true", "mission.look_turn_rate_rad_s=1.6",
+           "mission.frame_rate_turning_hz=5", "mission.frame_rate_driving_hz=3",
+           "mission.fetch_min_observations_at_end=1", "mission.clearance_cost_weight=2",
+           "mission.avoidance_on_spot_turns=false", "mission.avoidance_contact_margin_m=0.03"});
   std::vector<std::string> issue18_known = issue18;
   issue18_known.insert(issue18_known.end(), {"--set", "mission.marbles_known=true"});
   static const std::vector<MissionVariant> kVariants = {
