@@ -104,13 +104,12 @@ void ViewCoverage::markFrame(const Pose2& camera_pose, const std::vector<Point2>
 
 bool ViewCoverage::limbsInSight(Point2 camera, std::uint32_t place) const {
   const int cols = grid_.cols();
-  const Point2 centre =
-      grid_.cellCentre({static_cast<int>(place % cols), static_cast<int>(place / cols)});
+  const Point2 centre = placeCentre(place);
   const double dx = centre.x - camera.x, dy = centre.y - camera.y;
   const double d = std::hypot(dx, dy);
   if (d <= 0.0) return false;
   // Across the line of sight, to the left and to the right of the marble's centre.
-  const double offset = options_.whole_marble_limb_share * options_.marble_radius_m;
+  const double offset = options_.marble_radius_m;
   const double across_x = -dy / d * offset, across_y = dx / d * offset;
   for (const double side : {1.0, -1.0}) {
     const CellIndex limb =
@@ -130,13 +129,11 @@ void ViewCoverage::stampSight(const std::vector<std::uint32_t>& cells) {
 ViewFrom ViewCoverage::viewFrom(Point2 p) {
   ViewFrom view;
   view.point = p;
-  const int cols = grid_.cols();
   const std::vector<std::uint32_t> in_view = view_rays_.visibleFrom(p);
   if (options_.whole_marble) stampSight(in_view);
   for (std::uint32_t i : in_view) {
     if (!place_[i] || (options_.whole_marble && !limbsInSight(p, i))) continue;
-    const Point2 centre =
-        grid_.cellCentre({static_cast<int>(i % cols), static_cast<int>(i / cols)});
+    const Point2 centre = placeCentre(i);
     view.places.push_back(i);
     view.bearings_rad.push_back(static_cast<float>(std::atan2(centre.y - p.y, centre.x - p.x)));
   }
@@ -144,12 +141,10 @@ ViewFrom ViewCoverage::viewFrom(Point2 p) {
 }
 
 void ViewCoverage::dropFramed(ViewFrom& view, const Pose2& camera_pose) const {
-  const int cols = grid_.cols();
   std::size_t kept = 0;
   for (std::size_t k = 0; k < view.places.size(); ++k) {
     const std::uint32_t i = view.places[k];
-    const Point2 centre =
-        grid_.cellCentre({static_cast<int>(i % cols), static_cast<int>(i / cols)});
+    const Point2 centre = placeCentre(i);
     const double dx = centre.x - camera_pose.x, dy = centre.y - camera_pose.y;
     const double d = std::hypot(dx, dy);
     const double half_width =
@@ -182,6 +177,11 @@ std::vector<double> ViewCoverage::unseenBearings(const ViewFrom& view) const {
         unseen_area[binOf(view.bearings_rad[k])] >= options_.min_unseen_m2)
       bearings.push_back(view.bearings_rad[k]);
   return bearings;
+}
+
+Point2 ViewCoverage::placeCentre(std::uint32_t index) const {
+  const int cols = grid_.cols();
+  return grid_.cellCentre({static_cast<int>(index % cols), static_cast<int>(index / cols)});
 }
 
 bool ViewCoverage::coveredAt(Point2 p) const {

@@ -29,11 +29,10 @@ struct ViewCoverageOptions {
   double min_unseen_m2 = 0.25;
   double bin_rad = 0.0873;  ///< bearing bins (rad; 5 degrees)
   /// A frame covers a place only when a marble's whole width there is in its field and in
-  /// line of sight: the points whole_marble_limb_share x marble_radius_m to either side of
+  /// line of sight: the points marble_radius_m to either side of
   /// the place, across the line of sight, are visible too. A marble glimpsed between two wall
   /// teeth of a scan, or cut by the image's edge, is not detected (its circle is broken).
   bool whole_marble = true;
-  double whole_marble_limb_share = 1.0;
 };
 
 /// A turn on the spot in at most two parts, counter-clockwise positive (rad): the first, then
@@ -86,6 +85,8 @@ class ViewCoverage {
   double coveredShare() const;
 
  private:
+  /// The centre of the map cell `index` (row-major).
+  Point2 placeCentre(std::uint32_t index) const;
   /// whole_marble: marks `cells` as in sight now (a frame's, or a view point's).
   void stampSight(const std::vector<std::uint32_t>& cells);
   /// whole_marble: both sides of a marble at `place`, seen from `camera`, are in sight now.
