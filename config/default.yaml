@@ -152,6 +152,9 @@ localization:
   relocalize_inlier_m: 0.15  # relocalization: a beam fits when its endpoint lies this near a wall (m)
   relocalize_fraction: 0.5  # relocalization: the fit is poor when fewer beams than this share fit (0 disables)
   relocalize_short_gate_m: 0.3  # relocalization: a beam that does not fit and ends this far short of the map's wall is an unmapped obstacle, not counted in that share (m; 0: every beam counts)
+  relocalize_map_fraction: 0.0  # relocalization: ... and poor also among the other beams below this share (0: relocalize_fraction)
+  relocalize_long_share: 0.2  # relocalization: every beam counts when more than this share ends beyond the map's wall by relocalize_short_gate_m (a wrong pose)
+  relocalize_streak_leak: 0  # relocalization: an update that fits takes this many off the poor-fit streak (0: it ends the streak)
   relocalize_updates: 10  # relocalization: consecutive poor-fit updates that start a global search
   relocalize_travel_m: 0.5  # relocalization: ... while driving this far (m; or 4x the updates turning on the spot)
   relocalize_turning_factor: 4  # relocalization: the 4x above: poor-fit updates, in relocalize_updates, that start a global search without the travel

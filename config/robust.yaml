@@ -24,3 +24,13 @@ vision:
   # Detections whose shape and footing do not fit a marble on the floor are dropped
   # (distractors: red boxes and cylinders).
   check_shape_and_ground: true
+localization:
+  # Relocalization judges the fit among the beams that do not end short of the map (unmapped
+  # obstacles) against 80%, not 50%: a pose in a look-alike room 10-30 m off leaves 60-80% of
+  # them fitting, the true pose 85% or more in 110 realistic wander runs. The fit is poor
+  # below 60% of all beams; more than a tenth of the beams beyond the map's walls makes every
+  # beam count; and an update that fits takes one off the streak rather than ending it.
+  relocalize_fraction: 0.6
+  relocalize_map_fraction: 0.8
+  relocalize_long_share: 0.1
+  relocalize_streak_leak: 1

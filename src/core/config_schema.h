@@ -308,6 +308,15 @@ void visitLocalizationRecoveryKeys(ConfigT& c, Visitor& v) {
   v.field("relocalize_short_gate_m", c.localization.relocalize_short_gate_m, between(0.0, 100.0),
           "relocalization: a beam that does not fit and ends this far short of the map's wall "
           "is an unmapped obstacle, not counted in that share (m; 0: every beam counts)");
+  v.field("relocalize_map_fraction", c.localization.relocalize_map_fraction, between(0.0, 1.0),
+          "relocalization: ... and poor also among the other beams below this share (0: "
+          "relocalize_fraction)");
+  v.field("relocalize_long_share", c.localization.relocalize_long_share, between(0.0, 1.0),
+          "relocalization: every beam counts when more than this share ends beyond the map's "
+          "wall by relocalize_short_gate_m (a wrong pose)");
+  v.field("relocalize_streak_leak", c.localization.relocalize_streak_leak, between(0, 100000),
+          "relocalization: an update that fits takes this many off the poor-fit streak (0: it "
+          "ends the streak)");
   v.field("relocalize_updates", c.localization.relocalize_updates, between(1, 100000),
           "relocalization: consecutive poor-fit updates that start a global search");
   v.field("relocalize_travel_m", c.localization.relocalize_travel_m, between(0.0, 1000.0),

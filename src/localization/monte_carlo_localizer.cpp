@@ -285,6 +285,12 @@ struct MonteCarloLocalizer::Impl {
   // travel is what tells a wrong pose from a crowd of unmapped marbles: the robot that meets
   // one usually stops and turns in front of it, and every false relocalization in 10 --vision
   // off missions came from such a stop (issue #5); a kidnapped robot drives on under a poor fit.
+  // relocalize_streak_leak, or the whole streak when 0 (an update that fits ends it).
+  int streakLeak() const {
+    return options.relocalize_streak_leak > 0 ? options.relocalize_streak_leak
+                                              : unexplained_fit_streak;
+  }
+
   void watchFit(double travelled_m) {
     estimate.beam_inlier_fraction = fit.inlierFraction(estimate.pose);
     const bool watching =
@@ -294,15 +300,18 @@ struct MonteCarloLocalizer::Impl {
     poor_fit_streak = poor ? poor_fit_streak + 1 : 0;
     // Beams stopped short by unmapped obstacles (a box the robot drives around, people) are no
     // evidence of a wrong pose: the decision counts the fit among the other beams (issue #19).
+    const double map_fraction = options.relocalize_map_fraction > 0.0
+                                    ? options.relocalize_map_fraction
+                                    : options.relocalize_fraction;
     const bool unexplained =
-        poor && fit.inlierFractionOfMapBeams(estimate.pose, map, options.relocalize_short_gate_m) <
-                    options.relocalize_fraction;
+        poor && fit.inlierFractionOfMapBeams(estimate.pose, map, options.relocalize_short_gate_m,
+                                             options.relocalize_long_share) < map_fraction;
     if (unexplained) {
       ++unexplained_fit_streak;
       unexplained_fit_travel_m += travelled_m;
     } else {
-      unexplained_fit_streak = 0;
-      unexplained_fit_travel_m = 0.0;
+      unexplained_fit_streak = std::max(0, unexplained_fit_streak - streakLeak());
+      if (unexplained_fit_streak == 0) unexplained_fit_travel_m = 0.0;
     }
     const bool driven = unexplained_fit_streak >= options.relocalize_updates &&
                         unexplained_fit_travel_m >= options.relocalize_travel_m;

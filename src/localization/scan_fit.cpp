@@ -68,7 +68,7 @@ double ScanFit::inlierFraction(const Pose2& p) const {
 }
 
 double ScanFit::inlierFractionOfMapBeams(const Pose2& p, const OccupancyGrid& map,
-                                         double short_gate_m) const {
+                                         double short_gate_m, double long_share) const {
   const int count = beamCount();
   if (short_gate_m <= 0.0 || count == 0) return inlierFraction(p);
   const Pose2 scanner = p.compose(mount_);
@@ -95,7 +95,8 @@ double ScanFit::inlierFractionOfMapBeams(const Pose2& p, const OccupancyGrid& ma
   // counts. Obstacles can hide most of the view only from close by: under half of the beams
   // left with a quarter short beyond kNearObstacleM is a wrong pose too (without it, 5 of 10
   // kidnapped robots on a realistic office_1 scan never noticed).
-  if (4 * judged < count || 5 * long_beams > count || (2 * judged < count && 4 * far_short > count))
+  if (4 * judged < count || long_beams > long_share * count ||
+      (2 * judged < count && 4 * far_short > count))
     return inlierFraction(p);
   return static_cast<double>(inliers) / judged;
 }

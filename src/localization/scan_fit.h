@@ -51,10 +51,10 @@ class ScanFit {
   /// Thrun et al., Probabilistic Robotics, section 6.3). When under a quarter of the beams are
   /// left, or under half with a quarter of them short beyond 1 m (only obstacles close by can
   /// hide most of the view: a kidnapped robot's wrong pose leaves beams short at any range), or
-  /// over a fifth end beyond the map's wall by short_gate_m (what a wrong pose gives, and an
-  /// unmapped obstacle never), inlierFraction(p).
-  double inlierFractionOfMapBeams(const Pose2& p, const OccupancyGrid& map,
-                                  double short_gate_m) const;
+  /// over `long_share` (relocalize_long_share) end beyond the map's wall by short_gate_m (what a
+  /// wrong pose gives, and an unmapped obstacle never), inlierFraction(p).
+  double inlierFractionOfMapBeams(const Pose2& p, const OccupancyGrid& map, double short_gate_m,
+                                  double long_share) const;
 
  private:
   int max_beams_;

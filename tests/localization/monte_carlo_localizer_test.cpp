@@ -289,6 +289,77 @@ TEST(MonteCarloLocalizer, ShortReturnsOfUnmappedObstaclesStartNoRelocalization) 
   EXPECT_LT(driving.lastEstimate().beam_inlier_fraction, config.localization.relocalize_fraction);
 }
 
+// One closed room 8 x 8 m (walls 0.5 m thick), its centre at (4.5, 4.5): from the centre every
+// beam meets a wall 4-5.7 m away at under 45 degrees of incidence. Built cell by cell here.
+OccupancyGrid squareRoom() {
+  const double res = 0.05;
+  OccupancyGrid grid(180, 180, res, {0.0, 0.0}, CellState::kOccupied);
+  for (int row = 10; row < 170; ++row)
+    for (int col = 10; col < 170; ++col) grid.set({col, row}, CellState::kFree);
+  return grid;
+}
+
+// A scan from the room's centre in which, of every 5 beams, 2 stop at 0.3 m (unmapped
+// obstacles, left out of the fit that decides) and 1 ends 0.25 m short of its wall (at under 45
+// degrees of incidence, over 0.17 m from it: neither fitting nor gated). By hand: of the 60
+// beams 24 fit (40%), and 24 of the 36 judged (67%): what a pose in a look-alike room 10-30 m
+// off gave in the realistic world (issue #19).
+LaserScan twoThirdsOfTheJudgedBeamsFit(const OccupancyGrid& grid, const Pose2& truth) {
+  LaserScan scan = castScan(grid, truth, 60);  // max_beams: the filter uses every beam
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    if (i % 5 < 2) scan.ranges[i] = 0.3;
+    if (i % 5 == 2) scan.ranges[i] -= 0.25;
+  }
+  return scan;
+}
+
+// Drives 0.15 m forward and back (travel accumulates, the truth stays at `start`), feeding
+// scans(k) for update k; returns the relocalizations.
+template <class Scans>
+std::uint64_t relocalizationsWhileDriving(const OccupancyGrid& grid, const Pose2& start,
+                                          const LocalizationOptions& options, int updates,
+                                          Scans scans) {
+  MonteCarloLocalizer filter(grid, options, 12);
+  filter.initialiseAt(start, diagonalCovariance(0.02, 0.02, 0.01));
+  for (int k = 0; k < updates; ++k) {
+    OdometryReading odom;
+    odom.pose = {0.15 * (k % 2), 0.0, 0.0};
+    filter.addOdometry(odom);
+    filter.addScan(scans(k));
+  }
+  return filter.summary().relocalizations;
+}
+
+// The fit among the beams not stopped short is judged against relocalize_map_fraction when set:
+// 67% passes the default (relocalize_fraction, 50%) and fails 80%.
+TEST(MonteCarloLocalizer, TheMapBeamFractionDecidesWhetherAPartialFitIsAWrongPose) {
+  const OccupancyGrid room = squareRoom();
+  const Pose2 start{4.5, 4.5, 0.0};
+  Config config = testConfig(12);
+  const int n = config.localization.relocalize_updates;
+  const LaserScan scan = twoThirdsOfTheJudgedBeamsFit(room, start);
+  auto same = [&](int) { return scan; };
+  EXPECT_EQ(relocalizationsWhileDriving(room, start, config.localization, 2 * n, same), 0u);
+  config.localization.relocalize_map_fraction = 0.8;
+  EXPECT_GE(relocalizationsWhileDriving(room, start, config.localization, 2 * n, same), 1u);
+}
+
+// Every fourth scan fits wholly: with relocalize_streak_leak 0 it ends the streak and no global
+// search starts in 4n updates; with 1 the streak grows by 2 every 4 updates and one starts.
+TEST(MonteCarloLocalizer, ALeakingStreakNoticesAWrongPoseThatFitsNowAndThen) {
+  const OccupancyGrid room = squareRoom();
+  const Pose2 start{4.5, 4.5, 0.0};
+  Config config = testConfig(12);
+  config.localization.relocalize_map_fraction = 0.8;
+  const int n = config.localization.relocalize_updates;
+  const LaserScan partial = twoThirdsOfTheJudgedBeamsFit(room, start);
+  const LaserScan whole = castScan(room, start, 60);
+  auto mixed = [&](int k) { return k % 4 == 3 ? whole : partial; };
+  EXPECT_EQ(relocalizationsWhileDriving(room, start, config.localization, 4 * n, mixed), 0u);
+  config.localization.relocalize_streak_leak = 1;
+  EXPECT_GE(relocalizationsWhileDriving(room, start, config.localization, 4 * n, mixed), 1u);
+}
+
 TEST(MonteCarloLocalizer, AllBeamsAtMaxRangeOrNaNNeverGiveNaN) {
   const LoadedMap map = maze();
   MonteCarloLocalizer filter(map.grid, LocalizationOptions{}, 1);

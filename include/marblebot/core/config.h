@@ -245,6 +245,17 @@ struct LocalizationConfig {
   /// estimate is an unmapped obstacle (a box, a person, a marble), left out of the share that
   /// decides a relocalization (0: every beam counts); issue #19.
   double relocalize_short_gate_m = 0.3;
+  /// The fit among those beams is poor below this share (0: relocalize_fraction). A wrong pose
+  /// in a look-alike office leaves 60-80% of them fitting, a right one in the realistic world
+  /// 85% or more (issue #19; robust.yaml sets 0.8).
+  double relocalize_map_fraction = 0.0;
+  /// Every beam counts when more than this share ends beyond the map's wall by
+  /// relocalize_short_gate_m: what a wrong pose gives and an unmapped obstacle never.
+  double relocalize_long_share = 0.2;
+  /// An update that fits takes this many off the poor-fit streak (0: it ends the streak). A wrong
+  /// pose near the threshold fits now and then, and a streak that ends on each left kidnapped
+  /// robots unnoticed for minutes (issue #19).
+  int relocalize_streak_leak = 0;
   int relocalize_updates = 10;        ///< consecutive poor-fit updates that start a global search
   double relocalize_travel_m = 0.5;   ///< ... while driving this far (or 4x the updates turning)
   int relocalize_turning_factor = 4;  ///< that 4x: relocalize_updates x this without the travel

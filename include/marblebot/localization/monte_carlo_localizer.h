@@ -42,7 +42,12 @@
 //    without), the next scan runs the global search again (the current particles among the
 //    candidates, with 1 - relocalize_candidate_share, half, of the prior weight). w_fast /
 //    w_slow alone missed kidnappings into look-alike rooms (issue #5: kidnapped 4/10 -> 9/10, no
-//    relocalization in 100 sim-minutes of tracking). The global search is coarse to fine (every
+//    relocalization in 100 sim-minutes of tracking). Beams that end well short of the map's
+//    wall (relocalize_short_gate_m) are left out of that share as unmapped obstacles, and the
+//    share among the rest can be held to its own threshold (relocalize_map_fraction); an
+//    update that fits can take relocalize_streak_leak off the streak instead of ending it (a
+//    wrong pose in a look-alike office fits now and then: issue #19, config/robust.yaml).
+//    The global search is coarse to fine (every
 //    global_coarse_stride-th beam, 4th, then all beams on the best global_shortlist_factor x
 //    max_particles, 4x), and global mode ends after global_confirm_updates converged updates in
 //    a row.
