@@ -159,6 +159,9 @@ localization:
   relocalize_travel_m: 0.5  # relocalization: ... while driving this far (m; or 4x the updates turning on the spot)
   relocalize_turning_factor: 4  # relocalization: the 4x above: poor-fit updates, in relocalize_updates, that start a global search without the travel
   relocalize_candidate_share: 0.5  # relocalization: the global candidates' share of the weight (the current particles keep the rest)
+  relocalize_local_candidates: 0  # relocalization: poses also scored near the current particles, among the uniform candidates (0: none)
+  relocalize_local_radius_m: 1.5  # relocalization: ... within this of a current particle (m)
+  relocalize_local_heading_deg: 30.0  # relocalization: ... and this of its heading (deg)
   global_confirm_updates: 30  # global localization ends after this many consecutive converged updates
   global_confirm_weight: 0.95  # converged update: the dominant cluster holds more than this share of the weight
   global_confirm_spread_m: 0.2  # converged update: ... its position spread sqrt(var x + var y) is below this (m)

@@ -34,3 +34,6 @@ localization:
   relocalize_map_fraction: 0.8
   relocalize_long_share: 0.1
   relocalize_streak_leak: 1
+  # A relocalization also scores 200,000 poses within 1.5 m and 30 degrees of the current
+  # particles: a robot that slipped against an obstacle is most likely near where it thought.
+  relocalize_local_candidates: 200000

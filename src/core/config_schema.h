@@ -328,6 +328,14 @@ void visitLocalizationRecoveryKeys(ConfigT& c, Visitor& v) {
           aboveUpTo(0.0, 1.0),
           "relocalization: the global candidates' share of the weight (the current particles "
           "keep the rest)");
+  v.field("relocalize_local_candidates", c.localization.relocalize_local_candidates,
+          between(0, 100000000),
+          "relocalization: poses also scored near the current particles, among the uniform "
+          "candidates (0: none)");
+  v.field("relocalize_local_radius_m", c.localization.relocalize_local_radius_m,
+          between(0.0, 1000.0), "relocalization: ... within this of a current particle (m)");
+  v.field("relocalize_local_heading_deg", c.localization.relocalize_local_heading_deg,
+          between(0.0, 180.0), "relocalization: ... and this of its heading (deg)");
   v.field("global_confirm_updates", c.localization.global_confirm_updates, between(1, 100000),
           "global localization ends after this many consecutive converged updates");
   v.field("global_confirm_weight", c.localization.global_confirm_weight, between(0.0, 1.0),

@@ -2,6 +2,7 @@
 #include "global_search.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <utility>
 
@@ -44,6 +45,31 @@ Pose2 GlobalSearch::randomFreePose(RandomStream& random) const {
           normalizeAngle(random.uniform(-kPi, kPi))};
 }
 
+// Whether `p` lies in a cell randomFreePose samples (OccupancyGrid::worldToCell's arithmetic;
+// free_cells_ is sorted, being built in row-major order).
+bool GlobalSearch::inSampledFreeSpace(Point2 p) const {
+  const double col = std::floor((p.x - origin_.x) / resolution_);
+  const double row = rows_ - 1 - std::floor((p.y - origin_.y) / resolution_);
+  if (col < 0 || row < 0 || col >= cols_ || row >= rows_) return false;
+  const auto index = static_cast<std::uint32_t>(row * cols_ + col);
+  return std::binary_search(free_cells_.begin(), free_cells_.end(), index);
+}
+
+// A relocalization's local proposal: a random one of `near` moved uniformly within the disc of
+// relocalize_local_radius_m and turned uniformly within relocalize_local_heading_deg; nothing
+// when that lands outside the sampled free space.
+std::optional<Pose2> GlobalSearch::poseNear(const std::vector<Pose2>& near,
+                                            RandomStream& random) const {
+  const Pose2& p = near[random.uniformIndex(near.size())];
+  const double r = options_.relocalize_local_radius_m * std::sqrt(random.uniform01());
+  const double bearing = random.uniform(-kPi, kPi);
+  const double turn = degToRad(options_.relocalize_local_heading_deg);
+  const Pose2 q{p.x + r * std::cos(bearing), p.y + r * std::sin(bearing),
+                normalizeAngle(p.theta + random.uniform(-turn, turn))};
+  if (!inSampledFreeSpace({q.x, q.y})) return std::nullopt;
+  return q;
+}
+
 void GlobalSearch::selectCoarseBeams() {
   const auto stride = static_cast<std::size_t>(options_.global_coarse_stride);
   const std::vector<float>& beam_x = fit_.beamX();
@@ -62,9 +88,11 @@ void GlobalSearch::selectCoarseBeams() {
 // cost: so 4x the candidates in the same time); returns the best `keep`, in no particular order.
 // The wide field is what makes a candidate 0.3 m / 10 deg off the truth rank above look-alike
 // places, so a few million candidates cover a floor.
-std::vector<GlobalSearch::Candidate> GlobalSearch::shortlistCandidates(std::size_t keep,
-                                                                       std::size_t reserve_extra,
-                                                                       RandomStream& random) {
+// `near` (a relocalization's current particles) adds relocalize_local_candidates poses near
+// them to the uniform ones, ranked with them alike.
+std::vector<GlobalSearch::Candidate> GlobalSearch::shortlistCandidates(
+    std::size_t keep, std::size_t reserve_extra, const std::vector<Pose2>& near,
+    RandomStream& random) {
   selectCoarseBeams();
   const std::size_t shortlist = static_cast<std::size_t>(options_.global_shortlist_factor) * keep;
   std::vector<Candidate> best;
@@ -78,11 +106,14 @@ std::vector<GlobalSearch::Candidate> GlobalSearch::shortlistCandidates(std::size
     best.resize(n);
   };
   // The buffer of 2 x shortlist amortises the trims; it is not a parameter of the search.
-  for (int i = 0; i < options_.global_candidates; ++i) {
-    const Pose2 p = randomFreePose(random);
+  auto consider = [&](const Pose2& p) {
     best.emplace_back(fit_.wideScore(coarse_x_, coarse_y_, p), p);
     if (best.size() >= 2 * shortlist) trim(shortlist);
-  }
+  };
+  for (int i = 0; i < options_.global_candidates; ++i) consider(randomFreePose(random));
+  if (!near.empty())
+    for (int i = 0; i < options_.relocalize_local_candidates; ++i)
+      if (const std::optional<Pose2> p = poseNear(near, random)) consider(*p);
   trim(shortlist);
   for (auto& candidate : best) candidate.first = fit_.wideScore(candidate.second);
   trim(keep);
@@ -102,7 +133,7 @@ void GlobalSearch::search(ParticleSet& set, bool keep_current, RandomStream& ran
   if (keep_current) current = set.poses;
   const std::size_t max_n = static_cast<std::size_t>(options_.max_particles);
   const std::size_t keep = max_n > current.size() ? max_n - current.size() : 1;
-  std::vector<Candidate> best = shortlistCandidates(keep, set.size(), random);
+  std::vector<Candidate> best = shortlistCandidates(keep, set.size(), current, random);
   // Each survivor climbs to the best fit nearby, so that every place is judged by how well it
   // can explain the scan, not by how near its luckiest random candidate happened to land
   // (with 2M candidates over bigworld the nearest is often 0.2 m / 5 deg off, and the true

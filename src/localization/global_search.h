@@ -5,6 +5,7 @@
 // injected particle, the best-fitting of recovery_candidates random poses, climbed the same
 // way. Randomness comes from the caller's stream. Internal to the localization module.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "marblebot/core/pose.h"
@@ -43,7 +44,9 @@ class GlobalSearch {
  private:
   using Candidate = std::pair<double, Pose2>;  ///< score, pose
   std::vector<Candidate> shortlistCandidates(std::size_t keep, std::size_t reserve_extra,
-                                             RandomStream& random);
+                                             const std::vector<Pose2>& near, RandomStream& random);
+  std::optional<Pose2> poseNear(const std::vector<Pose2>& near, RandomStream& random) const;
+  bool inSampledFreeSpace(Point2 p) const;
   void selectCoarseBeams();
 
   const LocalizationOptions& options_;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "marblebot/core/error.h"
 #include "marblebot/map/distance_field.h"
@@ -220,6 +221,45 @@ TEST(MonteCarloLocalizer, TwinRoomsKeepBothHypothesesUntilTheyDiffer) {
   const Pose2 west{3.0, 3.0, normalizeAngle(heading)};
   EXPECT_GT(weightNear(filter, west), 0.95);
   EXPECT_LT(distance(filter.estimate(), west), 0.1);
+}
+
+// Shoved 0.85 m in room A (the filter not told), the robot faces east, the box behind it in the
+// blind sector, so the twin pose in room B explains every scan as well as the truth. The poor fit
+// starts a relocalization. Uniform candidates alone leave the two about even; with local
+// candidates near the current particles the true pose takes nearly all the weight (a shove or a
+// slip against an obstacle leaves the robot near where it thought: issue #19, office_2 seed 2).
+TEST(MonteCarloLocalizer, ARelocalizationWithLocalCandidatesPrefersThePoseNearby) {
+  const OccupancyGrid grid = twinRooms();
+  Config config = testConfig(13);
+  config.localization.global_candidates = 400000;
+  config.localization.max_particles = 5000;
+  // Every beam counts in the fit's watch: only the search is tested here.
+  config.localization.relocalize_short_gate_m = 0.0;
+  const Pose2 believed{3.0, 3.0, 0.0}, truth{3.6, 3.6, 0.0}, twin{11.6, 3.6, 0.0};
+  // Drives 0.15 m forward and back by odometry while the scans come from the truth; returns the
+  // weight near the truth and near the twin at the end.
+  auto shoved = [&](int local_candidates) {
+    config.localization.relocalize_local_candidates = local_candidates;
+    MonteCarloLocalizer filter(grid, config.localization, 13);
+    filter.initialiseAt(believed, diagonalCovariance(0.02, 0.02, 0.01));
+    const int updates = 40;
+    for (int k = 0; k < updates; ++k) {
+      OdometryReading odom;
+      odom.pose = {0.15 * (k % 2), 0.0, 0.0};
+      filter.addOdometry(odom);
+      filter.addScan(castScan(grid, {truth.x + 0.15 * (k % 2), truth.y, 0.0}, 100));
+    }
+    EXPECT_GE(filter.summary().relocalizations, 1u);
+    const double dx = 0.15 * ((updates - 1) % 2);
+    return std::pair{weightNear(filter, {truth.x + dx, truth.y, 0.0}),
+                     weightNear(filter, {twin.x + dx, twin.y, 0.0})};
+  };
+  const auto [uniform_truth, uniform_twin] = shoved(0);
+  EXPECT_GT(uniform_truth, 0.3);
+  EXPECT_GT(uniform_twin, 0.3);
+  const auto [local_truth, local_twin] = shoved(200000);
+  EXPECT_GT(local_truth, 0.85);
+  EXPECT_LT(local_twin, 0.1);
 }
 
 // A crowd of unmapped obstacles 0.3 m away hides 60% of the beams while the robot turns on the

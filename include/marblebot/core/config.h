@@ -260,6 +260,14 @@ struct LocalizationConfig {
   double relocalize_travel_m = 0.5;   ///< ... while driving this far (or 4x the updates turning)
   int relocalize_turning_factor = 4;  ///< that 4x: relocalize_updates x this without the travel
   double relocalize_candidate_share = 0.5;  ///< candidates' weight share (current keep the rest)
+  /// A relocalization also scores this many poses near the current particles (within
+  /// relocalize_local_radius_m and relocalize_local_heading_deg of a random one) among the
+  /// uniform candidates: a robot shoved or slipping against an obstacle is most likely near
+  /// where it thought, and a look-alike room 24 m away won over its true pose 0.7 m off
+  /// (issue #19, office_2 seed 2). 0: none.
+  int relocalize_local_candidates = 0;
+  double relocalize_local_radius_m = 1.5;      ///< ... within this of a current particle (m)
+  double relocalize_local_heading_deg = 30.0;  ///< ... and this of its heading (deg)
   int global_confirm_updates = 30;          ///< global mode ends after this many converged updates
   double global_confirm_weight = 0.95;      ///< converged: dominant cluster's share above this
   double global_confirm_spread_m = 0.2;     ///< ... its sqrt(var x + var y) below this (m)

@@ -47,6 +47,9 @@
 //    share among the rest can be held to its own threshold (relocalize_map_fraction); an
 //    update that fits can take relocalize_streak_leak off the streak instead of ending it (a
 //    wrong pose in a look-alike office fits now and then: issue #19, config/robust.yaml).
+//    relocalize_local_candidates adds poses near the current particles to the uniform
+//    candidates: a robot that slipped against an obstacle is most likely near where it thought,
+//    and a look-alike room far away otherwise wins as often as its true pose.
 //    The global search is coarse to fine (every
 //    global_coarse_stride-th beam, 4th, then all beams on the best global_shortlist_factor x
 //    max_particles, 4x), and global mode ends after global_confirm_updates converged updates in
