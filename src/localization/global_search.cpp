@@ -12,7 +12,8 @@ namespace marblebot::localization_detail {
 
 GlobalSearch::GlobalSearch(const OccupancyGrid& grid, const DistanceField& distance,
                            const LocalizationOptions& options, const ScanFit& fit)
-    : options_(options),
+    : grid_(grid),
+      options_(options),
       fit_(fit),
       resolution_(grid.resolution()),
       origin_(grid.origin()),
@@ -45,13 +46,12 @@ Pose2 GlobalSearch::randomFreePose(RandomStream& random) const {
           normalizeAngle(random.uniform(-kPi, kPi))};
 }
 
-// Whether `p` lies in a cell randomFreePose samples (OccupancyGrid::worldToCell's arithmetic;
-// free_cells_ is sorted, being built in row-major order).
+// Whether `p` lies in a cell randomFreePose samples (free_cells_ is sorted, being built in
+// row-major order).
 bool GlobalSearch::inSampledFreeSpace(Point2 p) const {
-  const double col = std::floor((p.x - origin_.x) / resolution_);
-  const double row = rows_ - 1 - std::floor((p.y - origin_.y) / resolution_);
-  if (col < 0 || row < 0 || col >= cols_ || row >= rows_) return false;
-  const auto index = static_cast<std::uint32_t>(row * cols_ + col);
+  const CellIndex cell = grid_.worldToCell(p);
+  if (!grid_.contains(cell)) return false;
+  const auto index = static_cast<std::uint32_t>(cell.row * cols_ + cell.col);
   return std::binary_search(free_cells_.begin(), free_cells_.end(), index);
 }
 

@@ -19,7 +19,7 @@ namespace marblebot::localization_detail {
 class GlobalSearch {
  public:
   /// Collects the centres of the cells of `grid` with free_space_clearance_m clearance.
-  /// `fit` (the scan the search scores against) must outlive this object.
+  /// `grid` and `fit` (the scan the search scores against) must outlive this object.
   GlobalSearch(const OccupancyGrid& grid, const DistanceField& field,
                const LocalizationOptions& options, const ScanFit& fit);
 
@@ -49,6 +49,7 @@ class GlobalSearch {
   bool inSampledFreeSpace(Point2 p) const;
   void selectCoarseBeams();
 
+  const OccupancyGrid& grid_;  ///< for the local candidates' cells
   const LocalizationOptions& options_;
   const ScanFit& fit_;
   Point2 cellCentre(std::uint32_t index) const;

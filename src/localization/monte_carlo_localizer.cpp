@@ -107,7 +107,7 @@ struct MonteCarloLocalizer::Impl {
       : options(o),
         map(grid),
         fit(grid, field, options),
-        search(grid, field, options, fit),
+        search(map, field, options, fit),
         random(seed, "localization"),
         noise{o.alpha1, o.alpha2, o.alpha3, o.alpha4},
         particles(options) {}
@@ -285,12 +285,6 @@ struct MonteCarloLocalizer::Impl {
   // travel is what tells a wrong pose from a crowd of unmapped marbles: the robot that meets
   // one usually stops and turns in front of it, and every false relocalization in 10 --vision
   // off missions came from such a stop (issue #5); a kidnapped robot drives on under a poor fit.
-  // relocalize_streak_leak, or the whole streak when 0 (an update that fits ends it).
-  int streakLeak() const {
-    return options.relocalize_streak_leak > 0 ? options.relocalize_streak_leak
-                                              : unexplained_fit_streak;
-  }
-
   void watchFit(double travelled_m) {
     estimate.beam_inlier_fraction = fit.inlierFraction(estimate.pose);
     const bool watching =
@@ -309,8 +303,9 @@ struct MonteCarloLocalizer::Impl {
     if (unexplained) {
       ++unexplained_fit_streak;
       unexplained_fit_travel_m += travelled_m;
-    } else {
-      unexplained_fit_streak = std::max(0, unexplained_fit_streak - streakLeak());
+    } else {  // an update that fits ends the streak, or takes relocalize_streak_leak off it
+      const int leak = options.relocalize_streak_leak;
+      unexplained_fit_streak = leak > 0 ? std::max(0, unexplained_fit_streak - leak) : 0;
       if (unexplained_fit_streak == 0) unexplained_fit_travel_m = 0.0;
     }
     const bool driven = unexplained_fit_streak >= options.relocalize_updates &&

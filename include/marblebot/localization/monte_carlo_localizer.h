@@ -49,11 +49,10 @@
 //    wrong pose in a look-alike office fits now and then: issue #19, config/robust.yaml).
 //    relocalize_local_candidates adds poses near the current particles to the uniform
 //    candidates: a robot that slipped against an obstacle is most likely near where it thought,
-//    and a look-alike room far away otherwise wins as often as its true pose.
-//    The global search is coarse to fine (every
-//    global_coarse_stride-th beam, 4th, then all beams on the best global_shortlist_factor x
-//    max_particles, 4x), and global mode ends after global_confirm_updates converged updates in
-//    a row.
+//    and a look-alike room far away otherwise wins as often as its true pose. The global
+//    search is coarse to fine (every global_coarse_stride-th beam, 4th, then all beams on the
+//    best global_shortlist_factor x max_particles, 4x), and global mode ends after
+//    global_confirm_updates converged updates in a row.
 //
 // Where it is (src/localization/):
 //  - monte_carlo_localizer.cpp: the update loop (motion, weighting, the likelihood averages,
