@@ -196,6 +196,8 @@ control:
   turn_in_place_rad: 0.5  # path follower: heading error that turns on the spot (rad)
   sharp_turn_deg: 15.0  # path follower: a turn of at least this (within the look-ahead at cruise speed) is driven to its first vertex, not cut (deg)
   heading_gain: 2.5  # path follower: turn rate per rad of heading error on the spot (1/s)
+  slow_for_spot_turns: false  # path follower: a corner turning more than turn_in_place_rad is approached at corner_speed_m_s, since the robot turns there on the spot (false: the speed falls linearly with the turn up to 90 deg)
+  min_pursuit_chord_m: 0.0  # path follower: pure pursuit's arc aims at a look-ahead point at least this far (m; 0: as near as it is, a corner vertex held close ahead asks for a swerve)
 avoidance:
   rules_file: config/avoidance.fll  # fuzzylite FLL rule base (relative: against the data directory)
   centre_fraction: 0.2  # share of the lidar field of view in the centre sector

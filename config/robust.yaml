@@ -20,6 +20,15 @@ mission:
   # toward it wherever the map allows: a metre at the bare clearance costs 3 m, so paths take the
   # middle of doors and round corners wide instead of grazing them at robot radius + 0.05 m.
   clearance_cost_weight: 2.0
+control:
+  # A corner the robot turns on the spot (more than turn_in_place_rad) is approached at
+  # corner_speed_m_s, not at the 0.7 m/s the linear rule allows at 33 deg: the stop carried it
+  # past the vertex into the jamb of the door it was turning into. And pure pursuit aims as if
+  # the look-ahead point were at least 0.3 m away: a corner vertex held a few centimetres ahead
+  # asked for the largest turn rate, and the robot swerved 0.1 m off its path into desks and
+  # unmapped boxes the path passed at its clearance.
+  slow_for_spot_turns: true
+  min_pursuit_chord_m: 0.3
 vision:
   # Detections whose shape and footing do not fit a marble on the floor are dropped
   # (distractors: red boxes and cylinders).

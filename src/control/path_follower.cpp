@@ -151,7 +151,9 @@ double PathFollower::cornerSpeedLimit() const {
     const double d = arc_[i] - progress_m_;
     if (d > kCornerHorizonM) break;
     const double beta = turnFrom(i);
-    const double share = std::clamp(1.0 - beta / (kPi / 2.0), 0.0, 1.0);
+    const bool turns_on_the_spot =
+        control_.slow_for_spot_turns && std::abs(turn_[i]) > control_.turn_in_place_rad;
+    const double share = turns_on_the_spot ? 0.0 : std::clamp(1.0 - beta / (kPi / 2.0), 0.0, 1.0);
     const double v_corner =
         control_.corner_speed_m_s + (control_.max_speed_m_s - control_.corner_speed_m_s) * share;
     limit = std::min(limit,
@@ -190,7 +192,7 @@ VelocityCommand PathFollower::command(const Pose2& estimate) {
     return {0.0, std::clamp(control_.heading_gain * alpha, -max_turn, max_turn)};
   }
   // Pure pursuit: the arc through the look-ahead point has curvature 2 sin(alpha) / chord.
-  const double curvature = 2.0 * std::sin(alpha) / chord;
+  const double curvature = 2.0 * std::sin(alpha) / std::max(chord, control_.min_pursuit_chord_m);
   double v = std::min({control_.max_speed_m_s, robot_.max_speed_m_s, cornerSpeedLimit(),
                        std::sqrt(2.0 * control_.decel_m_s2 * remainingDistance())});
   if (std::abs(curvature) > 1e-9)

@@ -457,6 +457,13 @@ void visitControlSection(ConfigT& c, Visitor& v) {
           "driven to its first vertex, not cut (deg)");
   v.field("heading_gain", c.control.heading_gain, aboveUpTo(0.0, 100.0),
           "path follower: turn rate per rad of heading error on the spot (1/s)");
+  v.field("slow_for_spot_turns", c.control.slow_for_spot_turns, anyValue(),
+          "path follower: a corner turning more than turn_in_place_rad is approached at "
+          "corner_speed_m_s, since the robot turns there on the spot (false: the speed falls "
+          "linearly with the turn up to 90 deg)");
+  v.field("min_pursuit_chord_m", c.control.min_pursuit_chord_m, between(0.0, 5.0),
+          "path follower: pure pursuit's arc aims at a look-ahead point at least this far (m; "
+          "0: as near as it is, a corner vertex held close ahead asks for a swerve)");
 }
 
 template <class Visitor, class ConfigT>

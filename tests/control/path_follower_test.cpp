@@ -100,6 +100,95 @@ TEST(PathFollower, ARightAngleTurnRoundAWallCornerKeepsTheRobotOffTheCorner) {
   EXPECT_GT(by_vertex, RobotConfig{}.radius_m + 0.01) << "the turn in one vertex";
 }
 
+// ---- corners in the simulator: the robot's motors lag its commands ----
+
+// A 10 m x 10 m room of 0.05 m cells, split at y = 5 by a wall 0.1 m thick with a door
+// `door_width_m` wide centred on x = 5.
+OccupancyGrid roomWithDoor(double door_width_m) {
+  const double res = 0.05;
+  OccupancyGrid grid(200, 200, res, {0.0, 0.0}, CellState::kOccupied);
+  for (int row = 2; row < 198; ++row)
+    for (int col = 2; col < 198; ++col) {
+      const Point2 c = grid.cellCentre({col, row});
+      const double x = c.x, y = c.y;
+      const bool in_wall = y > 4.95 && y < 5.05 && std::abs(x - 5.0) > door_width_m / 2;
+      if (!in_wall) grid.set({col, row}, CellState::kFree);
+    }
+  return grid;
+}
+
+struct DriveResult {
+  double largest_cross_track_m = 0.0;  // of the robot's centre from the path
+  int collisions = 0;
+  bool arrived = false;
+};
+
+// Follows `path` in the simulator (motors and all), the follower steering on ground truth.
+DriveResult driveInSimulator(const OccupancyGrid& grid, const std::vector<Point2>& path,
+                             const ControlConfig& control) {
+  Config config;
+  config.marbles.count = 0;
+  config.control = control;
+  const double heading = std::atan2(path[1].y - path[0].y, path[1].x - path[0].x);
+  Simulator sim(grid, config, {path[0].x, path[0].y, heading});
+  PathFollower follower(config.control, config.robot);
+  follower.setPath(path);
+  DriveResult result;
+  VelocityCommand cmd;
+  for (int tick = 0; tick < 6000 && follower.status() == FollowerStatus::kFollowing; ++tick) {
+    sim.step(cmd);
+    const Pose2 truth = sim.truePose();
+    result.largest_cross_track_m =
+        std::max(result.largest_cross_track_m, follower.crossTrackError({truth.x, truth.y}));
+    cmd = follower.command(truth);
+  }
+  result.collisions = sim.collisionCount();
+  result.arrived = follower.status() == FollowerStatus::kArrived;
+  return result;
+}
+
+// A path into a door 0.8 m wide that turns by 34 degrees at a vertex just short of the door
+// (the office_2 seed 3 collision of issue #19, moved into a plain room): the turn is larger than
+// turn_in_place_rad, so the robot stops there and turns on the spot. By the linear corner rule it
+// may arrive at 0.68 m/s and, its motors lagging the stop, runs on past the vertex by 5 cm; with
+// control.slow_for_spot_turns it arrives at corner_speed_m_s and stays within 3 cm of the path.
+// Independent truth: the simulator's ground truth against the path's geometry.
+TEST(PathFollowerCorners, ACornerTurnedOnTheSpotIsApproachedSlowlyEnoughNotToOvershoot) {
+  const OccupancyGrid grid = roomWithDoor(0.8);
+  const std::vector<Point2> path{{2.8, 1.58}, {5.0, 4.9}, {5.0, 8.0}};
+  ControlConfig control;
+  ASSERT_GT(kPi / 2 - std::atan2(3.32, 2.2), control.turn_in_place_rad);  // turns on the spot
+  const DriveResult linear = driveInSimulator(grid, path, control);
+  control.slow_for_spot_turns = true;
+  const DriveResult slowed = driveInSimulator(grid, path, control);
+  EXPECT_TRUE(linear.arrived);
+  EXPECT_TRUE(slowed.arrived);
+  EXPECT_GE(linear.largest_cross_track_m, 0.045) << "the linear rule's overshoot";
+  EXPECT_LE(slowed.largest_cross_track_m, 0.03);
+  EXPECT_EQ(slowed.collisions, 0);
+}
+
+// A planner's path rounding a furniture corner in small vertices, each turn under 0.4 rad but
+// 45 degrees within the look-ahead (office_10's collision of issue #19, moved into an empty
+// room): the look-ahead point waits at each vertex in turn and comes within centimetres of the
+// robot, where pure pursuit's curvature 2 sin(alpha) / chord asks for the largest turn rate.
+// The robot swerves and leaves the path by 9 cm; with control.min_pursuit_chord_m 0.3 (the
+// shortest look-ahead) the arc is computed as if the point were 0.3 m away and the robot stays
+// within 6 cm. Independent truth: the simulator's ground truth against the path's geometry.
+TEST(PathFollowerCorners, AChordFloorKeepsTheRobotFromSwervingAtHeldVertices) {
+  const OccupancyGrid room = roomWithDoor(10.0);  // no wall left across it
+  const std::vector<Point2> path{{3.77, 4.91}, {4.97, 3.23}, {5.07, 3.13},
+                                 {5.28, 3.03}, {5.88, 2.93}, {6.57, 2.93}};
+  ControlConfig control;
+  const DriveResult near_point = driveInSimulator(room, path, control);
+  control.min_pursuit_chord_m = control.lookahead_min_m;
+  const DriveResult floored = driveInSimulator(room, path, control);
+  EXPECT_TRUE(near_point.arrived);
+  EXPECT_TRUE(floored.arrived);
+  EXPECT_GE(near_point.largest_cross_track_m, 0.07) << "the swerve at the held vertices";
+  EXPECT_LE(floored.largest_cross_track_m, 0.06);
+}
+
 // ---- bigworld: grid A* through the doors, then the follower in the simulator ----
 
 // A* on 0.2 m cells over cells with clearance >= min_clearance (distance field), with a cost

@@ -7,7 +7,10 @@
 // not short-cut. A turn is measured over the look-ahead at cruise speed, so that a planner's
 // path that turns a corner in many small vertices slows the robot as one corner does; the
 // look-ahead point is held at the first vertex of a sharp turn (control.sharp_turn_deg) until
-// the robot is there, so pure pursuit does not cut inside it.
+// the robot is there, so pure pursuit does not cut inside it. Two opt-in keys (issue #19):
+// control.slow_for_spot_turns brings the robot to corner speed before a vertex it will turn on
+// the spot, and control.min_pursuit_chord_m keeps the pursuit arc's chord from shrinking to the
+// few centimetres left to a held vertex (where a small heading error asks for a swerve).
 #include <vector>
 
 #include "marblebot/core/config.h"

@@ -316,6 +316,16 @@ struct ControlConfig {
   /// cruise speed) is driven to its first vertex before the robot turns: pure pursuit would
   /// cut inside it by a good part of the look-ahead, and paths run at the least clearance there.
   double sharp_turn_deg = 15.0;
+  /// A corner that turns more than turn_in_place_rad is approached at corner_speed_m_s: the
+  /// robot turns there on the spot, and a stop from the speed the linear rule allows (0.7 m/s at
+  /// 33 deg) carries it 0.1-0.2 m past the vertex, into the jamb of the door it was turning
+  /// into (issue #19). false: the corner speed falls linearly with the turn up to 90 deg.
+  bool slow_for_spot_turns = false;
+  /// Pure pursuit's arc is computed to a look-ahead point at least this far away (m; 0: as near
+  /// as it is). The look-ahead point held at a corner vertex comes within centimetres of the
+  /// robot, where a few degrees of heading error ask for the largest turn rate: the robot
+  /// swerves and, with its motors' lag, leaves the path by 0.1 m (issue #19).
+  double min_pursuit_chord_m = 0.0;
 };
 
 /// Fuzzy obstacle avoidance (issue #4): rules in an FLL file, plus the escape state.
