@@ -219,6 +219,7 @@ mission:
   comfortable_margin_share: 0.4  # second try and look-out points keep robot radius + this share of the wide margin
   clearance_cost_weight: 0.0  # narrower legs keep toward the wide clearance: a metre at the bare one costs 1 + this (0: off)
   valid_place_search_m: 0.75  # a start, goal or look-out point inside its clearance moves up to this far (m)
+  fine_lattice_cell_m: 0.0  # a leg the grid planner finds no path for at the bare clearance is searched again on a lattice this fine (m; 0: not): a passage a little wider than the clearance can fall between the 0.1 m lattice's nodes
   avoidance_engage_m: 0.45  # front lidar range under which fuzzy avoidance shapes the command (m)
   avoidance_unexplained_m: 0.3  # a return this much shorter than the map's ray is not explained by the map (m)
   avoidance_corridor_margin_m: 0.0  # an unexplained return within the robot's radius plus this of its heading line, ahead and closer than radius + avoidance_engage_m, engages avoidance too (m; 0: off)

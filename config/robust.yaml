@@ -20,6 +20,11 @@ mission:
   # toward it wherever the map allows: a metre at the bare clearance costs 3 m, so paths take the
   # middle of doors and round corners wide instead of grazing them at robot radius + 0.05 m.
   clearance_cost_weight: 2.0
+  # A leg the 0.1 m lattice finds no path for is searched again on a 0.05 m one: with a closed
+  # door marked, office_7 seed 2's way round into a wing passed a door 0.354 m from the robot's
+  # centre to the jambs, 0.054 m over the clearance, which fell between the coarse lattice's
+  # nodes; the wing was given up (16 of 20 marbles; with this, 20).
+  fine_lattice_cell_m: 0.05
 control:
   # A corner the robot turns on the spot (more than turn_in_place_rad) is approached at
   # corner_speed_m_s, not at the 0.7 m/s the linear rule allows at 33 deg: the stop carried it

@@ -639,6 +639,10 @@ void visitMissionSection(ConfigT& c, Visitor& v) {
           "(0: off)");
   v.field("valid_place_search_m", c.mission.valid_place_search_m, between(0.0, 10.0),
           "a start, goal or look-out point inside its clearance moves up to this far (m)");
+  v.field("fine_lattice_cell_m", c.mission.fine_lattice_cell_m, between(0.0, 1.0),
+          "a leg the grid planner finds no path for at the bare clearance is searched again on a "
+          "lattice this fine (m; 0: not): a passage a little wider than the clearance can fall "
+          "between the 0.1 m lattice's nodes");
   visitMissionAvoidanceKeys(c, v);
   visitMissionRecoveryKeys(c, v);
   visitMissionStrategyKeys(c, v);

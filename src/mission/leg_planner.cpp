@@ -36,6 +36,7 @@ LegPlannerOptions legPlannerOptions(const MissionSetup& s, bool ompl) {
   o.planner.preferred_clearance_m = s.robot.radius_m + s.mission.wide_clearance_margin_m;
   o.planner.clearance_cost_weight = s.mission.clearance_cost_weight;
   o.valid_place_search_m = s.mission.valid_place_search_m;
+  o.fine_lattice_cell_m = s.mission.fine_lattice_cell_m;
   return o;
 }
 
@@ -101,6 +102,24 @@ Leg LegPlanner::plan(Point2 from, Point2 to) {
   return leg;
 }
 
+// Level 2b: the query again on the fine lattice, when configured and the planner is the grid
+// one (OMPL's planners have no lattice); `coarse` is returned when that finds no path either.
+PlanResult LegPlanner::planOnFineLattice(Point2 a, Point2 b, const PlanResult& coarse) {
+  const PlannerOptions& narrow_options = narrow_->options();
+  const bool grid_planner = narrow_options.kind == PlannerKind::kOmpl &&
+                            narrow_options.algorithm == PlanningAlgorithm::kGrid;
+  if (!grid_planner || !(options_.fine_lattice_cell_m > 0.0) ||
+      options_.fine_lattice_cell_m >= narrow_options.grid_cell_m)
+    return coarse;
+  if (!fine_) {
+    PlannerOptions fine_options = narrow_options;
+    fine_options.grid_cell_m = options_.fine_lattice_cell_m;
+    fine_ = std::make_unique<PathPlanner>(grid_, field_, fine_options);
+  }
+  const PlanResult fine = fine_->plan(a, b);
+  return fine.ok() ? fine : coarse;
+}
+
 // Levels 2-4.
 std::optional<std::vector<Point2>> LegPlanner::planNarrow(Point2 from, Point2 to,
                                                           bool& straight_fallback) {
@@ -109,6 +128,7 @@ std::optional<std::vector<Point2>> LegPlanner::planNarrow(Point2 from, Point2 to
   const std::optional<Point2> b = nearestValid(to, clearance);
   if (!a || !b) return std::nullopt;
   PlanResult r = narrow_->plan(*a, *b);
+  if (r.status == PlanStatus::kNoPath) r = planOnFineLattice(*a, *b, r);
   if (!r.ok() && r.status == PlanStatus::kNoPath && straight_) {
     const PlanResult s = straight_->plan(*a, *b);
     if (s.ok()) {

@@ -12,6 +12,8 @@
 //     mission.clearance_cost_weight the grid planner of this level (and of level 1's second
 //     try) still keeps toward the wide clearance wherever the map allows it (one narrow door
 //     no longer puts the whole leg at the bare clearance, nor the door's jambs);
+//  2b. with mission.fine_lattice_cell_m, when the grid planner finds no path at level 2, the
+//     same query on a lattice of that spacing (made on first use: most missions never need it);
 //  3. when the planner finds no path (OMPL's budget), the straight segment if it keeps the
 //     clearance;
 //  4. --planner straight: a blocked straight segment becomes a chain of clear straight
@@ -40,6 +42,7 @@ struct LegPlannerOptions {
   double wide_margin_m = 0.25;         ///< mission.wide_clearance_margin_m
   double comfortable_share = 0.4;      ///< mission.comfortable_margin_share
   double valid_place_search_m = 0.75;  ///< mission.valid_place_search_m
+  double fine_lattice_cell_m = 0.0;    ///< mission.fine_lattice_cell_m (0: no level 2b)
 };
 
 /// From the mission's config sections; ompl: false for --planner straight.
@@ -73,6 +76,7 @@ class LegPlanner {
 
  private:
   std::optional<std::vector<Point2>> planNarrow(Point2 from, Point2 to, bool& straight_fallback);
+  PlanResult planOnFineLattice(Point2 a, Point2 b, const PlanResult& coarse);
 
   const OccupancyGrid& grid_;
   const DistanceField& field_;
@@ -80,6 +84,7 @@ class LegPlanner {
   std::vector<std::unique_ptr<PathPlanner>> wider_;  // larger clearances, tried first
   std::unique_ptr<PathPlanner> narrow_;              // the planner's own clearance
   std::unique_ptr<PathPlanner> straight_;            // OMPL: the straight fallback
+  std::unique_ptr<PathPlanner> fine_;                // level 2b, made on first use
   std::unique_ptr<StraightChainPlanner> chain_;      // --planner straight
   double planning_s_ = 0.0;
 };

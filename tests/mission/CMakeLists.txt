@@ -11,3 +11,7 @@ target_include_directories(view_coverage_test PRIVATE ${PROJECT_SOURCE_DIR}/src/
 marblebot_test(blocked_passages_test SOURCES blocked_passages_test.cpp
   LIBS marblebot::mission marblebot::map)
 target_include_directories(blocked_passages_test PRIVATE ${PROJECT_SOURCE_DIR}/src/mission)
+# So is the leg planner.
+marblebot_test(leg_planner_test SOURCES leg_planner_test.cpp
+  LIBS marblebot::mission marblebot::map marblebot::planning marblebot::rooms)
+target_include_directories(leg_planner_test PRIVATE ${PROJECT_SOURCE_DIR}/src/mission)

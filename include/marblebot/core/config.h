@@ -363,6 +363,12 @@ struct MissionConfig {
   /// A start, goal or look-out point inside its clearance moves to the nearest valid place
   /// within this distance (m).
   double valid_place_search_m = 0.75;
+  /// A leg the grid planner finds no path for at the bare clearance is searched again on a
+  /// lattice of this spacing (m; 0: not). The lattice's edges are checked against a bound that
+  /// is up to half a cell diagonal pessimistic, so a passage 0.05 m wider than the clearance
+  /// can fall between the nodes of the 0.1 m lattice: with a closed door marked, the way round
+  /// through such a door was not found and a wing of office_7 was given up (issue #19).
+  double fine_lattice_cell_m = 0.0;
   double avoidance_engage_m = 0.45;  ///< front range under which fuzzy avoidance takes over
   /// A return at least this much shorter than the map's ray along its beam is one the map does
   /// not explain (an obstacle worth avoiding; m).
