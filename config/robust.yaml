@@ -16,6 +16,11 @@ mission:
   # dropped from the marble map: a red box the detector took for a marble (the avoidance gate
   # and the blocked passages no longer mask it, and it is not fetched).
   reject_unround_marbles: true
+  # Avoidance masks only the marble being fetched and the pending marbles whose returns were
+  # round on some scan: a red box taken for a marble and not judged yet is avoided like any
+  # obstacle. With the follower below, the runs whose localization was lost after driving into
+  # one masked (office_2 seed 2, office_4 seed 1, office_7 seed 5) kept it.
+  mask_only_round_marbles: true
   # A leg that cannot keep the wide clearance everywhere (one narrow door on the way) still keeps
   # toward it wherever the map allows: a metre at the bare clearance costs 3 m, so paths take the
   # middle of doors and round corners wide instead of grazing them at robot radius + 0.05 m.
