@@ -12,36 +12,31 @@ namespace marblebot::localization_detail {
 
 GlobalSearch::GlobalSearch(const OccupancyGrid& grid, const DistanceField& distance,
                            const LocalizationOptions& options, const ScanFit& fit)
-    : grid_(grid),
-      options_(options),
-      fit_(fit),
-      resolution_(grid.resolution()),
-      origin_(grid.origin()),
-      cols_(grid.cols()),
-      rows_(grid.rows()) {
-  if (cols_ == 0 || rows_ == 0) return;
+    : grid_(grid), options_(options), fit_(fit), cols_(grid.cols()) {
+  const int rows = grid.rows();
+  if (cols_ == 0 || rows == 0) return;
   auto sampled = [&](int col, int row) {
     return grid.isFree({col, row}) && distance.at({col, row}) >= options_.free_space_clearance_m;
   };
   std::size_t count = 0;
-  for (int row = 0; row < rows_; ++row)
+  for (int row = 0; row < rows; ++row)
     for (int col = 0; col < cols_; ++col) count += sampled(col, row);
   free_cells_.reserve(count);
-  for (int row = 0; row < rows_; ++row)
+  for (int row = 0; row < rows; ++row)
     for (int col = 0; col < cols_; ++col)
       if (sampled(col, row)) free_cells_.push_back(static_cast<std::uint32_t>(row * cols_ + col));
 }
 
-// OccupancyGrid::cellCentre of a row-major index (the same arithmetic, so the same bits).
+// The centre of the cell with row-major index `index`.
 Point2 GlobalSearch::cellCentre(std::uint32_t index) const {
   const int col = static_cast<int>(index % static_cast<std::uint32_t>(cols_));
   const int row = static_cast<int>(index / static_cast<std::uint32_t>(cols_));
-  return {origin_.x + (col + 0.5) * resolution_, origin_.y + (rows_ - row - 0.5) * resolution_};
+  return grid_.cellCentre({col, row});
 }
 
 Pose2 GlobalSearch::randomFreePose(RandomStream& random) const {
   const Point2 cell = cellCentre(free_cells_[random.uniformIndex(free_cells_.size())]);
-  const double h = 0.5 * resolution_;
+  const double h = 0.5 * grid_.resolution();
   return {cell.x + random.uniform(-h, h), cell.y + random.uniform(-h, h),
           normalizeAngle(random.uniform(-kPi, kPi))};
 }

@@ -49,14 +49,12 @@ class GlobalSearch {
   bool inSampledFreeSpace(Point2 p) const;
   void selectCoarseBeams();
 
-  const OccupancyGrid& grid_;  ///< for the local candidates' cells
+  const OccupancyGrid& grid_;  ///< the filter's map: cells of the candidates
   const LocalizationOptions& options_;
   const ScanFit& fit_;
   Point2 cellCentre(std::uint32_t index) const;
 
-  double resolution_;  ///< grid cell (m)
-  Point2 origin_;      ///< the grid's lower-left corner (m)
-  int cols_ = 0, rows_ = 0;
+  int cols_ = 0;  ///< grid_.cols(), the stride of free_cells_' row-major indices
   /// Row-major indices of the cells with the required clearance (sampling): 4 bytes a cell
   /// rather than a centre's 24 (a 1680 x 1120 map has over a million).
   std::vector<std::uint32_t> free_cells_;
