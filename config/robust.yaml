@@ -21,6 +21,12 @@ mission:
   # obstacle. With the follower below, the runs whose localization was lost after driving into
   # one masked (office_2 seed 2, office_4 seed 1, office_7 seed 5) kept it.
   mask_only_round_marbles: true
+  # Round means a close fit (RMS within 2 cm) on two scans and on more scans than not round: a red
+  # box or a 0.35 m red drum fits a circle of the marble's radius now and then, loosely or from
+  # one side, and one such scan masked it (office_4 seed 1 and office_5 seed 5 drove into them).
+  # Replayed on the verdicts of 8 realistic runs, 158 of 158 true marbles were judged round so,
+  # none of 13 false ones. A radius off the marble's from an arc under 0.45 m is then no verdict.
+  round_fit_max_rms_m: 0.02
   # A leg that cannot keep the wide clearance everywhere (one narrow door on the way) still keeps
   # toward it wherever the map allows: a metre at the bare clearance costs 3 m, so paths take the
   # middle of doors and round corners wide instead of grazing them at robot radius + 0.05 m.

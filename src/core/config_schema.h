@@ -529,6 +529,12 @@ void visitMissionAvoidanceKeys(ConfigT& c, Visitor& v) {
   v.field("mask_only_round_marbles", c.mission.mask_only_round_marbles, anyValue(),
           "reject_unround_marbles: avoidance masks only the goal marble and those whose returns "
           "were round once; the rest are avoided like any obstacle");
+  v.field("round_fit_max_rms_m", c.mission.round_fit_max_rms_m, between(0.0, 1.0),
+          "mask_only_round_marbles: above 0, round means a fit within this RMS (m) on two scans "
+          "and on more scans than not round; 0: round once");
+  v.field("reject_unround_leak", c.mission.reject_unround_leak, anyValue(),
+          "reject_unround_marbles: a round scan takes one off the count of unround scans in a row "
+          "instead of starting it over");
   v.field(
       "blocked_wait_s", c.mission.blocked_wait_s, between(0.0, 1e4),
       "blocked passages: with no path once a new one is marked, stand this long for it to clear "

@@ -1,5 +1,6 @@
 #include "marble_ledger.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -12,8 +13,7 @@ void MarbleLedger::track(const std::vector<MappedMarble>& mapped) {
   if (mapped.size() <= tasks_.size()) return;
   tasks_.resize(mapped.size(), MarbleTask::kPending);
   done_observations_.resize(mapped.size(), 0);
-  unround_.resize(mapped.size(), 0);
-  judged_round_.resize(mapped.size(), 0);
+  round_votes_.resize(mapped.size());
 }
 
 void MarbleLedger::reject(int marble) {
@@ -21,16 +21,23 @@ void MarbleLedger::reject(int marble) {
 }
 
 int MarbleLedger::addUnround(int marble) {
-  return ++unround_[static_cast<std::size_t>(marble)];
+  RoundVotes& votes = round_votes_[static_cast<std::size_t>(marble)];
+  ++votes.unround;
+  return ++votes.unround_streak;
 }
 
-void MarbleLedger::round(int marble) {
-  unround_[static_cast<std::size_t>(marble)] = 0;
-  judged_round_[static_cast<std::size_t>(marble)] = 1;
+void MarbleLedger::round(int marble, bool tight, bool leak) {
+  RoundVotes& votes = round_votes_[static_cast<std::size_t>(marble)];
+  votes.unround_streak = leak ? std::max(0, votes.unround_streak - 1) : 0;
+  ++votes.round;
+  votes.tight_round += tight ? 1 : 0;
 }
 
-bool MarbleLedger::judgedRound(std::size_t marble) const {
-  return marble < judged_round_.size() && judged_round_[marble] != 0;
+bool MarbleLedger::judgedRound(std::size_t marble, bool by_tight_majority) const {
+  if (marble >= round_votes_.size()) return false;
+  const RoundVotes& votes = round_votes_[marble];
+  if (!by_tight_majority) return votes.round > 0;
+  return votes.tight_round >= 2 && votes.tight_round > votes.unround;
 }
 
 MarbleTask MarbleLedger::task(std::size_t marble) const {

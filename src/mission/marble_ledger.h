@@ -45,11 +45,14 @@ class MarbleLedger {
   /// Not a marble (mission.reject_unround_marbles): never pending again.
   void reject(int marble);
   /// One more scan in a row on which the marble's lidar returns were not round (returns how
-  /// many), or a round one (the count starts over).
+  /// many), or a round one: the count starts over, or with `leak` goes down by one (a red box
+  /// seen at a corner looks round now and then). `tight`: the returns' circle fitted them
+  /// closely (mission.round_fit_max_rms_m).
   int addUnround(int marble);
-  void round(int marble);
-  /// Whether the marble's returns were round on some scan (round() was called for it).
-  bool judgedRound(std::size_t marble) const;
+  void round(int marble, bool tight, bool leak);
+  /// Whether the marble's returns were round on some scan, or with `by_tight_majority` on at
+  /// least two scans with a close fit and on more such scans than not round.
+  bool judgedRound(std::size_t marble, bool by_tight_majority) const;
   /// A marble given up is pending again.
   void reopen(int marble);
   /// Marbles counted collected that have been seen fetch_min_observations + 1 more times since
@@ -63,9 +66,14 @@ class MarbleLedger {
                      int min_observations) const;
   int fetch_min_observations_;
   std::vector<MarbleTask> tasks_;
-  std::vector<int> done_observations_;      // per marble: its observations when counted done
-  std::vector<int> unround_;                // per marble: scans in a row its returns were not round
-  std::vector<std::uint8_t> judged_round_;  // per marble: its returns were round on some scan
+  std::vector<int> done_observations_;  // per marble: its observations when counted done
+  struct RoundVotes {
+    int unround_streak = 0;  ///< scans in a row (or net, with leak) the returns were not round
+    int unround = 0;         ///< scans the returns were not round
+    int round = 0;           ///< scans they were
+    int tight_round = 0;     ///< ... with a close fit
+  };
+  std::vector<RoundVotes> round_votes_;  // per marble
 };
 
 }  // namespace marblebot::mission_detail

@@ -116,6 +116,18 @@ constexpr double kRoundCheckMinShare = 0.5;
 // to 0.4 m off (office_8 seed 4 of issue #19's runs), and the see-through check must judge the
 // marble where it is.
 constexpr double kReturnsCentreMaxOffsetM = 0.5;
+// What the lidar says of a mapped marble on one scan (mission.reject_unround_marbles): whether
+// its returns are round, and how closely the circle of its radius fitted them (RMS, m; infinite
+// when there was no fit).
+struct RoundVerdict {
+  bool round = false;
+  double fit_rms_m = std::numeric_limits<double>::infinity();
+};
+// With mission.round_fit_max_rms_m, a fitted radius off the marble's says it is not a marble only
+// from returns spanning at least this (m): on a shorter arc the lidar's noise puts the fit of a
+// true marble at 0.3 m now and then (in 8 of issue #19's realistic runs, 65% of the true
+// marbles' verdicts so came from arcs under 0.45 m, against 22% of the red boxes' and drums').
+constexpr double kRadiusVerdictMinChordM = 0.45;
 // Returns spanning less than this (m) are too short an arc to tell a circle's radius by.
 constexpr double kRoundCheckMinChordM = 0.3;
 // A marble is solid: this many beams that pass through the disc its radius less
@@ -796,11 +808,13 @@ struct Mission::Impl {
     const Pose2 scanner = belief.pose.compose(scan.mount);
     for (std::size_t i = 0; i < mapped.size(); ++i) {
       if (ledger.task(i) != mission_detail::MarbleTask::kPending) continue;
-      const std::optional<bool> round = returnsRound(scan, scanner, mapped[i].position);
+      const std::optional<RoundVerdict> round = returnsRound(scan, scanner, mapped[i].position);
       if (!round) continue;  // cannot tell from here
       const int marble = static_cast<int>(i);
-      if (*round) {
-        ledger.round(marble);
+      if (round->round) {
+        const double tight_rms = rules().round_fit_max_rms_m;
+        ledger.round(marble, tight_rms <= 0.0 || round->fit_rms_m <= tight_rms,
+                     rules().reject_unround_leak);
         continue;
       }
       if (ledger.addUnround(marble) < rules().reject_unround_scans) continue;
@@ -866,7 +880,8 @@ struct Mission::Impl {
     return count;
   }
 
-  std::optional<bool> returnsRound(const LaserScan& scan, const Pose2& scanner, Point2 at) const {
+  std::optional<RoundVerdict> returnsRound(const LaserScan& scan, const Pose2& scanner,
+                                           Point2 at) const {
     const double r = setup.vision.marble_radius_m;
     const double d = distance(Point2{scanner.x, scanner.y}, at);
     if (d > kRoundCheckRangeM || d < r + kRoundCheckNearM) return std::nullopt;
@@ -886,18 +901,26 @@ struct Mission::Impl {
     const bool enough = static_cast<int>(near.size()) >= kRoundCheckMinReturns;
     const Point2 centre = enough ? returnsCentre(near, at) : at;
     if (beamsThrough(scan, scanner, centre, r - kSeeThroughMarginM) >= kSeeThroughMinBeams)
-      return false;
+      return RoundVerdict{};
     if (!enough) return std::nullopt;
     std::vector<Point2> on_surface;
     for (const Point2& p : near)
       if (std::abs(distance(p, centre) - r) <= kRoundCheckSurfaceM) on_surface.push_back(p);
-    if (static_cast<double>(on_surface.size()) < kRoundCheckMinShare * near.size()) return false;
+    if (static_cast<double>(on_surface.size()) < kRoundCheckMinShare * near.size())
+      return RoundVerdict{};
     // Those on the surface are a circle of the marble's radius, not the face of something smaller
     // (a red cylinder taken for a marble is mapped beyond its centre, its face near the radius);
     // from a short arc that cannot be told (a marble beside a wall shows a sliver).
     if (!longArc(on_surface)) return std::nullopt;
     const std::optional<mission_detail::CircleFit> fit = mission_detail::fitCircle(on_surface);
-    return !fit || std::abs(fit->radius_m - r) <= rules().blocked_marble_radius_tolerance_m;
+    if (fit && std::abs(fit->radius_m - r) > rules().blocked_marble_radius_tolerance_m) {
+      // With round_fit_max_rms_m, a radius from an arc too short to tell it by is no verdict.
+      const auto [a, b] = mission_detail::farthestPair(on_surface);
+      if (rules().round_fit_max_rms_m > 0.0 && distance(a, b) < kRadiusVerdictMinChordM)
+        return std::nullopt;
+      return RoundVerdict{};
+    }
+    return RoundVerdict{true, fit ? fit->rms_m : std::numeric_limits<double>::infinity()};
   }
 
   // mission.blocked_passages: blockages the lidar now sees through (someone who stood in the way)
@@ -950,7 +973,8 @@ struct Mission::Impl {
     std::vector<Point2> masked;
     for (std::size_t i = 0; i < mapped.size(); ++i) {
       const bool goal = goal_kind == GoalKind::kMarble && goal_id == static_cast<int>(i);
-      if (ledger.task(i) == mission_detail::MarbleTask::kPending && (goal || ledger.judgedRound(i)))
+      if (ledger.task(i) == mission_detail::MarbleTask::kPending &&
+          (goal || ledger.judgedRound(i, rules().round_fit_max_rms_m > 0.0)))
         masked.push_back(mapped[i].position);
     }
     return masked;

@@ -552,6 +552,93 @@ TEST(Mission, AvoidanceMasksOnlyMarblesFoundRoundWhenAsked) {
     }
 }
 
+// A robot that passes a red box (0.56 x 0.50 m, as the realistic world draws them) sees it from
+// changing sides: the marble the detector took it for is mapped 2.5 m ahead, and the box stands
+// before that place turned 0.7 rad off its diagonal on one scan in five (a face nearly square
+// on: the returns lie along the marble's surface but fit no circle, which counts as round) and
+// square to its diagonal on the others (a corner: the circle fitted is 0.24 m, not round). As
+// in office_4 seed 1 and office_5 seed 5 of issue #19, where the robot drove into such red
+// things, the count of unround scans in a row never reaches reject_unround_scans; and one round
+// scan is enough to mask the box from avoidance.
+struct RedBoxPass {
+  MissionSetup s = setup();
+  Harness h;
+  Point2 direction, mapped;
+  explicit RedBoxPass(MissionSetup with) : s(with), h(straightOnly(true), with) {
+    h.decide();
+    EXPECT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+    const double heading = std::atan2(h.goal().y - h.pose.y, h.goal().x - h.pose.x);
+    h.pose.theta = heading;
+    direction = {std::cos(heading), std::sin(heading)};
+    const Pose2 scanner = h.pose.compose(scanOn(h.grid, h.pose).mount);
+    h.frame({{scanner.x + 2.5 * direction.x, scanner.y + 2.5 * direction.y}});
+    h.frame({{scanner.x + 2.5 * direction.x, scanner.y + 2.5 * direction.y}});
+    EXPECT_EQ(h.marbles.marbles().size(), 1u);
+    mapped = h.marbles.marbles().at(0).position;
+  }
+  // The box (or, `box` false, a true marble at the mapped place), turned `turn_rad` off
+  // square to the line of sight along its diagonal.
+  LaserScan scan(bool box, double turn_rad) const {
+    if (!box) return test_scans::scanOf(h.grid, h.pose, {{mapped, 0.5}});
+    const double heading = std::atan2(direction.y, direction.x);
+    const test_scans::Box red{{mapped.x - 0.2 * direction.x, mapped.y - 0.2 * direction.y},
+                              0.28,
+                              0.25,
+                              heading + std::atan2(0.25, 0.28) + turn_rad};
+    return test_scans::scanOf(h.grid, h.pose, {}, {red});
+  }
+  // `cycles` times: four scans of the corner, one of the face.
+  void pass(bool box, int cycles) {
+    for (int c = 0; c < cycles; ++c) {
+      for (int k = 0; k < 4; ++k) h.decideOn(scan(box, 0.0));
+      h.decideOn(scan(box, 0.7));
+    }
+  }
+};
+
+// mission.round_fit_max_rms_m: round means a close fit on two scans, and on more scans than not
+// round; the box's face fits no circle, so it is not judged round and when the robot comes
+// close (its face 0.35 m ahead) avoidance takes over. A true marble's returns fit exactly and it
+// stays masked.
+TEST(Mission, ARedBoxRoundNowAndThenIsNotMaskedWhenRoundNeedsACloseFit) {
+  for (const double max_rms : {0.0, 0.02})
+    for (const bool box : {false, true}) {
+      MissionSetup s = setup();
+      s.mission.reject_unround_marbles = true;
+      s.mission.mask_only_round_marbles = true;
+      s.mission.round_fit_max_rms_m = max_rms;
+      RedBoxPass p(s);
+      p.pass(box, 2);
+      const Pose2 scanner = p.h.pose.compose(scanOn(p.h.grid, p.h.pose).mount);
+      const double closer = distance(Point2{scanner.x, scanner.y}, p.mapped) - 0.85;
+      p.h.pose.x += closer * p.direction.x;
+      p.h.pose.y += closer * p.direction.y;
+      p.h.decideOn(p.scan(box, 0.0));
+      EXPECT_FALSE(p.h.mission.marbleRejected(0));
+      EXPECT_EQ(p.h.mission.counters().avoidance_ticks, max_rms > 0.0 && box ? 1 : 0)
+          << max_rms << box;
+    }
+}
+
+// mission.reject_unround_leak: a round scan takes one off the count instead of starting it over,
+// so the box, unround on four scans in five, is dropped on the third cycle (4 up and 1 down a
+// cycle: 10 is reached on its fourth unround scan); a true marble never is.
+TEST(Mission, ARedBoxRoundNowAndThenIsDroppedWhenRoundScansOnlyLeak) {
+  for (const bool leak : {false, true})
+    for (const bool box : {false, true}) {
+      MissionSetup s = setup();
+      s.mission.reject_unround_marbles = true;
+      s.mission.reject_unround_leak = leak;
+      RedBoxPass p(s);
+      p.pass(box, 2);
+      EXPECT_FALSE(p.h.mission.marbleRejected(0)) << leak << box;  // 7 at most
+      p.pass(box, 1);
+      EXPECT_EQ(p.h.mission.marbleRejected(0), leak && box) << leak << box;
+      p.pass(box, 4);
+      EXPECT_EQ(p.h.mission.marbleRejected(0), leak && box) << leak << box;
+    }
+}
+
 // A marble mapped at (3, 1), seen twice (worth fetching), under the marble check
 // (mission.reject_unround_marbles) for `scans` decisions on the scan `scan_of(grid, pose,
 // mapped)` casts; whether it was dropped.

@@ -429,6 +429,14 @@ struct MissionConfig {
   /// box or cylinder taken for a marble, mapped from afar) is avoided like any obstacle. Off:
   /// every pending marble is masked (the robot may touch one it passes, collecting it).
   bool mask_only_round_marbles = false;
+  /// With mask_only_round_marbles: above 0, a marble counts as found round only when its
+  /// returns' circle fitted them within this RMS (m) on at least two scans and on more scans
+  /// than they were not round. A red box seen at a corner fits a circle of the marble's
+  /// radius now and then, loosely (RMS 0.03-0.06 m; a marble's 0.004-0.02 m). 0: round once.
+  double round_fit_max_rms_m = 0.0;
+  /// With reject_unround_marbles: a scan on which the returns are round takes one off the count
+  /// of scans in a row that were not, instead of starting it over (false: starts over).
+  bool reject_unround_leak = false;
   double marble_mask_margin_m =
       0.2;                       ///< lidar returns this close to a mapped marble are not obstacles
   double stuck_window_s = 10.0;  ///< moved less than stuck_distance_m in this: stuck
