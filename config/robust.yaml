@@ -25,7 +25,8 @@ mission:
   # box or a 0.35 m red drum fits a circle of the marble's radius now and then, loosely or from
   # one side, and one such scan masked it (office_4 seed 1 and office_5 seed 5 drove into them).
   # Replayed on the verdicts of 8 realistic runs, 158 of 158 true marbles were judged round so,
-  # none of 13 false ones. A radius off the marble's from an arc under 0.45 m is then no verdict.
+  # none of 13 false ones. A close fit of a radius off the marble's to an arc under 0.45 m is then
+  # no verdict (a true marble's short arc fits 0.3 m now and then); a loose one is still unround.
   round_fit_max_rms_m: 0.02
   # A leg that cannot keep the wide clearance everywhere (one narrow door on the way) still keeps
   # toward it wherever the map allows: a metre at the bare clearance costs 3 m, so paths take the

@@ -123,10 +123,10 @@ struct RoundVerdict {
   bool round = false;
   double fit_rms_m = std::numeric_limits<double>::infinity();
 };
-// With mission.round_fit_max_rms_m, a fitted radius off the marble's says it is not a marble only
-// from returns spanning at least this (m): on a shorter arc the lidar's noise puts the fit of a
-// true marble at 0.3 m now and then (in 8 of issue #19's realistic runs, 65% of the true
-// marbles' verdicts so came from arcs under 0.45 m, against 22% of the red boxes' and drums').
+// With mission.round_fit_max_rms_m, a close fit of a radius off the marble's says it is not a
+// marble only from returns spanning at least this (m): on a shorter arc the lidar's noise puts
+// the fit of a true marble at 0.3 m now and then, closely (office_5 seed 1: 0.3-0.35 m, RMS
+// 0.01 m, from 0.8 m), where a red box's corner fits 0.12 m loosely (RMS 0.05 m).
 constexpr double kRadiusVerdictMinChordM = 0.45;
 // Returns spanning less than this (m) are too short an arc to tell a circle's radius by.
 constexpr double kRoundCheckMinChordM = 0.3;
@@ -914,9 +914,11 @@ struct Mission::Impl {
     if (!longArc(on_surface)) return std::nullopt;
     const std::optional<mission_detail::CircleFit> fit = mission_detail::fitCircle(on_surface);
     if (fit && std::abs(fit->radius_m - r) > rules().blocked_marble_radius_tolerance_m) {
-      // With round_fit_max_rms_m, a radius from an arc too short to tell it by is no verdict.
+      // With round_fit_max_rms_m, a close fit of another radius to an arc too short to tell the
+      // radius by is no verdict; a loose one says the returns are not a circle at all.
+      const double max_rms = rules().round_fit_max_rms_m;
       const auto [a, b] = mission_detail::farthestPair(on_surface);
-      if (rules().round_fit_max_rms_m > 0.0 && distance(a, b) < kRadiusVerdictMinChordM)
+      if (max_rms > 0.0 && distance(a, b) < kRadiusVerdictMinChordM && fit->rms_m <= max_rms)
         return std::nullopt;
       return RoundVerdict{};
     }
