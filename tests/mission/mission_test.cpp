@@ -639,6 +639,38 @@ TEST(Mission, ARedBoxRoundNowAndThenIsDroppedWhenRoundScansOnlyLeak) {
     }
 }
 
+// mission.round_fit_max_rms_m and an arc too short to tell a radius by (under 0.45 m): a red
+// cylinder of radius 0.2 m whose face stands where the marble's would shows an arc of 0.32 m
+// that a circle of 0.2 m fits exactly, which is no verdict (a true marble's short arc fits 0.3 m
+// now and then under the lidar's noise). The same returns made ragged, 4 cm short and long on
+// alternate beams (a red box's corner or clutter under noise, as in office_4 seed 2 of issue
+// #19), fit 0.13 m loosely (RMS 0.037 m), which still says not round. Without the key both are
+// not round and dropped after reject_unround_scans scans.
+TEST(Mission, AShortArcOfAnotherRadiusIsNoVerdictOnlyWhenACircleFitsItClosely) {
+  for (const double max_rms : {0.0, 0.02})
+    for (const bool ragged : {false, true}) {
+      MissionSetup s = setup();
+      s.mission.reject_unround_marbles = true;
+      s.mission.round_fit_max_rms_m = max_rms;
+      Harness h(straightOnly(), s);
+      h.frame({{3.0, 1.0}});
+      h.frame({{3.0, 1.0}});
+      ASSERT_EQ(h.marbles.marbles().size(), 1u);
+      const Point2 mapped = h.marbles.marbles()[0].position;
+      const Pose2 scanner = h.pose.compose(scanOn(h.grid, h.pose).mount);
+      const double heading = std::atan2(mapped.y - scanner.y, mapped.x - scanner.x);
+      const double radius = 0.2, short_of_mapped = s.vision.marble_radius_m - radius;
+      const Point2 centre{mapped.x - short_of_mapped * std::cos(heading),
+                          mapped.y - short_of_mapped * std::sin(heading)};
+      LaserScan scan = test_scans::scanOf(h.grid, h.pose, {{centre, radius}});
+      if (ragged)
+        for (std::size_t k = 0; k < scan.ranges.size(); ++k)
+          scan.ranges[k] += k % 2 == 0 ? 0.04 : -0.04;
+      for (int k = 0; k < s.mission.reject_unround_scans + 5; ++k) h.decideOn(scan);
+      EXPECT_EQ(h.mission.marbleRejected(0), ragged || max_rms == 0.0) << max_rms << ragged;
+    }
+}
+
 // A marble mapped at (3, 1), seen twice (worth fetching), under the marble check
 // (mission.reject_unround_marbles) for `scans` decisions on the scan `scan_of(grid, pose,
 // mapped)` casts; whether it was dropped.
