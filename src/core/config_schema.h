@@ -535,6 +535,9 @@ void visitMissionAvoidanceKeys(ConfigT& c, Visitor& v) {
   v.field("reject_unround_leak", c.mission.reject_unround_leak, anyValue(),
           "reject_unround_marbles: a round scan takes one off the count of unround scans in a row "
           "instead of starting it over");
+  v.field("unmask_doubted_goal", c.mission.unmask_doubted_goal, anyValue(),
+          "mask_only_round_marbles: the goal marble is avoided like any obstacle while its returns "
+          "were not round on two scans and on more scans than round");
   v.field(
       "blocked_wait_s", c.mission.blocked_wait_s, between(0.0, 1e4),
       "blocked passages: with no path once a new one is marked, stand this long for it to clear "

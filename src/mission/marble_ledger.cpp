@@ -40,6 +40,12 @@ bool MarbleLedger::judgedRound(std::size_t marble, bool by_tight_majority) const
   return votes.tight_round >= 2 && votes.tight_round > votes.unround;
 }
 
+bool MarbleLedger::doubted(std::size_t marble) const {
+  if (marble >= round_votes_.size()) return false;
+  const RoundVotes& votes = round_votes_[marble];
+  return votes.unround >= 2 && votes.unround > votes.tight_round;
+}
+
 MarbleTask MarbleLedger::task(std::size_t marble) const {
   return marble < tasks_.size() ? tasks_[marble] : MarbleTask::kPending;
 }

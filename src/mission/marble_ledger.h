@@ -53,6 +53,9 @@ class MarbleLedger {
   /// Whether the marble's returns were round on some scan, or with `by_tight_majority` on at
   /// least two scans with a close fit and on more such scans than not round.
   bool judgedRound(std::size_t marble, bool by_tight_majority) const;
+  /// Whether the marble's returns were not round on at least two scans and on more scans than
+  /// they were round closely (mission.unmask_doubted_goal).
+  bool doubted(std::size_t marble) const;
   /// A marble given up is pending again.
   void reopen(int marble);
   /// Marbles counted collected that have been seen fetch_min_observations + 1 more times since

@@ -966,7 +966,8 @@ struct Mission::Impl {
   }
 
   // The mapped marbles avoidance leaves out of its scan: those still to fetch, or with
-  // mission.mask_only_round_marbles the goal marble and those the lidar found round.
+  // mission.mask_only_round_marbles the goal marble and those the lidar found round (and with
+  // mission.unmask_doubted_goal the goal only while the lidar does not doubt it).
   std::vector<Point2> maskedMarbles() const {
     if (!marble_map) return {};
     const std::vector<MappedMarble>& mapped = marble_map->marbles();
@@ -974,7 +975,8 @@ struct Mission::Impl {
       return ledger.pendingPositions(mapped);
     std::vector<Point2> masked;
     for (std::size_t i = 0; i < mapped.size(); ++i) {
-      const bool goal = goal_kind == GoalKind::kMarble && goal_id == static_cast<int>(i);
+      const bool goal = goal_kind == GoalKind::kMarble && goal_id == static_cast<int>(i) &&
+                        !(rules().unmask_doubted_goal && ledger.doubted(i));
       if (ledger.task(i) == mission_detail::MarbleTask::kPending &&
           (goal || ledger.judgedRound(i, rules().round_fit_max_rms_m > 0.0)))
         masked.push_back(mapped[i].position);

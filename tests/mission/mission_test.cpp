@@ -671,6 +671,62 @@ TEST(Mission, AShortArcOfAnotherRadiusIsNoVerdictOnlyWhenACircleFitsItClosely) {
     }
 }
 
+// mission.unmask_doubted_goal: a red box taken for a marble (as RedBoxPass draws it, seen at a
+// corner: not round) and fetched. Seen from 2 m on three scans, too few to drop it, it is
+// doubted; when the robot comes close (the corner 0.35 m ahead) avoidance takes over with the
+// key, where the goal used to be masked and driven into (office_4 seed 1 of issue #19, a red
+// drum). A true marble fetched is not doubted and stays masked.
+TEST(Mission, AGoalMarbleWhoseReturnsAreNotRoundIsAvoidedWhenAsked) {
+  for (const bool unmask : {false, true})
+    for (const bool box : {false, true}) {
+      MissionSetup s = setup();
+      s.mission.reject_unround_marbles = true;
+      s.mission.mask_only_round_marbles = true;
+      s.mission.round_fit_max_rms_m = 0.02;
+      s.mission.reject_unround_scans = 100;  // doubted, not dropped
+      s.mission.unmask_doubted_goal = unmask;
+      Harness h(straightOnly(true), s);
+      const Point2 seen{6.5, 4.5};
+      h.decide();
+      h.followPath(MissionPhase::kDriveToNode);
+      h.frame({seen});
+      h.pose.theta += 0.3;
+      h.frame({seen});
+      ASSERT_EQ(h.marbles.marbles().size(), 1u);
+      const Point2 mapped = h.marbles.marbles()[0].position;
+      const double heading = std::atan2(mapped.y - h.pose.y, mapped.x - h.pose.x);
+      // The lidar sees what stands at the mapped place: the marble, or the box turned with its
+      // corner to where the robot comes from.
+      const auto scan = [&] {
+        if (!box) return test_scans::scanOf(h.grid, h.pose, {{mapped, 0.5}});
+        const test_scans::Box red{
+            {mapped.x - 0.2 * std::cos(heading), mapped.y - 0.2 * std::sin(heading)},
+            0.28,
+            0.25,
+            heading + std::atan2(0.25, 0.28)};
+        return test_scans::scanOf(h.grid, h.pose, {}, {red});
+      };
+      while (h.mission.phase() == MissionPhase::kLookAround) {
+        h.pose.theta = normalizeAngle(h.pose.theta + 0.4);
+        h.decideOn(scan());
+      }
+      ASSERT_EQ(h.mission.phase(), MissionPhase::kFetchMarble);
+      const auto short_of_mapped = [&](double d) {
+        return Pose2{mapped.x - d * std::cos(heading), mapped.y - d * std::sin(heading), heading};
+      };
+      h.pose = short_of_mapped(2.0);
+      for (int k = 0; k < 3; ++k) h.decideOn(scan());
+      ASSERT_FALSE(h.mission.marbleRejected(0));
+      const int before = h.mission.counters().avoidance_ticks;
+      // The scanner (0.1 m ahead of the centre) 0.925 m short of the mapped place: the box's
+      // corner, 0.575 m short of it, is 0.35 m ahead.
+      h.pose = short_of_mapped(1.025);
+      h.decideOn(scan());
+      EXPECT_EQ(h.mission.counters().avoidance_ticks - before, unmask && box ? 1 : 0)
+          << unmask << box;
+    }
+}
+
 // A marble mapped at (3, 1), seen twice (worth fetching), under the marble check
 // (mission.reject_unround_marbles) for `scans` decisions on the scan `scan_of(grid, pose,
 // mapped)` casts; whether it was dropped.

@@ -437,6 +437,11 @@ struct MissionConfig {
   /// With reject_unround_marbles: a scan on which the returns are round takes one off the count
   /// of scans in a row that were not, instead of starting it over (false: starts over).
   bool reject_unround_leak = false;
+  /// With mask_only_round_marbles: the marble being fetched is masked too, unless its returns
+  /// were not round on at least two scans and on more scans than they were (closely) round: a
+  /// red drum or box taken for a marble and fetched is then avoided like any obstacle, not
+  /// driven into (false: the goal is always masked).
+  bool unmask_doubted_goal = false;
   double marble_mask_margin_m =
       0.2;                       ///< lidar returns this close to a mapped marble are not obstacles
   double stuck_window_s = 10.0;  ///< moved less than stuck_distance_m in this: stuck
