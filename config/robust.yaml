@@ -28,6 +28,10 @@ mission:
   # none of 13 false ones. A close fit of a radius off the marble's to an arc under 0.45 m is then
   # no verdict (a true marble's short arc fits 0.3 m now and then); a loose one is still unround.
   round_fit_max_rms_m: 0.02
+  # The marble being fetched is avoided like any obstacle once its returns were not round on
+  # two scans and on more scans than closely round: office_4 seed 1 drove into a red drum it was
+  # fetching as a marble (with this, no collision there, nor in office_5 seeds 1 and 2).
+  unmask_doubted_goal: true
   # A leg that cannot keep the wide clearance everywhere (one narrow door on the way) still keeps
   # toward it wherever the map allows: a metre at the bare clearance costs 3 m, so paths take the
   # middle of doors and round corners wide instead of grazing them at robot radius + 0.05 m.
