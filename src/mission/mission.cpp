@@ -975,10 +975,10 @@ struct Mission::Impl {
       return ledger.pendingPositions(mapped);
     std::vector<Point2> masked;
     for (std::size_t i = 0; i < mapped.size(); ++i) {
-      const bool goal = goal_kind == GoalKind::kMarble && goal_id == static_cast<int>(i) &&
-                        !(rules().unmask_doubted_goal && ledger.doubted(i));
+      const bool goal = goal_kind == GoalKind::kMarble && goal_id == static_cast<int>(i);
+      const bool masked_goal = goal && !(rules().unmask_doubted_goal && ledger.doubted(i));
       if (ledger.task(i) == mission_detail::MarbleTask::kPending &&
-          (goal || ledger.judgedRound(i, rules().round_fit_max_rms_m > 0.0)))
+          (masked_goal || ledger.judgedRound(i, rules().round_fit_max_rms_m > 0.0)))
         masked.push_back(mapped[i].position);
     }
     return masked;
