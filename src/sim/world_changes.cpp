@@ -8,17 +8,11 @@
 #include <vector>
 
 #include "marblebot/core/random.h"
+#include "marblebot/map/doorways.h"
 
 namespace marblebot {
 namespace {
 
-// Door geometry (m): the gap's width, the thickest wall, how far the wall must run on past each
-// end of the gap and the free space needed on both sides of it.
-constexpr double kDoorMinWidthM = 0.6;
-constexpr double kDoorMaxWidthM = 1.4;
-constexpr double kDoorMaxWallThicknessM = 0.5;
-constexpr double kDoorWallRunM = 0.3;
-constexpr double kDoorFreeDepthM = 1.0;
 // A closed door must leave the start connected to this share of the places it reached before,
 // where a place is a free cell the robot's centre can be on with kDoorPassageMarginM to spare
 // beyond its radius (a planner keeps a margin: a squeeze it cannot plan through is no way).
@@ -32,121 +26,12 @@ constexpr int kObstacleMinCells = 8;
 constexpr double kStartKeepOutM = 2.0;
 constexpr int kAttemptsPerChange = 30;
 
-// Cells of the grid seen along one of the two axes: (u, v) is (col, row) for gaps along a row
-// and (row, col) for gaps along a column.
-struct AxisView {
-  const OccupancyGrid& grid;
-  bool along_rows;
-  int uSize() const { return along_rows ? grid.cols() : grid.rows(); }
-  int vSize() const { return along_rows ? grid.rows() : grid.cols(); }
-  CellIndex cell(int u, int v) const { return along_rows ? CellIndex{u, v} : CellIndex{v, u}; }
-  bool free(int u, int v) const { return grid.isFree(cell(u, v)); }
-  bool wall(int u, int v) const {
-    const CellIndex c = cell(u, v);
-    return grid.contains(c) && grid.at(c) == CellState::kOccupied;
-  }
-};
-
 int cellsFor(double metres, double resolution) {
   return std::max(1, static_cast<int>(std::lround(metres / resolution)));
 }
 
-// Non-free cells of the wall at (u, v) across the axis (v - k .. v + k), with (u, v) itself.
-int wallThicknessAcross(const AxisView& g, int u, int v, int limit) {
-  int thickness = 1;
-  for (int k = 1; k <= limit && g.wall(u, v - k); ++k) ++thickness;
-  for (int k = 1; k <= limit && g.wall(u, v + k); ++k) ++thickness;
-  return thickness;
-}
-
-bool freeRunAcross(const AxisView& g, int u, int v, int step, int cells) {
-  for (int k = 1; k <= cells; ++k)
-    if (!g.free(u, v + step * k)) return false;
-  return true;
-}
-
-bool wallRunsOn(const AxisView& g, int u, int v, int step, int cells) {
-  for (int k = 0; k < cells; ++k)
-    if (!g.wall(u + step * k, v)) return false;
-  return true;
-}
-
-// One gap of a door: cells u0..u1 of line v.
-struct Gap {
-  int u0, u1, v;
-};
-
-// The gaps of doors along every line of one axis.
-std::vector<Gap> doorGaps(const AxisView& g) {
-  const double res = g.grid.resolution();
-  const int min_w = cellsFor(kDoorMinWidthM, res), max_w = cellsFor(kDoorMaxWidthM, res);
-  const int max_thick = cellsFor(kDoorMaxWallThicknessM, res);
-  const int run_on = cellsFor(kDoorWallRunM, res), depth = cellsFor(kDoorFreeDepthM, res);
-  std::vector<Gap> gaps;
-  for (int v = 0; v < g.vSize(); ++v) {
-    int u = 0;
-    while (u < g.uSize()) {
-      if (!g.free(u, v)) {
-        ++u;
-        continue;
-      }
-      const int u0 = u;
-      while (u < g.uSize() && g.free(u, v)) ++u;
-      const int u1 = u - 1, width = u1 - u0 + 1;
-      if (width < min_w || width > max_w || !g.wall(u0 - 1, v) || !g.wall(u1 + 1, v)) continue;
-      if (!wallRunsOn(g, u0 - 1, v, -1, run_on) || !wallRunsOn(g, u1 + 1, v, +1, run_on)) continue;
-      if (wallThicknessAcross(g, u0 - 1, v, max_thick) > max_thick ||
-          wallThicknessAcross(g, u1 + 1, v, max_thick) > max_thick)
-        continue;
-      const int middle = (u0 + u1) / 2;
-      if (!freeRunAcross(g, middle, v, -1, depth) || !freeRunAcross(g, middle, v, +1, depth))
-        continue;
-      gaps.push_back({u0, u1, v});
-    }
-  }
-  return gaps;
-}
-
-// A door: the gaps of consecutive lines through one wall.
-struct Door {
-  bool along_rows;
-  std::vector<Gap> gaps;
-};
-
-std::vector<Door> groupGaps(const std::vector<Gap>& gaps, bool along_rows) {
-  std::vector<Door> doors;
-  for (const Gap& gap : gaps) {
-    bool joined = false;
-    for (Door& d : doors) {
-      const Gap& last = d.gaps.back();
-      if (last.v + 1 == gap.v && gap.u0 <= last.u1 && gap.u1 >= last.u0) {
-        d.gaps.push_back(gap);
-        joined = true;
-        break;
-      }
-    }
-    if (!joined) doors.push_back({along_rows, {gap}});
-  }
-  return doors;
-}
-
-std::vector<Door> mapDoors(const OccupancyGrid& map) {
-  std::vector<Door> doors = groupGaps(doorGaps({map, true}), true);
-  const std::vector<Door> across = groupGaps(doorGaps({map, false}), false);
-  doors.insert(doors.end(), across.begin(), across.end());
-  return doors;
-}
-
-ClosedDoor doorEnds(const OccupancyGrid& map, const Door& door) {
-  const Gap& g = door.gaps[door.gaps.size() / 2];
-  const AxisView view{map, door.along_rows};
-  return {map.cellCentre(view.cell(g.u0, g.v)), map.cellCentre(view.cell(g.u1, g.v))};
-}
-
-void fillDoor(OccupancyGrid& grid, const Door& door) {
-  const AxisView view{grid, door.along_rows};
-  for (const Gap& g : door.gaps)
-    for (int u = g.u0; u <= g.u1; ++u) grid.set(view.cell(u, g.v), CellState::kOccupied);
+void fillDoor(OccupancyGrid& grid, const Doorway& door) {
+  for (const CellIndex& c : door.cells) grid.set(c, CellState::kOccupied);
 }
 
 // Per cell (row-major): whether the robot's centre fits there with `clearance_m` to the walls.
@@ -162,24 +47,20 @@ std::vector<std::uint8_t> robotPlaces(const OccupancyGrid& grid, const DistanceF
 
 // Takes away the places within clearance_m of a door's cells (the door closed: exact for the
 // squares' centres, as the distance field's wall squares).
-void closeDoorPlaces(std::vector<std::uint8_t>& places, const OccupancyGrid& grid, const Door& door,
-                     double clearance_m) {
-  const AxisView view{grid, door.along_rows};
+void closeDoorPlaces(std::vector<std::uint8_t>& places, const OccupancyGrid& grid,
+                     const Doorway& door, double clearance_m) {
   const int reach = static_cast<int>(std::ceil(clearance_m / grid.resolution())) + 1;
-  for (const Gap& g : door.gaps)
-    for (int u = g.u0; u <= g.u1; ++u) {
-      const CellIndex d = view.cell(u, g.v);
-      for (int dr = -reach; dr <= reach; ++dr)
-        for (int dc = -reach; dc <= reach; ++dc) {
-          const CellIndex c{d.col + dc, d.row + dr};
-          if (!grid.contains(c)) continue;
-          // The gap from c's centre to the door square: |offset| - half a cell on each axis.
-          const double gx = std::max(0.0, std::abs(dc) - 0.5) * grid.resolution();
-          const double gy = std::max(0.0, std::abs(dr) - 0.5) * grid.resolution();
-          if (std::hypot(gx, gy) < clearance_m)
-            places[static_cast<std::size_t>(c.row) * grid.cols() + c.col] = 0;
-        }
-    }
+  for (const CellIndex& d : door.cells)
+    for (int dr = -reach; dr <= reach; ++dr)
+      for (int dc = -reach; dc <= reach; ++dc) {
+        const CellIndex c{d.col + dc, d.row + dr};
+        if (!grid.contains(c)) continue;
+        // The gap from c's centre to the door square: |offset| - half a cell on each axis.
+        const double gx = std::max(0.0, std::abs(dc) - 0.5) * grid.resolution();
+        const double gy = std::max(0.0, std::abs(dr) - 0.5) * grid.resolution();
+        if (std::hypot(gx, gy) < clearance_m)
+          places[static_cast<std::size_t>(c.row) * grid.cols() + c.col] = 0;
+      }
 }
 
 // The places 4-connected to `start` (none when it is not one), and how many they are.
@@ -221,7 +102,7 @@ bool nearStart(Point2 p, const Pose2& start) {
 void closeDoors(const OccupancyGrid& map, const DistanceField& field, const WorldConfig& w,
                 double robot_radius_m, const Pose2& start, RandomStream& random,
                 WorldChanges& out) {
-  std::vector<Door> doors = mapDoors(map);
+  std::vector<Doorway> doors = findDoorways(map);
   out.doors_found = static_cast<int>(doors.size());
   const int wanted = static_cast<int>(std::lround(w.closed_door_share * doors.size()));
   if (wanted == 0) return;
@@ -233,9 +114,9 @@ void closeDoors(const OccupancyGrid& map, const DistanceField& field, const Worl
   std::vector<std::uint8_t> places = robotPlaces(map, field, clearance);
   const int reachable_before = reachablePlaces(places, map, start_cell);
   int closed = 0;
-  for (const Door& door : doors) {
+  for (const Doorway& door : doors) {
     if (closed >= wanted) break;
-    const ClosedDoor ends = doorEnds(map, door);
+    const ClosedDoor ends{door.a, door.b};
     if (nearStart(ends.middle(), start)) continue;
     std::vector<std::uint8_t> trial = places;
     closeDoorPlaces(trial, map, door, clearance);
@@ -487,7 +368,7 @@ void placeDistractors(const OccupancyGrid& map, const DistanceField& field, cons
 
 std::vector<ClosedDoor> findDoors(const OccupancyGrid& map) {
   std::vector<ClosedDoor> ends;
-  for (const Door& d : mapDoors(map)) ends.push_back(doorEnds(map, d));
+  for (const Doorway& d : findDoorways(map)) ends.push_back({d.a, d.b});
   return ends;
 }
 
