@@ -227,6 +227,7 @@ mission:
   avoidance_min_beams: 1  # 2: an unexplained return engages avoidance only when a neighbouring beam's return backs it (within 0.1 m in range); 1: any return
   avoidance_on_spot_turns: true  # false: a turn on the spot is left as the path follower commands it (turning in place touches nothing new); true: avoidance shapes it too
   blocked_passages: true  # unexplained lidar returns across the path ahead, seen there a while (a closed door, a box; not a marble), are marked blocked in the planning map and the leg replanned
+  watch_doorways: false  # blocked passages: the map's doorways within lidar range whose beams end at them on 10 scans (a closed door) are marked blocked too, on the path or not
   blocked_corridor_margin_m: 0.1  # blocked passages: returns within the robot's radius plus this of the path count (m)
   blocked_look_ahead_m: 3.0  # blocked passages: how far along the path ahead returns count (m)
   blocked_min_width_m: 0.1  # blocked passages: the returns span at least this (m)

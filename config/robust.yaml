@@ -41,6 +41,11 @@ mission:
   # centre to the jambs, 0.054 m over the clearance, which fell between the coarse lattice's
   # nodes; the wing was given up (16 of 20 marbles; with this, 20).
   fine_lattice_cell_m: 0.05
+  # The map's doorways within lidar range are judged on every scan from the beams through them:
+  # one whose beams end at it on 10 scans (a closed door) is marked blocked wherever the robot
+  # is, not only when the path ahead runs into it. office_9 (seeds 1-5): 60 of 75 closed doors
+  # found instead of 55, no collision (2), median sim time 7197 s (7711 s).
+  watch_doorways: true
 control:
   # A corner the robot turns on the spot (more than turn_in_place_rad) is approached at
   # corner_speed_m_s, not at the 0.7 m/s the linear rule allows at 33 deg: the stop carried it

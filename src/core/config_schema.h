@@ -508,6 +508,9 @@ void visitMissionAvoidanceKeys(ConfigT& c, Visitor& v) {
   v.field("blocked_passages", c.mission.blocked_passages, anyValue(),
           "unexplained lidar returns across the path ahead, seen there a while (a closed door, a "
           "box; not a marble), are marked blocked in the planning map and the leg replanned");
+  v.field("watch_doorways", c.mission.watch_doorways, anyValue(),
+          "blocked passages: the map's doorways within lidar range whose beams end at them on 10 "
+          "scans (a closed door) are marked blocked too, on the path or not");
   v.field("blocked_corridor_margin_m", c.mission.blocked_corridor_margin_m, between(0.0, 10.0),
           "blocked passages: returns within the robot's radius plus this of the path count (m)");
   v.field("blocked_look_ahead_m", c.mission.blocked_look_ahead_m, aboveUpTo(0.0, 100.0),

@@ -216,6 +216,26 @@ std::optional<BlockedPassage> BlockedPassages::observe(double t_s, const LaserSc
 // so a beam through it meets the thing while it is there, from wherever it is seen; beams
 // through the marked cells themselves would pass them at a slant. Beams without a return say
 // nothing.
+std::optional<BlockedPassage> BlockedPassages::markCells(double t_s,
+                                                         const std::vector<CellIndex>& cells,
+                                                         Point2 a, Point2 b) {
+  BlockedPassage passage{t_s, a, b, 0, 0};
+  if (distanceToNearest(passage.middle(), rejected_) <= kSameBlockageM) return std::nullopt;
+  std::vector<CellIndex> marked;
+  for (const CellIndex& c : cells) {
+    if (!grid_.isFree(c)) continue;
+    grid_.set(c, CellState::kOccupied);
+    marked.push_back(c);
+  }
+  if (marked.empty()) return std::nullopt;
+  passage.cells_marked = static_cast<int>(marked.size());
+  marked_.push_back(std::move(marked));
+  field_ = DistanceField(grid_);
+  passages_.push_back(passage);
+  history_.push_back(passage);
+  return passage;
+}
+
 bool BlockedPassages::seenThrough(std::size_t passage, const LaserScan& scan,
                                   const Pose2& scanner) const {
   const std::vector<CellIndex>& cells = marked_[passage];

@@ -95,6 +95,11 @@ class BlockedPassages {
   std::optional<BlockedPassage> observe(double t_s, const LaserScan& scan, const Pose2& robot,
                                         const std::vector<Point2>& path_ahead,
                                         const std::vector<Point2>& pending);
+  /// Marks `cells` (those free in the planning map) as one blockage from a to b, found otherwise
+  /// than along the path (mission.watch_doorways: a doorway seen closed). nullopt when none of
+  /// the cells was free, or a blockage here was undone before (undoLast).
+  std::optional<BlockedPassage> markCells(double t_s, const std::vector<CellIndex>& cells, Point2 a,
+                                          Point2 b);
   /// Takes back the blockages the scan sees through (see the top of this file); returns them
   /// (the planning map changed when any).
   std::vector<BlockedPassage> clearSeenThrough(const LaserScan& scan, const Pose2& robot);

@@ -15,6 +15,7 @@
 
 #include "blocked_passages.h"
 #include "camera_schedule.h"
+#include "doorway_watch.h"
 #include "leg_planner.h"
 #include "marble_ledger.h"
 #include "marblebot/avoidance/avoidance_gate.h"
@@ -73,6 +74,7 @@ namespace {
 using mission_detail::BlockedPassage;
 using mission_detail::BlockedPassages;
 using mission_detail::CameraSchedule;
+using mission_detail::DoorwayWatch;
 using mission_detail::Leg;
 using mission_detail::LegPlanner;
 using mission_detail::MarbleLedger;
@@ -176,6 +178,15 @@ mission_detail::BlockedPassageOptions blockedPassageOptions(const MissionSetup& 
   return o;
 }
 
+// Doorways are judged as the blocked passages judge a marble's returns.
+mission_detail::DoorwayWatchOptions doorwayWatchOptions(const MissionSetup& s) {
+  mission_detail::DoorwayWatchOptions o;
+  o.marble_radius_m = s.vision.marble_radius_m;
+  o.marble_rms_m = s.mission.blocked_marble_rms_m;
+  o.marble_radius_tolerance_m = s.mission.blocked_marble_radius_tolerance_m;
+  return o;
+}
+
 // The camera's coverage as the rooms module assumed it (its range), with the field's edges
 // narrowed by the margin a marble's width needs to be detected whole.
 mission_detail::ViewCoverageOptions viewCoverageOptions(const MissionSetup& s) {
@@ -223,6 +234,8 @@ struct Mission::Impl {
     }
     if (rules().blocked_passages)
       blocked = std::make_unique<BlockedPassages>(grid, field, blockedPassageOptions(setup));
+    if (blocked && rules().watch_doorways)
+      doorway_watch = std::make_unique<DoorwayWatch>(grid, doorwayWatchOptions(setup));
     makeLegPlanner();
     if (options.avoidance)
       avoidance = std::make_unique<FuzzyAvoidance>(setup.avoidance, setup.robot);
@@ -521,6 +534,7 @@ struct Mission::Impl {
     if (phase == MissionPhase::kDone) return {};
     if (isLost(belief) && phase != MissionPhase::kRelocalize) stopToRelocalize(t, belief);
     if (blocked && !isLost(belief)) takeBackSeenThrough(t, belief, scan);
+    if (doorway_watch && !isLost(belief)) watchDoorways(t, belief, scan);
     if (rules().reject_unround_marbles && marble_map && !isLost(belief))
       rejectUnroundMarbles(t, belief, scan);
     switch (phase) {
@@ -764,30 +778,13 @@ struct Mission::Impl {
     const std::optional<BlockedPassage> found =
         blocked->observe(t, scan, belief.pose, ahead, pending);
     if (!found) return false;
+    makeLegPlanner();
+    if (!keepsTheWayToStart(
+            t, belief, *found,
+            "returns the map does not explain across the path at " + pointText(found->middle())))
+      return false;
     std::ostringstream text;
     text.precision(3);
-    makeLegPlanner();
-    // The robot came from its start through the world: marks that cut it off from there are
-    // wrong (or leave a gap narrower than the planner's clearance), whatever they look like.
-    // The new blockage is what the lidar sees now; the older ones (someone who has walked on
-    // while out of sight) are forgotten first, and found again where they still are.
-    const Point2 here{belief.pose.x, belief.pose.y};
-    if (!legs->plan(here, start_point).path && blocked->passages().size() > 1) {
-      const int forgotten = blocked->forgetAllButLast();
-      makeLegPlanner();
-      addEvent(t, "the blockage at " + pointText(found->middle()) + " and the " +
-                      std::to_string(forgotten) +
-                      " marked before would cut the robot off from its start: those " +
-                      "forgotten");
-    }
-    if (!legs->plan(here, start_point).path) {
-      blocked->undoLast();
-      makeLegPlanner();
-      text << "returns the map does not explain across the path at " << pointText(found->middle())
-           << " not marked blocked: the marks would cut the robot off from its start";
-      addEvent(t, text.str());
-      return false;
-    }
     ++counters.passages_blocked;
     text << "passage blocked at " << pointText(found->middle()) << ": " << found->returns
          << " lidar returns the map does not explain across the path, " << found->width()
@@ -798,6 +795,72 @@ struct Mission::Impl {
     goal_attempts = 0;
     startGoal(t, belief, goal_kind, goal_id, goal_point);
     return true;
+  }
+
+  // The robot came from its start through the world: marks that cut it off from there are
+  // wrong (or leave a gap narrower than the planner's clearance), whatever they look like.
+  // The new blockage (just marked, the leg planner remade) is what the lidar sees now; the older
+  // ones (someone who has walked on while out of sight) are forgotten first, and found again
+  // where they still are. Returns whether the new one stays marked; `what` names it.
+  bool keepsTheWayToStart(double t, const PoseBelief& belief, const BlockedPassage& found,
+                          const std::string& what) {
+    const Point2 here{belief.pose.x, belief.pose.y};
+    if (!legs->plan(here, start_point).path && blocked->passages().size() > 1) {
+      const int forgotten = blocked->forgetAllButLast();
+      makeLegPlanner();
+      addEvent(t, "the blockage at " + pointText(found.middle()) + " and the " +
+                      std::to_string(forgotten) +
+                      " marked before would cut the robot off from its start: those " +
+                      "forgotten");
+    }
+    if (legs->plan(here, start_point).path) return true;
+    blocked->undoLast();
+    makeLegPlanner();
+    addEvent(t, what + " not marked blocked: the marks would cut the robot off from its start");
+    return false;
+  }
+
+  // mission.watch_doorways: the map's doorways the lidar now confirms closed are marked blocked;
+  // a leg whose path ahead goes through one is replanned.
+  void watchDoorways(double t, const PoseBelief& belief, const LaserScan& scan) {
+    for (std::size_t i : doorway_watch->observe(t, scan, belief.pose, blocked->grid()))
+      markDoorwayClosed(t, belief, doorway_watch->doorways()[i]);
+  }
+
+  void markDoorwayClosed(double t, const PoseBelief& belief, const Doorway& door) {
+    const std::optional<BlockedPassage> found = blocked->markCells(t, door.cells, door.a, door.b);
+    if (!found) return;
+    makeLegPlanner();
+    const std::string what = "doorway at " + pointText(door.middle()) + " seen closed,";
+    if (!keepsTheWayToStart(t, belief, *found, what)) return;
+    ++counters.passages_blocked;
+    ++counters.doorways_seen_closed;
+    std::ostringstream text;
+    text.precision(3);
+    text << "doorway at " << pointText(door.middle())
+         << " seen closed: the lidar beams through its " << distance(door.a, door.b)
+         << " m opening end at it (a closed door): marked in the "
+         << "planning map (" << found->cells_marked << " cells)";
+    const bool through = pathAheadCrosses();
+    if (through) text << ", and the leg that led through it replanned";
+    addEvent(t, text.str());
+    if (!through) return;
+    goal_attempts = 0;
+    startGoal(t, belief, goal_kind, goal_id, goal_point);
+  }
+
+  // Whether the path being followed, from the robot on, now passes closer to a wall of the
+  // planning map than the robot's radius (through a passage just marked).
+  bool pathAheadCrosses() const {
+    if ((phase != MissionPhase::kDriveToNode && phase != MissionPhase::kFetchMarble) ||
+        goal_kind == GoalKind::kNone)
+      return false;
+    const std::vector<Point2>& path = follower.path();
+    const double progress = pathLength(path) - follower.remainingDistance();
+    for (const Point2& p : mission_detail::pathSamplesAhead(
+             path, progress, follower.remainingDistance(), kPassageSampleStepM))
+      if (planningField().atWorld(p) < setup.robot.radius_m) return true;
+    return false;
   }
 
   // mission.reject_unround_marbles: each pending marble near enough to the scanner is checked
@@ -1071,7 +1134,8 @@ struct Mission::Impl {
   MarbleLedger ledger;
   AvoidanceGate gate;
   CameraSchedule camera;
-  std::unique_ptr<BlockedPassages> blocked;  ///< mission.blocked_passages: the planning map
+  std::unique_ptr<BlockedPassages> blocked;     ///< mission.blocked_passages: the planning map
+  std::unique_ptr<DoorwayWatch> doorway_watch;  ///< mission.watch_doorways
   std::unique_ptr<LegPlanner> legs;
   double planning_s_before = 0.0;  ///< wall seconds planned by the leg planners replaced
   std::vector<int> later_nodes;    ///< left for the route's end (behind a blockage)

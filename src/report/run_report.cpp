@@ -88,6 +88,12 @@ std::string summaryJson(const RunSummary& s) {
   j["collision_log"] = collisions;
   nlohmann::ordered_json world = nlohmann::ordered_json::object();
   for (const auto& [name, value] : s.world) world[name] = value;
+  if (!s.closed_doors.empty()) {
+    nlohmann::ordered_json doors = nlohmann::ordered_json::array();
+    for (const RunSummary::ClosedDoorRecord& d : s.closed_doors)
+      doors.push_back({{"x", d.middle.x}, {"y", d.middle.y}, {"found", d.found}});
+    world["closed_doors"] = doors;
+  }
   j["world"] = world;
   if (s.has_mission) {
     nlohmann::ordered_json mission = nlohmann::ordered_json::object();

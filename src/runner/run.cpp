@@ -135,6 +135,7 @@ void summariseMission(const Mission& mission, const MarbleVision* vision, const 
     s.mission.emplace_back("view_covered_share", mission.viewCoveredShare());
   if (rules.fetch_on_the_way) s.mission.emplace_back("fetched_on_the_way", c.fetched_on_the_way);
   if (rules.reject_unround_marbles) s.mission.emplace_back("marbles_rejected", c.marbles_rejected);
+  if (rules.watch_doorways) s.mission.emplace_back("doorways_seen_closed", c.doorways_seen_closed);
   if (c.passages_blocked > 0 || config.world.realistic()) {
     s.mission.emplace_back("passages_blocked", c.passages_blocked);
     s.mission.emplace_back("goals_left_for_later", c.goals_left_for_later);
@@ -225,17 +226,17 @@ double observerSeconds(const EpisodeProfile& p, const std::string& name) {
 // its middle (m): the door leaf is the wall line between its ends.
 constexpr double kDoorFoundWithinM = 0.5;
 
-// The closed doors of the world (ground truth) the mission marked blocked.
-int closedDoorsFound(const std::vector<ClosedDoor>& doors,
-                     const std::vector<PassageRecord>& passages) {
-  int found = 0;
-  for (const ClosedDoor& door : doors)
+// The closed doors of the world (ground truth), each with whether the mission marked it blocked.
+std::vector<RunSummary::ClosedDoorRecord> closedDoorsFound(
+    const std::vector<ClosedDoor>& doors, const std::vector<PassageRecord>& passages) {
+  std::vector<RunSummary::ClosedDoorRecord> records;
+  for (const ClosedDoor& door : doors) {
+    RunSummary::ClosedDoorRecord& r = records.emplace_back();
+    r.middle = door.middle();
     for (const PassageRecord& p : passages)
-      if (distanceToSegment(door.middle(), p.a, p.b) <= kDoorFoundWithinM) {
-        ++found;
-        break;
-      }
-  return found;
+      r.found = r.found || distanceToSegment(door.middle(), p.a, p.b) <= kDoorFoundWithinM;
+  }
+  return records;
 }
 
 // The realistic profile's world against the map (issue #19; ground truth), into s.world.
@@ -246,9 +247,13 @@ void summariseRealisticWorld(const RunRequest& request, const Simulator& sim, co
   s.world.emplace_back("realistic_moved_obstacles", w.moved_obstacles.size());
   s.world.emplace_back("realistic_doors_in_map", w.doors_found);
   s.world.emplace_back("realistic_closed_doors", w.closed_doors.size());
-  if (mission)
-    s.world.emplace_back("realistic_closed_doors_found",
-                         closedDoorsFound(w.closed_doors, mission->blockedPassages()));
+  if (mission) {
+    s.closed_doors = closedDoorsFound(w.closed_doors, mission->blockedPassages());
+    s.world.emplace_back(
+        "realistic_closed_doors_found",
+        std::count_if(s.closed_doors.begin(), s.closed_doors.end(),
+                      [](const RunSummary::ClosedDoorRecord& d) { return d.found; }));
+  }
   // Marbles the robot can touch in this world at all (closed doors can shut some in).
   std::vector<Point2> marbles;
   for (const Marble& m : sim.marbles()) marbles.push_back(m.position);

@@ -15,3 +15,7 @@ target_include_directories(blocked_passages_test PRIVATE ${PROJECT_SOURCE_DIR}/s
 marblebot_test(leg_planner_test SOURCES leg_planner_test.cpp
   LIBS marblebot::mission marblebot::map marblebot::planning marblebot::rooms)
 target_include_directories(leg_planner_test PRIVATE ${PROJECT_SOURCE_DIR}/src/mission)
+# And the doorway watch.
+marblebot_test(doorway_watch_test SOURCES doorway_watch_test.cpp
+  LIBS marblebot::mission marblebot::map)
+target_include_directories(doorway_watch_test PRIVATE ${PROJECT_SOURCE_DIR}/src/mission)

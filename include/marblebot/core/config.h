@@ -402,6 +402,11 @@ struct MissionConfig {
   /// mission's planning map and the leg replanned; what only that passage led to is skipped with
   /// the reason (issue #19; src/mission/blocked_passages.h).
   bool blocked_passages = true;
+  /// With blocked_passages: the map's doorways (map/doorways.h) within lidar range are judged on
+  /// every scan from the beams through them; one whose beams end at it for 10 scans (a closed
+  /// door) is marked blocked like a passage, whether or not the path leads through it
+  /// (src/mission/doorway_watch.h; false: only what lies across the path ahead is found).
+  bool watch_doorways = false;
   double blocked_corridor_margin_m = 0.1;  ///< the path's corridor: robot radius + this (m)
   double blocked_look_ahead_m = 3.0;       ///< how far along the path ahead it looks (m)
   double blocked_min_width_m = 0.1;        ///< the returns span at least this (m)

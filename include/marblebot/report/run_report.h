@@ -88,6 +88,13 @@ struct RunSummary {
   Pose2 start;
   std::vector<std::pair<std::string, double>> profile;  ///< phase -> wall seconds
   std::vector<std::pair<std::string, double>> world;    ///< sizes and counters of the world
+  /// The realistic world's closed doors (ground truth): middle, and whether a mark found it;
+  /// written as world.closed_doors only when there are any.
+  struct ClosedDoorRecord {
+    Point2 middle;
+    bool found = false;
+  };
+  std::vector<ClosedDoorRecord> closed_doors;
   bool has_mission = false;                             ///< a mission ran (not the wander)
   std::string route;                                    ///< the route planner's one line
   std::string mission_phase;                            ///< phase at the end
