@@ -240,6 +240,8 @@ mission:
   round_fit_max_rms_m: 0.0  # mask_only_round_marbles: above 0, round means a fit within this RMS (m) on two scans and on more scans than not round; 0: round once
   reject_unround_leak: false  # reject_unround_marbles: a round scan takes one off the count of unround scans in a row instead of starting it over
   unmask_doubted_goal: false  # mask_only_round_marbles: the goal marble is avoided like any obstacle while its returns were not round on two scans and on more scans than round
+  goal_round_proof_within_m: 0.0  # mask_only_round_marbles: within this of the goal marble (m) it is masked only if its returns were judged round; 0: off
+  blocked_spare_masked_only: false  # mask_only_round_marbles: the blocked-passage check spares only the marbles avoidance masks, not every pending one
   blocked_wait_s: 10.0  # blocked passages: with no path once a new one is marked, stand this long for it to clear (sim s; 0: no wait)
   blocked_persist_s: 1.0  # blocked passages: seen on every scan this long before it is marked (sim s)
   blocked_min_map_distance_m: 0.1  # blocked passages: returns this close to a wall of the planning map are the map's (m)

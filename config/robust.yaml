@@ -32,6 +32,14 @@ mission:
   # two scans and on more scans than closely round: office_4 seed 1 drove into a red drum it was
   # fetching as a marble (with this, no collision there, nor in office_5 seeds 1 and 2).
   unmask_doubted_goal: true
+  # Within 1.2 m of the marble being fetched (0.45 m before the robot would touch a marble), it
+  # is masked only if its returns were judged round: office_6 seed 4 drove into a red box it
+  # fetched as a marble that no scan had doubted twice.
+  goal_round_proof_within_m: 1.2
+  # The blocked-passage check spares only the marbles avoidance masks: office_6 seed 2 stood
+  # 65 s before a red box taken for a marble (not judged round) in its way, never marked
+  # blocked because it was a pending marble, then touched it.
+  blocked_spare_masked_only: true
   # A leg that cannot keep the wide clearance everywhere (one narrow door on the way) still keeps
   # toward it wherever the map allows: a metre at the bare clearance costs 3 m, so paths take the
   # middle of doors and round corners wide instead of grazing them at robot radius + 0.05 m.

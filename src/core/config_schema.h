@@ -541,6 +541,12 @@ void visitMissionAvoidanceKeys(ConfigT& c, Visitor& v) {
   v.field("unmask_doubted_goal", c.mission.unmask_doubted_goal, anyValue(),
           "mask_only_round_marbles: the goal marble is avoided like any obstacle while its returns "
           "were not round on two scans and on more scans than round");
+  v.field("goal_round_proof_within_m", c.mission.goal_round_proof_within_m, between(0.0, 100.0),
+          "mask_only_round_marbles: within this of the goal marble (m) it is masked only if its "
+          "returns were judged round; 0: off");
+  v.field("blocked_spare_masked_only", c.mission.blocked_spare_masked_only, anyValue(),
+          "mask_only_round_marbles: the blocked-passage check spares only the marbles avoidance "
+          "masks, not every pending one");
   v.field(
       "blocked_wait_s", c.mission.blocked_wait_s, between(0.0, 1e4),
       "blocked passages: with no path once a new one is marked, stand this long for it to clear "

@@ -773,8 +773,12 @@ struct Mission::Impl {
     const double progress = pathLength(path) - follower.remainingDistance();
     const std::vector<Point2> ahead = mission_detail::pathSamplesAhead(
         path, progress, rules().blocked_look_ahead_m, kPassageSampleStepM);
-    const std::vector<Point2> pending =
-        marble_map ? ledger.pendingPositions(marble_map->marbles()) : std::vector<Point2>{};
+    const bool spare_masked = rules().blocked_spare_masked_only && rules().reject_unround_marbles &&
+                              rules().mask_only_round_marbles;
+    const std::vector<Point2> pending = !marble_map ? std::vector<Point2>{}
+                                        : spare_masked
+                                            ? maskedMarbles({belief.pose.x, belief.pose.y})
+                                            : ledger.pendingPositions(marble_map->marbles());
     const std::optional<BlockedPassage> found =
         blocked->observe(t, scan, belief.pose, ahead, pending);
     if (!found) return false;
@@ -1022,16 +1026,18 @@ struct Mission::Impl {
     if (!rules().avoidance_on_spot_turns && follow.speed_m_s <= 0.0) return follow;
     // Something beyond the end of the path is not in the way.
     const double goal_range = follower.remainingDistance() + setup.robot.radius_m;
-    if (!gate.engage(scan, belief.pose, maskedMarbles(), goal_range)) return follow;
+    if (!gate.engage(scan, belief.pose, maskedMarbles({belief.pose.x, belief.pose.y}), goal_range))
+      return follow;
     ++counters.avoidance_ticks;
     return avoidance->decide(clippedAtMappedWalls(gate.maskedScan(), belief.pose),
                              follower.lookaheadBearing());
   }
 
-  // The mapped marbles avoidance leaves out of its scan: those still to fetch, or with
-  // mission.mask_only_round_marbles the goal marble and those the lidar found round (and with
-  // mission.unmask_doubted_goal the goal only while the lidar does not doubt it).
-  std::vector<Point2> maskedMarbles() const {
+  // The mapped marbles avoidance leaves out of its scan (the robot at `here`): those still to
+  // fetch, or with mission.mask_only_round_marbles the goal marble and those the lidar found
+  // round (and with mission.unmask_doubted_goal the goal only while the lidar does not doubt
+  // it; with mission.goal_round_proof_within_m, near it, only when the lidar found it round).
+  std::vector<Point2> maskedMarbles(Point2 here) const {
     if (!marble_map) return {};
     const std::vector<MappedMarble>& mapped = marble_map->marbles();
     if (!rules().reject_unround_marbles || !rules().mask_only_round_marbles)
@@ -1039,7 +1045,11 @@ struct Mission::Impl {
     std::vector<Point2> masked;
     for (std::size_t i = 0; i < mapped.size(); ++i) {
       const bool goal = goal_kind == GoalKind::kMarble && goal_id == static_cast<int>(i);
-      const bool masked_goal = goal && !(rules().unmask_doubted_goal && ledger.doubted(i));
+      const bool near_goal =
+          goal && rules().goal_round_proof_within_m > 0.0 &&
+          distance(here, mapped[i].position) <= rules().goal_round_proof_within_m;
+      const bool masked_goal =
+          goal && !near_goal && !(rules().unmask_doubted_goal && ledger.doubted(i));
       if (ledger.task(i) == mission_detail::MarbleTask::kPending &&
           (masked_goal || ledger.judgedRound(i, rules().round_fit_max_rms_m > 0.0)))
         masked.push_back(mapped[i].position);

@@ -73,6 +73,12 @@ std::string summaryJson(const RunSummary& s) {
                   {"position_error_m", s.marble_position_error_m < 0
                                            ? nlohmann::json(nullptr)
                                            : numberOrNull(s.marble_position_error_m)}};
+  if (!s.false_marbles.empty()) {
+    nlohmann::ordered_json falses = nlohmann::ordered_json::array();
+    for (const RunSummary::FalseMarbleRecord& f : s.false_marbles)
+      falses.push_back({{"x", f.at.x}, {"y", f.at.y}, {"near", f.near}, {"near_m", f.near_m}});
+    j["marbles"]["false"] = falses;
+  }
   j["localization"] = {{"mode", s.localization_mode},
                        {"rmse_m", numberOrNull(s.localization.rmse_m)},
                        {"max_error_m", numberOrNull(s.localization.max_error_m)},

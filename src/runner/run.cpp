@@ -157,6 +157,48 @@ std::vector<std::pair<std::string, double>> missionEfficiency(
   return efficiencyFigures(oracle, c.control.max_speed_m_s, s.distance_m, s.sim_time_s, marbles);
 }
 
+// What a colour is called in the realistic world's distractors (sim/world_changes.cpp's).
+std::string colourName(const Distractor& d) {
+  if (d.r > 150 && d.g < 100 && d.b < 100) return "red";
+  if (d.g > d.r && d.g > d.b) return "green";
+  if (d.b > d.r && d.b > d.g) return "blue";
+  if (d.r > 150 && d.g > 150) return "yellow";
+  return "grey";
+}
+
+std::string distractorName(const Distractor& d) {
+  switch (d.shape) {
+    case Distractor::Shape::kBox:
+      return colourName(d) + " box";
+    case Distractor::Shape::kCylinder:
+      return colourName(d) + " cylinder";
+    case Distractor::Shape::kSphere:
+      return colourName(d) + " sphere";
+  }
+  return "distractor";
+}
+
+// Each falsely mapped marble against the realistic world (ground truth): the nearest
+// distractor, unmapped box or true marble, by its centre, within 2 m ("none" beyond).
+std::vector<RunSummary::FalseMarbleRecord> falseMarbleRecords(const std::vector<Point2>& falses,
+                                                              const WorldChanges& w,
+                                                              const Simulator& sim) {
+  constexpr double kNearWithinM = 2.0;
+  std::vector<RunSummary::FalseMarbleRecord> records;
+  for (const Point2& at : falses) {
+    RunSummary::FalseMarbleRecord r{at, "none", kNearWithinM};
+    const auto consider = [&](Point2 p, const std::string& name) {
+      if (distance(at, p) < r.near_m) r = {at, name, distance(at, p)};
+    };
+    for (const Distractor& d : w.distractors) consider(d.at, distractorName(d));
+    for (const WorldBox& b : w.unmapped_boxes) consider(b.centre, "unmapped box");
+    for (const Marble& m : sim.marbles()) consider(m.position, "marble");
+    if (r.near == "none") r.near_m = -1.0;
+    records.push_back(r);
+  }
+  return records;
+}
+
 void writeOutputs(const RunRequest& request, const OutputDirectory& out, const Episode& episode,
                   const Mission* mission, const OverviewPath& path, RunSummary& summary) {
   const auto t0 = Clock::now();
@@ -167,6 +209,8 @@ void writeOutputs(const RunRequest& request, const OutputDirectory& out, const E
     plan = missionOutputs(*mission, episode.vision(), request.start, marbles);
     summariseMission(*mission, episode.vision(), plan, marbles, request.config, summary);
     summary.efficiency = missionEfficiency(request, marbles, summary);
+    if (const WorldChanges* w = episode.worldChanges())
+      summary.false_marbles = falseMarbleRecords(plan.false_marbles, *w, sim);
   }
   out.writeText("config.yaml", configToYaml(request.config));
   out.writeText("marbles.csv", marblesCsv(marbles));

@@ -447,6 +447,15 @@ struct MissionConfig {
   /// red drum or box taken for a marble and fetched is then avoided like any obstacle, not
   /// driven into (false: the goal is always masked).
   bool unmask_doubted_goal = false;
+  /// With mask_only_round_marbles: once the robot's centre is within this of the goal marble's
+  /// mapped centre (m), the goal is masked only if its returns were judged round, like the other
+  /// pending marbles: a red box fetched as a marble, never seen round, is avoided at contact
+  /// range (0: off).
+  double goal_round_proof_within_m = 0.0;
+  /// With mask_only_round_marbles: the blocked-passage check spares only the marbles avoidance
+  /// masks, not every pending one: a red box taken for a marble and not judged round can block
+  /// the way (false: every pending marble is spared).
+  bool blocked_spare_masked_only = false;
   double marble_mask_margin_m =
       0.2;                       ///< lidar returns this close to a mapped marble are not obstacles
   double stuck_window_s = 10.0;  ///< moved less than stuck_distance_m in this: stuck

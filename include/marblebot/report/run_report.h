@@ -95,6 +95,15 @@ struct RunSummary {
     bool found = false;
   };
   std::vector<ClosedDoorRecord> closed_doors;
+  /// The realistic world's falsely mapped marbles (ground truth): where, and the nearest thing of
+  /// the world there ("red box", "green sphere", "unmapped box", "marble", "none") and how far
+  /// (m); written as marbles.false only when there are any.
+  struct FalseMarbleRecord {
+    Point2 at;
+    std::string near;
+    double near_m = 0.0;
+  };
+  std::vector<FalseMarbleRecord> false_marbles;
   bool has_mission = false;                             ///< a mission ran (not the wander)
   std::string route;                                    ///< the route planner's one line
   std::string mission_phase;                            ///< phase at the end
