@@ -310,6 +310,43 @@ TEST(Mission, ReturnsTheMapDoesNotExplainAcrossThePathAreMarkedAndTheNodesBehind
   EXPECT_EQ(h.mission.counters().stuck_backoffs, 0);
 }
 
+// mission.blocked_spare_masked_only: a red box's face across the path 1.5 m ahead, taken for a
+// marble (mapped there from two frames). Returns near a pending marble are spared by the
+// blocked-passage check, so the box never blocks the way (office_6 seed 2 of issue #19 stood
+// before one 65 s, then touched it); with the key only the marbles avoidance masks are spared,
+// and the box, never judged round, is marked blocked after the persistence. A true marble
+// there (its returns round) is spared either way.
+TEST(Mission, ARedBoxTakenForAMarbleBlocksTheWayOnlyWhenOnlyMaskedMarblesAreSpared) {
+  for (const bool spare_masked : {false, true})
+    for (const bool box : {false, true}) {
+      MissionSetup s = setup();
+      s.mission.reject_unround_marbles = true;
+      s.mission.mask_only_round_marbles = true;
+      s.mission.round_fit_max_rms_m = 0.02;
+      s.mission.reject_unround_scans = 100;  // not dropped as not round meanwhile
+      s.mission.blocked_spare_masked_only = spare_masked;
+      Harness h(straightOnly(), s);
+      h.decide();
+      ASSERT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+      const double heading = std::atan2(h.goal().y - h.pose.y, h.goal().x - h.pose.x);
+      h.pose.theta = heading;
+      const Point2 ahead{std::cos(heading), std::sin(heading)};
+      const Point2 marble{h.pose.x + 2.1 * ahead.x, h.pose.y + 2.1 * ahead.y};
+      h.frame({marble});
+      h.frame({marble});
+      ASSERT_EQ(h.marbles.marbles().size(), 1u);
+      const Point2 mapped = h.marbles.marbles()[0].position;
+      // The box's face 1.5 m ahead of the scanner (as the marble's near side would be).
+      const test_scans::Box red{
+          {mapped.x - 0.3 * ahead.x, mapped.y - 0.3 * ahead.y}, 0.1, 0.3, heading};
+      const LaserScan scan = box ? test_scans::scanOf(h.grid, h.pose, {}, {red})
+                                 : test_scans::scanOf(h.grid, h.pose, {{mapped, 0.5}});
+      for (int k = 0; k < 30; ++k) h.decideOn(scan);
+      EXPECT_EQ(h.mission.counters().passages_blocked, spare_masked && box ? 1 : 0)
+          << spare_masked << box;
+    }
+}
+
 TEST(Mission, ABlockageThatClearsWhileTheRobotWaitsCostsNoGoal) {
   Harness h;
   // The ring of the test above, there until the robot waits; then gone (people who walked on):
@@ -671,59 +708,82 @@ TEST(Mission, AShortArcOfAnotherRadiusIsNoVerdictOnlyWhenACircleFitsItClosely) {
     }
 }
 
-// mission.unmask_doubted_goal: a red box taken for a marble (as RedBoxPass draws it, seen at a
-// corner: not round) and fetched. Seen from 2 m on three scans, too few to drop it, it is
-// doubted; when the robot comes close (the corner 0.35 m ahead) avoidance takes over with the
-// key, where the goal used to be masked and driven into (office_4 seed 1 of issue #19, a red
-// drum). A true marble fetched is not doubted and stays masked.
+// A red box taken for a marble (as RedBoxPass draws it, seen at a corner: not round) or a true
+// marble, fetched: seen from 2 m on three scans (too few to drop the box), then from the scanner
+// 0.925 m short of the mapped place (the box's corner, 0.575 m short of it, 0.35 m ahead). How
+// many decisions avoidance took over on that last scan.
+int avoidanceNearAFetchedGoal(const MissionSetup& s, bool box) {
+  Harness h(straightOnly(true), s);
+  const Point2 seen{6.5, 4.5};
+  h.decide();
+  h.followPath(MissionPhase::kDriveToNode);
+  h.frame({seen});
+  h.pose.theta += 0.3;
+  h.frame({seen});
+  EXPECT_EQ(h.marbles.marbles().size(), 1u);
+  const Point2 mapped = h.marbles.marbles().at(0).position;
+  const double heading = std::atan2(mapped.y - h.pose.y, mapped.x - h.pose.x);
+  // The lidar sees what stands at the mapped place: the marble, or the box turned with its
+  // corner to where the robot comes from.
+  const auto scan = [&] {
+    if (!box) return test_scans::scanOf(h.grid, h.pose, {{mapped, 0.5}});
+    const test_scans::Box red{
+        {mapped.x - 0.2 * std::cos(heading), mapped.y - 0.2 * std::sin(heading)},
+        0.28,
+        0.25,
+        heading + std::atan2(0.25, 0.28)};
+    return test_scans::scanOf(h.grid, h.pose, {}, {red});
+  };
+  while (h.mission.phase() == MissionPhase::kLookAround) {
+    h.pose.theta = normalizeAngle(h.pose.theta + 0.4);
+    h.decideOn(scan());
+  }
+  EXPECT_EQ(h.mission.phase(), MissionPhase::kFetchMarble);
+  const auto short_of_mapped = [&](double d) {
+    return Pose2{mapped.x - d * std::cos(heading), mapped.y - d * std::sin(heading), heading};
+  };
+  h.pose = short_of_mapped(2.0);
+  for (int k = 0; k < 3; ++k) h.decideOn(scan());
+  EXPECT_FALSE(h.mission.marbleRejected(0));
+  const int before = h.mission.counters().avoidance_ticks;
+  h.pose = short_of_mapped(1.025);  // the centre; the scanner is 0.1 m ahead of it
+  h.decideOn(scan());
+  return h.mission.counters().avoidance_ticks - before;
+}
+
+MissionSetup fetchedGoalSetup() {
+  MissionSetup s = setup();
+  s.mission.reject_unround_marbles = true;
+  s.mission.mask_only_round_marbles = true;
+  s.mission.round_fit_max_rms_m = 0.02;
+  s.mission.reject_unround_scans = 100;  // doubted, not dropped
+  return s;
+}
+
+// mission.unmask_doubted_goal: the box, not round on the three scans from 2 m, is doubted; when
+// the robot comes close avoidance takes over with the key, where the goal used to be masked and
+// driven into (office_4 seed 1 of issue #19, a red drum). A true marble fetched is not doubted
+// and stays masked.
 TEST(Mission, AGoalMarbleWhoseReturnsAreNotRoundIsAvoidedWhenAsked) {
   for (const bool unmask : {false, true})
     for (const bool box : {false, true}) {
-      MissionSetup s = setup();
-      s.mission.reject_unround_marbles = true;
-      s.mission.mask_only_round_marbles = true;
-      s.mission.round_fit_max_rms_m = 0.02;
-      s.mission.reject_unround_scans = 100;  // doubted, not dropped
+      MissionSetup s = fetchedGoalSetup();
       s.mission.unmask_doubted_goal = unmask;
-      Harness h(straightOnly(true), s);
-      const Point2 seen{6.5, 4.5};
-      h.decide();
-      h.followPath(MissionPhase::kDriveToNode);
-      h.frame({seen});
-      h.pose.theta += 0.3;
-      h.frame({seen});
-      ASSERT_EQ(h.marbles.marbles().size(), 1u);
-      const Point2 mapped = h.marbles.marbles()[0].position;
-      const double heading = std::atan2(mapped.y - h.pose.y, mapped.x - h.pose.x);
-      // The lidar sees what stands at the mapped place: the marble, or the box turned with its
-      // corner to where the robot comes from.
-      const auto scan = [&] {
-        if (!box) return test_scans::scanOf(h.grid, h.pose, {{mapped, 0.5}});
-        const test_scans::Box red{
-            {mapped.x - 0.2 * std::cos(heading), mapped.y - 0.2 * std::sin(heading)},
-            0.28,
-            0.25,
-            heading + std::atan2(0.25, 0.28)};
-        return test_scans::scanOf(h.grid, h.pose, {}, {red});
-      };
-      while (h.mission.phase() == MissionPhase::kLookAround) {
-        h.pose.theta = normalizeAngle(h.pose.theta + 0.4);
-        h.decideOn(scan());
-      }
-      ASSERT_EQ(h.mission.phase(), MissionPhase::kFetchMarble);
-      const auto short_of_mapped = [&](double d) {
-        return Pose2{mapped.x - d * std::cos(heading), mapped.y - d * std::sin(heading), heading};
-      };
-      h.pose = short_of_mapped(2.0);
-      for (int k = 0; k < 3; ++k) h.decideOn(scan());
-      ASSERT_FALSE(h.mission.marbleRejected(0));
-      const int before = h.mission.counters().avoidance_ticks;
-      // The scanner (0.1 m ahead of the centre) 0.925 m short of the mapped place: the box's
-      // corner, 0.575 m short of it, is 0.35 m ahead.
-      h.pose = short_of_mapped(1.025);
-      h.decideOn(scan());
-      EXPECT_EQ(h.mission.counters().avoidance_ticks - before, unmask && box ? 1 : 0)
-          << unmask << box;
+      EXPECT_EQ(avoidanceNearAFetchedGoal(s, box), unmask && box ? 1 : 0) << unmask << box;
+    }
+}
+
+// mission.goal_round_proof_within_m: within 1.2 m of the goal it is masked only when its returns
+// were judged round (two close fits, more than not round). The box never was, so avoidance
+// takes over there even with unmask_doubted_goal off (office_6 seed 4 of issue #19 drove into a
+// red box fetched as a marble); the true marble's three exact arcs from 2 m were, and it stays
+// masked. With the key at 0.5 m (the robot farther than that) nothing changes.
+TEST(Mission, NearTheGoalMarbleOnlyReturnsJudgedRoundKeepItMasked) {
+  for (const double within : {0.0, 0.5, 1.2})
+    for (const bool box : {false, true}) {
+      MissionSetup s = fetchedGoalSetup();
+      s.mission.goal_round_proof_within_m = within;
+      EXPECT_EQ(avoidanceNearAFetchedGoal(s, box), within > 1.0 && box ? 1 : 0) << within << box;
     }
 }
 
