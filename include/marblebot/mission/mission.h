@@ -100,7 +100,7 @@ struct MissionCounters {
   int fetched_on_the_way = 0;  ///< mission.fetch_on_the_way: marbles fetched before the route's end
   int passages_blocked = 0;    ///< mission.blocked_passages: passages marked blocked
   int doorways_seen_closed = 0;  ///< mission.watch_doorways: of those, doorways seen closed
-  int marbles_rejected = 0;    ///< mission.reject_unround_marbles: dropped, not marbles
+  int marbles_rejected = 0;      ///< mission.reject_unround_marbles: dropped, not marbles
   int goals_left_for_later = 0;  ///< nodes and marbles behind a blockage, tried again at the end
 };
 
