@@ -203,19 +203,9 @@ std::optional<BlockedPassage> BlockedPassages::observe(double t_s, const LaserSc
     marked_.pop_back();
     return std::nullopt;
   }
-  field_ = DistanceField(grid_);
-  passages_.push_back(passage);
-  history_.push_back(passage);
-  return passage;
+  return recordMarked(passage);
 }
 
-// Whether the scan sees through the blockage: the beams passing within kBeamNearCentreM of the
-// centroid of its marked cells (at least kMinBeamsJudged of them, none grazing its line, none
-// blocked before it) all end more than kSeenBeyondM beyond it. The centroid of a surface's cells
-// lies on or inside a solid thing seen from outside (a door's line, a box's or a bin's inside),
-// so a beam through it meets the thing while it is there, from wherever it is seen; beams
-// through the marked cells themselves would pass them at a slant. Beams without a return say
-// nothing.
 std::optional<BlockedPassage> BlockedPassages::markCells(double t_s,
                                                          const std::vector<CellIndex>& cells,
                                                          Point2 a, Point2 b) {
@@ -230,12 +220,23 @@ std::optional<BlockedPassage> BlockedPassages::markCells(double t_s,
   if (marked.empty()) return std::nullopt;
   passage.cells_marked = static_cast<int>(marked.size());
   marked_.push_back(std::move(marked));
+  return recordMarked(passage);
+}
+
+BlockedPassage BlockedPassages::recordMarked(const BlockedPassage& passage) {
   field_ = DistanceField(grid_);
   passages_.push_back(passage);
   history_.push_back(passage);
   return passage;
 }
 
+// Whether the scan sees through the blockage: the beams passing within kBeamNearCentreM of the
+// centroid of its marked cells (at least kMinBeamsJudged of them, none grazing its line, none
+// blocked before it) all end more than kSeenBeyondM beyond it. The centroid of a surface's cells
+// lies on or inside a solid thing seen from outside (a door's line, a box's or a bin's inside),
+// so a beam through it meets the thing while it is there, from wherever it is seen; beams
+// through the marked cells themselves would pass them at a slant. Beams without a return say
+// nothing.
 bool BlockedPassages::seenThrough(std::size_t passage, const LaserScan& scan,
                                   const Pose2& scanner) const {
   const std::vector<CellIndex>& cells = marked_[passage];

@@ -141,6 +141,9 @@ class BlockedPassages {
                                          const std::vector<Point2>& pending) const;
   bool blocksTheWay(const std::vector<Point2>& ahead) const;
   bool seenThrough(std::size_t passage, const LaserScan& scan, const Pose2& scanner) const;
+  /// A blockage whose cells were just marked (its marked_ entry pushed): the field rebuilt and
+  /// it recorded; returns it.
+  BlockedPassage recordMarked(const BlockedPassage& passage);
   void unmark(std::size_t passage);
   void countHits(const std::vector<Return>& returns);
   bool hitOften(Point2 p) const;

@@ -773,10 +773,9 @@ struct Mission::Impl {
     const double progress = pathLength(path) - follower.remainingDistance();
     const std::vector<Point2> ahead = mission_detail::pathSamplesAhead(
         path, progress, rules().blocked_look_ahead_m, kPassageSampleStepM);
-    const bool spare_masked = rules().blocked_spare_masked_only && rules().reject_unround_marbles &&
-                              rules().mask_only_round_marbles;
+    // maskedMarbles is every pending marble unless mask_only_round_marbles is on.
     const std::vector<Point2> pending = !marble_map ? std::vector<Point2>{}
-                                        : spare_masked
+                                        : rules().blocked_spare_masked_only
                                             ? maskedMarbles({belief.pose.x, belief.pose.y})
                                             : ledger.pendingPositions(marble_map->marbles());
     const std::optional<BlockedPassage> found =
