@@ -198,6 +198,10 @@ control:
   heading_gain: 2.5  # path follower: turn rate per rad of heading error on the spot (1/s)
   slow_for_spot_turns: false  # path follower: a corner turning more than turn_in_place_rad is approached at corner_speed_m_s, since the robot turns there on the spot (false: the speed falls linearly with the turn up to 90 deg)
   min_pursuit_chord_m: 0.0  # path follower: pure pursuit's arc aims at a look-ahead point at least this far (m; 0: as near as it is, a corner vertex held close ahead asks for a swerve)
+  narrow_room_m: 0.0  # path follower: > 0, at a vertex with less room than this beside the robot (the path's clearance beyond its radius; m) it turns on the spot from narrow_turn_in_place_rad (0: off)
+  narrow_turn_in_place_rad: 0.2  # path follower: the heading error that turns on the spot at a narrow vertex (rad)
+  held_turn_from_heading: false  # path follower: the turn at the vertex the look-ahead point is held at is measured from the direction the robot comes to it in (false: from the path's leg before it)
+  turn_window_peak: false  # path follower: a turn over the look-ahead window is its largest heading change, so an S-bend counts as its first turn (false: the net change, an S-bend nets out)
 avoidance:
   rules_file: config/avoidance.fll  # fuzzylite FLL rule base (relative: against the data directory)
   centre_fraction: 0.2  # share of the lidar field of view in the centre sector
@@ -226,11 +230,13 @@ mission:
   avoidance_contact_margin_m: 0.0  # any return, mapped or not, within the robot's radius plus this of its heading line and closer ahead than radius + 0.15 m engages avoidance: about to touch (m; 0: off)
   avoidance_min_beams: 1  # 2: an unexplained return engages avoidance only when a neighbouring beam's return backs it (within 0.1 m in range); 1: any return
   avoidance_on_spot_turns: true  # false: a turn on the spot is left as the path follower commands it (turning in place touches nothing new); true: avoidance shapes it too
+  near_wall_margin_m: 0.0  # > 0: closer than the robot's radius + this to a planning-map wall, the follower's command is slowed to near_wall_speed_m_s, its curvature kept (m); 0: off
+  near_wall_speed_m_s: 0.4  # the speed there (m/s)
   blocked_passages: true  # unexplained lidar returns across the path ahead, seen there a while (a closed door, a box; not a marble), are marked blocked in the planning map and the leg replanned
   watch_doorways: false  # blocked passages: the map's doorways within lidar range whose beams end at them on 10 scans (a closed door) are marked blocked too, on the path or not
   blocked_corridor_margin_m: 0.1  # blocked passages: returns within the robot's radius plus this of the path count (m)
   blocked_look_ahead_m: 3.0  # blocked passages: how far along the path ahead returns count (m)
-  blocked_min_width_m: 0.1  # blocked passages: the returns span at least this (m)
+  blocked_min_width_m: 0.1  # blocked passages: the run of returns spans at least this (m)
   blocked_marble_rms_m: 0.02  # blocked passages: returns this close (RMS) to a circle of the marble's radius are a marble not mapped yet, not a blockage (m)
   blocked_marble_radius_tolerance_m: 0.15  # blocked passages: ... of the marble's radius +- this (m)
   blocked_min_returns: 3  # blocked passages: returns in the path's corridor, at least
@@ -265,6 +271,7 @@ mission:
   fetch_on_the_way: false  # fetch a mapped marble where it costs least in the rest of the route, not after look-arounds within fetch_radius_m
   marbles_known: false  # the robot is told marbles.count: the mission ends when that many are collected
   fetch_min_observations_at_end: 2  # when the route is done, pending marbles seen at least this often are fetched too
+  switch_settle_s: 1.0  # skip_seen_nodes, fetch_on_the_way: a goal changed mid-leg, stop this long first (s)
   view_fov_margin_deg: 5.0  # view_turns: the camera field's edges count this much less (deg)
   view_frame_range_m: 12.0  # view_turns, skip_seen_nodes: a frame covers places up to this far (m; at least rooms.coverage_range_m)
   view_min_unseen_m2: 0.25  # view_turns, skip_seen_nodes: unseen area of a 5-degree bearing bin worth turning or driving for (m^2)
@@ -293,7 +300,7 @@ world:
   lidar_short_return_probability: 0.01  # realistic: a spurious return, uniform short of the surface
   lidar_mixed_pixel_probability: 0.5  # realistic: a beam at a depth edge reads between the two surfaces
   lidar_depth_edge_m: 0.3  # realistic: neighbouring true ranges this far apart make a depth edge (m)
-  glass_walls: true  # realistic: the map's glass_image cells stop the robot but the lidar and the camera see through them
+  glass_walls: true  # realistic: the map's glass_image cells stop the robot but give the lidar no echo (off, or clean: glass is an ordinary wall)
   camera_noise_stddev: 4.0  # realistic: Gaussian pixel noise (grey levels)
   camera_gain_stddev: 0.15  # realistic: per-frame brightness gain, relative
   camera_offset_stddev: 8.0  # realistic: per-frame exposure offset (grey levels)

@@ -63,6 +63,17 @@ control:
   # unmapped boxes the path passed at its clearance.
   slow_for_spot_turns: true
   min_pursuit_chord_m: 0.3
+  # Where the path leaves less than 0.2 m beside the robot (a 0.75-0.85 m door), a corner of
+  # more than 0.2 rad is turned on the spot: pure pursuit rounds a corner held at its vertex
+  # outside the path, and a 22 degree one 0.3 m before a 0.75 m door swung the robot 0.11 m out
+  # into the jamb (office_3 seed 1). A turn over the look-ahead window is its largest heading
+  # change, not the net one: a jog sideways into a door (27 and 24 degrees the other way 0.45 m
+  # apart) netted out to a straight and was taken at cruise speed into the jamb (office_2 seeds
+  # 2 and 3). And the turn at the vertex held ahead is measured from the direction the robot
+  # comes to it in: off its path at a slant it has more to turn than the path (office_1 seed 4).
+  narrow_room_m: 0.2
+  turn_window_peak: true
+  held_turn_from_heading: true
 vision:
   # Detections whose shape and footing do not fit a marble on the floor are dropped
   # (distractors: red boxes and cylinders).

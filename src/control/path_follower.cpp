@@ -69,12 +69,18 @@ PathFollower::PathFollower(const ControlConfig& control, const RobotConfig& robo
   requirePositive("heading_gain", control.heading_gain);
 }
 
-void PathFollower::setPath(std::vector<Point2> path) {
+void PathFollower::setPath(std::vector<Point2> path, std::vector<double> room_m) {
   if (path.empty()) throw InputError("path follower: empty path");
   for (const Point2& p : path)
     if (!std::isfinite(p.x) || !std::isfinite(p.y))
       throw InputError("path follower: path point not finite");
+  if (!room_m.empty() && room_m.size() != path.size())
+    throw InputError("path follower: " + std::to_string(room_m.size()) + " clearances for " +
+                     std::to_string(path.size()) + " path points");
+  for (const double r : room_m)
+    if (!(r >= 0.0)) throw InputError("path follower: clearance not >= 0");
   path_ = std::move(path);
+  room_ = std::move(room_m);
   turning_in_place_ = true;
   arc_.assign(path_.size(), 0.0);
   for (std::size_t i = 1; i < path_.size(); ++i)
@@ -125,37 +131,73 @@ double PathFollower::crossTrackError(const Point2& p) const {
   return best;
 }
 
-double PathFollower::turnFrom(std::size_t vertex) const {
-  double turn = 0.0;
+// Net turn (signed) over the window; with control.turn_window_peak the cumulative turn of
+// largest size within it, so that an S-bend counts as its first turn.
+double PathFollower::signedTurnFrom(std::size_t vertex) const {
+  double turn = 0.0, peak = 0.0;
   for (std::size_t k = vertex; k + 1 < path_.size() && arc_[k] <= arc_[vertex] + turn_window_m_;
-       ++k)
+       ++k) {
     turn += turn_[k];
-  return std::abs(turn);
+    if (std::abs(turn) > std::abs(peak)) peak = turn;
+  }
+  return control_.turn_window_peak ? peak : turn;
 }
 
-double PathFollower::lookaheadArc(double arc_m) const {
+double PathFollower::turnFrom(std::size_t vertex) const {
+  return std::abs(signedTurnFrom(vertex));
+}
+
+std::size_t PathFollower::heldVertex(double arc_m) const {
   const double sharp = degToRad(control_.sharp_turn_deg);
   for (std::size_t i = segment_ + 1; i + 1 < path_.size() && arc_[i] < arc_m; ++i) {
     if (progress_m_ >= arc_[i] - kCornerReachedM) continue;  // reached (progress only grows)
-    if (turnFrom(i) >= sharp) return arc_[i];
+    if (turnFrom(i) >= sharp) return i;
   }
-  return arc_m;
+  return path_.size();
 }
 
-// Speed allowed now by the corners ahead: at a vertex where the path turns by beta (over the
-// turn window) the robot may pass at corner_speed (beta >= 90 deg) up to max speed (beta -> 0),
-// and it brakes at decel_m_s2.
-double PathFollower::cornerSpeedLimit() const {
+double PathFollower::lookaheadArc(double arc_m) const {
+  const std::size_t held = heldVertex(arc_m);
+  return held < path_.size() ? arc_[held] : arc_m;
+}
+
+double PathFollower::turnInPlaceRad(std::size_t vertex) const {
+  const bool narrow = control_.narrow_room_m > 0.0 && vertex < room_.size() &&
+                      room_[vertex] < control_.narrow_room_m;
+  return narrow ? std::min(control_.turn_in_place_rad, control_.narrow_turn_in_place_rad)
+                : control_.turn_in_place_rad;
+}
+
+// At a vertex where the path turns by `window_turn` (rad, absolute, over the turn window) the
+// robot may pass at corner_speed (>= 90 deg) up to max speed (-> 0); with slow_for_spot_turns
+// at corner_speed when the vertex's own turn, `spot_turn`, is turned on the spot.
+double PathFollower::cornerSpeed(std::size_t i, double window_turn, double spot_turn) const {
+  const bool turns_on_the_spot = control_.slow_for_spot_turns && spot_turn > turnInPlaceRad(i);
+  const double share =
+      turns_on_the_spot ? 0.0 : std::clamp(1.0 - window_turn / (kPi / 2.0), 0.0, 1.0);
+  return control_.corner_speed_m_s + (control_.max_speed_m_s - control_.corner_speed_m_s) * share;
+}
+
+// Speed allowed now by the corners ahead: each vertex's corner speed, braking at decel_m_s2.
+// With held_turn_from_heading the vertex the look-ahead point is held at counts the turn from
+// the direction the robot comes to it in (the bearing from `here`), not from the leg before it.
+double PathFollower::cornerSpeedLimit(const Point2& here) const {
+  const std::size_t held =
+      control_.held_turn_from_heading ? heldVertex(progress_m_ + lookahead_m_) : path_.size();
   double limit = control_.max_speed_m_s;
   for (std::size_t i = segment_ + 1; i + 1 < path_.size(); ++i) {
     const double d = arc_[i] - progress_m_;
     if (d > kCornerHorizonM) break;
-    const double beta = turnFrom(i);
-    const bool turns_on_the_spot =
-        control_.slow_for_spot_turns && std::abs(turn_[i]) > control_.turn_in_place_rad;
-    const double share = turns_on_the_spot ? 0.0 : std::clamp(1.0 - beta / (kPi / 2.0), 0.0, 1.0);
-    const double v_corner =
-        control_.corner_speed_m_s + (control_.max_speed_m_s - control_.corner_speed_m_s) * share;
+    double window_turn = turnFrom(i);
+    double spot_turn = std::abs(turn_[i]);
+    if (i == held && distance(here, path_[i]) > kCornerReachedM) {
+      const double slant =
+          angleDifference(std::atan2(path_[i].y - here.y, path_[i].x - here.x),
+                          std::atan2(path_[i].y - path_[i - 1].y, path_[i].x - path_[i - 1].x));
+      window_turn = std::max(window_turn, std::abs(signedTurnFrom(i) - slant));
+      spot_turn = std::max(spot_turn, std::abs(turn_[i] - slant));
+    }
+    const double v_corner = cornerSpeed(i, window_turn, spot_turn);
     limit = std::min(limit,
                      std::sqrt(v_corner * v_corner + 2.0 * control_.decel_m_s2 * std::max(0.0, d)));
   }
@@ -175,6 +217,7 @@ VelocityCommand PathFollower::command(const Pose2& estimate) {
   }
   const double lookahead =
       control_.lookahead_min_m + control_.lookahead_time_s * std::abs(last_speed_);
+  lookahead_m_ = lookahead;
   const Point2 target = pointAt(lookaheadArc(progress_m_ + lookahead));
   const double dx = target.x - here.x, dy = target.y - here.y;
   const double chord = std::max(std::hypot(dx, dy), 1e-6);
@@ -184,8 +227,11 @@ VelocityCommand PathFollower::command(const Pose2& estimate) {
   // Turn on the spot when the look-ahead point lies far off the heading, until it is nearly
   // ahead (hysteresis: a pure-pursuit arc started at a large heading error swings wide of the
   // path). A new path starts with this alignment.
-  if (std::abs(alpha) > control_.turn_in_place_rad) turning_in_place_ = true;
-  if (turning_in_place_ && std::abs(alpha) < kAlignedFraction * control_.turn_in_place_rad)
+  // At a narrow vertex (control.narrow_room_m) the threshold is narrow_turn_in_place_rad: the
+  // vertex passed last and the next one count.
+  const double turn_in_place = std::min(turnInPlaceRad(segment_), turnInPlaceRad(segment_ + 1));
+  if (std::abs(alpha) > turn_in_place) turning_in_place_ = true;
+  if (turning_in_place_ && std::abs(alpha) < kAlignedFraction * turn_in_place)
     turning_in_place_ = false;
   if (turning_in_place_) {
     last_speed_ = 0.0;
@@ -193,7 +239,7 @@ VelocityCommand PathFollower::command(const Pose2& estimate) {
   }
   // Pure pursuit: the arc through the look-ahead point has curvature 2 sin(alpha) / chord.
   const double curvature = 2.0 * std::sin(alpha) / std::max(chord, control_.min_pursuit_chord_m);
-  double v = std::min({control_.max_speed_m_s, robot_.max_speed_m_s, cornerSpeedLimit(),
+  double v = std::min({control_.max_speed_m_s, robot_.max_speed_m_s, cornerSpeedLimit(here),
                        std::sqrt(2.0 * control_.decel_m_s2 * remainingDistance())});
   if (std::abs(curvature) > 1e-9)
     v = std::min(v, std::sqrt(control_.lateral_accel_m_s2 / std::abs(curvature)));

@@ -464,6 +464,18 @@ void visitControlSection(ConfigT& c, Visitor& v) {
   v.field("min_pursuit_chord_m", c.control.min_pursuit_chord_m, between(0.0, 5.0),
           "path follower: pure pursuit's arc aims at a look-ahead point at least this far (m; "
           "0: as near as it is, a corner vertex held close ahead asks for a swerve)");
+  v.field("narrow_room_m", c.control.narrow_room_m, between(0.0, 5.0),
+          "path follower: > 0, at a vertex with less room than this beside the robot (the path's "
+          "clearance beyond its radius; m) it turns on the spot from narrow_turn_in_place_rad "
+          "(0: off)");
+  v.field("narrow_turn_in_place_rad", c.control.narrow_turn_in_place_rad, aboveUpTo(0.0, 3.1416),
+          "path follower: the heading error that turns on the spot at a narrow vertex (rad)");
+  v.field("held_turn_from_heading", c.control.held_turn_from_heading, anyValue(),
+          "path follower: the turn at the vertex the look-ahead point is held at is measured "
+          "from the direction the robot comes to it in (false: from the path's leg before it)");
+  v.field("turn_window_peak", c.control.turn_window_peak, anyValue(),
+          "path follower: a turn over the look-ahead window is its largest heading change, so an "
+          "S-bend counts as its first turn (false: the net change, an S-bend nets out)");
 }
 
 template <class Visitor, class ConfigT>

@@ -1,5 +1,6 @@
 #include "leg_planner.h"
 
+#include "blocked_passages.h"
 #include "marblebot/map/raster.h"
 
 #include <algorithm>
@@ -151,6 +152,23 @@ std::optional<std::vector<Point2>> LegPlanner::planNarrow(Point2 from, Point2 to
       waypoints.erase(waypoints.begin() + 1);
   }
   return waypoints;
+}
+
+std::vector<double> roomBesidePath(const std::vector<Point2>& path, const DistanceField& field,
+                                   double robot_radius_m) {
+  constexpr double kStepM = 0.05;  // one map cell
+  std::vector<double> room(path.size(), 0.0);
+  double arc = 0.0;  // at path[i]
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (i > 0) arc += distance(path[i - 1], path[i]);
+    const double from = std::max(0.0, arc - kRoomBeforeVertexM);
+    double least = INFINITY;
+    for (const Point2& p : pathSamplesAhead(path, from, arc + kRoomAfterVertexM - from, kStepM))
+      least = std::min(least, field.atWorld(p));
+    if (!std::isfinite(least)) least = field.atWorld(path[i]);
+    room[i] = std::max(0.0, least - robot_radius_m);
+  }
+  return room;
 }
 
 }  // namespace marblebot::mission_detail

@@ -89,4 +89,13 @@ class LegPlanner {
   double planning_s_ = 0.0;
 };
 
+/// For each vertex of `path` (world m), the room beside the path around it: the least clearance
+/// of the walls in `field` beyond `robot_radius_m` (m, >= 0) over the stretch from
+/// kRoomBeforeVertexM before the vertex to kRoomAfterVertexM after it, where a robot rounding
+/// that corner swings out (control.narrow_room_m).
+constexpr double kRoomBeforeVertexM = 0.25;
+constexpr double kRoomAfterVertexM = 1.0;
+std::vector<double> roomBesidePath(const std::vector<Point2>& path, const DistanceField& field,
+                                   double robot_radius_m);
+
 }  // namespace marblebot::mission_detail

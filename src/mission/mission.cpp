@@ -294,7 +294,10 @@ struct Mission::Impl {
       advance(t, belief);
       return;
     }
-    follower.setPath(*path);
+    follower.setPath(
+        *path, setup.control.narrow_room_m > 0.0
+                   ? mission_detail::roomBesidePath(*path, planningField(), setup.robot.radius_m)
+                   : std::vector<double>{});
     paths_driven.push_back(*path);
     setPhase(t, kind == GoalKind::kNode ? MissionPhase::kDriveToNode : MissionPhase::kFetchMarble);
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <queue>
 
 #include "marblebot/core/error.h"
@@ -29,6 +30,8 @@ TEST(PathFollower, RejectsBadInput) {
   PathFollower f(ControlConfig{}, RobotConfig{});
   EXPECT_THROW(f.setPath({}), InputError);
   EXPECT_THROW(f.setPath({{0, NAN}}), InputError);
+  EXPECT_THROW(f.setPath({{0, 0}, {1, 0}}, {0.2}), InputError);  // one room per point
+  EXPECT_THROW(f.setPath({{0, 0}, {1, 0}}, {0.2, -0.1}), InputError);
   EXPECT_EQ(f.status(), FollowerStatus::kIdle);
   EXPECT_DOUBLE_EQ(f.command({0, 0, 0}).speed_m_s, 0.0);
 }
@@ -119,20 +122,24 @@ OccupancyGrid roomWithDoor(double door_width_m) {
 
 struct DriveResult {
   double largest_cross_track_m = 0.0;  // of the robot's centre from the path
+  double easternmost_m = -INFINITY;    // the largest x of the robot's centre
   int collisions = 0;
   bool arrived = false;
 };
 
-// Follows `path` in the simulator (motors and all), the follower steering on ground truth.
+// Follows `path` in the simulator (motors and all), the follower steering on ground truth, from
+// `start` (default: the path's start, heading along its first leg), with `room` (the clearance
+// beyond the robot's radius at each vertex, for control.narrow_room_m; empty: none).
 DriveResult driveInSimulator(const OccupancyGrid& grid, const std::vector<Point2>& path,
-                             const ControlConfig& control) {
+                             const ControlConfig& control, std::optional<Pose2> start = {},
+                             const std::vector<double>& room = {}) {
   Config config;
   config.marbles.count = 0;
   config.control = control;
   const double heading = std::atan2(path[1].y - path[0].y, path[1].x - path[0].x);
-  Simulator sim(grid, config, {path[0].x, path[0].y, heading});
+  Simulator sim(grid, config, start.value_or(Pose2{path[0].x, path[0].y, heading}));
   PathFollower follower(config.control, config.robot);
-  follower.setPath(path);
+  follower.setPath(path, room);
   DriveResult result;
   VelocityCommand cmd;
   for (int tick = 0; tick < 6000 && follower.status() == FollowerStatus::kFollowing; ++tick) {
@@ -140,6 +147,7 @@ DriveResult driveInSimulator(const OccupancyGrid& grid, const std::vector<Point2
     const Pose2 truth = sim.truePose();
     result.largest_cross_track_m =
         std::max(result.largest_cross_track_m, follower.crossTrackError({truth.x, truth.y}));
+    result.easternmost_m = std::max(result.easternmost_m, truth.x);
     cmd = follower.command(truth);
   }
   result.collisions = sim.collisionCount();
@@ -187,6 +195,106 @@ TEST(PathFollowerCorners, AChordFloorKeepsTheRobotFromSwervingAtHeldVertices) {
   EXPECT_TRUE(floored.arrived);
   EXPECT_GE(near_point.largest_cross_track_m, 0.07) << "the swerve at the held vertices";
   EXPECT_LE(floored.largest_cross_track_m, 0.06);
+}
+
+// A 10 m x 10 m room of 0.05 m cells with one wall: the cells east of x = wall_x_m.
+OccupancyGrid roomWithWallEastOf(double wall_x_m) {
+  OccupancyGrid grid = roomWithDoor(10.0);
+  for (int row = 0; row < 200; ++row)
+    for (int col = 0; col < 200; ++col)
+      if (grid.cellCentre({col, row}).x > wall_x_m) grid.set({col, row}, CellState::kOccupied);
+  return grid;
+}
+
+// The path the planner gave office_2 seed 3 (issue #19) into a door 0.75 m wide, moved into the
+// plain room: it jogs 0.2 m sideways 0.3 m before the door, two turns of 27 and 24 degrees the
+// other way 0.45 m apart, and the robot comes to them at cruise speed. Over the turn window the
+// two net out to 2 degrees, so neither slows it nor holds the look-ahead point: the robot swings
+// through the jog into the jamb. With control.turn_window_peak the jog counts as its first turn
+// (held, slowed for), and with control.narrow_room_m the door's 0.125 m beside the robot makes
+// both corners turns on the spot; each alone keeps it off the jambs, and both keep it within
+// 3 cm of the path. Independent truth: the simulator's collisions and ground truth.
+TEST(PathFollowerCorners, ASidewaysJogIntoANarrowDoorIsTakenWithoutTouchingTheJambs) {
+  const double door = 0.75;
+  const OccupancyGrid grid = roomWithDoor(door);
+  const std::vector<Point2> path{{5.2, 1.0}, {5.2, 4.3}, {5.0, 4.7}, {4.9, 6.9}};
+  const double room = door / 2 - RobotConfig{}.radius_m;  // beside the robot in the door
+  const std::vector<double> rooms{room + 1.0, room, room, room + 1.0};
+  ControlConfig control;
+  control.slow_for_spot_turns = true;  // as in config/robust.yaml
+  control.min_pursuit_chord_m = 0.3;
+  const DriveResult netted = driveInSimulator(grid, path, control, {}, rooms);
+  control.turn_window_peak = true;
+  const DriveResult peaked = driveInSimulator(grid, path, control, {}, rooms);
+  control.turn_window_peak = false;
+  control.narrow_room_m = 0.2;
+  const DriveResult narrow = driveInSimulator(grid, path, control, {}, rooms);
+  control.turn_window_peak = true;
+  const DriveResult both = driveInSimulator(grid, path, control, {}, rooms);
+  EXPECT_GE(netted.collisions, 1) << "the jog taken at cruise speed";
+  EXPECT_GE(netted.largest_cross_track_m, 0.1);
+  for (const DriveResult& r : {peaked, narrow, both}) {
+    EXPECT_TRUE(r.arrived);
+    EXPECT_EQ(r.collisions, 0);
+    EXPECT_LE(r.largest_cross_track_m, 0.08);
+  }
+  EXPECT_LE(both.largest_cross_track_m, 0.03);
+}
+
+// office_3 seed 1 (issue #19), moved into the plain room: a corner of 22 degrees 0.3 m before a
+// door 0.75 m wide. The look-ahead point is held at the vertex, and from there pure pursuit
+// rounds the corner outside the path by a share of its look-ahead; with the motors' lag the robot
+// swings 0.11 m out, nearly the 0.125 m the door leaves beside it. With control.narrow_room_m
+// 0.2 it turns there on the spot (the turn is over narrow_turn_in_place_rad) and stays within
+// 3 cm of the path; with room to spare (empty room list) it does as before. Independent truth:
+// ground truth against the path's geometry.
+TEST(PathFollowerCorners, ACornerJustBeforeANarrowDoorIsTurnedOnTheSpot) {
+  const double door = 0.75;
+  const OccupancyGrid grid = roomWithDoor(door);
+  const std::vector<Point2> path{{6.025, 2.0}, {4.975, 4.65}, {4.975, 5.45}, {4.975, 7.0}};
+  const double room = door / 2 - RobotConfig{}.radius_m;
+  const std::vector<double> rooms{room + 1.0, room, room, room + 1.0};
+  ControlConfig control;
+  control.slow_for_spot_turns = true;  // as in config/robust.yaml
+  control.min_pursuit_chord_m = 0.3;
+  const DriveResult pursued = driveInSimulator(grid, path, control, {}, rooms);
+  control.narrow_room_m = 0.2;
+  const DriveResult narrow = driveInSimulator(grid, path, control, {}, rooms);
+  const DriveResult no_rooms_given = driveInSimulator(grid, path, control);
+  EXPECT_TRUE(narrow.arrived);
+  EXPECT_GE(pursued.largest_cross_track_m, 0.09) << "the swing out of the corner";
+  EXPECT_LE(narrow.largest_cross_track_m, 0.03);
+  EXPECT_EQ(narrow.collisions, 0);
+  EXPECT_DOUBLE_EQ(no_rooms_given.largest_cross_track_m, pursued.largest_cross_track_m);
+}
+
+// office_1 seed 4 (issue #19), moved into the plain room: the robot, off its path, comes to the
+// vertex the look-ahead point is held at from 0.5 m away at a slant of 29 degrees to the leg
+// before it; the path turns there by 27 degrees the other way, along a wall 0.375 m off. By the
+// path's own turn it may come at 0.8 m/s and, having 56 degrees to turn, stops for its turn on
+// the spot 9 cm past the vertex (in the mission, with its momentum, into the wall). With
+// control.held_turn_from_heading the turn is measured from its slant: more than
+// turn_in_place_rad, so it comes at corner speed and stops within 3.5 cm. Independent truth:
+// ground truth against the vertex.
+TEST(PathFollowerCorners, AHeldVertexComeToAtASlantCountsTheTurnFromTheRobotsHeading) {
+  const double wall_offset = RobotConfig{}.radius_m + 0.125;
+  const OccupancyGrid grid = roomWithWallEastOf(5.0 + wall_offset);
+  const std::vector<Point2> path{{4.9, 3.2}, {4.9, 3.8}, {5.0, 4.0}, {5.0, 6.5}};
+  const Point2 vertex = path[2];
+  const double arrival = degToRad(34.0);  // the leg before it heads 63 degrees
+  const Pose2 start{vertex.x - 0.5 * std::cos(arrival), vertex.y - 0.5 * std::sin(arrival),
+                    arrival};
+  ControlConfig control;
+  control.slow_for_spot_turns = true;  // as in config/robust.yaml
+  control.min_pursuit_chord_m = 0.3;
+  const DriveResult by_path = driveInSimulator(grid, path, control, start);
+  control.held_turn_from_heading = true;
+  const DriveResult by_heading = driveInSimulator(grid, path, control, start);
+  EXPECT_TRUE(by_path.arrived);
+  EXPECT_TRUE(by_heading.arrived);
+  EXPECT_GE(by_path.easternmost_m, vertex.x + 0.07) << "the run-on past the vertex";
+  EXPECT_LE(by_heading.easternmost_m, vertex.x + 0.035);
+  EXPECT_EQ(by_heading.collisions, 0);
 }
 
 // ---- bigworld: grid A* through the doors, then the follower in the simulator ----

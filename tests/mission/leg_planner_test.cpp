@@ -64,5 +64,24 @@ TEST(LegPlanner, AFineLatticeFindsTheDoorTheCoarseOneMisses) {
   EXPECT_GE(coarse_misses, 1) << "no door offset the coarse lattice misses: the test shows nothing";
 }
 
+// The room beside a path through a door 0.8 m wide (x 2.6-3.4 in whole cells), for
+// control.narrow_room_m: the vertex 0.5 m before the door counts the door's 0.4 - 0.25 m, the one
+// 0.45 m past it (whose stretch starts 0.25 m before it) the jamb corners' 0.45 m, and the start
+// the wall's distance from its stretch's end, 1 m along the first leg. Independent truth: the
+// door's geometry (to within the field's half-cell).
+TEST(RoomBesidePath, IsTheLeastClearanceBeyondTheRobotNearEachVertex) {
+  const OccupancyGrid grid = roomSplitByAWallWithOneDoor(0.8, 3.0);
+  const DistanceField field(grid);
+  const std::vector<Point2> path{{1.5, 1.0}, {3.0, 1.5}, {3.0, 2.5}, {4.5, 3.0}};
+  const double radius = 0.25;
+  const std::vector<double> room = roomBesidePath(path, field, radius);
+  ASSERT_EQ(room.size(), path.size());
+  EXPECT_NEAR(room[1], 0.4 - radius, 0.03);
+  EXPECT_NEAR(room[2], std::hypot(0.4, 0.2) - radius, 0.03);
+  const Point2 stretch_end{1.5 + 1.5 / std::hypot(1.5, 0.5), 1.0 + 0.5 / std::hypot(1.5, 0.5)};
+  EXPECT_NEAR(room[0], 1.95 - stretch_end.y - radius, 0.03);  // the wall's face at y = 1.95
+  EXPECT_DOUBLE_EQ(roomBesidePath({{3.0, 2.0}}, field, 1.0)[0], 0.0);  // never below 0
+}
+
 }  // namespace
 }  // namespace marblebot::mission_detail

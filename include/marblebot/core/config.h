@@ -326,6 +326,22 @@ struct ControlConfig {
   /// robot, where a few degrees of heading error ask for the largest turn rate: the robot
   /// swerves and, with its motors' lag, leaves the path by 0.1 m (issue #19).
   double min_pursuit_chord_m = 0.0;
+  /// > 0: at a vertex where the path has less than this room beside the robot (its clearance
+  /// beyond the robot's radius, given with the path; m), the robot turns on the spot from
+  /// narrow_turn_in_place_rad of heading error: pure pursuit rounds a held corner outside the
+  /// path by a share of its look-ahead, and with the motors' lag a 22 degree corner 0.25 m
+  /// before a 0.75 m door swung 0.11 m out, into the jamb 0.125 m off (issue #19). 0: off.
+  double narrow_room_m = 0.0;
+  double narrow_turn_in_place_rad = 0.2;  ///< the turn_in_place_rad of narrow vertices
+  /// The turn at the vertex the look-ahead point is held at is measured from the direction the
+  /// robot comes to it in, not from the path's leg before it: a robot pushed off its path
+  /// arrives there at a slant and has more to turn than the path does (issue #19).
+  bool held_turn_from_heading = false;
+  /// The turn over the turn window (sharp_turn_deg, the corner speeds) is the largest heading
+  /// change from the vertex within it, not the net one: a path that jogs sideways into a door
+  /// (two opposite turns 0.4 m apart) otherwise nets out to a straight, and the robot took it at
+  /// cruise speed into the jamb (office_2 seed 3 of issue #19).
+  bool turn_window_peak = false;
 };
 
 /// Fuzzy obstacle avoidance (issue #4): rules in an FLL file, plus the escape state.
