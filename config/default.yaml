@@ -227,6 +227,7 @@ mission:
   avoidance_engage_m: 0.45  # front lidar range under which fuzzy avoidance shapes the command (m)
   avoidance_unexplained_m: 0.3  # a return this much shorter than the map's ray is not explained by the map (m)
   avoidance_corridor_margin_m: 0.0  # an unexplained return within the robot's radius plus this of its heading line, ahead and closer than radius + avoidance_engage_m, engages avoidance too (m; 0: off)
+  slow_for_unexplained_m: 0.0  # > 0: the speed is held to what stops the robot (at control.decel_m_s2) this far short of touching the nearest unexplained return in its corridor ahead (m; 0: off)
   avoidance_contact_margin_m: 0.0  # any return, mapped or not, within the robot's radius plus this of its heading line and closer ahead than radius + 0.15 m engages avoidance: about to touch (m; 0: off)
   avoidance_min_beams: 1  # 2: an unexplained return engages avoidance only when a neighbouring beam's return backs it (within 0.1 m in range); 1: any return
   avoidance_on_spot_turns: true  # false: a turn on the spot is left as the path follower commands it (turning in place touches nothing new); true: avoidance shapes it too

@@ -6,6 +6,10 @@ mission:
   # An unexplained return within the robot's radius + 0.1 m of its heading line engages
   # avoidance, not only one in the centre sector: boxes and people met at a slant.
   avoidance_corridor_margin_m: 0.1
+  # The speed is held to what stops the robot 0.45 m short of touching the nearest unexplained
+  # return in that corridor (where avoidance takes over): at cruise speed avoidance engaged
+  # 0.2 s before a person walking head-on reached the robot (office_5 seed 3 drove into one).
+  slow_for_unexplained_m: 0.45
   # A lone spurious lidar return does not engage avoidance: a neighbouring beam must back it.
   avoidance_min_beams: 2
   # A turn on the spot is left as the path follower commands it: turning in place touches

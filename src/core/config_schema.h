@@ -503,6 +503,9 @@ void visitMissionAvoidanceKeys(ConfigT& c, Visitor& v) {
   v.field("avoidance_corridor_margin_m", c.mission.avoidance_corridor_margin_m, between(0.0, 10.0),
           "an unexplained return within the robot's radius plus this of its heading line, ahead "
           "and closer than radius + avoidance_engage_m, engages avoidance too (m; 0: off)");
+  v.field("slow_for_unexplained_m", c.mission.slow_for_unexplained_m, between(0.0, 10.0),
+          "> 0: the speed is held to what stops the robot (at control.decel_m_s2) this far short "
+          "of touching the nearest unexplained return in its corridor ahead (m; 0: off)");
   v.field("avoidance_contact_margin_m", c.mission.avoidance_contact_margin_m, between(0.0, 1.0),
           "any return, mapped or not, within the robot's radius plus this of its heading line and "
           "closer ahead than radius + 0.15 m engages avoidance: about to touch (m; 0: off)");

@@ -1029,10 +1029,33 @@ struct Mission::Impl {
     // Something beyond the end of the path is not in the way.
     const double goal_range = follower.remainingDistance() + setup.robot.radius_m;
     if (!gate.engage(scan, belief.pose, maskedMarbles({belief.pose.x, belief.pose.y}), goal_range))
-      return follow;
+      return rules().slow_for_unexplained_m > 0.0 ? slowForUnexplained(follow, belief, goal_range)
+                                                  : follow;
     ++counters.avoidance_ticks;
     return avoidance->decide(clippedAtMappedWalls(gate.maskedScan(), belief.pose),
                              follower.lookaheadBearing());
+  }
+
+  // mission.slow_for_unexplained_m: at most the speed v with v^2 = 2 decel (d - radius -
+  // margin), d the nearest unexplained return in the corridor ahead (the masked scan of the
+  // gate's last call, up to the path's end), so the robot can stop the margin short of touching
+  // it, where avoidance takes over; the turn rate scales with the speed, so the arc stays. It
+  // creeps on at kCreepM_S rather than stop short of avoidance's reach.
+  VelocityCommand slowForUnexplained(const VelocityCommand& follow, const PoseBelief& belief,
+                                     double goal_range) {
+    constexpr double kCreepM_S = 0.05;
+    const double decel = setup.control.decel_m_s2;
+    const double stop_at = setup.robot.radius_m + rules().slow_for_unexplained_m;
+    const double reach = stop_at + follow.speed_m_s * follow.speed_m_s / (2.0 * decel);
+    const std::optional<double> nearest = gate.nearestUnexplainedAhead(
+        belief.pose, setup.robot.radius_m + rules().avoidance_corridor_margin_m,
+        std::min(reach, goal_range));
+    if (!nearest) return follow;
+    const double v =
+        std::max(kCreepM_S, std::sqrt(2.0 * decel * std::max(0.0, *nearest - stop_at)));
+    if (v >= follow.speed_m_s) return follow;
+    ++counters.slowed_for_unexplained_ticks;
+    return {v, follow.turn_rate_rad_s * v / follow.speed_m_s};
   }
 
   // The mapped marbles avoidance leaves out of its scan (the robot at `here`): those still to

@@ -136,6 +136,8 @@ void summariseMission(const Mission& mission, const MarbleVision* vision, const 
   if (rules.fetch_on_the_way) s.mission.emplace_back("fetched_on_the_way", c.fetched_on_the_way);
   if (rules.reject_unround_marbles) s.mission.emplace_back("marbles_rejected", c.marbles_rejected);
   if (rules.watch_doorways) s.mission.emplace_back("doorways_seen_closed", c.doorways_seen_closed);
+  if (rules.slow_for_unexplained_m > 0.0)
+    s.mission.emplace_back("slowed_for_unexplained_decisions", c.slowed_for_unexplained_ticks);
   if (c.passages_blocked > 0 || config.world.realistic()) {
     s.mission.emplace_back("passages_blocked", c.passages_blocked);
     s.mission.emplace_back("goals_left_for_later", c.goals_left_for_later);

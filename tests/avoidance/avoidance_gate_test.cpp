@@ -199,5 +199,33 @@ TEST(AvoidanceGate, AMappedWallAlongsideEngagesOnlyWithinTheContactStrip) {
   EXPECT_FALSE(hasReturnAboutToTouch(behind, o));
 }
 
+// The nearest unexplained return in the corridor ahead, for mission.slow_for_unexplained_m: a
+// person-sized face 1.5 m ahead of the scanner across the heading line (beams within 8 deg) is
+// 1.6 m ahead of the robot's centre (the scanner sits 0.1 m ahead of it); the same face in front
+// of a mapped wall 1.6 m ahead of the scanner is explained (within the 0.3 m margin); beyond
+// max_ahead_m, or off the corridor (the face at 40 deg to the left, 0.96 m off the heading
+// line), it is not counted. Independent truth: the geometry of the hand-built scan.
+TEST(NearestUnexplainedAhead, IsTheForwardDistanceOfTheClosestUnmappedReturnInTheCorridor) {
+  const OccupancyGrid open = room(false);
+  LaserScan scan = emptyScan();
+  setReturns(scan, 0.0, degToRad(8.0), [](double b) { return 1.5 / std::cos(b); });
+  const std::optional<double> ahead =
+      nearestUnexplainedAhead(open, scan, kRobot, 0.35, 3.0, options());
+  ASSERT_TRUE(ahead);
+  EXPECT_NEAR(*ahead, 1.6, 1e-9);
+  EXPECT_FALSE(nearestUnexplainedAhead(open, scan, kRobot, 0.35, 1.5, options()));
+  // A wall band at x in [2.7, 2.9]: the map's ray from the scanner (1.1) ends 1.6 m ahead.
+  OccupancyGrid walled(200, 200, 0.05, {0.0, 0.0});
+  for (int row = 0; row < walled.rows(); ++row)
+    for (int col = 54; col < 58; ++col) walled.set({col, row}, CellState::kOccupied);
+  EXPECT_FALSE(nearestUnexplainedAhead(walled, scan, kRobot, 0.35, 3.0, options()));
+  // Something nearer in the corridor counts first; one at a slant outside it does not.
+  LaserScan two = scan;
+  setReturns(two, degToRad(40.0), degToRad(3.0), [](double) { return 1.5; });
+  EXPECT_NEAR(*nearestUnexplainedAhead(open, two, kRobot, 0.35, 3.0, options()), 1.6, 1e-9);
+  setReturns(two, 0.0, degToRad(2.0), [](double b) { return 0.9 / std::cos(b); });
+  EXPECT_NEAR(*nearestUnexplainedAhead(open, two, kRobot, 0.35, 3.0, options()), 1.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace marblebot

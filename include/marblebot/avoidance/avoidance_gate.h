@@ -8,6 +8,7 @@
 // cast on the map along the same beam (or the map's ray hits nothing). Returns near given
 // positions (the mapped marbles still to fetch: targets, and touching one collects it) are
 // masked first, and the fuzzy controller is then fed the masked scan.
+#include <optional>
 #include <vector>
 
 #include "marblebot/core/pose.h"
@@ -51,6 +52,15 @@ void maskReturnsNear(LaserScan& scan, const Pose2& robot, const std::vector<Poin
 bool hasUnexplainedReturnAhead(const OccupancyGrid& grid, const LaserScan& scan, const Pose2& robot,
                                double goal_range_m, const AvoidanceGateOptions& options);
 
+/// The nearest return of `scan` (masked or not) from a robot at `robot` that the map does not
+/// explain (as above, backed by a neighbour with min_beams 2) and whose endpoint (robot frame)
+/// lies ahead, 0 < x <= max_ahead_m, and within half_width_m of the heading line: its x (m,
+/// from the robot's centre). None: no such return.
+std::optional<double> nearestUnexplainedAhead(const OccupancyGrid& grid, const LaserScan& scan,
+                                              const Pose2& robot, double half_width_m,
+                                              double max_ahead_m,
+                                              const AvoidanceGateOptions& options);
+
 /// Whether a return of `scan` (masked or not) is about to touch the robot: in the strip ahead
 /// of the robot options.contact_* describe (with min_beams 2, backed by a neighbouring beam's
 /// return within 0.1 m in range). False when contact_half_width_m is 0.
@@ -67,6 +77,9 @@ class AvoidanceGate {
   /// robot radius) that the map does not explain, or one about to touch the robot.
   bool engage(const LaserScan& scan, const Pose2& robot,
               const std::vector<Point2>& masked_positions, double goal_range_m);
+  /// nearestUnexplainedAhead on the scan of the last engage() call, its masked returns removed.
+  std::optional<double> nearestUnexplainedAhead(const Pose2& robot, double half_width_m,
+                                                double max_ahead_m) const;
   /// The scan of the last engage() call with the masked returns removed.
   const LaserScan& maskedScan() const { return masked_; }
   const AvoidanceGateOptions& options() const { return options_; }

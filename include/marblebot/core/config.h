@@ -394,6 +394,12 @@ struct MissionConfig {
   /// avoidance_engage_m (m; 0: only the centre sector counts). Unmapped boxes and people met at
   /// a slant stay out of the centre sector until the robot touches them (issue #19).
   double avoidance_corridor_margin_m = 0.0;
+  /// > 0: the speed is held to what stops the robot (at control.decel_m_s2) this far short of
+  /// touching the nearest return the map does not explain in its corridor ahead (its radius
+  /// plus avoidance_corridor_margin_m of its heading line; m; 0: off). Avoidance takes over only
+  /// avoidance_engage_m short of an obstacle, too late at cruise speed for a person walking
+  /// head-on at 1 m/s (office_5 seed 3 of issue #19 drove into one).
+  double slow_for_unexplained_m = 0.0;
   /// Any return, mapped or not, ahead of the robot closer than its radius plus
   /// kContactAheadM (0.15 m) and within its radius plus this of its heading line engages
   /// avoidance: the robot is about to touch it (m; 0: off). Paths keep a few centimetres more

@@ -102,6 +102,7 @@ struct MissionCounters {
   int doorways_seen_closed = 0;  ///< mission.watch_doorways: of those, doorways seen closed
   int marbles_rejected = 0;      ///< mission.reject_unround_marbles: dropped, not marbles
   int goals_left_for_later = 0;  ///< nodes and marbles behind a blockage, tried again at the end
+  int slowed_for_unexplained_ticks = 0;  ///< mission.slow_for_unexplained_m: decisions slowed
 };
 
 /// The config sections the mission reads: none of the simulator's truth-side ones (sim,
