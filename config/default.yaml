@@ -246,6 +246,7 @@ mission:
   mask_only_round_marbles: false  # reject_unround_marbles: avoidance masks only the goal marble and those whose returns were round once; the rest are avoided like any obstacle
   round_fit_max_rms_m: 0.0  # mask_only_round_marbles: above 0, round means a fit within this RMS (m) on two scans and on more scans than not round; 0: round once
   reject_unround_leak: false  # reject_unround_marbles: a round scan takes one off the count of unround scans in a row instead of starting it over
+  see_through_search_m: 0.0  # reject_unround_marbles: above 0, a scan is not round too when every place of a marble within this of the mapped one (m) has lidar beams through it; 0: off
   unmask_doubted_goal: false  # mask_only_round_marbles: the goal marble is avoided like any obstacle while its returns were not round on two scans and on more scans than round
   goal_round_proof_within_m: 0.0  # mask_only_round_marbles: within this of the goal marble (m) it is masked only if its returns were judged round; 0: off
   blocked_spare_masked_only: false  # mask_only_round_marbles: the blocked-passage check spares only the marbles avoidance masks, not every pending one

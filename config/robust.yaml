@@ -32,6 +32,12 @@ mission:
   # none of 13 false ones. A close fit of a radius off the marble's to an arc under 0.45 m is then
   # no verdict (a true marble's short arc fits 0.3 m now and then); a loose one is still unround.
   round_fit_max_rms_m: 0.02
+  # A scan also says "not a marble" when no marble could stand within 0.5 m of the mapped place
+  # (the map's position error): every such place has lidar beams through it. A red cylinder
+  # smaller than a marble shows too short an arc for the circle check, and is often mapped when
+  # the robot is already within 0.8 m of it, where that check does not look: office_3 seed 4
+  # fetched two, 0.15 and 0.22 m in radius.
+  see_through_search_m: 0.5
   # The marble being fetched is avoided like any obstacle once its returns were not round on
   # two scans and on more scans than closely round: office_4 seed 1 drove into a red drum it was
   # fetching as a marble (with this, no collision there, nor in office_5 seeds 1 and 2).

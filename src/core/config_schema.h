@@ -553,6 +553,9 @@ void visitMissionAvoidanceKeys(ConfigT& c, Visitor& v) {
   v.field("reject_unround_leak", c.mission.reject_unround_leak, anyValue(),
           "reject_unround_marbles: a round scan takes one off the count of unround scans in a row "
           "instead of starting it over");
+  v.field("see_through_search_m", c.mission.see_through_search_m, between(0.0, 2.0),
+          "reject_unround_marbles: above 0, a scan is not round too when every place of a marble "
+          "within this of the mapped one (m) has lidar beams through it; 0: off");
   v.field("unmask_doubted_goal", c.mission.unmask_doubted_goal, anyValue(),
           "mask_only_round_marbles: the goal marble is avoided like any obstacle while its returns "
           "were not round on two scans and on more scans than round");

@@ -18,6 +18,7 @@
 #include "doorway_watch.h"
 #include "leg_planner.h"
 #include "marble_ledger.h"
+#include "marble_place.h"
 #include "marblebot/avoidance/avoidance_gate.h"
 #include "marblebot/avoidance/fuzzy_avoidance.h"
 #include "marblebot/avoidance/lidar_sectors.h"
@@ -890,8 +891,11 @@ struct Mission::Impl {
       ledger.reject(marble);
       if (blocked) blocked->notAMarble(mapped[i].position);
       ++counters.marbles_rejected;
+      const std::string verdict = rules().see_through_search_m > 0.0
+                                      ? "round, or the lidar sees through where it would stand,"
+                                      : "round";
       addEvent(t, "marble at " + pointText(mapped[i].position) + ": its lidar returns are not " +
-                      "round on " + std::to_string(rules().reject_unround_scans) +
+                      verdict + " on " + std::to_string(rules().reject_unround_scans) +
                       " scans in a row: dropped from the marble map, not a marble");
       if (goal_kind == GoalKind::kMarble && goal_id == marble) goal_kind = GoalKind::kNone;
     }
@@ -929,31 +933,27 @@ struct Mission::Impl {
     return distance(a, b) >= kRoundCheckMinChordM;
   }
 
-  // The beams of `scan` (max-range readings left out: dropouts) that pass through the disc of
-  // `radius_m` round `centre` and return more than kSeeThroughSlackM beyond where they enter it.
-  static int beamsThrough(const LaserScan& scan, const Pose2& scanner, Point2 centre,
-                          double radius_m) {
-    if (radius_m <= 0.0) return 0;
-    const Point2 to{centre.x - scanner.x, centre.y - scanner.y};
-    int count = 0;
-    for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
-      const double range = scan.ranges[k];
-      if (!std::isfinite(range) || range >= scan.range_max_m) continue;
-      const double a = scanner.theta + scan.beamAngle(k);
-      const double along = to.x * std::cos(a) + to.y * std::sin(a);
-      const double across = to.x * std::sin(a) - to.y * std::cos(a);
-      if (along <= 0.0 || std::abs(across) >= radius_m) continue;
-      const double entry = along - std::sqrt(radius_m * radius_m - across * across);
-      if (range > entry + kSeeThroughSlackM) ++count;
-    }
-    return count;
+  // mission.see_through_search_m: the marble's place is judged with the see-through check's
+  // slack and beam count.
+  mission_detail::MarblePlaceOptions marblePlaceOptions() const {
+    mission_detail::MarblePlaceOptions o;
+    o.marble_radius_m = setup.vision.marble_radius_m;
+    o.slack_m = kSeeThroughSlackM;
+    o.min_beams = kSeeThroughMinBeams;
+    return o;
   }
 
   std::optional<RoundVerdict> returnsRound(const LaserScan& scan, const Pose2& scanner,
                                            Point2 at) const {
     const double r = setup.vision.marble_radius_m;
     const double d = distance(Point2{scanner.x, scanner.y}, at);
-    if (d > kRoundCheckRangeM || d < r + kRoundCheckNearM) return std::nullopt;
+    if (d > kRoundCheckRangeM) return std::nullopt;
+    // mission.see_through_search_m needs no returns on the marble, so it judges from close by
+    // too: the camera maps a small red thing as a marble when the robot is already near it.
+    if (mission_detail::noMarblePlaceFits(scan, scanner, at, rules().see_through_search_m,
+                                          marblePlaceOptions()))
+      return RoundVerdict{};
+    if (d < r + kRoundCheckNearM) return std::nullopt;
     const DistanceField& walls = planningField();
     std::vector<Point2> near;
     for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
@@ -969,7 +969,8 @@ struct Mission::Impl {
     // circle, when it is of the marble's radius, says where the surface is.
     const bool enough = static_cast<int>(near.size()) >= kRoundCheckMinReturns;
     const Point2 centre = enough ? returnsCentre(near, at) : at;
-    if (beamsThrough(scan, scanner, centre, r - kSeeThroughMarginM) >= kSeeThroughMinBeams)
+    if (mission_detail::beamsSeeingThrough(scan, scanner, centre, r - kSeeThroughMarginM,
+                                           kSeeThroughSlackM) >= kSeeThroughMinBeams)
       return RoundVerdict{};
     if (!enough) return std::nullopt;
     std::vector<Point2> on_surface;

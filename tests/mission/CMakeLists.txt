@@ -19,3 +19,7 @@ target_include_directories(leg_planner_test PRIVATE ${PROJECT_SOURCE_DIR}/src/mi
 marblebot_test(doorway_watch_test SOURCES doorway_watch_test.cpp
   LIBS marblebot::mission marblebot::map)
 target_include_directories(doorway_watch_test PRIVATE ${PROJECT_SOURCE_DIR}/src/mission)
+# And whether a marble can stand near its mapped place.
+marblebot_test(marble_place_test SOURCES marble_place_test.cpp
+  LIBS marblebot::mission marblebot::map)
+target_include_directories(marble_place_test PRIVATE ${PROJECT_SOURCE_DIR}/src/mission)

@@ -787,16 +787,18 @@ TEST(Mission, NearTheGoalMarbleOnlyReturnsJudgedRoundKeepItMasked) {
     }
 }
 
-// A marble mapped at (3, 1), seen twice (worth fetching), under the marble check
-// (mission.reject_unround_marbles) for `scans` decisions on the scan `scan_of(grid, pose,
-// mapped)` casts; whether it was dropped.
+// A marble mapped at `at` (by default (3, 1), 1.9 m ahead of the scanner), seen twice (worth
+// fetching), under the marble check (mission.reject_unround_marbles) and
+// mission.see_through_search_m `search_m` for `scans` decisions on the scan
+// `scan_of(grid, pose, mapped)` casts; whether it was dropped.
 template <class ScanOf>
-bool droppedAfter(int scans, ScanOf scan_of) {
+bool droppedAfter(int scans, ScanOf scan_of, Point2 at = {3.0, 1.0}, double search_m = 0.0) {
   MissionSetup s = setup();
   s.mission.reject_unround_marbles = true;
+  s.mission.see_through_search_m = search_m;
   Harness h(straightOnly(), s);
-  h.frame({{3.0, 1.0}});
-  h.frame({{3.0, 1.0}});
+  h.frame({at});
+  h.frame({at});
   EXPECT_EQ(h.marbles.marbles().size(), 1u);
   const LaserScan scan = scan_of(h.grid, h.pose, h.marbles.marbles().at(0).position);
   for (int k = 0; k < scans; ++k) h.decideOn(scan);
@@ -833,6 +835,30 @@ TEST(Mission, AMarbleTheLidarSeesThroughIsDroppedAndAHiddenOneIsNot) {
   EXPECT_FALSE(droppedAfter(scans, [](const OccupancyGrid& grid, const Pose2& pose, Point2 at) {
     return test_scans::scanOf(grid, pose, {{at, 0.5}, {{at.x - 1.0, at.y + 0.05}, 0.3}});
   }));
+}
+
+// mission.see_through_search_m: a red cylinder of radius 0.15 m mapped as a marble 0.32 m from
+// its centre when the robot is 0.65 m from the mapped place (office_3 seed 4 of issue #19's
+// runs) is dropped only with the search: its arc is too short for the circle check, and the
+// check does not look from within 0.8 m. A true marble 0.3 or 0.45 m from its mapped place,
+// there or 1.9 m ahead, stays.
+TEST(Mission, ASmallCylinderMappedCloseByIsDroppedWhenNoMarblePlaceFits) {
+  const int scans = 2 * setup().mission.reject_unround_scans;
+  const Point2 close{1.75, 1.0};
+  const auto cylinder = [](const OccupancyGrid& grid, const Pose2& pose, Point2 at) {
+    return scanWithDisc(grid, pose, {at.x + 0.25, at.y + 0.2}, 0.15);
+  };
+  EXPECT_FALSE(droppedAfter(scans, cylinder, close, 0.0));
+  EXPECT_TRUE(droppedAfter(scans, cylinder, close, 0.5));
+  for (const Point2 at : {close, Point2{3.0, 1.0}})
+    for (const Point2 off : {Point2{0.3, 0.0}, Point2{0.0, 0.45}})
+      EXPECT_FALSE(droppedAfter(
+          scans,
+          [off](const OccupancyGrid& grid, const Pose2& pose, Point2 mapped) {
+            return scanWithDisc(grid, pose, {mapped.x + off.x, mapped.y + off.y}, 0.5);
+          },
+          at, 0.5))
+          << at.x << " " << off.x << ", " << off.y;
 }
 
 // ---- issue #18's strategies ----

@@ -464,6 +464,13 @@ struct MissionConfig {
   /// With reject_unround_marbles: a scan on which the returns are round takes one off the count
   /// of scans in a row that were not, instead of starting it over (false: starts over).
   bool reject_unround_leak = false;
+  /// With reject_unround_marbles: above 0, a scan also says "not round" when no marble could lie
+  /// within this of its mapped position (m): every disc of its radius centred there (less
+  /// 0.1 m at the edge, where a beam may be a mixed pixel) has beams through it that return
+  /// well beyond it. A red cylinder or box smaller than a marble shows too short an arc for the
+  /// circle check (issue #19: office_3 seed 4 fetched two such cylinders, 0.15 and 0.22 m in
+  /// radius, mapped 0.35 and 0.68 m from their centres). 0: off.
+  double see_through_search_m = 0.0;
   /// With mask_only_round_marbles: the marble being fetched is masked too, unless its returns
   /// were not round on at least two scans and on more scans than they were (closely) round: a
   /// red drum or box taken for a marble and fetched is then avoided like any obstacle, not
