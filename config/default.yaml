@@ -235,6 +235,7 @@ mission:
   near_wall_speed_m_s: 0.4  # the speed there (m/s)
   blocked_passages: true  # unexplained lidar returns across the path ahead, seen there a while (a closed door, a box; not a marble), are marked blocked in the planning map and the leg replanned
   watch_doorways: false  # blocked passages: the map's doorways within lidar range whose beams end at them on 10 scans (a closed door) are marked blocked too, on the path or not
+  mark_when_stuck: false  # blocked passages: when stuck, the unexplained returns within 1 m of the robot's hull are marked blocked before it backs off, so the new leg keeps clear of them
   blocked_corridor_margin_m: 0.1  # blocked passages: returns within the robot's radius plus this of the path count (m)
   blocked_look_ahead_m: 3.0  # blocked passages: how far along the path ahead returns count (m)
   blocked_min_width_m: 0.1  # blocked passages: the run of returns spans at least this (m)

@@ -526,6 +526,9 @@ void visitMissionAvoidanceKeys(ConfigT& c, Visitor& v) {
   v.field("watch_doorways", c.mission.watch_doorways, anyValue(),
           "blocked passages: the map's doorways within lidar range whose beams end at them on 10 "
           "scans (a closed door) are marked blocked too, on the path or not");
+  v.field("mark_when_stuck", c.mission.mark_when_stuck, anyValue(),
+          "blocked passages: when stuck, the unexplained returns within 1 m of the robot's hull "
+          "are marked blocked before it backs off, so the new leg keeps clear of them");
   v.field("blocked_corridor_margin_m", c.mission.blocked_corridor_margin_m, between(0.0, 10.0),
           "blocked passages: returns within the robot's radius plus this of the path count (m)");
   v.field("blocked_look_ahead_m", c.mission.blocked_look_ahead_m, aboveUpTo(0.0, 100.0),

@@ -142,6 +142,10 @@ constexpr int kSeeThroughMinBeams = 2;
 constexpr double kSeeThroughMarginM = 0.3;
 constexpr double kSeeThroughSlackM = 0.1;
 
+// mission.mark_when_stuck: returns within this of the robot's hull held it (m): avoidance's
+// reach (avoidance_engage_m 0.45) and the corridor beside it, with room to spare.
+constexpr double kStuckMarkReachM = 1.0;
+
 // mission.avoidance_contact_margin_m: returns this far ahead of the robot's hull (m) may be
 // about to touch it (at cruise speed, 0.15 s of driving).
 constexpr double kContactAheadM = 0.15;
@@ -758,6 +762,7 @@ struct Mission::Impl {
     if (stuck(t, belief.pose)) {
       ++counters.stuck_backoffs;
       addEvent(t, "stuck near " + pointText(here) + ": turning to open space and replanning");
+      if (blocked && rules().mark_when_stuck) markWhatHeldTheRobot(t, belief, scan);
       backoff_until = t + rules().backoff_s;
       backoff_heading = belief.pose.theta + mostOpenBearing(clippedAtMappedWalls(scan, belief.pose),
                                                             rules().backoff_open_half_window_beams);
@@ -825,6 +830,58 @@ struct Mission::Impl {
     makeLegPlanner();
     addEvent(t, what + " not marked blocked: the marks would cut the robot off from its start");
     return false;
+  }
+
+  // mission.mark_when_stuck: the returns the planning map does not explain within
+  // kStuckMarkReachM of the robot's hull, less those of the pending marbles, are marked
+  // as one blockage; the leg replanned after the back-off then keeps its clearance from them.
+  void markWhatHeldTheRobot(double t, const PoseBelief& belief, const LaserScan& scan) {
+    const Point2 here{belief.pose.x, belief.pose.y};
+    const std::vector<Point2> returns = unexplainedReturnsNear(belief, scan, here);
+    if (static_cast<int>(returns.size()) < rules().blocked_min_returns) return;
+    std::vector<CellIndex> cells;
+    for (const Point2& p : returns) {
+      const CellIndex c = blocked->grid().worldToCell(p);
+      if (std::find(cells.begin(), cells.end(), c) == cells.end()) cells.push_back(c);
+    }
+    const auto [a, b] = mission_detail::farthestPair(returns);
+    const std::optional<BlockedPassage> found = blocked->markCells(t, cells, a, b);
+    if (!found) return;
+    makeLegPlanner();
+    const std::string what = "what held the robot at " + pointText(found->middle()) + ",";
+    if (!keepsTheWayToStart(t, belief, *found, what)) return;
+    ++counters.passages_blocked;
+    ++counters.stuck_marked;
+    addEvent(t, "stuck beside " + std::to_string(returns.size()) +
+                    " lidar returns the map does not explain, round " + pointText(found->middle()) +
+                    ": marked in the planning map (" + std::to_string(found->cells_marked) +
+                    " cells) before replanning");
+  }
+
+  // The endpoints of `scan` within kStuckMarkReachM of the robot's hull at `here` that the
+  // planning map does not explain (farther than blocked_min_map_distance_m from its walls and
+  // marks) and that lie off every pending marble (world m): one marked would be unreachable,
+  // and one not judged round yet may well be a marble.
+  std::vector<Point2> unexplainedReturnsNear(const PoseBelief& belief, const LaserScan& scan,
+                                             Point2 here) const {
+    const Pose2 scanner = belief.pose.compose(scan.mount);
+    const double reach = setup.robot.radius_m + kStuckMarkReachM;
+    const double mask = setup.vision.marble_radius_m + rules().marble_mask_margin_m;
+    const std::vector<Point2> pending =
+        marble_map ? ledger.pendingPositions(marble_map->marbles()) : std::vector<Point2>{};
+    std::vector<Point2> near;
+    for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
+      const double range = scan.ranges[k];
+      if (!std::isfinite(range) || range >= scan.range_max_m) continue;
+      const double a = scanner.theta + scan.beamAngle(k);
+      const Point2 p{scanner.x + range * std::cos(a), scanner.y + range * std::sin(a)};
+      if (distance(p, here) > reach) continue;
+      if (planningField().atWorld(p) < rules().blocked_min_map_distance_m) continue;
+      const auto on_marble = [&](Point2 m) { return distance(p, m) <= mask; };
+      if (std::any_of(pending.begin(), pending.end(), on_marble)) continue;
+      near.push_back(p);
+    }
+    return near;
   }
 
   // mission.watch_doorways: the map's doorways the lidar now confirms closed are marked blocked;

@@ -138,6 +138,7 @@ void summariseMission(const Mission& mission, const MarbleVision* vision, const 
   if (rules.watch_doorways) s.mission.emplace_back("doorways_seen_closed", c.doorways_seen_closed);
   if (rules.slow_for_unexplained_m > 0.0)
     s.mission.emplace_back("slowed_for_unexplained_decisions", c.slowed_for_unexplained_ticks);
+  if (rules.mark_when_stuck) s.mission.emplace_back("stuck_marked", c.stuck_marked);
   if (c.passages_blocked > 0 || config.world.realistic()) {
     s.mission.emplace_back("passages_blocked", c.passages_blocked);
     s.mission.emplace_back("goals_left_for_later", c.goals_left_for_later);

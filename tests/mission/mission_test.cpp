@@ -263,6 +263,39 @@ TEST(Mission, AStuckRobotTurnsToTheMostOpenBearingThenReplans) {
   EXPECT_EQ(h.mission.pathsDriven().size(), 2u);
 }
 
+// mission.mark_when_stuck: a red cylinder (radius 0.16 m) 0.85 m to the robot's left, 0.7 m off
+// its path to the room's node (the blocked-passage check looks only across the path), and the
+// estimate does not move: stuck. Only with the key are the cylinder's returns marked as a
+// blockage when the back-off starts, the blockage's ends on its face; the leg after the back-off
+// is planned on the planning map with it.
+TEST(Mission, WhatHeldAStuckRobotIsMarkedBlockedOnlyWhenAsked) {
+  for (const bool mark : {false, true}) {
+    MissionSetup s = setup();
+    s.mission.mark_when_stuck = mark;
+    Harness h(straightOnly(), s);
+    const Point2 cylinder{1.0, 1.85};
+    const double radius = 0.16;
+    const LaserScan scan = test_scans::scanOf(h.grid, h.pose, {{cylinder, radius}});
+    h.decideOn(scan);
+    ASSERT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+    for (int k = 0; k < 200 && h.mission.phase() == MissionPhase::kDriveToNode; ++k)
+      h.decideOn(scan);
+    ASSERT_EQ(h.mission.phase(), MissionPhase::kBackOff) << mark;
+    EXPECT_EQ(h.mission.counters().stuck_backoffs, 1);
+    EXPECT_EQ(h.mission.counters().stuck_marked, mark ? 1 : 0);
+    ASSERT_EQ(h.mission.blockedPassages().size(), mark ? 1u : 0u);
+    EXPECT_EQ(hasEvent(h.mission, "stuck beside"), mark);
+    if (!mark) continue;
+    for (const Point2 end : {h.mission.blockedPassages()[0].a, h.mission.blockedPassages()[0].b})
+      EXPECT_NEAR(distance(end, cylinder), radius, 0.01);
+    for (int k = 0; k < 100 && h.mission.phase() == MissionPhase::kBackOff; ++k) h.decideOn(scan);
+    EXPECT_EQ(h.mission.phase(), MissionPhase::kDriveToNode);
+    ASSERT_NE(h.mission.currentPath(), nullptr);
+    for (const Point2& p : *h.mission.currentPath())
+      EXPECT_GE(distance(p, cylinder) - radius, h.config.robot.radius_m);
+  }
+}
+
 TEST(Mission, ReturnsTheMapDoesNotExplainAcrossThePathAreMarkedAndTheNodesBehindSkipped) {
   Harness h;  // mission.blocked_passages on (the default), persistence 1 s
   // Something all round the robot 1 m away that the room's map does not have: the path to the

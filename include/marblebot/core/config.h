@@ -429,6 +429,14 @@ struct MissionConfig {
   /// door) is marked blocked like a passage, whether or not the path leads through it
   /// (src/mission/doorway_watch.h; false: only what lies across the path ahead is found).
   bool watch_doorways = false;
+  /// With blocked_passages: when the robot is stuck, the returns the planning map does not
+  /// explain within 1 m of its hull (those of the marbles still to fetch left out) are marked
+  /// blocked like a passage before it backs off, so the replanned leg keeps its clearance from
+  /// what held it; taken back when seen through, like any blockage. A red cylinder beside the
+  /// path, too narrow to be marked across it, held a robot slowed by slow_for_unexplained_m at
+  /// avoidance's reach, the follower and avoidance turning it to and fro (issue #19: office_9
+  /// seed 1, 77 back-offs in 5000 s). false: the same leg is replanned.
+  bool mark_when_stuck = false;
   double blocked_corridor_margin_m = 0.1;  ///< the path's corridor: robot radius + this (m)
   double blocked_look_ahead_m = 3.0;       ///< how far along the path ahead it looks (m)
   double blocked_min_width_m = 0.1;        ///< the returns span at least this (m)

@@ -103,6 +103,7 @@ struct MissionCounters {
   int marbles_rejected = 0;      ///< mission.reject_unround_marbles: dropped, not marbles
   int goals_left_for_later = 0;  ///< nodes and marbles behind a blockage, tried again at the end
   int slowed_for_unexplained_ticks = 0;  ///< mission.slow_for_unexplained_m: decisions slowed
+  int stuck_marked = 0;  ///< mission.mark_when_stuck: of passages_blocked, what held the robot
 };
 
 /// The config sections the mission reads: none of the simulator's truth-side ones (sim,
