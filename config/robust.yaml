@@ -64,6 +64,10 @@ mission:
   # is, not only when the path ahead runs into it. office_9 (seeds 1-5): 60 of 75 closed doors
   # found instead of 55, no collision (2), median sim time 7197 s (7711 s).
   watch_doorways: true
+  # When the robot is stuck, the unexplained returns within 1 m of its hull are marked blocked
+  # before it backs off, so the new leg keeps clear of them: office_9 seed 1 stood 0.87 m from a
+  # red cylinder beside its path for 5000 s (77 back-offs, 18 marbles; with this 12 and 20).
+  mark_when_stuck: true
 control:
   # A corner the robot turns on the spot (more than turn_in_place_rad) is approached at
   # corner_speed_m_s, not at the 0.7 m/s the linear rule allows at 33 deg: the stop carried it
