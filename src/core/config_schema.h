@@ -493,7 +493,7 @@ void visitAvoidanceSection(ConfigT& c, Visitor& v) {
           "turn rate while escaping (rad/s)");
 }
 
-// mission: avoidance, the near-wall speed, blocked passages and the marble check (issue #19).
+// mission: avoidance, the near-wall speed and the blocked passages (issue #19).
 template <class Visitor, class ConfigT>
 void visitMissionAvoidanceKeys(ConfigT& c, Visitor& v) {
   v.field("avoidance_engage_m", c.mission.avoidance_engage_m, between(0.0, 10.0),
@@ -542,6 +542,12 @@ void visitMissionAvoidanceKeys(ConfigT& c, Visitor& v) {
           between(0.0, 10.0), "blocked passages: ... of the marble's radius +- this (m)");
   v.field("blocked_min_returns", c.mission.blocked_min_returns, between(2, 10000),
           "blocked passages: returns in the path's corridor, at least");
+}
+
+// mission: the marble check (is a mapped marble one?) and the rest of the blocked passages'
+// keys (issue #19).
+template <class Visitor, class ConfigT>
+void visitMissionMarbleCheckKeys(ConfigT& c, Visitor& v) {
   v.field("reject_unround_marbles", c.mission.reject_unround_marbles, anyValue(),
           "a mapped marble whose lidar returns are not a circle of its radius is dropped from the "
           "marble map (a red box or cylinder the detector took for a marble)");
@@ -683,6 +689,7 @@ void visitMissionSection(ConfigT& c, Visitor& v) {
           "lattice this fine (m; 0: not): a passage a little wider than the clearance can fall "
           "between the 0.1 m lattice's nodes");
   visitMissionAvoidanceKeys(c, v);
+  visitMissionMarbleCheckKeys(c, v);
   visitMissionRecoveryKeys(c, v);
   visitMissionStrategyKeys(c, v);
 }

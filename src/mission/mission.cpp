@@ -870,15 +870,27 @@ struct Mission::Impl {
     const std::vector<Point2> pending =
         marble_map ? ledger.pendingPositions(marble_map->marbles()) : std::vector<Point2>{};
     std::vector<Point2> near;
+    for (const Point2& p : returnsOffTheMap(scan, scanner, here, reach)) {
+      const auto on_marble = [&](Point2 m) { return distance(p, m) <= mask; };
+      if (std::none_of(pending.begin(), pending.end(), on_marble)) near.push_back(p);
+    }
+    return near;
+  }
+
+  // The endpoints of `scan`'s beams from `scanner` (world pose; max-range readings left out:
+  // dropouts) within within_m of `at` that lie farther than blocked_min_map_distance_m from the
+  // planning map's walls and marks: the returns near `at` the map does not explain (world m).
+  std::vector<Point2> returnsOffTheMap(const LaserScan& scan, const Pose2& scanner, Point2 at,
+                                       double within_m) const {
+    const DistanceField& walls = planningField();
+    std::vector<Point2> near;
     for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
       const double range = scan.ranges[k];
       if (!std::isfinite(range) || range >= scan.range_max_m) continue;
       const double a = scanner.theta + scan.beamAngle(k);
       const Point2 p{scanner.x + range * std::cos(a), scanner.y + range * std::sin(a)};
-      if (distance(p, here) > reach) continue;
-      if (planningField().atWorld(p) < rules().blocked_min_map_distance_m) continue;
-      const auto on_marble = [&](Point2 m) { return distance(p, m) <= mask; };
-      if (std::any_of(pending.begin(), pending.end(), on_marble)) continue;
+      if (distance(p, at) > within_m) continue;
+      if (walls.atWorld(p) < rules().blocked_min_map_distance_m) continue;  // the map's
       near.push_back(p);
     }
     return near;
@@ -1011,17 +1023,7 @@ struct Mission::Impl {
                                           marblePlaceOptions()))
       return RoundVerdict{};
     if (d < r + kRoundCheckNearM) return std::nullopt;
-    const DistanceField& walls = planningField();
-    std::vector<Point2> near;
-    for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
-      const double range = scan.ranges[k];
-      if (!std::isfinite(range) || range >= scan.range_max_m) continue;
-      const double a = scanner.theta + scan.beamAngle(k);
-      const Point2 p{scanner.x + range * std::cos(a), scanner.y + range * std::sin(a)};
-      if (distance(p, at) > r + kRoundCheckNearM) continue;
-      if (walls.atWorld(p) < rules().blocked_min_map_distance_m) continue;  // the map's
-      near.push_back(p);
-    }
+    const std::vector<Point2> near = returnsOffTheMap(scan, scanner, at, r + kRoundCheckNearM);
     // The marble map's position is a few camera sightings: up to 0.3 m off. The returns' own
     // circle, when it is of the marble's radius, says where the surface is.
     const bool enough = static_cast<int>(near.size()) >= kRoundCheckMinReturns;
