@@ -56,6 +56,7 @@ wander:
   gap_range_m: 2.0  # a beam at least this long is open (m)
   heading_change_s: 60.0  # mean time between changes of the preferred direction (sim s)
   explore_random_share: 0.1  # share of side openings chosen at random, not by the preferred direction
+  min_beams: 1  # 2: a return counts only when a neighbouring beam's return backs it (within 0.1 m in range); 1: any return
 output:
   trajectory_rate_hz: 10.0  # trajectory rows per sim second
   overview_max_px: 1600  # longest side of overview.png (px)

@@ -40,8 +40,9 @@ bool inCorridor(const LaserScan& scan, std::size_t i, const AvoidanceGateOptions
          std::abs(end.y) < options.corridor_half_width_m;
 }
 
-// With min_beams 2: a neighbouring beam's return close to return i in range.
-bool backedByAnyNeighbour(const LaserScan& scan, std::size_t i) {
+}  // namespace
+
+bool backedByNeighbour(const LaserScan& scan, std::size_t i) {
   for (const std::size_t j : {i - 1, i + 1}) {
     if (j >= scan.ranges.size()) continue;  // i - 1 wraps round for i = 0
     if (std::isfinite(scan.ranges[j]) &&
@@ -51,7 +52,13 @@ bool backedByAnyNeighbour(const LaserScan& scan, std::size_t i) {
   return false;
 }
 
-}  // namespace
+void dropLoneReturns(LaserScan& scan) {
+  // Judged on the scan as it came: dropping one return must not unback its neighbour.
+  std::vector<std::size_t> lone;
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i)
+    if (std::isfinite(scan.ranges[i]) && !backedByNeighbour(scan, i)) lone.push_back(i);
+  for (const std::size_t i : lone) scan.ranges[i] = std::numeric_limits<double>::infinity();
+}
 
 bool hasReturnAboutToTouch(const LaserScan& scan, const AvoidanceGateOptions& options) {
   if (options.contact_half_width_m <= 0.0) return false;
@@ -60,7 +67,7 @@ bool hasReturnAboutToTouch(const LaserScan& scan, const AvoidanceGateOptions& op
     const Point2 end = scan.endpointInRobotFrame(i);
     if (end.x > 0.0 && end.x < options.contact_length_m &&
         std::abs(end.y) < options.contact_half_width_m &&
-        (options.min_beams < 2 || backedByAnyNeighbour(scan, i)))
+        (options.min_beams < 2 || backedByNeighbour(scan, i)))
       return true;
   }
   return false;

@@ -148,6 +148,9 @@ void visitWanderSection(ConfigT& c, Visitor& v) {
           "mean time between changes of the preferred direction (sim s)");
   v.field("explore_random_share", c.wander.explore_random_share, between(0.0, 1.0),
           "share of side openings chosen at random, not by the preferred direction");
+  v.field("min_beams", c.wander.min_beams, between(1, 2),
+          "2: a return counts only when a neighbouring beam's return backs it (within 0.1 m in "
+          "range); 1: any return");
 }
 
 template <class Visitor, class ConfigT>

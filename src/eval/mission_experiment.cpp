@@ -107,6 +107,13 @@ void MissionAggregate::add(const RunSummary& s) {
   time_over_oracle.push_back(efficiencyFigure(s, "time_over_oracle"));
   spl.push_back(efficiencyFigure(s, "spl"));
   last_marble_s.push_back(efficiencyFigure(s, "last_marble_s"));
+  // The realistic world's closed doors (none in the clean world: the figures are NaN there).
+  const double doors = worldFigure(s, "realistic_closed_doors");
+  if (std::isfinite(doors)) {
+    closed_doors += static_cast<int>(doors);
+    closed_doors_seen += static_cast<int>(worldFigure(s, "realistic_closed_doors_seen"));
+    closed_doors_found += static_cast<int>(worldFigure(s, "realistic_closed_doors_found"));
+  }
 }
 
 std::string missionRunsCsv(const std::vector<MissionRunRow>& runs) {
@@ -115,7 +122,8 @@ std::string missionRunsCsv(const std::vector<MissionRunRow>& runs) {
          "collisions,distance_m,rooms_total,rooms_visited,marbles_total,marbles_mapped,"
          "marbles_mapped_within_0_3m,marbles_false,marbles_collected,position_error_m,"
          "localization_rmse_m,oracle_tour_m,oracle_time_s,distance_over_oracle,"
-         "time_over_oracle,spl,first_marble_s,median_marble_s,last_marble_s\n";
+         "time_over_oracle,spl,first_marble_s,median_marble_s,last_marble_s,closed_doors,"
+         "closed_doors_seen,closed_doors_found\n";
   for (const MissionRunRow& r : runs) {
     const RunSummary& s = r.summary;
     out << r.map << ',' << r.variant << ',' << r.seed << ',' << (s.completed ? 1 : 0) << ','
@@ -131,6 +139,9 @@ std::string missionRunsCsv(const std::vector<MissionRunRow>& runs) {
          {"oracle_tour_m", "oracle_time_s", "distance_over_oracle", "time_over_oracle", "spl",
           "first_marble_s", "median_marble_s", "last_marble_s"})
       out << ',' << fmt(efficiencyFigure(s, figure), 3);
+    for (const char* figure :
+         {"realistic_closed_doors", "realistic_closed_doors_seen", "realistic_closed_doors_found"})
+      out << ',' << fmt(worldFigure(s, figure), 0);
     out << '\n';
   }
   return out.str();
@@ -162,7 +173,8 @@ std::string missionSummaryCsv(const std::vector<MissionAggregate>& table) {
   out << "map,variant,runs,completed,mission_complete,marbles,mapped_within_0_3m_share,"
          "collected_share,position_error_m,collisions,runs_with_collision,distance_m_mean,"
          "sim_time_s_mean,sim_time_s_max,real_time_factor,sim_time_s_median,"
-         "distance_over_oracle_median,time_over_oracle_median,spl_median,last_marble_s_median\n";
+         "distance_over_oracle_median,time_over_oracle_median,spl_median,last_marble_s_median,"
+         "closed_doors,closed_doors_seen,closed_doors_found\n";
   for (const MissionAggregate& g : table)
     out << g.map << ',' << g.variant << ',' << g.runs << ',' << g.completed << ','
         << g.mission_complete << ',' << g.marbles << ',' << fmt(g.mapped_03 / g.marbles, 4) << ','
@@ -173,7 +185,8 @@ std::string missionSummaryCsv(const std::vector<MissionAggregate>& table) {
         << fmt(g.wall_time > 0 ? g.sim_time / g.wall_time : 0.0, 1) << ','
         << fmt(median(g.sim_times), 2) << ',' << fmt(median(g.distance_over_oracle), 3) << ','
         << fmt(median(g.time_over_oracle), 3) << ',' << fmt(median(g.spl), 3) << ','
-        << fmt(median(g.last_marble_s), 2) << '\n';
+        << fmt(median(g.last_marble_s), 2) << ',' << g.closed_doors << ',' << g.closed_doors_seen
+        << ',' << g.closed_doors_found << '\n';
   return out.str();
 }
 

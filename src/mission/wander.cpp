@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "marblebot/avoidance/avoidance_gate.h"
 #include "marblebot/core/error.h"
 
 namespace marblebot {
@@ -215,7 +216,16 @@ VelocityCommand ReactiveWander::decide(const LaserScan& scan) {
   const double now = scan.stamp_s;
   trackHeading(now);
   if (next_explore_s_ < 0.0) scheduleExploration(now);
-  const VelocityCommand command = choose(scan, now);
+  VelocityCommand command;
+  if (wander_.min_beams >= 2) {
+    // A lone spurious return ahead stopped the robot to turn on the spot: in the realistic
+    // world (1% of beams) the global-localization wander spent 59-93% of its time turning.
+    LaserScan backed = scan;
+    dropLoneReturns(backed);
+    command = choose(backed, now);
+  } else {
+    command = choose(scan, now);
+  }
   last_turn_rate_ = command.turn_rate_rad_s;
   last_speed_ = command.speed_m_s;
   return command;

@@ -97,7 +97,11 @@ std::string summaryJson(const RunSummary& s) {
   if (!s.closed_doors.empty()) {
     nlohmann::ordered_json doors = nlohmann::ordered_json::array();
     for (const RunSummary::ClosedDoorRecord& d : s.closed_doors)
-      doors.push_back({{"x", d.middle.x}, {"y", d.middle.y}, {"found", d.found}});
+      doors.push_back({{"x", d.middle.x},
+                       {"y", d.middle.y},
+                       {"found", d.found},
+                       {"seen_scans", d.seen_scans},
+                       {"seen_from_m", d.seen_from_m}});
     world["closed_doors"] = doors;
   }
   j["world"] = world;
@@ -154,6 +158,12 @@ double efficiencyFigure(const RunSummary& summary, const std::string& name) {
   return NAN;
 }
 
+double worldFigure(const RunSummary& summary, const std::string& name) {
+  for (const auto& [figure, value] : summary.world)
+    if (figure == name) return value;
+  return NAN;
+}
+
 RunSummary parseSummaryJson(const std::string& text, const std::string& source) {
   try {
     const nlohmann::json j = nlohmann::json::parse(text);
@@ -185,6 +195,9 @@ RunSummary parseSummaryJson(const std::string& text, const std::string& source) 
     if (j.contains("efficiency"))
       for (const auto& [name, value] : j.at("efficiency").items())
         s.efficiency.emplace_back(name, value.is_number() ? value.get<double>() : NAN);
+    if (j.contains("world"))  // the numbers only (closed_doors is a list)
+      for (const auto& [name, value] : j.at("world").items())
+        if (value.is_number()) s.world.emplace_back(name, value.get<double>());
     return s;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source + ": not a run summary (" + e.what() + ")");

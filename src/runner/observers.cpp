@@ -67,6 +67,48 @@ void RunMetrics::onTick(Episode& episode, const TickRecord& tick) {
   errors_.add(truth, tick.estimate);
 }
 
+int beamsEndingOnLeaf(const LaserScan& scan, const Pose2& scanner, const OccupancyGrid& map,
+                      const OccupancyGrid& world, const ClosedDoor& door) {
+  constexpr double kPastReturnM = 0.03;  // into the leaf's cell: returns lie on its face
+  constexpr double kLeafHalfDepthM = 0.3;
+  int on_leaf = 0;
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double r = scan.ranges[i];
+    if (!std::isfinite(r) || r >= scan.range_max_m) continue;
+    const double angle = scanner.theta + scan.beamAngle(i);
+    const Point2 past{scanner.x + (r + kPastReturnM) * std::cos(angle),
+                      scanner.y + (r + kPastReturnM) * std::sin(angle)};
+    const CellIndex cell = world.worldToCell(past);
+    if (!world.contains(cell) || world.isFree(cell) || !map.contains(cell) || !map.isFree(cell))
+      continue;
+    if (distanceToSegment(past, door.a, door.b) <= kLeafHalfDepthM) ++on_leaf;
+  }
+  return on_leaf;
+}
+
+ClosedDoorSightings::ClosedDoorSightings(const OccupancyGrid& map, double max_range_m)
+    : map_(map), max_range_m_(max_range_m) {}
+
+void ClosedDoorSightings::onStart(Episode& episode) {
+  world_ = episode.worldChanges();
+  sightings_.assign(world_ ? world_->closed_doors.size() : 0, Sighting{});
+}
+
+void ClosedDoorSightings::onTick(Episode& episode, const TickRecord& tick) {
+  if (!world_ || !tick.step->scan) return;
+  const LaserScan& scan = *tick.step->scan;
+  const Pose2 scanner = episode.simulator().truePose().compose(scan.mount);
+  for (std::size_t d = 0; d < sightings_.size(); ++d) {
+    const ClosedDoor& door = world_->closed_doors[d];
+    const double range = distance(Point2{scanner.x, scanner.y}, door.middle());
+    if (range > max_range_m_) continue;
+    if (beamsEndingOnLeaf(scan, scanner, map_, world_->grid, door) < kLeafMinBeams) continue;
+    Sighting& s = sightings_[d];
+    ++s.scans;
+    s.nearest_m = s.nearest_m < 0.0 ? range : std::min(s.nearest_m, range);
+  }
+}
+
 CarmenLogWriter::CarmenLogWriter(std::string path) : file_(std::move(path), "--carmen-log") {
   file_.stream() << "# CARMEN log from marblebot: ROBOTLASER1 lines, poses are wheel odometry\n";
 }

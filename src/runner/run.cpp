@@ -273,33 +273,47 @@ double observerSeconds(const EpisodeProfile& p, const std::string& name) {
 // its middle (m): the door leaf is the wall line between its ends.
 constexpr double kDoorFoundWithinM = 0.5;
 
-// The closed doors of the world (ground truth), each with whether the mission marked it blocked.
+// The closed doors of the world (ground truth), each with whether the mission marked it blocked
+// and how the lidar saw it (`sightings`, one per door).
 std::vector<RunSummary::ClosedDoorRecord> closedDoorsFound(
-    const std::vector<ClosedDoor>& doors, const std::vector<PassageRecord>& passages) {
+    const std::vector<ClosedDoor>& doors, const std::vector<PassageRecord>& passages,
+    const std::vector<ClosedDoorSightings::Sighting>& sightings) {
   std::vector<RunSummary::ClosedDoorRecord> records;
-  for (const ClosedDoor& door : doors) {
+  for (std::size_t d = 0; d < doors.size(); ++d) {
+    const ClosedDoor& door = doors[d];
     RunSummary::ClosedDoorRecord& r = records.emplace_back();
     r.middle = door.middle();
     for (const PassageRecord& p : passages)
       r.found = r.found || distanceToSegment(door.middle(), p.a, p.b) <= kDoorFoundWithinM;
+    if (d < sightings.size()) {
+      r.seen_scans = sightings[d].scans;
+      r.seen_from_m = sightings[d].nearest_m;
+    }
   }
   return records;
 }
 
 // The realistic profile's world against the map (issue #19; ground truth), into s.world.
 void summariseRealisticWorld(const RunRequest& request, const Simulator& sim, const WorldChanges& w,
-                             const Mission* mission, RunSummary& s) {
+                             const Mission* mission, const ClosedDoorSightings& sightings,
+                             RunSummary& s) {
   const Config& config = request.config;
   s.world.emplace_back("realistic_unmapped_boxes", w.unmapped_boxes.size());
   s.world.emplace_back("realistic_moved_obstacles", w.moved_obstacles.size());
   s.world.emplace_back("realistic_doors_in_map", w.doors_found);
   s.world.emplace_back("realistic_closed_doors", w.closed_doors.size());
   if (mission) {
-    s.closed_doors = closedDoorsFound(w.closed_doors, mission->blockedPassages());
+    s.closed_doors =
+        closedDoorsFound(w.closed_doors, mission->blockedPassages(), sightings.sightings());
     s.world.emplace_back(
         "realistic_closed_doors_found",
         std::count_if(s.closed_doors.begin(), s.closed_doors.end(),
                       [](const RunSummary::ClosedDoorRecord& d) { return d.found; }));
+    s.world.emplace_back("realistic_closed_doors_seen",
+                         std::count_if(s.closed_doors.begin(), s.closed_doors.end(),
+                                       [](const RunSummary::ClosedDoorRecord& d) {
+                                         return d.seen_scans >= RunSummary::kDoorSeenScans;
+                                       }));
   }
   // Marbles the robot can touch in this world at all (closed doors can shut some in).
   std::vector<Point2> marbles;
@@ -320,7 +334,8 @@ void summariseRealisticWorld(const RunRequest& request, const Simulator& sim, co
 
 // What summary.json says of the run itself, the world and the profile.
 void summariseRun(const RunRequest& request, const Episode& episode, const RunMetrics& metrics,
-                  const Mission* mission, RunSummary& s) {
+                  const ClosedDoorSightings& door_sightings, const Mission* mission,
+                  RunSummary& s) {
   const Config& config = request.config;
   const Simulator& sim = episode.simulator();
   s.version = MARBLEBOT_VERSION;
@@ -379,7 +394,7 @@ void summariseRun(const RunRequest& request, const Episode& episode, const RunMe
              {"motor_internal_steps", static_cast<double>(ms.internal_steps)},
              {"motor_skipped_at_rest", static_cast<double>(ms.skipped_at_rest)}};
   if (const WorldChanges* w = episode.worldChanges())
-    summariseRealisticWorld(request, sim, *w, mission, s);
+    summariseRealisticWorld(request, sim, *w, mission, door_sightings, s);
 }
 
 }  // namespace
@@ -456,6 +471,11 @@ Pose2 chooseStartPose(const std::optional<Pose2>& requested, const LoadedMap& ma
 
 namespace {
 
+// Closed doors are judged as seen by the lidar from this close (m): the doorway watch's default
+// range (src/mission/doorway_watch.h, max_range_m), so a door seen farther off was out of its
+// reach.
+constexpr double kDoorSightRangeM = 6.0;
+
 // The observers that write files while the run goes: the trajectory (streamed), the CARMEN
 // log (a side file), the live view and video.
 struct RunRecorders {
@@ -464,7 +484,8 @@ struct RunRecorders {
                                                 request.config.sim.dt_s),
                    TrajectoryRecorder::Layout::kStartTicksEnd),
         files(out.file("trajectory.csv"), out.file("groundtruth.tum"), out.file("estimate.tum")),
-        path(request.map->grid, request.config.output.overview_max_px) {
+        path(request.map->grid, request.config.output.overview_max_px),
+        door_sightings(request.map->grid, kDoorSightRangeM) {
     trajectory.streamTo(&files, &path);
     if (!request.carmen_log_path.empty())
       carmen_log = std::make_unique<CarmenLogWriter>(request.carmen_log_path);
@@ -482,6 +503,7 @@ struct RunRecorders {
   void observe(const RunRequest& request, Episode& episode, bool show_progress) {
     episode.addObserver(trajectory);
     episode.addObserver(metrics);
+    episode.addObserver(door_sightings);
     if (carmen_log) episode.addObserver(*carmen_log);
     if (live_recorder) episode.addObserver(*live_recorder);
     // After the recorders, as a kidnapping observer (eval localization) moves the robot.
@@ -502,6 +524,7 @@ struct RunRecorders {
   TrajectoryFiles files;
   OverviewPath path;
   RunMetrics metrics;
+  ClosedDoorSightings door_sightings;
   std::unique_ptr<CarmenLogWriter> carmen_log;
   std::unique_ptr<LiveView> live_view;
   std::unique_ptr<LiveViewRecorder> live_recorder;
@@ -545,7 +568,7 @@ RunOutcome runMission(const RunRequest& request) {
   outcome.completed = exit_reason != "interrupted";
   outcome.exit_reason = exit_reason;
   RunSummary& s = outcome.summary;
-  summariseRun(request, episode, recorders.metrics, mission, s);
+  summariseRun(request, episode, recorders.metrics, recorders.door_sightings, mission, s);
   s.completed = outcome.completed;
   s.exit_reason = exit_reason;
   s.wall_time_s = secondsSince(wall_start);

@@ -7,3 +7,5 @@ marblebot_test(agent_env_test SOURCES agent_env_test.cpp
   LIBS marblebot::runner marblebot::map marblebot::core)
 marblebot_test(episode_people_test SOURCES episode_people_test.cpp
   LIBS marblebot::runner marblebot::sim marblebot::map marblebot::core)
+marblebot_test(door_sightings_test SOURCES door_sightings_test.cpp
+  LIBS marblebot::runner marblebot::map marblebot::core)

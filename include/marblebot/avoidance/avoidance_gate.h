@@ -38,6 +38,14 @@ struct AvoidanceGateOptions {
   double contact_length_m = 0.0;
 };
 
+/// Whether a neighbouring beam of return i (i - 1 or i + 1) has a finite return within 0.1 m of
+/// it in range: an obstacle's face at a slant, within the lidar's noise. A spurious return
+/// (issue #19's realistic lidar) is almost always alone.
+bool backedByNeighbour(const LaserScan& scan, std::size_t i);
+
+/// Sets to +infinity (no return) every finite return of `scan` that no neighbour backs.
+void dropLoneReturns(LaserScan& scan);
+
 /// Sets to +infinity (no return) every finite return of `scan`, taken from a robot at `robot`
 /// (world pose; the scanner at scan.mount), whose endpoint lies closer than radius_m to one of
 /// `positions` (world m).

@@ -111,6 +111,9 @@ struct WanderConfig {
   /// robot crosses rooms and corridors instead of random-walking inside one room.
   double heading_change_s = 60.0;
   double explore_random_share = 0.1;  ///< share of openings taken at random instead
+  /// 2: a return counts only when a neighbouring beam's return backs it (within 0.1 m in
+  /// range), so a lone spurious lidar return does not stop the robot; 1: every return counts.
+  int min_beams = 1;
 };
 
 /// Output files.

@@ -88,12 +88,19 @@ struct RunSummary {
   Pose2 start;
   std::vector<std::pair<std::string, double>> profile;  ///< phase -> wall seconds
   std::vector<std::pair<std::string, double>> world;    ///< sizes and counters of the world
-  /// The realistic world's closed doors (ground truth): middle, and whether a mark found it;
-  /// written as world.closed_doors only when there are any.
+  /// The realistic world's closed doors (ground truth): middle, whether a mark found it, and the
+  /// scans on which the lidar saw its leaf (runner/observers.h, ClosedDoorSightings) with the
+  /// nearest distance they were taken from (-1: never); written as world.closed_doors only when
+  /// there are any.
   struct ClosedDoorRecord {
     Point2 middle;
     bool found = false;
+    int seen_scans = 0;
+    double seen_from_m = -1.0;
   };
+  /// A closed door counts as seen (world.realistic_closed_doors_seen) on this many scans: as many
+  /// as the doorway watch needs to confirm one (src/mission/doorway_watch.h, min_closed_scans).
+  static constexpr int kDoorSeenScans = 10;
   std::vector<ClosedDoorRecord> closed_doors;
   /// The realistic world's falsely mapped marbles (ground truth): where, and the nearest thing of
   /// the world there ("red box", "green sphere", "unmapped box", "marble", "none") and how far
@@ -117,6 +124,9 @@ struct RunSummary {
 
 /// One figure of a summary's efficiency section by name; NaN when absent or not defined.
 double efficiencyFigure(const RunSummary& summary, const std::string& name);
+/// A number of the summary's world section by name (world.realistic_closed_doors, ...); NaN
+/// when the summary has none (the clean world).
+double worldFigure(const RunSummary& summary, const std::string& name);
 
 /// Matches mapped marbles to true ones: repeatedly the closest remaining (mapped, true) pair
 /// within gate_m. Fills mapped / mapped_position / error_m of `marbles`; returns the indices of

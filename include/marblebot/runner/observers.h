@@ -15,6 +15,7 @@
 #include "marblebot/report/output_directory.h"
 #include "marblebot/report/run_report.h"
 #include "marblebot/runner/episode.h"
+#include "marblebot/sim/world_changes.h"
 
 namespace marblebot {
 
@@ -71,6 +72,42 @@ class RunMetrics final : public TickObserver {
   double distance_m_ = 0.0;
   LocalizationErrorAccumulator errors_;
   std::vector<std::pair<double, Point2>> collisions_;
+};
+
+/// The beams of `scan`, taken from `scanner` (world pose, ground truth), that end on the leaf
+/// of the closed door `door` of the realistic world: just past the return (3 cm along the beam)
+/// lies a cell occupied in `world` and free in `map`, within 0.3 m of the door's middle line
+/// (a wall is at most 0.5 m thick). Evaluation only.
+int beamsEndingOnLeaf(const LaserScan& scan, const Pose2& scanner, const OccupancyGrid& map,
+                      const OccupancyGrid& world, const ClosedDoor& door);
+
+/// The realistic world's closed doors as the robot's lidar saw them (ground truth, for
+/// evaluation): per door, the scans on which at least kLeafMinBeams beams ended on its leaf
+/// with its middle within max_range_m of the scanner, and the nearest such distance. A door its
+/// lidar never saw so could not have been found by the mission: a person or an unmapped box
+/// stood between, or the robot never came near (issue #19). Inactive in the clean world.
+class ClosedDoorSightings final : public TickObserver {
+ public:
+  /// As the doorway watch asks of one scan calling a door closed (src/mission/doorway_watch.h,
+  /// min_beams).
+  static constexpr int kLeafMinBeams = 4;
+  struct Sighting {
+    int scans = 0;            ///< scans with kLeafMinBeams beams or more on the leaf
+    double nearest_m = -1.0;  ///< the scanner's least distance to the middle on those (-1: none)
+  };
+  /// Keeps a reference to `map` (the map the robot is given).
+  ClosedDoorSightings(const OccupancyGrid& map, double max_range_m);
+  std::string name() const override { return "door_sightings"; }
+  void onStart(Episode& episode) override;
+  void onTick(Episode& episode, const TickRecord& tick) override;
+  /// One per WorldChanges::closed_doors, in its order (empty in the clean world).
+  const std::vector<Sighting>& sightings() const { return sightings_; }
+
+ private:
+  const OccupancyGrid& map_;
+  double max_range_m_;
+  const WorldChanges* world_ = nullptr;
+  std::vector<Sighting> sightings_;
 };
 
 /// Odometry and scans as CARMEN ROBOTLASER1 lines, written to a unique temporary file beside
