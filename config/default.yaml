@@ -157,6 +157,7 @@ localization:
   relocalize_long_share: 0.2  # relocalization: every beam counts when more than this share ends beyond the map's wall by relocalize_short_gate_m (a wrong pose)
   relocalize_streak_leak: 0  # relocalization: an update that fits takes this many off the poor-fit streak (0: it ends the streak)
   relocalize_updates: 10  # relocalization: consecutive poor-fit updates that start a global search
+  relocalize_known_start_updates: 0  # relocalization: ... while tracking from a given start pose, no global search since (0: relocalize_updates)
   relocalize_travel_m: 0.5  # relocalization: ... while driving this far (m; or 4x the updates turning on the spot)
   relocalize_turning_factor: 4  # relocalization: the 4x above: poor-fit updates, in relocalize_updates, that start a global search without the travel
   relocalize_candidate_share: 0.5  # relocalization: the global candidates' share of the weight (the current particles keep the rest)

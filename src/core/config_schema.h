@@ -322,6 +322,10 @@ void visitLocalizationRecoveryKeys(ConfigT& c, Visitor& v) {
           "ends the streak)");
   v.field("relocalize_updates", c.localization.relocalize_updates, between(1, 100000),
           "relocalization: consecutive poor-fit updates that start a global search");
+  v.field("relocalize_known_start_updates", c.localization.relocalize_known_start_updates,
+          between(0, 100000),
+          "relocalization: ... while tracking from a given start pose, no global search since "
+          "(0: relocalize_updates)");
   v.field("relocalize_travel_m", c.localization.relocalize_travel_m, between(0.0, 1000.0),
           "relocalization: ... while driving this far (m; or 4x the updates turning on the spot)");
   v.field("relocalize_turning_factor", c.localization.relocalize_turning_factor, between(1, 1000),

@@ -130,6 +130,8 @@ struct MonteCarloLocalizer::Impl {
   int unexplained_fit_streak = 0;
   double unexplained_fit_travel_m = 0.0;
   int converged_streak = 0;  ///< consecutive converged updates in global mode
+  /// Tracking from a given start pose, no global search since (relocalize_known_start_updates).
+  bool from_known_start = false;
   Pose2 odometry_now;        ///< latest finite odometry pose (odom frame)
   Pose2 odometry_at_update;  ///< odometry pose the particles correspond to
   double w_slow = 0.0, w_fast = 0.0;
@@ -196,6 +198,7 @@ struct MonteCarloLocalizer::Impl {
       if (relocalizing) applyMotion(moved);
       search.search(particles, relocalizing, random);
       mode = FilterMode::kKeepingHypotheses;
+      from_known_start = false;
       return;
     }
     applyMotion(moved);
@@ -308,11 +311,12 @@ struct MonteCarloLocalizer::Impl {
       unexplained_fit_streak = leak > 0 ? std::max(0, unexplained_fit_streak - leak) : 0;
       if (unexplained_fit_streak == 0) unexplained_fit_travel_m = 0.0;
     }
-    const bool driven = unexplained_fit_streak >= options.relocalize_updates &&
+    const int updates = from_known_start && options.relocalize_known_start_updates > 0
+                            ? options.relocalize_known_start_updates
+                            : options.relocalize_updates;
+    const bool driven = unexplained_fit_streak >= updates &&
                         unexplained_fit_travel_m >= options.relocalize_travel_m;
-    if (!driven &&
-        unexplained_fit_streak < options.relocalize_turning_factor * options.relocalize_updates)
-      return;
+    if (!driven && unexplained_fit_streak < options.relocalize_turning_factor * updates) return;
     poor_fit_streak = 0;
     unexplained_fit_streak = 0;
     unexplained_fit_travel_m = 0.0;
@@ -394,6 +398,7 @@ void MonteCarloLocalizer::initialiseAt(const Pose2& pose, const PoseCovariance& 
       m.options.max_particles, std::max(m.options.min_particles, m.options.initial_particles)));
   m.particles.drawGaussian(pose, cov, n, m.random);
   m.resetFilterState(FilterMode::kAwaitingFirstScan);
+  m.from_known_start = true;
   m.estimate = {};
   m.estimate.pose = pose;
   m.estimate.covariance = cov;
@@ -412,6 +417,7 @@ void MonteCarloLocalizer::initialiseGlobal() {
     return;
   }
   m.resetFilterState(FilterMode::kGlobalSearchDue);
+  m.from_known_start = false;
   m.particles.poses.resize(static_cast<std::size_t>(m.options.max_particles));
   for (Pose2& p : m.particles.poses) p = m.search.randomFreePose(m.random);
   m.particles.setUniformWeights();

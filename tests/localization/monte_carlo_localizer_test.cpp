@@ -370,6 +370,26 @@ std::uint64_t relocalizationsWhileDriving(const OccupancyGrid& grid, const Pose2
   return filter.summary().relocalizations;
 }
 
+// relocalize_known_start_updates: a pose tracked from a given start, no global search since,
+// starts one after that many poor-fit updates while driving, not relocalize_updates (the same
+// crowd, n + 2 scans start one with the default: PoorFitWhileTurningOnTheSpotWaitsLonger).
+TEST(MonteCarloLocalizer, APoseTrackedFromAGivenStartWaitsItsOwnCountOfPoorFits) {
+  const LoadedMap map = maze();
+  const Pose2 start = *map.start_pose;
+  Config config = testConfig(12);
+  config.localization.relocalize_short_gate_m = 0.0;
+  const int n = config.localization.relocalize_updates;
+  config.localization.relocalize_known_start_updates = n + 5;
+  auto crowded = [&](int) {
+    LaserScan scan = castScan(map.grid, start, 100);
+    for (std::size_t i = 0; i < scan.ranges.size(); ++i)
+      if (i % 5 < 3) scan.ranges[i] = 0.3;
+    return scan;
+  };
+  EXPECT_EQ(relocalizationsWhileDriving(map.grid, start, config.localization, n + 2, crowded), 0u);
+  EXPECT_EQ(relocalizationsWhileDriving(map.grid, start, config.localization, n + 7, crowded), 1u);
+}
+
 // The fit among the beams not stopped short is judged against relocalize_map_fraction when set:
 // 67% passes the default (relocalize_fraction, 50%) and fails 80%.
 TEST(MonteCarloLocalizer, TheMapBeamFractionDecidesWhetherAPartialFitIsAWrongPose) {

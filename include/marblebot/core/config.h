@@ -260,6 +260,13 @@ struct LocalizationConfig {
   /// robots unnoticed for minutes (issue #19).
   int relocalize_streak_leak = 0;
   int relocalize_updates = 10;        ///< consecutive poor-fit updates that start a global search
+  /// ... while the filter tracks from a given start pose and has run no global search since
+  /// (0: relocalize_updates). Such a pose is wrong only when the robot was kidnapped, where a
+  /// global start converges in a look-alike place now and then: a crowd of unmapped obstacles
+  /// left a pose tracked to 2 cm fitting poorly for 4 s, and the search put it 52 m away
+  /// (issue #19, bigworld tracking seed 5, 10 updates), while a wrong global start on office_5
+  /// must be left soon (seed 7, 15 updates: not within 30 s).
+  int relocalize_known_start_updates = 0;
   double relocalize_travel_m = 0.5;   ///< ... while driving this far (or 4x the updates turning)
   int relocalize_turning_factor = 4;  ///< that 4x: relocalize_updates x this without the travel
   double relocalize_candidate_share = 0.5;  ///< candidates' weight share (current keep the rest)
