@@ -259,7 +259,7 @@ struct LocalizationConfig {
   /// pose near the threshold fits now and then, and a streak that ends on each left kidnapped
   /// robots unnoticed for minutes (issue #19).
   int relocalize_streak_leak = 0;
-  int relocalize_updates = 10;        ///< consecutive poor-fit updates that start a global search
+  int relocalize_updates = 10;  ///< consecutive poor-fit updates that start a global search
   /// ... while the filter tracks from a given start pose and has run no global search since
   /// (0: relocalize_updates). Such a pose is wrong only when the robot was kidnapped, where a
   /// global start converges in a look-alike place now and then: a crowd of unmapped obstacles
