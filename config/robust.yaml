@@ -96,12 +96,24 @@ localization:
   # Relocalization judges the fit among the beams that do not end short of the map (unmapped
   # obstacles) against 80%, not 50%: a pose in a look-alike room 10-30 m off leaves 60-80% of
   # them fitting, the true pose 85% or more in 110 realistic wander runs. The fit is poor
-  # below 60% of all beams; more than a tenth of the beams beyond the map's walls makes every
-  # beam count; and an update that fits takes one off the streak rather than ending it.
-  relocalize_fraction: 0.6
+  # below 70% of all beams (60% left a wrong global start on office_5 that fitted 60-78%: seeds 2
+  # and 7); more than a tenth of the beams beyond the map's walls makes every beam count; and an
+  # update that fits takes one off the streak rather than ending it.
+  relocalize_fraction: 0.7
   relocalize_map_fraction: 0.8
   relocalize_long_share: 0.1
   relocalize_streak_leak: 1
+  # A pose tracked from a given start needs 15 poor-fit updates in a row, not 10: with the
+  # wander below it drove through a crowd of unmapped obstacles on bigworld (tracking seed 5)
+  # where the true pose fitted poorly for 4 s, and the search put it 52 m away for 2.5 s. After
+  # a global start 10 stay: a look-alike place must be left within 30 s (office_5 seed 7).
+  relocalize_known_start_updates: 15
   # A relocalization also scores 200,000 poses within 1.5 m and 30 degrees of the current
   # particles: a robot that slipped against an obstacle is most likely near where it thought.
   relocalize_local_candidates: 200000
+wander:
+  # A lone lidar return (the realistic lidar's spurious short ones, 1% of beams) does not stop
+  # the wander: a neighbouring beam must back it. Without it a global start on office_5 spent
+  # 59-93% of its first 60 s turning on the spot and drove 0.7-7.7 m, too little to leave a
+  # look-alike room (eval localization, and `run --route none`; the mission does not wander).
+  min_beams: 2
