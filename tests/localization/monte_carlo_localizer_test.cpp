@@ -262,6 +262,14 @@ TEST(MonteCarloLocalizer, ARelocalizationWithLocalCandidatesPrefersThePoseNearby
   EXPECT_LT(local_twin, 0.1);
 }
 
+// The scan at `truth` with 3 of every 5 beams stopped 0.3 m away: a crowd of unmapped obstacles.
+LaserScan crowdedScan(const OccupancyGrid& grid, const Pose2& truth) {
+  LaserScan scan = castScan(grid, truth, 100);
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i)
+    if (i % 5 < 3) scan.ranges[i] = 0.3;
+  return scan;
+}
+
 // A crowd of unmapped obstacles 0.3 m away hides 60% of the beams while the robot turns on the
 // spot at its true pose: the poor fit must not start a global search until 4 x
 // relocalize_updates updates have passed (a stop in front of marbles); the same poor fit while
@@ -274,12 +282,7 @@ TEST(MonteCarloLocalizer, PoorFitWhileTurningOnTheSpotWaitsLonger) {
   // pose (ShortReturnsOfUnmappedObstaclesStartNoRelocalization) is off.
   config.localization.relocalize_short_gate_m = 0.0;
   const int n = config.localization.relocalize_updates;
-  auto crowded = [&](const Pose2& truth) {
-    LaserScan scan = castScan(map.grid, truth, 100);
-    for (std::size_t i = 0; i < scan.ranges.size(); ++i)
-      if (i % 5 < 3) scan.ranges[i] = 0.3;
-    return scan;
-  };
+  auto crowded = [&](const Pose2& truth) { return crowdedScan(map.grid, truth); };
   MonteCarloLocalizer turning(map.grid, config.localization, 12);
   turning.initialiseAt(start, diagonalCovariance(0.02, 0.02, 0.01));
   for (int k = 0; k <= 4 * n - 2; ++k) {
@@ -380,12 +383,7 @@ TEST(MonteCarloLocalizer, APoseTrackedFromAGivenStartWaitsItsOwnCountOfPoorFits)
   config.localization.relocalize_short_gate_m = 0.0;
   const int n = config.localization.relocalize_updates;
   config.localization.relocalize_known_start_updates = n + 5;
-  auto crowded = [&](int) {
-    LaserScan scan = castScan(map.grid, start, 100);
-    for (std::size_t i = 0; i < scan.ranges.size(); ++i)
-      if (i % 5 < 3) scan.ranges[i] = 0.3;
-    return scan;
-  };
+  auto crowded = [&](int) { return crowdedScan(map.grid, start); };
   EXPECT_EQ(relocalizationsWhileDriving(map.grid, start, config.localization, n + 2, crowded), 0u);
   EXPECT_EQ(relocalizationsWhileDriving(map.grid, start, config.localization, n + 7, crowded), 1u);
 }
