@@ -150,18 +150,22 @@ void parseMarbles(const nlohmann::json& m, RunSummary& s) {
   s.marble_position_error_m = numberOr(m, "position_error_m", -1.0);
 }
 
-}  // namespace
-
-double efficiencyFigure(const RunSummary& summary, const std::string& name) {
-  for (const auto& [figure, value] : summary.efficiency)
+// The value of figure `name` in a summary's (name, value) section; NaN when absent.
+double figureNamed(const std::vector<std::pair<std::string, double>>& figures,
+                   const std::string& name) {
+  for (const auto& [figure, value] : figures)
     if (figure == name) return value;
   return NAN;
 }
 
+}  // namespace
+
+double efficiencyFigure(const RunSummary& summary, const std::string& name) {
+  return figureNamed(summary.efficiency, name);
+}
+
 double worldFigure(const RunSummary& summary, const std::string& name) {
-  for (const auto& [figure, value] : summary.world)
-    if (figure == name) return value;
-  return NAN;
+  return figureNamed(summary.world, name);
 }
 
 RunSummary parseSummaryJson(const std::string& text, const std::string& source) {
