@@ -113,6 +113,8 @@ void MissionAggregate::add(const RunSummary& s) {
     closed_doors += static_cast<int>(doors);
     closed_doors_seen += static_cast<int>(worldFigure(s, "realistic_closed_doors_seen"));
     closed_doors_found += static_cast<int>(worldFigure(s, "realistic_closed_doors_found"));
+    closed_doors_reachable += static_cast<int>(worldFigure(s, "realistic_closed_doors_reachable"));
+    closed_doors_handled += static_cast<int>(worldFigure(s, "realistic_closed_doors_handled"));
   }
 }
 
@@ -123,7 +125,7 @@ std::string missionRunsCsv(const std::vector<MissionRunRow>& runs) {
          "marbles_mapped_within_0_3m,marbles_false,marbles_collected,position_error_m,"
          "localization_rmse_m,oracle_tour_m,oracle_time_s,distance_over_oracle,"
          "time_over_oracle,spl,first_marble_s,median_marble_s,last_marble_s,closed_doors,"
-         "closed_doors_seen,closed_doors_found\n";
+         "closed_doors_seen,closed_doors_found,closed_doors_reachable,closed_doors_handled\n";
   for (const MissionRunRow& r : runs) {
     const RunSummary& s = r.summary;
     out << r.map << ',' << r.variant << ',' << r.seed << ',' << (s.completed ? 1 : 0) << ','
@@ -140,7 +142,8 @@ std::string missionRunsCsv(const std::vector<MissionRunRow>& runs) {
           "first_marble_s", "median_marble_s", "last_marble_s"})
       out << ',' << fmt(efficiencyFigure(s, figure), 3);
     for (const char* figure :
-         {"realistic_closed_doors", "realistic_closed_doors_seen", "realistic_closed_doors_found"})
+         {"realistic_closed_doors", "realistic_closed_doors_seen", "realistic_closed_doors_found",
+          "realistic_closed_doors_reachable", "realistic_closed_doors_handled"})
       out << ',' << fmt(worldFigure(s, figure), 0);
     out << '\n';
   }
@@ -174,7 +177,8 @@ std::string missionSummaryCsv(const std::vector<MissionAggregate>& table) {
          "collected_share,position_error_m,collisions,runs_with_collision,distance_m_mean,"
          "sim_time_s_mean,sim_time_s_max,real_time_factor,sim_time_s_median,"
          "distance_over_oracle_median,time_over_oracle_median,spl_median,last_marble_s_median,"
-         "closed_doors,closed_doors_seen,closed_doors_found\n";
+         "closed_doors,closed_doors_seen,closed_doors_found,closed_doors_reachable,"
+         "closed_doors_handled\n";
   for (const MissionAggregate& g : table)
     out << g.map << ',' << g.variant << ',' << g.runs << ',' << g.completed << ','
         << g.mission_complete << ',' << g.marbles << ',' << fmt(g.mapped_03 / g.marbles, 4) << ','
@@ -186,7 +190,8 @@ std::string missionSummaryCsv(const std::vector<MissionAggregate>& table) {
         << fmt(median(g.sim_times), 2) << ',' << fmt(median(g.distance_over_oracle), 3) << ','
         << fmt(median(g.time_over_oracle), 3) << ',' << fmt(median(g.spl), 3) << ','
         << fmt(median(g.last_marble_s), 2) << ',' << g.closed_doors << ',' << g.closed_doors_seen
-        << ',' << g.closed_doors_found << '\n';
+        << ',' << g.closed_doors_found << ',' << g.closed_doors_reachable << ','
+        << g.closed_doors_handled << '\n';
   return out.str();
 }
 

@@ -101,7 +101,10 @@ std::string summaryJson(const RunSummary& s) {
                        {"y", d.middle.y},
                        {"found", d.found},
                        {"seen_scans", d.seen_scans},
-                       {"seen_from_m", d.seen_from_m}});
+                       {"seen_from_m", d.seen_from_m},
+                       {"reachable", d.reachable},
+                       {"skipped_node_m", d.skipped_node_m},
+                       {"handled", d.handled()}});
     world["closed_doors"] = doors;
   }
   j["world"] = world;

@@ -273,11 +273,23 @@ double observerSeconds(const EpisodeProfile& p, const std::string& name) {
 // its middle (m): the door leaf is the wall line between its ends.
 constexpr double kDoorFoundWithinM = 0.5;
 
-// The closed doors of the world (ground truth), each with whether the mission marked it blocked
-// and how the lidar saw it (`sightings`, one per door).
+// The nearest of the mission's skipped nodes to p (m; -1 when it skipped none).
+double nearestSkippedNode(const std::vector<NodeRecord>& nodes, Point2 p) {
+  double nearest = -1.0;
+  for (const NodeRecord& n : nodes)
+    if (n.skipped && (nearest < 0.0 || distance(n.position, p) < nearest))
+      nearest = distance(n.position, p);
+  return nearest;
+}
+
+// The closed doors of the world (ground truth), each with whether the mission marked it blocked,
+// how the lidar saw it (`sightings`, one per door), whether the robot could reach it
+// (`reachable`, one per door) and the mission's nearest skipped node.
 std::vector<RunSummary::ClosedDoorRecord> closedDoorsFound(
-    const std::vector<ClosedDoor>& doors, const std::vector<PassageRecord>& passages,
-    const std::vector<ClosedDoorSightings::Sighting>& sightings) {
+    const std::vector<ClosedDoor>& doors, const Mission& mission,
+    const std::vector<ClosedDoorSightings::Sighting>& sightings,
+    const std::vector<bool>& reachable) {
+  const std::vector<PassageRecord> passages = mission.blockedPassages();
   std::vector<RunSummary::ClosedDoorRecord> records;
   for (std::size_t d = 0; d < doors.size(); ++d) {
     const ClosedDoor& door = doors[d];
@@ -289,8 +301,16 @@ std::vector<RunSummary::ClosedDoorRecord> closedDoorsFound(
       r.seen_scans = sightings[d].scans;
       r.seen_from_m = sightings[d].nearest_m;
     }
+    r.reachable = reachable[d];
+    r.skipped_node_m = nearestSkippedNode(mission.nodes(), r.middle);
   }
   return records;
+}
+
+// How many of the closed-door records `count` says yes to.
+template <typename Predicate>
+double doorsWhere(const std::vector<RunSummary::ClosedDoorRecord>& doors, Predicate count) {
+  return static_cast<double>(std::count_if(doors.begin(), doors.end(), count));
 }
 
 // The realistic profile's world against the map (issue #19; ground truth), into s.world.
@@ -304,16 +324,20 @@ void summariseRealisticWorld(const RunRequest& request, const Simulator& sim, co
   s.world.emplace_back("realistic_closed_doors", w.closed_doors.size());
   if (mission) {
     s.closed_doors =
-        closedDoorsFound(w.closed_doors, mission->blockedPassages(), sightings.sightings());
-    s.world.emplace_back(
-        "realistic_closed_doors_found",
-        std::count_if(s.closed_doors.begin(), s.closed_doors.end(),
-                      [](const RunSummary::ClosedDoorRecord& d) { return d.found; }));
+        closedDoorsFound(w.closed_doors, *mission, sightings.sightings(),
+                         reachableDoors(w.body_grid, config.robot.radius_m, request.start,
+                                        w.closed_doors, RunSummary::kDoorReachM));
+    using Door = RunSummary::ClosedDoorRecord;
+    s.world.emplace_back("realistic_closed_doors_found",
+                         doorsWhere(s.closed_doors, [](const Door& d) { return d.found; }));
     s.world.emplace_back("realistic_closed_doors_seen",
-                         std::count_if(s.closed_doors.begin(), s.closed_doors.end(),
-                                       [](const RunSummary::ClosedDoorRecord& d) {
-                                         return d.seen_scans >= RunSummary::kDoorSeenScans;
-                                       }));
+                         doorsWhere(s.closed_doors, [](const Door& d) {
+                           return d.seen_scans >= RunSummary::kDoorSeenScans;
+                         }));
+    s.world.emplace_back("realistic_closed_doors_reachable",
+                         doorsWhere(s.closed_doors, [](const Door& d) { return d.reachable; }));
+    s.world.emplace_back("realistic_closed_doors_handled",
+                         doorsWhere(s.closed_doors, [](const Door& d) { return d.handled(); }));
   }
   // Marbles the robot can touch in this world at all (closed doors can shut some in).
   std::vector<Point2> marbles;

@@ -364,6 +364,31 @@ void placeDistractors(const OccupancyGrid& map, const DistanceField& field, cons
   }
 }
 
+// The places of `world` a robot of robot_radius_m can reach from `start` (see closeDoors).
+std::vector<std::uint8_t> placesFromStart(const OccupancyGrid& world, double robot_radius_m,
+                                          const Pose2& start) {
+  const DistanceField field(world);
+  const std::vector<std::uint8_t> places =
+      robotPlaces(world, field, robot_radius_m + kDoorPassageMarginM);
+  int count = 0;
+  return connectedPlaces(places, world, world.worldToCell({start.x, start.y}), count);
+}
+
+// Whether one of `places` lies within within_m of p.
+bool placeWithin(const std::vector<std::uint8_t>& places, const OccupancyGrid& world, Point2 p,
+                 double within_m) {
+  const CellIndex centre = world.worldToCell(p);
+  const int reach = static_cast<int>(std::ceil(within_m / world.resolution()));
+  for (int dr = -reach; dr <= reach; ++dr)
+    for (int dc = -reach; dc <= reach; ++dc) {
+      const CellIndex c{centre.col + dc, centre.row + dr};
+      if (world.contains(c) && places[static_cast<std::size_t>(c.row) * world.cols() + c.col] &&
+          distance(world.cellCentre(c), p) <= within_m)
+        return true;
+    }
+  return false;
+}
+
 }  // namespace
 
 std::vector<ClosedDoor> findDoors(const OccupancyGrid& map) {
@@ -374,26 +399,20 @@ std::vector<ClosedDoor> findDoors(const OccupancyGrid& map) {
 
 int reachableMarbles(const OccupancyGrid& world, double robot_radius_m, const Pose2& start,
                      const std::vector<Point2>& marbles, double marble_radius_m) {
-  const DistanceField field(world);
-  std::vector<std::uint8_t> places =
-      robotPlaces(world, field, robot_radius_m + kDoorPassageMarginM);
-  int count = 0;
-  places = connectedPlaces(places, world, world.worldToCell({start.x, start.y}), count);
+  const std::vector<std::uint8_t> places = placesFromStart(world, robot_radius_m, start);
   const double touch = robot_radius_m + marble_radius_m + kDoorPassageMarginM;
-  const int reach = static_cast<int>(std::ceil(touch / world.resolution()));
-  int reachable = 0;
-  for (const Point2& m : marbles) {
-    const CellIndex centre = world.worldToCell(m);
-    bool touched = false;
-    for (int dr = -reach; dr <= reach && !touched; ++dr)
-      for (int dc = -reach; dc <= reach && !touched; ++dc) {
-        const CellIndex c{centre.col + dc, centre.row + dr};
-        touched = world.contains(c) &&
-                  places[static_cast<std::size_t>(c.row) * world.cols() + c.col] &&
-                  distance(world.cellCentre(c), m) <= touch;
-      }
-    reachable += touched;
-  }
+  return static_cast<int>(std::count_if(marbles.begin(), marbles.end(), [&](const Point2& m) {
+    return placeWithin(places, world, m, touch);
+  }));
+}
+
+std::vector<bool> reachableDoors(const OccupancyGrid& world, double robot_radius_m,
+                                 const Pose2& start, const std::vector<ClosedDoor>& doors,
+                                 double within_m) {
+  const std::vector<std::uint8_t> places = placesFromStart(world, robot_radius_m, start);
+  std::vector<bool> reachable;
+  for (const ClosedDoor& door : doors)
+    reachable.push_back(placeWithin(places, world, door.middle(), within_m));
   return reachable;
 }
 

@@ -110,5 +110,28 @@ TEST_F(RunReportTest, OverviewFromThePathIsTheOverviewFromTheSamples) {
   EXPECT_EQ(path.pixels(false).size(), samples.size());
 }
 
+// Issue #19's "every closed door handled with an event": found by the mission, or out of the
+// robot's reach with the mission's nodes beside it skipped (each skip is an event); a door the
+// robot could reach and did not find is not handled, whatever was skipped near it.
+TEST(ClosedDoorRecord, HandledWhenFoundOrShutOffWithThePartBehindItSkipped) {
+  using Door = RunSummary::ClosedDoorRecord;
+  Door found;
+  found.found = true;
+  EXPECT_TRUE(found.handled());
+  Door shut_off;
+  shut_off.reachable = false;
+  shut_off.skipped_node_m = 2.0;
+  EXPECT_TRUE(shut_off.handled());
+  Door nothing_skipped = shut_off;
+  nothing_skipped.skipped_node_m = -1.0;
+  EXPECT_FALSE(nothing_skipped.handled());
+  Door skipped_far = shut_off;
+  skipped_far.skipped_node_m = Door::kSkippedNodeNearM + 0.5;
+  EXPECT_FALSE(skipped_far.handled());
+  Door missed = shut_off;
+  missed.reachable = true;
+  EXPECT_FALSE(missed.handled());
+}
+
 }  // namespace
 }  // namespace marblebot

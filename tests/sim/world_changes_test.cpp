@@ -142,6 +142,43 @@ TEST(WorldChanges, MarblesBehindAClosedDoorAreNotReachable) {
   EXPECT_EQ(reachableMarbles(closed, robot, {6.2, 3.0, 0.0}, marbles, marble), 0);
 }
 
+// Three 6 x 6 m rooms in a row, the walls between them 0.15 m thick with a 0.9 m door each (at
+// y 2.5 - 3.4), the first door closed in the world: the door beyond the closed one is out of
+// the reach of a robot started in the first room, and both are within reach of one started in
+// the third.
+TEST(WorldChanges, ADoorBehindAClosedDoorIsOutOfReach) {
+  const int cols = static_cast<int>(std::lround(18.6 / kRes));
+  const int rows = static_cast<int>(std::lround(6.3 / kRes));
+  OccupancyGrid map(cols, rows, kRes, {0.0, 0.0}, CellState::kOccupied);
+  auto setRect = [&](OccupancyGrid& g, double x0, double y0, double x1, double y1, CellState s) {
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c) {
+        const Point2 p = g.cellCentre({c, r});
+        if (p.x > x0 && p.x < x1 && p.y > y0 && p.y < y1) g.set({c, r}, s);
+      }
+  };
+  setRect(map, 0.15, 0.15, 6.15, 6.15, CellState::kFree);
+  setRect(map, 6.3, 0.15, 12.3, 6.15, CellState::kFree);
+  setRect(map, 12.45, 0.15, 18.45, 6.15, CellState::kFree);
+  setRect(map, 6.1, 2.5, 6.35, 3.4, CellState::kFree);
+  setRect(map, 12.25, 2.5, 12.5, 3.4, CellState::kFree);
+  const std::vector<ClosedDoor> doors = findDoors(map);
+  ASSERT_EQ(doors.size(), 2u);
+  ASSERT_LT(doors[0].middle().x, doors[1].middle().x);
+  OccupancyGrid world = map;
+  setRect(world, 6.1, 2.4, 6.35, 3.5, CellState::kOccupied);  // the first door, closed
+  const double robot = 0.25;
+  const Pose2 first_room{2.0, 3.0, 0.0}, third_room{16.0, 3.0, 0.0};
+  EXPECT_EQ(reachableDoors(world, robot, first_room, doors, 1.0), (std::vector<bool>{true, false}));
+  EXPECT_EQ(reachableDoors(world, robot, third_room, doors, 1.0), (std::vector<bool>{true, true}));
+  // By hand: a place keeps 0.25 + 0.1 m from the wall squares, so the first room's nearest place
+  // centre is x 5.775, 0.45 m from the first door's middle (x 6.225, in the wall).
+  EXPECT_EQ(reachableDoors(world, robot, first_room, doors, 0.40),
+            (std::vector<bool>{false, false}));
+  EXPECT_EQ(reachableDoors(world, robot, first_room, doors, 0.55),
+            (std::vector<bool>{true, false}));
+}
+
 TEST(WorldChanges, BoxesStayClearOfWallsOfEachOtherAndOfTheStart) {
   const OccupancyGrid map = twoRooms(0.9);
   const DistanceField field(map);

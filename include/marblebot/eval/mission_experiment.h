@@ -50,9 +50,11 @@ struct MissionAggregate {
   /// Per run, for the medians: sim time, and the efficiency against the oracle tour (NaN
   /// where a run's summary has none).
   std::vector<double> sim_times, distance_over_oracle, time_over_oracle, spl, last_marble_s;
-  /// The realistic world's closed doors: in all, seen by the lidar (RunSummary::kDoorSeenScans)
-  /// and found by the mission (0 in the clean world).
+  /// The realistic world's closed doors: in all, seen by the lidar (RunSummary::kDoorSeenScans),
+  /// found by the mission, within the robot's reach (RunSummary::kDoorReachM) and handled with an
+  /// event (RunSummary::ClosedDoorRecord::handled; all 0 in the clean world).
   int closed_doors = 0, closed_doors_seen = 0, closed_doors_found = 0;
+  int closed_doors_reachable = 0, closed_doors_handled = 0;
   void add(const RunSummary& s);
 };
 

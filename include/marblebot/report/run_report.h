@@ -90,14 +90,31 @@ struct RunSummary {
   std::vector<std::pair<std::string, double>> world;    ///< sizes and counters of the world
   /// The realistic world's closed doors (ground truth): middle, whether a mark found it, and the
   /// scans on which the lidar saw its leaf (runner/observers.h, ClosedDoorSightings) with the
-  /// nearest distance they were taken from (-1: never); written as world.closed_doors only when
-  /// there are any.
+  /// nearest distance they were taken from (-1: never), whether the robot could come near it
+  /// and how far the nearest route node the mission skipped as unreachable is; written as
+  /// world.closed_doors only when there are any.
   struct ClosedDoorRecord {
+    /// A skipped node this close to a door's middle (m) is of the part of the plan it shuts
+    /// off: a door lies between two rooms, and a room's nodes are at most a few metres apart.
+    static constexpr double kSkippedNodeNearM = 3.0;
     Point2 middle;
     bool found = false;
     int seen_scans = 0;
     double seen_from_m = -1.0;
+    /// The world let the robot come within RunSummary::kDoorReachM of its middle (sim/
+    /// world_changes.h, reachableDoors).
+    bool reachable = true;
+    double skipped_node_m = -1.0;  ///< nearest node the mission skipped (-1: none skipped)
+    /// Handled with an event: found (the passage marked blocked, its event), or out of the
+    /// robot's reach behind other closed doors with the mission's nodes there skipped, each
+    /// with its event (issue #19).
+    bool handled() const {
+      return found || (!reachable && skipped_node_m >= 0.0 && skipped_node_m <= kSkippedNodeNearM);
+    }
   };
+  /// A closed door is within the robot's reach when a place it can get to is this close to the
+  /// door's middle (m): standing in front of its leaf, the door in a wall up to 0.5 m thick.
+  static constexpr double kDoorReachM = 1.0;
   /// A closed door counts as seen (world.realistic_closed_doors_seen) on this many scans: as many
   /// as the doorway watch needs to confirm one (src/mission/doorway_watch.h, min_closed_scans).
   static constexpr int kDoorSeenScans = 10;

@@ -92,6 +92,14 @@ WorldChanges makeRealisticWorld(const OccupancyGrid& map, const DistanceField& f
 int reachableMarbles(const OccupancyGrid& world, double robot_radius_m, const Pose2& start,
                      const std::vector<Point2>& marbles, double marble_radius_m);
 
+/// Per door of `doors` (in the world's closed doors' order): whether a robot of radius
+/// robot_radius_m starting at `start` can come within within_m of its middle in `world` (its
+/// body grid), to a place as for reachableMarbles. A closed door not reachable so lies where
+/// other closed doors (or unmapped boxes) shut the robot out. Ground truth: for evaluation only.
+std::vector<bool> reachableDoors(const OccupancyGrid& world, double robot_radius_m,
+                                 const Pose2& start, const std::vector<ClosedDoor>& doors,
+                                 double within_m);
+
 /// The map's doors (as in the header's definition), each once, in row-major order of their
 /// first gap cell. Exposed for tests.
 std::vector<ClosedDoor> findDoors(const OccupancyGrid& map);
