@@ -25,6 +25,25 @@ std::string fixed(double value, int digits) {
   return out.str();
 }
 
+// The summary's world section: its numbers, then the closed doors when there are any.
+nlohmann::ordered_json worldJson(const RunSummary& s) {
+  nlohmann::ordered_json world = nlohmann::ordered_json::object();
+  for (const auto& [name, value] : s.world) world[name] = value;
+  if (s.closed_doors.empty()) return world;
+  nlohmann::ordered_json doors = nlohmann::ordered_json::array();
+  for (const RunSummary::ClosedDoorRecord& d : s.closed_doors)
+    doors.push_back({{"x", d.middle.x},
+                     {"y", d.middle.y},
+                     {"found", d.found},
+                     {"seen_scans", d.seen_scans},
+                     {"seen_from_m", d.seen_from_m},
+                     {"reachable", d.reachable},
+                     {"skipped_node_m", d.skipped_node_m},
+                     {"handled", d.handled()}});
+  world["closed_doors"] = doors;
+  return world;
+}
+
 }  // namespace
 
 void LocalizationErrorAccumulator::add(const Pose2& truth, const Pose2& estimate) {
@@ -92,22 +111,7 @@ std::string summaryJson(const RunSummary& s) {
   for (const auto& [t, p] : s.collision_log)
     collisions.push_back({{"t_s", t}, {"x", p.x}, {"y", p.y}});
   j["collision_log"] = collisions;
-  nlohmann::ordered_json world = nlohmann::ordered_json::object();
-  for (const auto& [name, value] : s.world) world[name] = value;
-  if (!s.closed_doors.empty()) {
-    nlohmann::ordered_json doors = nlohmann::ordered_json::array();
-    for (const RunSummary::ClosedDoorRecord& d : s.closed_doors)
-      doors.push_back({{"x", d.middle.x},
-                       {"y", d.middle.y},
-                       {"found", d.found},
-                       {"seen_scans", d.seen_scans},
-                       {"seen_from_m", d.seen_from_m},
-                       {"reachable", d.reachable},
-                       {"skipped_node_m", d.skipped_node_m},
-                       {"handled", d.handled()}});
-    world["closed_doors"] = doors;
-  }
-  j["world"] = world;
+  j["world"] = worldJson(s);
   if (s.has_mission) {
     nlohmann::ordered_json mission = nlohmann::ordered_json::object();
     mission["route"] = s.route;
